@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.22)
+project(roughgas VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(ROUGHGAS_WERROR "Treat warnings as errors" ON)
+option(ROUGHGAS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROUGHGAS_TESTS "Build the tests" ON)
+option(ROUGHGAS_BENCH "Build the benchmarks" ON)
+option(ROUGHGAS_FUZZ "Build the libFuzzer scene-parser target (needs clang)" OFF)
+option(ROUGHGAS_MPI "Distribute replicas over MPI ranks" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(ROUGHGAS_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(ROUGHGAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(ROUGHGAS_CHECK_OVERLAPS=1)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_compile_definitions(ROUGHGAS_CHECK_OVERLAPS=1)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 QUIET)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# Version string shown in every output (git describe when available).
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROUGHGAS_GIT_DESCRIBE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ROUGHGAS_GIT_DESCRIBE)
+  set(ROUGHGAS_GIT_DESCRIBE "unknown")
+endif()
+
+# Modules: data flows engine -> ensemble -> fitting -> reports -> app.
+add_subdirectory(engine)
+add_subdirectory(ensemble)
+add_subdirectory(fitting)
+add_subdirectory(reports)
+add_subdirectory(app)
+
+if(ROUGHGAS_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROUGHGAS_BENCH)
+  add_subdirectory(bench)
+endif()

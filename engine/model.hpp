@@ -1,0 +1,35 @@
+#pragma once
+// The physical model of one replica: what is simulated, in reduced units (M = a = omega0 = 1).
+// Plain data; validated by the scene parser before it reaches the engine.
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+namespace roughgas::engine {
+
+// Densest packing of equal disks, pi / (2 sqrt 3).
+inline constexpr double kClosePacking = std::numbers::pi / (2.0 * std::numbers::sqrt3);
+
+struct Driving {
+  double f_dr = 100.0;  // kicks per unit time
+  double T_dr = 1.0;    // mean rise of the driven temperature per kick
+};
+
+struct Model {
+  int N = 0;
+  double area_fraction = 0.0;  // nu = N pi a^2 / L^2
+  double q = 0.4;              // I = q M a^2
+  double r = 1.0;              // normal restitution, 0..1
+  double r_t = -1.0;           // tangential restitution, -1 (smooth) .. +1 (perfectly rough)
+  double tc = 0.0;             // TC-model duration; 0 = off
+  std::optional<Driving> rotational;     // spin kicks: omega += xi, var(xi) = T_dr / q
+  std::optional<Driving> translational;  // velocity kicks: v += xi, var(xi_x) = T_dr (zero net momentum)
+  double T_tr0 = 1.0;   // initial translational temperature (Maxwellian)
+  double T_rot0 = 1.0;  // initial rotational temperature (Gaussian spins)
+
+  double box_length() const { return std::sqrt(N * std::numbers::pi / area_fraction); }
+  // Rotation matters only when it couples (r_t > -1) or is driven.
+  bool has_rotation() const { return r_t > -1.0 || rotational.has_value(); }
+};
+
+}  // namespace roughgas::engine

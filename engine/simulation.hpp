@@ -1,0 +1,75 @@
+#pragma once
+// One replica: an exact event-driven simulation of rough inelastic disks in a periodic box.
+// No threads, no files, no globals; one counter-based random stream keyed by (seed, stream).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "engine/model.hpp"
+
+namespace roughgas::engine {
+
+struct Counters {
+  std::uint64_t collisions = 0;     // collision events (each involves two particles)
+  std::uint64_t tc_collisions = 0;  // of which made elastic in the normal direction by TC
+  std::uint64_t cell_crossings = 0;
+  std::uint64_t kicks = 0;          // driving instants processed (rotational + translational)
+  double dissipated = 0.0;          // total energy lost in collisions (units of T0, >= 0)
+  double injected = 0.0;            // total energy put in by kicks (units of T0)
+};
+
+enum class AdvanceStatus {
+  reached_time,      // all events before t_end processed; time() == t_end
+  collision_limit,   // stopped right after the collision that reached the limit
+  collapse,          // inelastic-collapse guard fired; state is valid, time() < t_end
+};
+
+// Positions, velocities and spins all at one instant (the simulation's time()).
+struct Snapshot {
+  double time = 0.0;
+  double box = 0.0;
+  std::vector<double> x, y, vx, vy, omega;
+};
+
+class Simulation {
+ public:
+  Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  // Process events in time order up to t_end, or until counters().collisions reaches
+  // collision_limit, whichever comes first.
+  AdvanceStatus advance(double t_end, std::uint64_t collision_limit = UINT64_MAX);
+
+  double time() const;  // absolute time (re-basing is internal)
+  const Counters& counters() const;
+  const Model& model() const;
+
+  // Velocities and spins do not change in free flight, so these are exact at time().
+  std::span<const double> vx() const;
+  std::span<const double> vy() const;
+  std::span<const double> omega() const;  // empty when the model has no rotation
+  double T_tr() const;   // M <v_x^2> = E_tr / N
+  double T_rot() const;  // q M a^2 <omega^2> = 2 E_rot / N
+  double kinetic_energy() const;  // E_tr + E_rot (units of T0)
+
+  // Copy of the full state extrapolated to time(); does not change the simulation.
+  void snapshot(Snapshot& out) const;
+  // Smallest pair gap |r_ij| - 2a at time() (O(N) with the cell grid); for tests.
+  double min_gap() const;
+
+  // Checkpoint: the exact internal state; restoring continues bit-identically.
+  void save(std::vector<std::byte>& out) const;
+  static Simulation load(std::span<const std::byte> in);  // throws std::runtime_error if corrupt
+
+  struct Impl;
+
+ private:
+  explicit Simulation(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace roughgas::engine

@@ -1,0 +1,13 @@
+# Module reports: every .cpp in this folder except main.cpp goes into roughgas_reports.
+file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER _sources EXCLUDE REGEX ".*/main\\.cpp$")
+if(_sources)
+  add_library(roughgas_reports STATIC ${_sources})
+  set(_kind PUBLIC)
+else()
+  add_library(roughgas_reports INTERFACE)
+  set(_kind INTERFACE)
+endif()
+target_include_directories(roughgas_reports ${_kind} ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(roughgas_reports ${_kind} roughgas_fitting nlohmann_json::nlohmann_json)
+target_compile_definitions(roughgas_reports ${_kind} ROUGHGAS_VERSION="${ROUGHGAS_GIT_DESCRIBE}")
