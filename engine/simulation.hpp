@@ -33,6 +33,16 @@ struct Snapshot {
   std::vector<double> x, y, vx, vy, omega;
 };
 
+// Engine internals for benchmarks and tests (added; not needed by ordinary users).
+struct EngineStats {
+  std::uint64_t events = 0;        // calendar events popped (collisions, crossings, stale)
+  std::uint64_t stale_events = 0;  // events invalidated by the partner's collision counter
+  std::uint64_t rebases = 0;       // clock re-basings
+  std::uint64_t renumbers = 0;     // particle renumberings by cell (particle order changes!)
+  std::uint64_t cells = 0;         // cells in the grid
+  std::size_t state_bytes = 0;     // memory of all engine arrays (capacity) + the Impl object
+};
+
 class Simulation {
  public:
   Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream);
@@ -64,6 +74,10 @@ class Simulation {
   // Checkpoint: the exact internal state; restoring continues bit-identically.
   void save(std::vector<std::byte>& out) const;
   static Simulation load(std::span<const std::byte> in);  // throws std::runtime_error if corrupt
+
+  // Note: at large N the engine renumbers particles by cell from time to time, so the i-th
+  // entry of vx()/snapshot() is not the same disk for the whole run (ensembles are unaffected).
+  EngineStats stats() const;
 
   struct Impl;
 

@@ -1,0 +1,220 @@
+#include "app/cli.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <set>
+#include <string_view>
+#include <system_error>
+
+#include <CLI/CLI.hpp>
+
+#include "app/scene_parser.hpp"
+
+namespace roughgas::app {
+namespace {
+
+// Numbers are taken as strings and converted here so every message has the same shape.
+template <class T>
+std::optional<T> to_number(std::string_view s) {
+  T v{};
+  const char* b = s.data();
+  const char* e = s.data() + s.size();
+  if (!s.empty() && s.front() == '+') ++b;  // from_chars refuses a leading '+'
+  const auto res = std::from_chars(b, e, v);
+  if (b == e || res.ec != std::errc{} || res.ptr != e) return std::nullopt;
+  return v;
+}
+
+int positive_int(std::string_view option, const std::string& text) {
+  const auto v = to_number<int>(text);
+  if (!v || *v < 1)
+    throw InputError(std::string(option) + " " + text + ": expected an integer >= 1");
+  return *v;
+}
+
+// "N" or "A:B" (replicas A .. B-1).
+void parse_replicas(const std::string& text, CommandLine& cl) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) {
+    cl.replicas = positive_int("--replicas", text);
+    return;
+  }
+  const auto a = to_number<int>(std::string_view(text).substr(0, colon));
+  const auto b = to_number<int>(std::string_view(text).substr(colon + 1));
+  if (!a || !b || *a < 0 || *a >= *b) {
+    throw InputError(
+        "--replicas " + text +
+        ": expected N >= 1 or a replica range A:B with 0 <= A < B (replicas A to B-1)");
+  }
+  cl.replica_range = std::pair{*a, *b};
+}
+
+std::pair<std::string, std::string> split_key_value(std::string_view option,
+                                                    const std::string& text,
+                                                    std::string_view example) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || text.find_first_not_of(" \t") == eq) {
+    throw InputError(std::string(option) + " " + text + ": expected KEY=VALUE, e.g. " +
+                     std::string(option) + " " + std::string(example));
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+}  // namespace
+
+std::string version_string() {
+#ifdef ROUGHGAS_VERSION
+  return ROUGHGAS_VERSION;
+#else
+  return "unknown";
+#endif
+}
+
+CommandLine parse_command_line(int argc, const char* const* argv) {
+  CommandLine cl;
+  CLI::App app{"roughgas: event-driven simulation of driven rough granular gases in 2D",
+               "roughgas"};
+  app.require_subcommand(0, 1);
+  app.footer("Exit codes: 0 success, 2 bad input, other: a failure inside a run.");
+  bool version = false;
+  app.add_flag("--version", version, "print the version and exit");
+
+  std::string replicas_text, threads_text, seed_text, checkpoint_text;
+  std::vector<std::string> vary_text, target_text;
+
+  auto scene_arg = [&](CLI::App* sub) {
+    sub->add_option("SCENE", cl.scene, "scene file (TOML)")->required();
+  };
+  auto set_option = [&](CLI::App* sub) {
+    sub->add_option("--set", cl.sets, "override a scene key, e.g. --set collision.r=0.1")
+        ->type_name("KEY=VALUE")
+        ->expected(1)
+        ->take_all();
+  };
+  auto threads_option = [&](CLI::App* sub) {
+    sub->add_option("--threads", threads_text, "worker threads (default: all cores)")
+        ->type_name("T");
+  };
+  // The options run, sweep and cost share.
+  auto run_options = [&](CLI::App* sub) {
+    scene_arg(sub);
+    sub->add_option("--replicas", replicas_text,
+                    "replicas N (overrides run.replicas), or A:B to run only replicas A..B-1 "
+                    "as a shard for merge")
+        ->type_name("N|A:B");
+    threads_option(sub);
+    sub->add_option("--seed", seed_text, "base seed (overrides run.seed)")->type_name("S");
+    sub->add_option("--out", cl.out, "output directory")->type_name("DIR");
+    set_option(sub);
+    sub->add_flag("--quiet", cl.quiet, "no progress on stderr");
+    sub->add_option("--checkpoint-every", checkpoint_text,
+                    "write a checkpoint every SECONDS of wall time (0: never)")
+        ->type_name("SECONDS");
+    sub->add_option("--resume", cl.resume, "continue the run checkpointed in DIR")
+        ->type_name("DIR");
+  };
+
+  CLI::App* run = app.add_subcommand("run", "simulate a scene and write DIR/summary.json");
+  run_options(run);
+
+  CLI::App* sweep = app.add_subcommand("sweep", "run a scene over a grid of key values");
+  run_options(sweep);
+  sweep
+      ->add_option("--vary", vary_text,
+                   "KEY=V1,V2,... (repeat for a grid), e.g. --vary collision.r=0.1,0.5,0.9")
+      ->type_name("KEY=V1,V2,...")
+      ->expected(1)
+      ->take_all()
+      ->required();
+
+  CLI::App* theory = app.add_subcommand("theory", "mean-field prediction as JSON on stdout");
+  scene_arg(theory);
+  set_option(theory);
+
+  CLI::App* report = app.add_subcommand("report", "rebuild the report from saved results");
+  report->add_option("DIR", cl.dir, "output directory of an earlier run or sweep")->required();
+
+  CLI::App* merge = app.add_subcommand("merge", "combine replica shards (--replicas A:B) into OUT");
+  merge->add_option("OUT", cl.out, "output directory for the merged result")->required();
+  merge->add_option("SHARD", cl.shards, "shard output directories")->required();
+
+  CLI::App* cost = app.add_subcommand("cost", "estimate the replicas and time a target needs");
+  run_options(cost);
+  cost->add_option("--target", target_text,
+                   "KEY=VALUE: wanted standard error of an observable, e.g. alpha_v=0.02")
+      ->type_name("KEY=VALUE")
+      ->expected(1)
+      ->take_all();
+
+  CLI::App* paper = app.add_subcommand("paper", "reproduce the paper's figures and tables");
+  paper->add_option("--out", cl.out, "output directory")->type_name("DIR")->required();
+  paper->add_flag("--quick", cl.quick, "smaller ensembles, minutes instead of hours");
+  threads_option(paper);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    cl.command = "help";
+    cl.help_text = app.help();
+    return cl;
+  } catch (const CLI::CallForAllHelp&) {
+    cl.command = "help";
+    cl.help_text = app.help("", CLI::AppFormatMode::All);
+    return cl;
+  } catch (const CLI::ParseError& e) {
+    const auto subs = app.get_subcommands();
+    const std::string where = subs.empty() ? "roughgas" : "roughgas " + subs.front()->get_name();
+    throw InputError(where + ": " + e.what() + " (see " + where + " --help)");
+  }
+  if (version) {
+    cl.command = "version";
+    cl.help_text = "roughgas " + version_string() + "\n";
+    return cl;
+  }
+  const auto subs = app.get_subcommands();
+  if (subs.empty()) {
+    throw InputError(
+        "roughgas: no command given: expected one of run, sweep, theory, report, merge, cost, "
+        "paper (see roughgas --help)");
+  }
+  cl.command = subs.front()->get_name();
+
+  if (!replicas_text.empty()) parse_replicas(replicas_text, cl);
+  if (!threads_text.empty()) cl.threads = positive_int("--threads", threads_text);
+  if (!seed_text.empty()) {
+    cl.seed = to_number<std::uint64_t>(seed_text);
+    if (!cl.seed)
+      throw InputError("--seed " + seed_text +
+                       ": expected an integer 0 <= S <= 18446744073709551615");
+  }
+  if (!checkpoint_text.empty()) {
+    const auto s = to_number<double>(checkpoint_text);
+    if (!s || !std::isfinite(*s) || *s < 0)
+      throw InputError("--checkpoint-every " + checkpoint_text +
+                       ": expected a number of seconds >= 0 (0: never)");
+    cl.checkpoint_every = *s;
+  }
+  for (const auto& s : cl.sets) split_key_value("--set", s, "collision.r=0.1");
+
+  std::set<std::string> varied;
+  for (const auto& v : vary_text) {
+    auto [key, list] = split_key_value("--vary", v, "collision.r=0.1,0.5,0.9");
+    std::vector<std::string> values = split_value_list(list);
+    for (const auto& value : values)
+      if (value.empty())
+        throw InputError("--vary " + v + ": empty value in the list (expected KEY=V1,V2,...)");
+    if (!varied.insert(key).second)
+      throw InputError("--vary " + v + ": " + key + " is varied twice");
+    cl.vary.emplace_back(key, std::move(values));
+  }
+  for (const auto& t : target_text) {
+    auto [key, value] = split_key_value("--target", t, "alpha_v=0.02");
+    const auto x = to_number<double>(value);
+    if (!x || !std::isfinite(*x) || *x <= 0)
+      throw InputError("--target " + t + ": VALUE must be a number > 0");
+    cl.targets.emplace_back(key, *x);
+  }
+  return cl;
+}
+
+}  // namespace roughgas::app

@@ -1,0 +1,57 @@
+#pragma once
+// The roughgas command line (CLI11) -> a plain struct; no I/O, no exit().
+//
+//   roughgas run SCENE [--replicas N | --replicas A:B] [--threads T] [--seed S] [--out DIR]
+//                      [--set K=V]... [--quiet] [--checkpoint-every SECONDS] [--resume DIR]
+//   roughgas sweep SCENE --vary KEY=V1,V2,...  (repeatable: grid)  [same options as run]
+//   roughgas theory SCENE [--set K=V]...
+//   roughgas report DIR
+//   roughgas merge OUT SHARD...
+//   roughgas cost SCENE [--target KEY=VALUE]... [same options as run]
+//   roughgas paper --out DIR [--quick] [--threads T]
+//   roughgas --version | --help | COMMAND --help
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/input_error.hpp"
+
+namespace roughgas::app {
+
+struct CommandLine {
+  // "run", "sweep", "theory", "report", "merge", "cost", "paper"; "help" or "version" when
+  // help_text is set.
+  std::string command;
+  // Non-empty: print it on stdout and exit 0 (--help, COMMAND --help, --version).
+  std::string help_text;
+
+  std::string scene;  // run, sweep, theory, cost
+  std::string dir;    // report DIR
+  // --replicas N: the number of replicas (overrides run.replicas).
+  std::optional<int> replicas;
+  // --replicas A:B: only replicas A .. B-1 (half-open, 0-based) of the ensemble, for shards
+  // that `merge` combines; 0 <= A < B.
+  std::optional<std::pair<int, int>> replica_range;
+  std::optional<int> threads;         // >= 1; absent: all cores
+  std::optional<std::uint64_t> seed;  // overrides run.seed
+  std::string out;                    // --out DIR; merge: OUT
+  std::vector<std::string> sets;      // "KEY=VALUE" for parse_scene_file, in order
+  // sweep --vary KEY=V1,V2,...: in order given; values split at top-level commas.
+  std::vector<std::pair<std::string, std::vector<std::string>>> vary;
+  bool quiet = false;
+  double checkpoint_every = 0.0;                        // seconds; 0 = no checkpoints
+  std::string resume;                                   // --resume DIR
+  std::vector<std::string> shards;                      // merge SHARD...
+  std::vector<std::pair<std::string, double>> targets;  // cost --target KEY=VALUE
+  bool quick = false;                                   // paper --quick
+};
+
+// argv[0] is the program name. Throws InputError (one line) on bad usage.
+CommandLine parse_command_line(int argc, const char* const* argv);
+
+// The version shown by --version (ROUGHGAS_VERSION when the build defines it).
+std::string version_string();
+
+}  // namespace roughgas::app

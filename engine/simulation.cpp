@@ -1,0 +1,1064 @@
+// Event-driven engine: cell grid with crossing events, one scheduled event per particle in an
+// indexed d-ary heap, lazily advanced particles, clock re-basing, and an event loop
+// instantiated once per combination of effects.
+#include "engine/simulation.hpp"
+
+#include <Random123/boxmuller.hpp>
+#include <Random123/philox.h>
+#include <Random123/uniform.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "engine/collision_rule.hpp"
+#include "engine/event_heap.hpp"
+
+#ifndef ROUGHGAS_HEAP_ARITY
+#define ROUGHGAS_HEAP_ARITY 4
+#endif
+
+namespace roughgas::engine {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNever = -1e300;  // "last collision" of a particle that never collided
+constexpr std::uint64_t kGuardWindow = 1000;  // collisions per collapse-guard window
+constexpr double kGuardFraction = 1e-9;       // of the mean free time
+
+// Event codes stored in ev_partner (>= 0: collision partner).
+constexpr std::int32_t kCrossXp = -1, kCrossXm = -2, kCrossYp = -3, kCrossYm = -4, kNone = -5;
+
+// Random streams: counter = {index, sub-index, purpose, 0}, key = {seed, stream}.
+enum Purpose : std::uint64_t { kPosition = 1, kVelocity = 2, kSpin = 3, kRotKick = 4, kTrKick = 5 };
+
+using Philox = r123::Philox4x64;
+
+struct Normals {
+  Philox::key_type key;
+  std::uint64_t purpose, index;
+  std::uint64_t block = 0;
+  std::array<double, 4> buf{};
+  int left = 0;
+  double next() {
+    if (left == 0) {
+      const Philox::ctr_type c = {{block++, index, purpose, 0}};
+      const auto r = Philox()(c, key);
+      const auto a = r123::boxmuller(r[0], r[1]);
+      const auto b = r123::boxmuller(r[2], r[3]);
+      buf = {a.x, a.y, b.x, b.y};
+      left = 4;
+    }
+    return buf[static_cast<std::size_t>(4 - left--)];
+  }
+};
+
+struct Uniforms {
+  Philox::key_type key;
+  std::uint64_t purpose, index;
+  std::uint64_t block = 0;
+  std::array<std::uint64_t, 4> buf{};
+  int left = 0;
+  double next() {
+    if (left == 0) {
+      const Philox::ctr_type c = {{block++, index, purpose, 0}};
+      const auto r = Philox()(c, key);
+      buf = {r[0], r[1], r[2], r[3]};
+      left = 4;
+    }
+    return r123::u01<double>(buf[static_cast<std::size_t>(4 - left--)]);
+  }
+};
+
+inline void kahan_add(double& sum, double& comp, double v) {
+  const double y = v - comp;
+  const double t = sum + y;
+  comp = (t - sum) - y;
+  sum = t;
+}
+
+double henderson_g(double nu) { return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu)); }
+
+void validate(const Model& m) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("engine: " + what); };
+  if (m.N < 1) bad("N must be >= 1");
+  if (!(m.area_fraction > 0.0) || !(m.area_fraction < kClosePacking))
+    bad("area_fraction must be in (0, close packing " + std::to_string(kClosePacking) + ")");
+  if (!(m.q > 0.0) || !std::isfinite(m.q)) bad("q must be > 0");
+  if (!(m.r >= 0.0 && m.r <= 1.0)) bad("r must be in [0, 1]");
+  if (!(m.r_t >= -1.0 && m.r_t <= 1.0)) bad("r_t must be in [-1, 1]");
+  if (!(m.tc >= 0.0) || !std::isfinite(m.tc)) bad("tc must be >= 0");
+  if (!(m.T_tr0 >= 0.0) || !std::isfinite(m.T_tr0)) bad("T_tr0 must be >= 0");
+  if (!(m.T_rot0 >= 0.0) || !std::isfinite(m.T_rot0)) bad("T_rot0 must be >= 0");
+  for (const auto* d : {&m.rotational, &m.translational}) {
+    if (!d->has_value()) continue;
+    if (!((*d)->f_dr > 0.0) || !std::isfinite((*d)->f_dr)) bad("f_dr must be > 0");
+    if (!((*d)->T_dr >= 0.0) || !std::isfinite((*d)->T_dr)) bad("T_dr must be >= 0");
+  }
+  if (m.box_length() < 2.0) bad("box smaller than one diameter");
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  using Heap = EventHeap<ROUGHGAS_HEAP_ARITY>;
+
+  Model model;
+  std::uint64_t seed = 0, stream = 0;
+
+  // Geometry: nc x nc cells of side w >= 2 (contact only between neighbouring cells).
+  double L = 0, w = 0, inv_w = 0;
+  int nc = 1;
+  int N = 0;
+
+  // Effects, fixed at construction.
+  bool rough = false, rot = false, tc_on = false, rot_drive = false, tr_drive = false;
+  CollisionCoeffs coeff, coeff_tc;
+
+  // Particles (structure of arrays). Positions are valid at the particle's clock t.
+  std::vector<double> x, y, vx, vy, t;
+  std::vector<double> omega;  // only when rot
+  std::vector<double> tlast;  // only when tc_on
+  std::vector<std::uint32_t> count;
+  std::vector<std::uint32_t> cell;  // cx | cy << 16
+  std::vector<std::int32_t> next;   // cell lists
+  std::vector<std::int32_t> head;
+
+  // One event per particle.
+  std::vector<std::int32_t> ev_partner;
+  std::vector<std::uint32_t> ev_stamp;
+  Heap heap;
+
+  // Clocks: absolute time = off_hi + off_lo + now (double-double offset, kept exactly).
+  double now = 0, off_hi = 0, off_lo = 0;
+  double time_abs = 0;  // what time() reports
+  std::uint64_t events_since_rebase = 0, rebase_every = 0;
+  bool renumber = false;
+
+  // Driving: next kick k/f_dr with k = kicks_done + 1.
+  std::uint64_t rot_kicks = 0, tr_kicks = 0;
+  double next_rot = kInf, next_tr = kInf;
+
+  Counters counters;
+  double diss_comp = 0, inj_comp = 0;
+  std::uint64_t events = 0, stale = 0, rebases = 0, renumbers = 0;
+
+  // Collapse guard.
+  std::uint64_t guard_n = 0;
+  double guard_t0 = 0, guard_eps = 0;
+
+  AdvanceStatus (*run)(Impl&, double, std::uint64_t) = nullptr;
+
+  // ---------------------------------------------------------------- set-up
+  void setup_geometry() {
+    N = model.N;
+    L = model.box_length();
+    nc = static_cast<int>(std::floor(L / (2.0 * (1.0 + 1e-9))));
+    // At low density cap the number of cells to ~4 per particle (memory).
+    nc = std::min(nc, static_cast<int>(std::floor(std::sqrt(4.0 * N))) + 1);
+    nc = std::clamp(nc, 1, 65535);
+    w = L / nc;
+    inv_w = 1.0 / w;
+    rough = model.r_t > -1.0;
+    rot = model.has_rotation();
+    tc_on = model.tc > 0.0;
+    rot_drive = model.rotational.has_value();
+    tr_drive = model.translational.has_value();
+    coeff = CollisionCoeffs::make(model.r, model.r_t, model.q);
+    coeff_tc = coeff.elastic_normal();
+    rebase_every = 32ull * static_cast<std::uint64_t>(N) + 4096;
+    renumber = N >= 20000;
+    choose_loop();
+  }
+
+  void choose_loop();
+
+  std::uint32_t cell_of(double px, double py) const {
+    const int cx = std::clamp(static_cast<int>(px * inv_w), 0, nc - 1);
+    const int cy = std::clamp(static_cast<int>(py * inv_w), 0, nc - 1);
+    return static_cast<std::uint32_t>(cx) | (static_cast<std::uint32_t>(cy) << 16);
+  }
+  std::size_t lin(std::uint32_t c) const {
+    return static_cast<std::size_t>(c >> 16) * static_cast<std::size_t>(nc) + (c & 0xffffu);
+  }
+
+  void rebuild_cells() {
+    head.assign(static_cast<std::size_t>(nc) * static_cast<std::size_t>(nc), -1);
+    next.assign(static_cast<std::size_t>(N), -1);
+    for (int i = N - 1; i >= 0; --i) {
+      const std::size_t c = lin(cell[static_cast<std::size_t>(i)]);
+      next[static_cast<std::size_t>(i)] = head[c];
+      head[c] = i;
+    }
+  }
+
+  bool overlaps_any(double px, double py, int upto) const;
+  void place_random_or_lattice(bool& ok);
+  bool place_lattice();
+  bool place_random(std::uint64_t budget);
+  void init_velocities();
+  void renumber_by_cell();
+  void predict_all() {
+    heap.reset(N, kInf);
+    for (int i = 0; i < N; ++i) predict(i);
+  }
+
+  // ---------------------------------------------------------------- hot path
+  void advance_particle(int i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double dt = now - t[k];
+    x[k] += vx[k] * dt;
+    y[k] += vy[k] * dt;
+    t[k] = now;
+  }
+
+  // Earliest of i's cell crossing and its collisions with the particles of the 3x3 cells
+  // around it; i must be at `now`.
+  void predict(int i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double xi = x[k], yi = y[k], vxi = vx[k], vyi = vy[k];
+    const std::uint32_t c = cell[k];
+    const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+
+    double tx = kInf, ty = kInf;
+    std::int32_t ex = kNone, ey = kNone;
+    if (vxi > 0) {
+      tx = ((cx + 1) * w - xi) / vxi;
+      ex = kCrossXp;
+    } else if (vxi < 0) {
+      tx = (cx * w - xi) / vxi;
+      ex = kCrossXm;
+    }
+    if (vyi > 0) {
+      ty = ((cy + 1) * w - yi) / vyi;
+      ey = kCrossYp;
+    } else if (vyi < 0) {
+      ty = (cy * w - yi) / vyi;
+      ey = kCrossYm;
+    }
+    double best;
+    std::int32_t what;
+    if (tx < ty) {
+      best = tx;
+      what = ex;
+    } else {
+      best = ty;
+      what = ey;
+    }
+    best = std::max(best, 0.0);
+
+    int cols[3], rows[3];
+    double sx[3], sy[3];
+    for (int d = 0; d < 3; ++d) {
+      int a = cx + d - 1, s = 0;
+      if (a < 0) a += nc, s = -1;
+      if (a >= nc) a -= nc, s = 1;
+      cols[d] = a;
+      sx[d] = s * L;
+      int b = cy + d - 1;
+      s = 0;
+      if (b < 0) b += nc, s = -1;
+      if (b >= nc) b -= nc, s = 1;
+      rows[d] = b;
+      sy[d] = s * L;
+    }
+    const double tnow = now;
+    const double* __restrict px = x.data();
+    const double* __restrict py = y.data();
+    const double* __restrict pvx = vx.data();
+    const double* __restrict pvy = vy.data();
+    const double* __restrict pt = t.data();
+    const std::int32_t* __restrict pn = next.data();
+    for (int dy = 0; dy < 3; ++dy) {
+      const std::size_t rowbase = static_cast<std::size_t>(rows[dy]) * nc;
+      const double yo = yi - sy[dy];
+      for (int dx = 0; dx < 3; ++dx) {
+        const double xo = xi - sx[dx];
+        for (std::int32_t j = head[rowbase + cols[dx]]; j >= 0; j = pn[j]) {
+          if (j == i) continue;
+          const double dtj = tnow - pt[j];
+          const double vxj = pvx[j], vyj = pvy[j];
+          const double rx = xo - (px[j] + vxj * dtj);
+          const double ry = yo - (py[j] + vyj * dtj);
+          const double gx = vxi - vxj, gy = vyi - vyj;
+          const double b = rx * gx + ry * gy;
+          if (b >= 0.0) continue;  // receding pairs never collide
+          const double cc = rx * rx + ry * ry - 4.0;
+          double dt;
+          if (cc <= 0.0) {
+            dt = 0.0;  // touching or overlapping by round-off, and approaching
+          } else {
+            // Lower bound c/(-2b) rejects most candidates without a square root.
+            if (cc >= -2.0 * b * best) continue;
+            const double g2 = gx * gx + gy * gy;
+            const double disc = b * b - g2 * cc;
+            if (disc <= 0.0) continue;
+            dt = cc / (-b + std::sqrt(disc));
+          }
+          if (dt < best) {
+            best = dt;
+            what = j;
+          }
+        }
+      }
+    }
+    ev_partner[k] = what;
+    ev_stamp[k] = what >= 0 ? count[static_cast<std::size_t>(what)] : 0u;
+    heap.update(i, tnow + best);
+  }
+
+  void cross(int i, std::int32_t what) {
+    const auto k = static_cast<std::size_t>(i);
+    advance_particle(i);
+    const std::uint32_t c = cell[k];
+    int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+    switch (what) {
+      case kCrossXp:
+        if (++cx == nc) cx = 0, x[k] -= L;
+        break;
+      case kCrossXm:
+        if (--cx < 0) cx = nc - 1, x[k] += L;
+        break;
+      case kCrossYp:
+        if (++cy == nc) cy = 0, y[k] -= L;
+        break;
+      default:
+        if (--cy < 0) cy = nc - 1, y[k] += L;
+        break;
+    }
+    // Unlink from the old cell (lists are short), push onto the new one.
+    std::int32_t* p = &head[lin(c)];
+    while (*p != i) p = &next[static_cast<std::size_t>(*p)];
+    *p = next[k];
+    const std::uint32_t nc_ = static_cast<std::uint32_t>(cx) | (static_cast<std::uint32_t>(cy) << 16);
+    cell[k] = nc_;
+    const std::size_t h = lin(nc_);
+    next[k] = head[h];
+    head[h] = i;
+    ++counters.cell_crossings;
+    predict(i);
+  }
+
+  template <bool Rough, bool TC>
+  void collide_pair(int i, int j) {
+    const auto ki = static_cast<std::size_t>(i), kj = static_cast<std::size_t>(j);
+    advance_particle(i);
+    advance_particle(j);
+    double dx = x[ki] - x[kj], dy = y[ki] - y[kj];
+    const double half = 0.5 * L;
+    if (dx > half) dx -= L;
+    if (dx < -half) dx += L;
+    if (dy > half) dy -= L;
+    if (dy < -half) dy += L;
+    const double inv = 1.0 / std::sqrt(dx * dx + dy * dy);
+    const double nx = dx * inv, ny = dy * inv;
+    const CollisionCoeffs* cf = &coeff;
+    if constexpr (TC) {
+      if (now - tlast[ki] < model.tc || now - tlast[kj] < model.tc) {
+        cf = &coeff_tc;
+        ++counters.tc_collisions;
+      }
+      tlast[ki] = now;
+      tlast[kj] = now;
+    }
+    double lost;
+    if constexpr (Rough) {
+      lost = collide<true>(*cf, nx, ny, vx[ki], vy[ki], omega[ki], vx[kj], vy[kj], omega[kj]);
+    } else {
+      double w1 = 0, w2 = 0;
+      lost = collide<false>(*cf, nx, ny, vx[ki], vy[ki], w1, vx[kj], vy[kj], w2);
+    }
+    kahan_add(counters.dissipated, diss_comp, lost);
+    ++count[ki];
+    ++count[kj];
+    ++counters.collisions;
+#if defined(ROUGHGAS_CHECK_OVERLAPS) && ROUGHGAS_CHECK_OVERLAPS
+    check_overlap(i);
+    check_overlap(j);
+#endif
+    predict(i);
+    predict(j);
+  }
+
+  // Minimum gap of particle i to every other particle near it, at `now`.
+  double gap_of(int i) const {
+    const auto k = static_cast<std::size_t>(i);
+    const double xi = x[k] + vx[k] * (now - t[k]), yi = y[k] + vy[k] * (now - t[k]);
+    const std::uint32_t c = cell[k];
+    const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+    double g = kInf;
+    for (int ey = -1; ey <= 1; ++ey) {
+      int b = cy + ey;
+      double sy = 0;
+      if (b < 0) b += nc, sy = -L;
+      if (b >= nc) b -= nc, sy = L;
+      for (int ex = -1; ex <= 1; ++ex) {
+        int a = cx + ex;
+        double sx = 0;
+        if (a < 0) a += nc, sx = -L;
+        if (a >= nc) a -= nc, sx = L;
+        for (std::int32_t j = head[static_cast<std::size_t>(b) * nc + a]; j >= 0;
+             j = next[static_cast<std::size_t>(j)]) {
+          if (j == i) continue;
+          const auto m = static_cast<std::size_t>(j);
+          const double xj = x[m] + vx[m] * (now - t[m]) + sx;
+          const double yj = y[m] + vy[m] * (now - t[m]) + sy;
+          g = std::min(g, std::hypot(xi - xj, yi - yj) - 2.0);
+        }
+      }
+    }
+    return g;
+  }
+
+  void check_overlap(int i) const {
+    const double g = gap_of(i);
+    if (g < -1e-9) {
+      throw std::logic_error("engine: overlap " + std::to_string(g) + " after collision of " +
+                             std::to_string(i));
+    }
+  }
+
+  // ---------------------------------------------------------------- global events
+  double kick_time(std::uint64_t k, double f) const {
+    return (static_cast<double>(k) / f - off_hi) - off_lo;
+  }
+  void schedule_kicks() {
+    next_rot = rot_drive ? kick_time(rot_kicks + 1, model.rotational->f_dr) : kInf;
+    next_tr = tr_drive ? kick_time(tr_kicks + 1, model.translational->f_dr) : kInf;
+  }
+
+  void rot_kick() {
+    Normals g{{{seed, stream}}, kRotKick, rot_kicks};
+    const double s = std::sqrt(model.rotational->T_dr / model.q);
+    double sum = 0;
+    for (std::size_t k = 0; k < omega.size(); ++k) {
+      const double o = omega[k];
+      const double n = o + s * g.next();
+      omega[k] = n;
+      sum += n * n - o * o;
+    }
+    kahan_add(counters.injected, inj_comp, 0.5 * model.q * sum);
+    ++rot_kicks;
+    ++counters.kicks;
+    next_rot = kick_time(rot_kicks + 1, model.rotational->f_dr);
+  }
+
+  void sync_all() {
+    for (int i = 0; i < N; ++i) advance_particle(i);
+  }
+
+  void tr_kick() {
+    sync_all();
+    Normals g{{{seed, stream}}, kTrKick, tr_kicks};
+    const double s = std::sqrt(model.translational->T_dr);
+    std::vector<double> kx(static_cast<std::size_t>(N)), ky(static_cast<std::size_t>(N));
+    double mx = 0, my = 0;
+    for (std::size_t k = 0; k < kx.size(); ++k) {
+      kx[k] = s * g.next();
+      ky[k] = s * g.next();
+      mx += kx[k];
+      my += ky[k];
+    }
+    mx /= N;
+    my /= N;
+    double sum = 0;
+    for (std::size_t k = 0; k < kx.size(); ++k) {
+      const double ox = vx[k], oy = vy[k];
+      vx[k] += kx[k] - mx;
+      vy[k] += ky[k] - my;
+      sum += (vx[k] * vx[k] - ox * ox) + (vy[k] * vy[k] - oy * oy);
+    }
+    kahan_add(counters.injected, inj_comp, 0.5 * sum);
+    ++tr_kicks;
+    ++counters.kicks;
+    next_tr = kick_time(tr_kicks + 1, model.translational->f_dr);
+    for (int i = 0; i < N; ++i) predict(i);
+    refresh_guard();
+  }
+
+  double T_tr() const {
+    double s = 0;
+    for (int i = 0; i < N; ++i) s += vx[static_cast<std::size_t>(i)] * vx[static_cast<std::size_t>(i)] +
+                                     vy[static_cast<std::size_t>(i)] * vy[static_cast<std::size_t>(i)];
+    return s / (2.0 * N);
+  }
+
+  // Collapse threshold: a fraction of the current Enskog mean free time.
+  void refresh_guard() {
+    const double rate =
+        4.0 / std::sqrt(std::numbers::pi) * model.area_fraction * henderson_g(model.area_fraction);
+    const double T = T_tr();
+    guard_eps = T > 0 ? kGuardFraction / (rate * std::sqrt(T)) : 0.0;
+  }
+
+  // Moves the time origin to `now` so stored times stay small; optionally renumbers.
+  void rebase() {
+    sync_all();
+    const double d = now;
+    for (auto& v : t) v = 0.0;
+    for (auto& v : tlast) v -= d;
+    heap.shift(d);
+    // off += d exactly, as a double-double (two-sum).
+    const double s = off_hi + d;
+    const double bp = s - off_hi;
+    const double err = (off_hi - (s - bp)) + (d - bp);
+    off_hi = s;
+    off_lo += err;
+    const double s2 = off_hi + off_lo;
+    off_lo -= s2 - off_hi;
+    off_hi = s2;
+    guard_t0 -= d;
+    now = 0.0;
+    schedule_kicks();
+    refresh_guard();
+    events_since_rebase = 0;
+    ++rebases;
+    if (renumber) renumber_by_cell();
+  }
+
+  std::size_t bytes() const {
+    auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return b(x) + b(y) + b(vx) + b(vy) + b(t) + b(omega) + b(tlast) + b(count) + b(cell) + b(next) +
+           b(head) + b(ev_partner) + b(ev_stamp) + b(heap.nodes()) + b(heap.pos()) + sizeof(*this);
+  }
+};
+
+// ------------------------------------------------------------------ the event loop
+template <bool Rough, bool TC, bool RotDrive, bool TrDrive>
+AdvanceStatus run_loop(Simulation::Impl& s, double t_end, std::uint64_t limit) {
+  constexpr bool kDriven = RotDrive || TrDrive;
+  for (;;) {
+    const HeapNode top = s.heap.top();
+    if constexpr (kDriven) {
+      const double tk = std::min(s.next_rot, s.next_tr);
+      if (tk <= top.t) {
+        if (!(tk < t_end)) break;
+        s.now = tk;
+        if (RotDrive && s.next_rot == tk) s.rot_kick();
+        if (TrDrive && s.next_tr == tk) s.tr_kick();
+        continue;
+      }
+    }
+    if (!(top.t < t_end)) break;
+    s.now = top.t;
+    ++s.events;
+    const int i = top.id;
+    const std::int32_t what = s.ev_partner[static_cast<std::size_t>(i)];
+    if (what >= 0) {
+      if (s.count[static_cast<std::size_t>(what)] != s.ev_stamp[static_cast<std::size_t>(i)]) {
+        ++s.stale;
+        s.advance_particle(i);
+        s.predict(i);
+      } else {
+        s.template collide_pair<Rough, TC>(i, what);
+        if (++s.guard_n == kGuardWindow) {
+          const bool stuck = s.now - s.guard_t0 <= s.guard_eps;
+          s.guard_n = 0;
+          s.guard_t0 = s.now;
+          if (stuck) return AdvanceStatus::collapse;
+        }
+        if (++s.events_since_rebase >= s.rebase_every) s.rebase();
+        if (s.counters.collisions >= limit) return AdvanceStatus::collision_limit;
+        continue;
+      }
+    } else if (what != kNone) {
+      s.cross(i, what);
+    } else {
+      break;  // nothing will ever happen (heap top is "never")
+    }
+    if (++s.events_since_rebase >= s.rebase_every) s.rebase();
+  }
+  return AdvanceStatus::reached_time;
+}
+
+void Simulation::Impl::choose_loop() {
+  using Fn = AdvanceStatus (*)(Impl&, double, std::uint64_t);
+  static constexpr Fn table[16] = {
+      run_loop<false, false, false, false>, run_loop<false, false, false, true>,
+      run_loop<false, false, true, false>,  run_loop<false, false, true, true>,
+      run_loop<false, true, false, false>,  run_loop<false, true, false, true>,
+      run_loop<false, true, true, false>,   run_loop<false, true, true, true>,
+      run_loop<true, false, false, false>,  run_loop<true, false, false, true>,
+      run_loop<true, false, true, false>,   run_loop<true, false, true, true>,
+      run_loop<true, true, false, false>,   run_loop<true, true, false, true>,
+      run_loop<true, true, true, false>,    run_loop<true, true, true, true>,
+  };
+  run = table[(rough ? 8 : 0) + (tc_on ? 4 : 0) + (rot_drive ? 2 : 0) + (tr_drive ? 1 : 0)];
+}
+
+// ------------------------------------------------------------------ initial state
+bool Simulation::Impl::overlaps_any(double px, double py, int upto) const {
+  (void)upto;
+  const std::uint32_t c = cell_of(px, py);
+  const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+  for (int ey = -1; ey <= 1; ++ey) {
+    int b = cy + ey;
+    double sy = 0;
+    if (b < 0) b += nc, sy = -L;
+    if (b >= nc) b -= nc, sy = L;
+    for (int ex = -1; ex <= 1; ++ex) {
+      int a = cx + ex;
+      double sx = 0;
+      if (a < 0) a += nc, sx = -L;
+      if (a >= nc) a -= nc, sx = L;
+      for (std::int32_t j = head[static_cast<std::size_t>(b) * nc + a]; j >= 0;
+           j = next[static_cast<std::size_t>(j)]) {
+        const double ddx = px - (x[static_cast<std::size_t>(j)] + sx);
+        const double ddy = py - (y[static_cast<std::size_t>(j)] + sy);
+        if (ddx * ddx + ddy * ddy < 4.0 * (1.0 + 1e-12)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool Simulation::Impl::place_random(std::uint64_t budget) {
+  head.assign(static_cast<std::size_t>(nc) * static_cast<std::size_t>(nc), -1);
+  next.assign(static_cast<std::size_t>(N), -1);
+  Uniforms u{{{seed, stream}}, kPosition, 0};
+  std::uint64_t tries = 0;
+  for (int i = 0; i < N; ++i) {
+    for (;;) {
+      if (++tries > budget) return false;
+      const double px = std::min(u.next() * L, std::nextafter(L, 0.0));
+      const double py = std::min(u.next() * L, std::nextafter(L, 0.0));
+      if (overlaps_any(px, py, i)) continue;
+      const auto k = static_cast<std::size_t>(i);
+      x[k] = px;
+      y[k] = py;
+      cell[k] = cell_of(px, py);
+      const std::size_t h = lin(cell[k]);
+      next[k] = head[h];
+      head[h] = i;
+      break;
+    }
+  }
+  return true;
+}
+
+bool Simulation::Impl::place_lattice() {
+  // Hexagonal-like lattice of nx x ny sites (ny even keeps the row shift periodic).
+  int best_nx = 0, best_ny = 0;
+  double best_d = 0;
+  for (int ny = 1; ny <= 2 * N + 2; ++ny) {
+    const int nx = (N + ny - 1) / ny;
+    const double dx = L / nx, dy = L / ny;
+    double d = std::min(dx, L);
+    if (ny > 1) {
+      const double diag = std::hypot(0.5 * dx, dy);
+      d = std::min(d, ny % 2 == 0 ? diag : std::min(diag, dy));
+      if (ny == 2) d = std::min(d, L);
+    } else {
+      d = std::min(d, L);
+    }
+    if (d > best_d) best_d = d, best_nx = nx, best_ny = ny;
+  }
+  if (best_d < 2.0 * (1.0 + 1e-9)) return false;
+  const double dx = L / best_nx, dy = L / best_ny;
+  const bool shift_rows = best_ny % 2 == 0;
+  for (int i = 0; i < N; ++i) {
+    const int row = i / best_nx, col = i % best_nx;
+    const auto k = static_cast<std::size_t>(i);
+    x[k] = (col + 0.25 + (shift_rows && row % 2 ? 0.5 : 0.0)) * dx;
+    y[k] = (row + 0.5) * dy;
+    cell[k] = cell_of(x[k], y[k]);
+  }
+  rebuild_cells();
+  return true;
+}
+
+void Simulation::Impl::place_random_or_lattice(bool& ok) {
+  const auto n = static_cast<std::uint64_t>(N);
+  ok = (model.area_fraction <= 0.5 && place_random(1000 * n + 10000)) || place_lattice() ||
+       place_random(100000 * n + 100000);
+}
+
+void Simulation::Impl::init_velocities() {
+  Normals g{{{seed, stream}}, kVelocity, 0};
+  double mx = 0, my = 0;
+  const double s = std::sqrt(model.T_tr0);
+  for (int i = 0; i < N; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    vx[k] = s * g.next();
+    vy[k] = s * g.next();
+    mx += vx[k];
+    my += vy[k];
+  }
+  mx /= N;
+  my /= N;
+  for (int i = 0; i < N; ++i) {
+    vx[static_cast<std::size_t>(i)] -= mx;
+    vy[static_cast<std::size_t>(i)] -= my;
+  }
+  const double T = T_tr();
+  if (T > 0) {
+    const double f = std::sqrt(model.T_tr0 / T);
+    for (int i = 0; i < N; ++i) {
+      vx[static_cast<std::size_t>(i)] *= f;
+      vy[static_cast<std::size_t>(i)] *= f;
+    }
+  }
+  if (rot) {
+    Normals h{{{seed, stream}}, kSpin, 0};
+    const double so = std::sqrt(model.T_rot0 / model.q);
+    double sum = 0;
+    for (auto& o : omega) {
+      o = so * h.next();
+      sum += o * o;
+    }
+    const double Tr = model.q * sum / N;
+    if (Tr > 0) {
+      const double f = std::sqrt(model.T_rot0 / Tr);
+      for (auto& o : omega) o *= f;
+    }
+  }
+}
+
+// Sorts particles by cell (row-major) so neighbours are close in memory. Call with all
+// particles synchronised; events, heap and counters follow their particles.
+void Simulation::Impl::renumber_by_cell() {
+  const std::size_t nn = static_cast<std::size_t>(N);
+  const std::size_t ncell = head.size();
+  std::vector<std::int32_t> start(ncell + 1, 0);
+  for (std::size_t k = 0; k < nn; ++k) ++start[lin(cell[k]) + 1];
+  for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  std::vector<std::int32_t> new_of(nn);
+  for (std::size_t k = 0; k < nn; ++k) new_of[k] = start[lin(cell[k])]++;
+  auto permute = [&](auto& v) {
+    if (v.empty()) return;
+    auto tmp = v;
+    for (std::size_t k = 0; k < nn; ++k) v[static_cast<std::size_t>(new_of[k])] = tmp[k];
+  };
+  permute(x);
+  permute(y);
+  permute(vx);
+  permute(vy);
+  permute(t);
+  permute(omega);
+  permute(tlast);
+  permute(count);
+  permute(cell);
+  permute(ev_stamp);
+  for (auto& p : ev_partner)
+    if (p >= 0) p = new_of[static_cast<std::size_t>(p)];
+  permute(ev_partner);
+  heap.rename(new_of);
+  rebuild_cells();
+  ++renumbers;
+}
+
+// ------------------------------------------------------------------ checkpoint format
+namespace {
+
+constexpr char kMagic[8] = {'R', 'G', 'A', 'S', 'E', 'N', 'G', '1'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint64_t fnv1a(const std::byte* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t k = 0; k < n; ++k) {
+    h ^= static_cast<std::uint64_t>(p[k]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Writer {
+  std::vector<std::byte>& out;
+  void raw(const void* p, std::size_t n) {
+    const auto* b = static_cast<const std::byte*>(p);
+    out.insert(out.end(), b, b + n);
+  }
+  template <class T>
+  void pod(const T& v) {
+    raw(&v, sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    pod(static_cast<std::uint64_t>(v.size()));
+    raw(v.data(), v.size() * sizeof(T));
+  }
+};
+
+struct Reader {
+  std::span<const std::byte> in;
+  std::size_t at = 0;
+  void raw(void* p, std::size_t n) {
+    if (n > in.size() - at) throw std::runtime_error("checkpoint: truncated");
+    std::memcpy(p, in.data() + at, n);
+    at += n;
+  }
+  template <class T>
+  T pod() {
+    T v;
+    raw(&v, sizeof(T));
+    return v;
+  }
+  template <class T>
+  void vec(std::vector<T>& v, std::size_t expect) {
+    const auto n = pod<std::uint64_t>();
+    if (n != expect) throw std::runtime_error("checkpoint: array size mismatch");
+    v.resize(n);
+    raw(v.data(), n * sizeof(T));
+  }
+};
+
+void write_driving(Writer& w, const std::optional<Driving>& d) {
+  w.pod(static_cast<std::uint8_t>(d.has_value()));
+  w.pod(d ? d->f_dr : 0.0);
+  w.pod(d ? d->T_dr : 0.0);
+}
+std::optional<Driving> read_driving(Reader& r) {
+  const auto has = r.pod<std::uint8_t>();
+  Driving d;
+  d.f_dr = r.pod<double>();
+  d.T_dr = r.pod<double>();
+  if (has > 1) throw std::runtime_error("checkpoint: bad flag");
+  return has ? std::optional<Driving>(d) : std::nullopt;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ public API
+Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream)
+    : impl_(std::make_unique<Impl>()) {
+  validate(model);
+  Impl& s = *impl_;
+  s.model = model;
+  s.seed = seed;
+  s.stream = stream;
+  s.setup_geometry();
+  const auto n = static_cast<std::size_t>(s.N);
+  s.x.resize(n);
+  s.y.resize(n);
+  s.vx.resize(n);
+  s.vy.resize(n);
+  s.t.assign(n, 0.0);
+  if (s.rot) s.omega.assign(n, 0.0);
+  if (s.tc_on) s.tlast.assign(n, kNever);
+  s.count.assign(n, 0);
+  s.cell.resize(n);
+  s.ev_partner.assign(n, kNone);
+  s.ev_stamp.assign(n, 0);
+  bool ok = false;
+  s.place_random_or_lattice(ok);
+  if (!ok) throw std::invalid_argument("engine: cannot place the disks at this area fraction");
+  s.init_velocities();
+  s.renumber_by_cell();
+  s.renumbers = 0;
+  s.predict_all();
+  s.schedule_kicks();
+  s.refresh_guard();
+}
+
+Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+AdvanceStatus Simulation::advance(double t_end, std::uint64_t collision_limit) {
+  Impl& s = *impl_;
+  if (s.counters.collisions >= collision_limit) return AdvanceStatus::collision_limit;
+  if (!(t_end > s.time_abs)) return AdvanceStatus::reached_time;
+  const double t_rel = (t_end - s.off_hi) - s.off_lo;
+  const AdvanceStatus st = s.run(s, t_rel, collision_limit);
+  if (st == AdvanceStatus::reached_time) {
+    s.now = std::max(s.now, t_rel);
+    s.time_abs = t_end;
+  } else {
+    s.time_abs = s.off_hi + (s.off_lo + s.now);
+  }
+  return st;
+}
+
+double Simulation::time() const { return impl_->time_abs; }
+const Counters& Simulation::counters() const { return impl_->counters; }
+const Model& Simulation::model() const { return impl_->model; }
+std::span<const double> Simulation::vx() const { return impl_->vx; }
+std::span<const double> Simulation::vy() const { return impl_->vy; }
+std::span<const double> Simulation::omega() const { return impl_->omega; }
+double Simulation::T_tr() const { return impl_->T_tr(); }
+
+double Simulation::T_rot() const {
+  double s = 0;
+  for (double o : impl_->omega) s += o * o;
+  return impl_->model.q * s / impl_->N;
+}
+
+double Simulation::kinetic_energy() const { return impl_->N * (T_tr() + 0.5 * T_rot()); }
+
+void Simulation::snapshot(Snapshot& out) const {
+  const Impl& s = *impl_;
+  out.time = s.time_abs;
+  out.box = s.L;
+  const auto n = static_cast<std::size_t>(s.N);
+  out.x.resize(n);
+  out.y.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    double px = s.x[k] + s.vx[k] * (s.now - s.t[k]);
+    double py = s.y[k] + s.vy[k] * (s.now - s.t[k]);
+    px -= s.L * std::floor(px / s.L);
+    py -= s.L * std::floor(py / s.L);
+    out.x[k] = px < s.L ? px : 0.0;
+    out.y[k] = py < s.L ? py : 0.0;
+  }
+  out.vx = s.vx;
+  out.vy = s.vy;
+  out.omega = s.omega;
+}
+
+double Simulation::min_gap() const {
+  double g = kInf;
+  for (int i = 0; i < impl_->N; ++i) g = std::min(g, impl_->gap_of(i));
+  return g;
+}
+
+EngineStats Simulation::stats() const {
+  const Impl& s = *impl_;
+  EngineStats e;
+  e.events = s.events;
+  e.stale_events = s.stale;
+  e.rebases = s.rebases;
+  e.renumbers = s.renumbers;
+  e.state_bytes = s.bytes();
+  e.cells = static_cast<std::uint64_t>(s.nc) * static_cast<std::uint64_t>(s.nc);
+  return e;
+}
+
+void Simulation::save(std::vector<std::byte>& out) const {
+  const Impl& s = *impl_;
+  std::vector<std::byte> body;
+  Writer w{body};
+  const Model& m = s.model;
+  w.pod(m.N);
+  w.pod(m.area_fraction);
+  w.pod(m.q);
+  w.pod(m.r);
+  w.pod(m.r_t);
+  w.pod(m.tc);
+  write_driving(w, m.rotational);
+  write_driving(w, m.translational);
+  w.pod(m.T_tr0);
+  w.pod(m.T_rot0);
+  w.pod(s.seed);
+  w.pod(s.stream);
+  w.pod(s.nc);
+  w.vec(s.x);
+  w.vec(s.y);
+  w.vec(s.vx);
+  w.vec(s.vy);
+  w.vec(s.t);
+  w.vec(s.omega);
+  w.vec(s.tlast);
+  w.vec(s.count);
+  w.vec(s.cell);
+  w.vec(s.next);
+  w.vec(s.head);
+  w.vec(s.ev_partner);
+  w.vec(s.ev_stamp);
+  w.vec(s.heap.nodes());
+  w.vec(s.heap.pos());
+  for (double v : {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp,
+                   s.inj_comp, s.guard_t0, s.guard_eps})
+    w.pod(v);
+  for (std::uint64_t v : {s.events_since_rebase, s.rot_kicks, s.tr_kicks, s.events, s.stale,
+                          s.rebases, s.renumbers, s.guard_n})
+    w.pod(v);
+  w.pod(s.counters);
+
+  out.clear();
+  Writer h{out};
+  h.raw(kMagic, sizeof kMagic);
+  h.pod(kVersion);
+  h.pod(static_cast<std::uint64_t>(body.size()));
+  h.pod(fnv1a(body.data(), body.size()));
+  h.raw(body.data(), body.size());
+}
+
+Simulation Simulation::load(std::span<const std::byte> in) {
+  Reader hr{in};
+  char magic[8];
+  hr.raw(magic, sizeof magic);
+  if (std::memcmp(magic, kMagic, sizeof magic) != 0)
+    throw std::runtime_error("checkpoint: not an engine checkpoint");
+  if (hr.pod<std::uint32_t>() != kVersion) throw std::runtime_error("checkpoint: unknown version");
+  const auto size = hr.pod<std::uint64_t>();
+  const auto sum = hr.pod<std::uint64_t>();
+  if (size != in.size() - hr.at) throw std::runtime_error("checkpoint: truncated or padded");
+  const auto body = in.subspan(hr.at);
+  if (fnv1a(body.data(), body.size()) != sum) throw std::runtime_error("checkpoint: bad checksum");
+
+  Reader r{body};
+  Model m;
+  m.N = r.pod<int>();
+  m.area_fraction = r.pod<double>();
+  m.q = r.pod<double>();
+  m.r = r.pod<double>();
+  m.r_t = r.pod<double>();
+  m.tc = r.pod<double>();
+  m.rotational = read_driving(r);
+  m.translational = read_driving(r);
+  m.T_tr0 = r.pod<double>();
+  m.T_rot0 = r.pod<double>();
+  try {
+    validate(m);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("checkpoint: ") + e.what());
+  }
+  auto impl = std::make_unique<Impl>();
+  Impl& s = *impl;
+  s.model = m;
+  s.seed = r.pod<std::uint64_t>();
+  s.stream = r.pod<std::uint64_t>();
+  s.setup_geometry();
+  if (r.pod<int>() != s.nc) throw std::runtime_error("checkpoint: geometry mismatch");
+  const auto n = static_cast<std::size_t>(s.N);
+  r.vec(s.x, n);
+  r.vec(s.y, n);
+  r.vec(s.vx, n);
+  r.vec(s.vy, n);
+  r.vec(s.t, n);
+  r.vec(s.omega, s.rot ? n : 0);
+  r.vec(s.tlast, s.tc_on ? n : 0);
+  r.vec(s.count, n);
+  r.vec(s.cell, n);
+  r.vec(s.next, n);
+  r.vec(s.head, static_cast<std::size_t>(s.nc) * static_cast<std::size_t>(s.nc));
+  r.vec(s.ev_partner, n);
+  r.vec(s.ev_stamp, n);
+  r.vec(s.heap.nodes(), n);
+  r.vec(s.heap.pos(), n);
+  for (double* v : {&s.now, &s.off_hi, &s.off_lo, &s.time_abs, &s.next_rot, &s.next_tr,
+                    &s.diss_comp, &s.inj_comp, &s.guard_t0, &s.guard_eps})
+    *v = r.pod<double>();
+  for (std::uint64_t* v : {&s.events_since_rebase, &s.rot_kicks, &s.tr_kicks, &s.events, &s.stale,
+                           &s.rebases, &s.renumbers, &s.guard_n})
+    *v = r.pod<std::uint64_t>();
+  s.counters = r.pod<Counters>();
+  if (r.at != body.size()) throw std::runtime_error("checkpoint: trailing bytes");
+
+  // Structural validation so a corrupt-but-checksummed file cannot cause out-of-range access.
+  auto fail = [](const char* what) { throw std::runtime_error(std::string("checkpoint: ") + what); };
+  if (!s.heap.valid()) fail("bad event heap");
+  const auto nn = static_cast<std::int32_t>(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t c = s.cell[k];
+    if (static_cast<int>(c & 0xffffu) >= s.nc || static_cast<int>(c >> 16) >= s.nc) fail("bad cell");
+    if (s.next[k] < -1 || s.next[k] >= nn) fail("bad cell list");
+    if (s.ev_partner[k] < kNone || s.ev_partner[k] >= nn) fail("bad event");
+  }
+  std::size_t listed = 0;
+  for (std::size_t c = 0; c < s.head.size(); ++c) {
+    for (std::int32_t j = s.head[c]; j >= 0; j = s.next[static_cast<std::size_t>(j)]) {
+      if (j >= nn || s.lin(s.cell[static_cast<std::size_t>(j)]) != c || ++listed > n)
+        fail("bad cell list");
+    }
+  }
+  if (listed != n) fail("bad cell list");
+  return Simulation(std::move(impl));
+}
+
+}  // namespace roughgas::engine

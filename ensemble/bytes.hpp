@@ -1,0 +1,105 @@
+#pragma once
+// Little binary writer/reader for checkpoints and saved replica results. The on-disk form is
+// a magic tag, a format version, a payload length, the payload and its CRC-32 (Boost.CRC),
+// so a truncated or foreign file is detected before anything is trusted.
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+namespace roughgas {
+
+class ByteWriter {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    append(&v, sizeof(T));
+  }
+  template <class T>
+  void put_vector(const std::vector<T>& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    put<std::uint64_t>(v.size());
+    append(v.data(), v.size() * sizeof(T));
+  }
+  void put_string(std::string_view s) {
+    put<std::uint64_t>(s.size());
+    append(s.data(), s.size());
+  }
+  void put_bytes(std::span<const std::byte> b) {
+    put<std::uint64_t>(b.size());
+    append(b.data(), b.size());
+  }
+  std::vector<std::byte>& bytes() { return buf_; }
+
+ private:
+  // resize + memcpy rather than insert: g++ 12 warns falsely (stringop-overflow) on insert.
+  void append(const void* p, std::size_t n) {
+    if (n == 0) return;
+    const std::size_t at = buf_.size();
+    buf_.resize(at + n);
+    std::memcpy(buf_.data() + at, p, n);
+  }
+  std::vector<std::byte> buf_;
+};
+
+class ByteReader {
+ public:
+  explicit ByteReader(std::span<const std::byte> in) : in_(in) {}
+  template <class T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, in_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  std::vector<T> get_vector() {
+    const auto n = get<std::uint64_t>();
+    if (n > (in_.size() - pos_) / sizeof(T)) throw std::runtime_error("truncated data");
+    std::vector<T> v(n);
+    std::memcpy(v.data(), in_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+    return v;
+  }
+  std::string get_string() {
+    const auto b = get_bytes();
+    return std::string(reinterpret_cast<const char*>(b.data()), b.size());
+  }
+  std::span<const std::byte> get_bytes() {
+    const auto n = get<std::uint64_t>();
+    need(n);
+    auto s = in_.subspan(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  bool done() const { return pos_ == in_.size(); }
+
+ private:
+  void need(std::size_t n) const {
+    if (n > in_.size() - pos_) throw std::runtime_error("truncated data");
+  }
+  std::span<const std::byte> in_;
+  std::size_t pos_ = 0;
+};
+
+// Frame a payload as magic + version + length + payload + CRC-32.
+std::vector<std::byte> frame(std::string_view magic, std::uint32_t version,
+                             std::span<const std::byte> payload);
+// Check and strip the frame; throws std::runtime_error with a reason when anything is off.
+std::span<const std::byte> unframe(std::string_view magic, std::uint32_t version,
+                                   std::span<const std::byte> file);
+
+std::vector<std::byte> read_file_bytes(const std::string& path);  // throws std::runtime_error
+// Write to PATH.tmp, flush, then rename: readers never see a half-written file.
+void write_file_atomic(const std::string& path, std::span<const std::byte> data);
+void write_text_atomic(const std::string& path, std::string_view text);
+
+}  // namespace roughgas

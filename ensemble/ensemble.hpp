@@ -1,0 +1,53 @@
+#pragma once
+// Replicas of one scene across a pool of threads. Replica k of seed S always gets the stream
+// (S, k), and results are stored by replica index, so the outcome does not depend on the
+// thread count or on scheduling. Can pause into a checksummed checkpoint and resume from it.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ensemble/replica.hpp"
+
+namespace roughgas {
+
+struct Progress {
+  int done = 0, total = 0;
+  std::uint64_t collisions = 0;  // so far, all replicas of this run
+  double elapsed_s = 0;
+};
+
+struct EnsembleOptions {
+  int first = 0, last = 0;  // replicas [first, last) of the ensemble
+  int threads = 1;
+  double checkpoint_every_s = 0;  // 0: only on interrupt
+  std::string checkpoint_path;    // empty: never checkpoint
+  std::string fingerprint;        // identifies scene + seed; a checkpoint must match it
+  const std::atomic<bool>* interrupt = nullptr;  // e.g. set by SIGINT/SIGTERM
+  std::function<void(const Progress&)> on_progress;  // called from the calling thread
+  double progress_interval_s = 1.0;
+};
+
+struct EnsembleRun {
+  std::vector<ReplicaResult> results;  // replica order, first..last-1
+  bool interrupted = false;            // a checkpoint was written instead of a result
+  double wall_s = 0;
+};
+
+// Runs (or, with resume_from, continues) the ensemble. Throws std::runtime_error for a
+// checkpoint that is corrupt or belongs to another scene.
+EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& options,
+                         const std::string& resume_from = {});
+
+// Saved replica results (DIR/replicas.bin): what `merge` and `report` rebuild from.
+void save_results(const std::string& path, const std::string& fingerprint, int first, int last,
+                  const std::vector<ReplicaResult>& results);
+struct SavedResults {
+  std::string fingerprint;
+  int first = 0, last = 0;
+  std::vector<ReplicaResult> results;
+};
+SavedResults load_results(const std::string& path);  // throws std::runtime_error
+
+}  // namespace roughgas

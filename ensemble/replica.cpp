@@ -1,0 +1,311 @@
+#include "ensemble/replica.hpp"
+
+#include <time.h>
+
+#include <cmath>
+#include <limits>
+
+#include "ensemble/bytes.hpp"
+
+namespace roughgas {
+
+namespace {
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Interval between kicks of whichever driving the scene has (0 when undriven).
+double kick_period(const engine::Model& m) {
+  if (m.rotational) return 1.0 / m.rotational->f_dr;
+  if (m.translational) return 1.0 / m.translational->f_dr;
+  return 0.0;
+}
+
+void write_moments(ByteWriter& w, const stats::Moments& m) { w.put(m.to_array()); }
+stats::Moments read_moments(ByteReader& r) {
+  return stats::Moments::from_array(r.get<decltype(stats::Moments{}.to_array())>());
+}
+
+void write_hist(ByteWriter& w, const std::optional<stats::Histogram>& h) {
+  w.put<std::uint8_t>(h.has_value());
+  if (!h) return;
+  w.put(h->lo());
+  w.put(h->hi());
+  w.put<std::int32_t>(static_cast<std::int32_t>(h->bins()));
+  w.put_vector(h->counts());
+  w.put(h->underflow());
+  w.put(h->overflow());
+  w.put(h->nan());
+}
+std::optional<stats::Histogram> read_hist(ByteReader& r) {
+  if (!r.get<std::uint8_t>()) return std::nullopt;
+  const double lo = r.get<double>(), hi = r.get<double>();
+  const int bins = r.get<std::int32_t>();
+  if (bins < 1 || bins > 10'000'000) throw std::runtime_error("bad histogram");
+  auto counts = r.get_vector<std::uint64_t>();
+  const auto under = r.get<std::uint64_t>(), over = r.get<std::uint64_t>(),
+             nan = r.get<std::uint64_t>();
+  if (counts.size() != static_cast<std::size_t>(bins)) throw std::runtime_error("bad histogram");
+  return stats::Histogram::from_counts(lo, hi, std::move(counts), under, over, nan);
+}
+
+}  // namespace
+
+double ReplicaResult::collision_rate(int N) const {
+  const double span = t_end - t_begin;
+  return span > 0 ? 2.0 * static_cast<double>(collisions) / (N * span) : 0.0;
+}
+
+void write_result(ByteWriter& w, const ReplicaResult& r) {
+  w.put<std::int32_t>(r.index);
+  w.put_string(r.status);
+  w.put(r.cpu_s);
+  w.put(r.collisions_total);
+  w.put(r.t_begin);
+  w.put(r.t_end);
+  w.put(r.sample_interval);
+  w.put(r.collisions);
+  w.put(r.tc_collisions);
+  w.put(r.injected);
+  w.put(r.dissipated);
+  for (const auto* m : {&r.T_tr, &r.T_rot, &r.omega_scaled, &r.v_scaled}) write_moments(w, *m);
+  write_hist(w, r.h_omega);
+  write_hist(w, r.h_v);
+  w.put_vector(r.series);
+  const auto& s = r.final_state;
+  w.put(s.time);
+  w.put(s.box);
+  for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.omega}) w.put_vector(*v);
+}
+
+ReplicaResult read_result(ByteReader& rd) {
+  ReplicaResult r;
+  r.index = rd.get<std::int32_t>();
+  r.status = rd.get_string();
+  r.cpu_s = rd.get<double>();
+  r.collisions_total = rd.get<std::uint64_t>();
+  r.t_begin = rd.get<double>();
+  r.t_end = rd.get<double>();
+  r.sample_interval = rd.get<double>();
+  r.collisions = rd.get<std::uint64_t>();
+  r.tc_collisions = rd.get<std::uint64_t>();
+  r.injected = rd.get<double>();
+  r.dissipated = rd.get<double>();
+  for (auto* m : {&r.T_tr, &r.T_rot, &r.omega_scaled, &r.v_scaled}) *m = read_moments(rd);
+  r.h_omega = read_hist(rd);
+  r.h_v = read_hist(rd);
+  r.series = rd.get_vector<SeriesPoint>();
+  auto& s = r.final_state;
+  s.time = rd.get<double>();
+  s.box = rd.get<double>();
+  for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.omega}) *v = rd.get_vector<double>();
+  return r;
+}
+
+ReplicaRun::ReplicaRun(const Scene& scene, int index)
+    : ReplicaRun(scene,
+                 engine::Simulation(scene.model, scene.run.seed, static_cast<std::uint64_t>(index)),
+                 index) {}
+
+ReplicaRun::ReplicaRun(const Scene& scene, engine::Simulation sim, int index)
+    : scene_(&scene), sim_(std::move(sim)) {
+  result_.index = index;
+  const auto& ob = scene.observe;
+  const bool rotation = scene.model.has_rotation();
+  const auto bins = static_cast<std::size_t>(ob.bins);
+  if (ob.hist_omega && rotation) result_.h_omega.emplace(-ob.range, ob.range, bins);
+  if (ob.hist_v) result_.h_v.emplace(-ob.range, ob.range, bins);
+  // Each collision counts for both partners: C collisions = 2C/N per particle.
+  equilibrate_collisions_ =
+      static_cast<std::uint64_t>(std::llround(scene.run.equilibrate * scene.model.N / 2.0));
+}
+
+void ReplicaRun::plan_sampling() {
+  const int N = scene_->model.N;
+  const double now = sim_.time();
+  // Sampling interval from the collision rate seen so far; with (almost) no equilibration,
+  // measure it on a throw-away copy so the replica itself is not disturbed.
+  double rate = 0.0;
+  if (now > 0 && sim_.counters().collisions >= static_cast<std::uint64_t>(N)) {
+    rate = 2.0 * static_cast<double>(sim_.counters().collisions) / (N * now);
+  } else {
+    std::vector<std::byte> bytes;
+    sim_.save(bytes);
+    auto probe = engine::Simulation::load(bytes);
+    const auto c0 = probe.counters().collisions;
+    const double t0 = probe.time();
+    probe.advance(std::numeric_limits<double>::infinity(), c0 + std::max(N, 16));
+    const double dt = probe.time() - t0;
+    rate = dt > 0 ? 2.0 * static_cast<double>(probe.counters().collisions - c0) / (N * dt) : 0;
+  }
+  const int S = scene_->run.samples;
+  const double span = rate > 0 ? scene_->run.sample / rate : 1.0;
+  double dt = span / std::max(S - 1, 1);
+  double t0 = now;
+  // Place sampling instants between kicks: right before or after one, T_rot is biased by up to
+  // T_dr/2. With several kicks per interval sample at mid-interval; with several samples per
+  // kick interval spread them evenly over its phase.
+  if (const double P = kick_period(scene_->model); P > 0) {
+    const double first = std::ceil(now / P) * P;
+    if (dt >= P) {
+      dt = std::round(dt / P) * P;
+      t0 = first + 0.5 * P;
+    } else {
+      const double m = std::ceil(P / dt);
+      dt = P / m;
+      t0 = first + 0.5 * dt;
+    }
+  }
+  t0_ = t0;
+  dt_ = dt;
+  result_.sample_interval = dt;
+}
+
+void ReplicaRun::take_sample() {
+  const double Ttr = sim_.T_tr(), Trot = sim_.T_rot();
+  const auto& c = sim_.counters();
+  result_.series.push_back({sim_.time(), Ttr, Trot, static_cast<double>(c.collisions),
+                            static_cast<double>(c.tc_collisions), c.injected, c.dissipated});
+  result_.T_tr.add(Ttr);
+  result_.T_rot.add(Trot);
+
+  // Scale each snapshot by its own mean and sigma: pooling snapshots whose temperature
+  // fluctuates would inflate the kurtosis by ~3 var(T)/T^2.
+  const auto omega = sim_.omega();
+  if (!omega.empty()) {
+    double m = 0, s2 = 0;
+    for (double w : omega) m += w;
+    m /= static_cast<double>(omega.size());
+    for (double w : omega) s2 += (w - m) * (w - m);
+    const double s = std::sqrt(s2 / static_cast<double>(omega.size()));
+    if (s > 0) {
+      for (double w : omega) {
+        const double x = (w - m) / s;
+        result_.omega_scaled.add(x);
+        if (result_.h_omega) result_.h_omega->add(x);
+      }
+    }
+  }
+  const auto vx = sim_.vx(), vy = sim_.vy();
+  double mx = 0, my = 0, s2 = 0;
+  for (std::size_t i = 0; i < vx.size(); ++i) mx += vx[i], my += vy[i];
+  mx /= static_cast<double>(vx.size());
+  my /= static_cast<double>(vy.size());
+  for (std::size_t i = 0; i < vx.size(); ++i)
+    s2 += (vx[i] - mx) * (vx[i] - mx) + (vy[i] - my) * (vy[i] - my);
+  const double s = std::sqrt(s2 / (2.0 * static_cast<double>(vx.size())));
+  if (s > 0) {
+    for (std::size_t i = 0; i < vx.size(); ++i) {
+      const double x = (vx[i] - mx) / s, y = (vy[i] - my) / s;
+      result_.v_scaled.add(x);
+      result_.v_scaled.add(y);
+      if (result_.h_v) {
+        result_.h_v->add(x);
+        result_.h_v->add(y);
+      }
+    }
+  }
+}
+
+void ReplicaRun::finish() {
+  const auto& c = sim_.counters();
+  result_.collisions_total = c.collisions;
+  if (samples_done_ > 0) {
+    result_.t_begin = t0_;
+    result_.t_end = result_.series.back().t;
+    result_.collisions = c.collisions - start_.collisions;
+    result_.tc_collisions = c.tc_collisions - start_.tc_collisions;
+    result_.injected = c.injected - start_.injected;
+    result_.dissipated = c.dissipated - start_.dissipated;
+  }
+  if (result_.index == 0 && scene_->observe.snapshot) sim_.snapshot(result_.final_state);
+  phase_ = Phase::done;
+}
+
+bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* progress) {
+  const double cpu0 = thread_cpu_seconds();
+  const auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
+  const auto pause = [&] {
+    result_.cpu_s = cpu_used_ += thread_cpu_seconds() - cpu0;
+    return false;
+  };
+  const auto report = [&] {
+    if (progress) progress->store(sim_.counters().collisions, std::memory_order_relaxed);
+  };
+  const auto account = [&] { result_.cpu_s = cpu_used_ + (thread_cpu_seconds() - cpu0); };
+  const auto collapse = [&] {
+    result_.status = "stopped by the inelastic-collapse guard at t = " +
+                     std::to_string(sim_.time()) +
+                     " (turn on the TC model: collision.tc > 0)";
+    account();
+    finish();
+    return true;
+  };
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const int N = scene_->model.N;
+
+  if (phase_ == Phase::equilibrate) {
+    const std::uint64_t chunk = std::max<std::uint64_t>(5ull * N, 4096);
+    while (sim_.counters().collisions < equilibrate_collisions_) {
+      if (stopped()) return pause();
+      const auto target = std::min(equilibrate_collisions_, sim_.counters().collisions + chunk);
+      if (sim_.advance(inf, target) == engine::AdvanceStatus::collapse) return collapse();
+      report();
+    }
+    plan_sampling();
+    phase_ = Phase::sample;
+  }
+  while (phase_ == Phase::sample && samples_done_ < scene_->run.samples) {
+    if (stopped()) return pause();
+    if (sim_.advance(t0_ + samples_done_ * dt_) == engine::AdvanceStatus::collapse)
+      return collapse();
+    if (samples_done_ == 0) start_ = sim_.counters();
+    take_sample();
+    ++samples_done_;
+    report();
+  }
+  account();
+  if (phase_ != Phase::done) finish();
+  return true;
+}
+
+void ReplicaRun::save(ByteWriter& w) const {
+  w.put(static_cast<std::uint8_t>(phase_));
+  w.put<std::int32_t>(samples_done_);
+  w.put(t0_);
+  w.put(dt_);
+  w.put(equilibrate_collisions_);
+  w.put(start_);
+  w.put(cpu_used_);
+  write_result(w, result_);
+  std::vector<std::byte> sim;
+  sim_.save(sim);
+  w.put_bytes(sim);
+}
+
+ReplicaRun ReplicaRun::load(const Scene& scene, ByteReader& r) {
+  const auto phase = r.get<std::uint8_t>();
+  const auto samples_done = r.get<std::int32_t>();
+  const auto t0 = r.get<double>(), dt = r.get<double>();
+  const auto eq = r.get<std::uint64_t>();
+  const auto start = r.get<engine::Counters>();
+  const auto cpu = r.get<double>();
+  auto result = read_result(r);
+  auto sim = engine::Simulation::load(r.get_bytes());
+  if (phase > 2) throw std::runtime_error("bad replica phase");
+  ReplicaRun run(scene, std::move(sim), result.index);
+  run.phase_ = static_cast<Phase>(phase);
+  run.samples_done_ = samples_done;
+  run.t0_ = t0;
+  run.dt_ = dt;
+  run.equilibrate_collisions_ = eq;
+  run.start_ = start;
+  run.cpu_used_ = cpu;
+  run.result_ = std::move(result);
+  return run;
+}
+
+}  // namespace roughgas

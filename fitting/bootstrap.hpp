@@ -1,0 +1,56 @@
+// Bootstrap over replicas (statistics.md): replicas are the independent units, so replica
+// indices are resampled with replacement, never samples.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace roughgas::fitting {
+
+// The statistic receives the multiplicity of every replica (length n_replicas): the full
+// sample is all ones, a bootstrap resample has multiplicities summing to n_replicas, a
+// jackknife sample has one zero and sums to n_replicas - 1. Build a weighted merge from it.
+// It may throw or return NaN/inf: such a resample is excluded and counted as failed.
+// With threads > 1 it is called concurrently and must be thread-safe.
+using ReplicaStatistic = std::function<double(std::span<const int> multiplicity)>;
+
+struct Interval {
+  double lo = 0.0;
+  double hi = 0.0;
+  bool contains(double x) const { return lo <= x && x <= hi; }
+};
+
+struct BootstrapResult {
+  bool ok = false;            // the estimate and at least two resamples are valid
+  std::string note;           // what went wrong or which fallback was taken
+  double estimate = 0.0;      // the statistic on the full sample
+  double standard_error = 0.0;  // SD (n - 1) of the valid resamples
+  double mean = 0.0;          // mean of the valid resamples
+  double bias = 0.0;          // mean - estimate
+  Interval percentile_68, basic_68, bca_68;  // central 68.27 % intervals
+  Interval percentile_95, basic_95, bca_95;  // central 95 % intervals
+  bool bca_valid = false;     // false: bca_* are copies of percentile_* (see note)
+  double z0 = 0.0;            // BCa bias correction (0 when invalid)
+  double acceleration = 0.0;  // BCa acceleration from the jackknife (0 when invalid)
+  int n_resamples = 0;        // requested
+  int n_valid = 0;
+  int n_failed = 0;           // statistic threw or returned a non-finite value
+  int n_jackknife_failed = 0;
+  std::vector<double> resamples;  // valid resample values in resample order
+  std::vector<double> jackknife;  // leave-one-replica-out values (empty if any failed)
+};
+
+// Resample k draws its replica indices from std::mt19937_64 seeded with stream_seed(seed, k),
+// so the result is bit-identical for any thread count. Quantiles are linear interpolation
+// between order statistics (type 7); z0 counts ties with the estimate as half.
+// threads <= 0 means std::thread::hardware_concurrency().
+BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic,
+                          int resamples = 1999, std::uint64_t seed = 1, int threads = 1);
+
+// Quantile (type 7) of sorted data; p in [0, 1]. Exposed for tests and callers.
+double quantile_sorted(std::span<const double> sorted, double p);
+
+}  // namespace roughgas::fitting

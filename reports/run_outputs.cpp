@@ -1,0 +1,129 @@
+#include "reports/run_outputs.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "ensemble/bytes.hpp"
+
+namespace roughgas::reports {
+
+using nlohmann::json;
+
+namespace {
+// Shortest text that reads back to the same double.
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+}  // namespace
+
+std::string csv_header(const json& summary) {
+  std::ostringstream o;
+  const auto& sc = summary.at("scene");
+  int a = 0, b = summary.at("replicas").get<int>();
+  if (summary.contains("replica_range")) {
+    a = summary["replica_range"][0].get<int>();
+    b = summary["replica_range"][1].get<int>();
+  }
+  o << "# roughgas " << summary.at("version").get<std::string>() << "; scene "
+    << (sc.contains("name") ? sc["name"].get<std::string>() : std::string("?")) << "; seed "
+    << summary.at("seed").get<std::uint64_t>() << "; replicas " << a << ":" << b << "\n";
+  o << "# scene: " << sc.dump() << "\n";
+  return o.str();
+}
+
+std::string replicas_csv(const Scene& scene, const json& summary,
+                         const std::vector<ReplicaResult>& results) {
+  std::ostringstream o;
+  o << csv_header(summary);
+  o << "replica,status,T_tr,T_rot,R,collision_rate,tc_fraction,kurtosis_omega,kurtosis_v,"
+       "dissipation_rate,injection_rate,collisions,collisions_total,t_begin,t_end,cpu_s\n";
+  const int N = scene.model.N;
+  for (const auto& r : results) {
+    const double span = r.t_end - r.t_begin;
+    std::string status = r.status;
+    for (char& c : status)
+      if (c == ',' || c == '"') c = ';';
+    o << r.index << "," << status << "," << num(r.T_tr.mean()) << "," << num(r.T_rot.mean())
+      << "," << num(r.T_rot.count() ? r.R() : 0.0) << "," << num(r.collision_rate(N)) << ","
+      << num(r.collisions ? double(r.tc_collisions) / double(r.collisions) : 0.0) << ","
+      << num(r.omega_scaled.count() ? r.omega_scaled.kurtosis() : 0.0) << ","
+      << num(r.v_scaled.count() ? r.v_scaled.kurtosis() : 0.0) << ","
+      << num(span > 0 ? r.dissipated / (N * span) : 0.0) << ","
+      << num(span > 0 ? r.injected / (N * span) : 0.0) << "," << r.collisions << ","
+      << r.collisions_total << "," << num(r.t_begin) << "," << num(r.t_end) << ","
+      << num(r.cpu_s) << "\n";
+  }
+  return o.str();
+}
+
+std::string histograms_csv(const json& summary, const std::vector<ReplicaResult>& results) {
+  std::ostringstream o;
+  o << csv_header(summary);
+  o << "# x is (value - snapshot mean) / snapshot sigma; density = count / (total * width)\n";
+  o << "quantity,bin_lo,bin_hi,count,density\n";
+  for (const bool omega : {true, false}) {
+    std::optional<stats::Histogram> h;
+    for (const auto& r : results) {
+      const auto& hr = omega ? r.h_omega : r.h_v;
+      if (!hr || !r.ok()) continue;
+      if (h) {
+        h->merge(*hr);
+      } else {
+        h = *hr;
+      }
+    }
+    if (!h) continue;
+    const double total = static_cast<double>(h->total());
+    for (std::size_t i = 0; i < h->bins(); ++i) {
+      const double c = static_cast<double>(h->count(i));
+      o << (omega ? "omega" : "v") << "," << num(h->bin_lo(i)) << "," << num(h->bin_hi(i)) << ","
+        << h->count(i) << "," << num(total > 0 ? c / (total * h->bin_width()) : 0.0) << "\n";
+    }
+    o << (omega ? "omega" : "v") << ",-inf," << num(h->lo()) << "," << h->underflow() << ",0\n";
+    o << (omega ? "omega" : "v") << "," << num(h->hi()) << ",inf," << h->overflow() << ",0\n";
+  }
+  return o.str();
+}
+
+std::string timeseries_csv(const json& summary, const std::vector<ReplicaResult>& results) {
+  std::ostringstream o;
+  o << csv_header(summary);
+  o << "# energies in units of T0, cumulative since t = 0 (whole system)\n";
+  o << "replica,t,T_tr,T_rot,collisions,tc_collisions,injected,dissipated\n";
+  for (const auto& r : results)
+    for (const auto& p : r.series)
+      o << r.index << "," << num(p.t) << "," << num(p.T_tr) << "," << num(p.T_rot) << ","
+        << num(p.collisions) << "," << num(p.tc_collisions) << "," << num(p.injected) << ","
+        << num(p.dissipated) << "\n";
+  return o.str();
+}
+
+std::string snapshot_xyz(const ReplicaResult& r0) {
+  const auto& s = r0.final_state;
+  std::ostringstream o;
+  o << s.x.size() << "\n";
+  o << "Lattice=\"" << num(s.box) << " 0 0 0 " << num(s.box) << " 0 0 0 2\" Origin=\"0 0 -1\" "
+    << "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:omega_z:R:1 Time=" << num(s.time)
+    << " pbc=\"T T F\"\n";
+  const bool spin = !s.omega.empty();
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    o << "D " << num(s.x[i]) << " " << num(s.y[i]) << " 0 " << num(s.vx[i]) << " "
+      << num(s.vy[i]) << " 0 1 " << num(spin ? s.omega[i] : 0.0) << "\n";
+  return o.str();
+}
+
+void write_run_outputs(const std::string& dir, const Scene& scene, const json& summary,
+                       const std::vector<ReplicaResult>& results) {
+  write_text_atomic(dir + "/replicas.csv", replicas_csv(scene, summary, results));
+  write_text_atomic(dir + "/histograms.csv", histograms_csv(summary, results));
+  write_text_atomic(dir + "/timeseries.csv", timeseries_csv(summary, results));
+  for (const auto& r : results)
+    if (r.index == 0 && !r.final_state.x.empty())
+      write_text_atomic(dir + "/snapshot.xyz", snapshot_xyz(r));
+  // summary.json last: its presence means the directory is complete.
+  write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace roughgas::reports

@@ -1,0 +1,220 @@
+// Mechanics of the engine: determinism, checkpoints, limits, small and dense systems.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "engine/simulation.hpp"
+
+using namespace roughgas::engine;
+
+namespace {
+
+Model rough_driven(int N, double nu = 0.34) {
+  Model m;
+  m.N = N;
+  m.area_fraction = nu;
+  m.r = 0.5;
+  m.r_t = 1.0;
+  m.tc = 1e-4;
+  m.rotational = Driving{1.5, 0.2};
+  return m;
+}
+
+Model smooth_elastic(int N, double nu = 0.34) {
+  Model m;
+  m.N = N;
+  m.area_fraction = nu;
+  return m;
+}
+
+// Bitwise comparison of two states.
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+void expect_identical(const Simulation& a, const Simulation& b) {
+  Snapshot sa, sb;
+  a.snapshot(sa);
+  b.snapshot(sb);
+  EXPECT_EQ(std::memcmp(&sa.time, &sb.time, sizeof(double)), 0);
+  EXPECT_TRUE(same_bits(sa.x, sb.x));
+  EXPECT_TRUE(same_bits(sa.y, sb.y));
+  EXPECT_TRUE(same_bits(sa.vx, sb.vx));
+  EXPECT_TRUE(same_bits(sa.vy, sb.vy));
+  EXPECT_TRUE(same_bits(sa.omega, sb.omega));
+  EXPECT_EQ(a.counters().collisions, b.counters().collisions);
+  EXPECT_EQ(a.counters().tc_collisions, b.counters().tc_collisions);
+  EXPECT_EQ(a.counters().cell_crossings, b.counters().cell_crossings);
+  EXPECT_EQ(a.counters().kicks, b.counters().kicks);
+  EXPECT_EQ(std::memcmp(&a.counters().dissipated, &b.counters().dissipated, 8), 0);
+  EXPECT_EQ(std::memcmp(&a.counters().injected, &b.counters().injected, 8), 0);
+  // The full internal state too: checkpoints of both must be byte-identical.
+  std::vector<std::byte> ca, cb;
+  a.save(ca);
+  b.save(cb);
+  EXPECT_TRUE(ca == cb);
+}
+
+TEST(Simulation, SameSeedIsBitIdenticalAndChunkingDoesNotMatter) {
+  Model m = rough_driven(300);
+  m.translational = Driving{0.7, 0.05};
+  Simulation a(m, 0, 3), b(m, 0, 3);
+  a.advance(40.0);
+  for (int k = 1; k <= 8; ++k) b.advance(5.0 * k);
+  EXPECT_GT(a.counters().collisions, 10000u);
+  expect_identical(a, b);
+}
+
+TEST(Simulation, DifferentStreamOrSeedDiffers) {
+  const Model m = rough_driven(200);
+  Simulation a(m, 7, 0), b(m, 7, 1), c(m, 8, 0);
+  Snapshot sa, sb, sc;
+  a.snapshot(sa);
+  b.snapshot(sb);
+  c.snapshot(sc);
+  EXPECT_FALSE(same_bits(sa.x, sb.x));
+  EXPECT_FALSE(same_bits(sa.vx, sb.vx));
+  EXPECT_FALSE(same_bits(sa.x, sc.x));
+}
+
+TEST(Simulation, SaveLoadMidRunContinuesBitIdentically) {
+  for (bool translational : {false, true}) {
+    Model m = rough_driven(400);
+    if (translational) m.translational = Driving{0.5, 0.05};
+    Simulation ref(m, 11, 2), part(m, 11, 2);
+    ref.advance(30.0);
+    part.advance(12.345);
+    std::vector<std::byte> buf;
+    part.save(buf);
+    Simulation resumed = Simulation::load(buf);
+    expect_identical(part, resumed);
+    resumed.advance(30.0);
+    expect_identical(ref, resumed);
+  }
+}
+
+TEST(Simulation, CorruptOrTruncatedCheckpointThrows) {
+  Simulation s(rough_driven(100), 1, 1);
+  s.advance(2.0);
+  std::vector<std::byte> buf;
+  s.save(buf);
+  EXPECT_NO_THROW(Simulation::load(buf));
+  EXPECT_THROW(Simulation::load(std::span<const std::byte>()), std::runtime_error);
+  for (std::size_t cut : {std::size_t{3}, std::size_t{20}, buf.size() / 2, buf.size() - 1}) {
+    EXPECT_THROW(Simulation::load(std::span<const std::byte>(buf.data(), cut)), std::runtime_error);
+  }
+  for (std::size_t at : {std::size_t{0}, std::size_t{9}, std::size_t{40}, buf.size() / 3,
+                         buf.size() - 1}) {
+    auto bad = buf;
+    bad[at] ^= std::byte{0x10};
+    EXPECT_THROW(Simulation::load(bad), std::runtime_error) << "flipped byte " << at;
+  }
+  auto longer = buf;
+  longer.push_back(std::byte{0});
+  EXPECT_THROW(Simulation::load(longer), std::runtime_error);
+}
+
+TEST(Simulation, NoRotationKeepsOmegaEmpty) {
+  Model m = smooth_elastic(100);
+  m.r = 0.8;
+  Simulation s(m, 1, 0);
+  s.advance(5.0);
+  EXPECT_TRUE(s.omega().empty());
+  EXPECT_EQ(s.T_rot(), 0.0);
+  Snapshot snap;
+  s.snapshot(snap);
+  EXPECT_TRUE(snap.omega.empty());
+  // Smooth but spin-driven: spins exist, never couple.
+  m.rotational = Driving{1.0, 1.0};
+  Simulation d(m, 1, 0);
+  EXPECT_EQ(d.omega().size(), 100u);
+}
+
+TEST(Simulation, RejectsImpossibleDensities) {
+  EXPECT_THROW(Simulation(smooth_elastic(100, kClosePacking), 1, 0), std::invalid_argument);
+  EXPECT_THROW(Simulation(smooth_elastic(100, 0.95), 1, 0), std::invalid_argument);
+  EXPECT_THROW(Simulation(smooth_elastic(100, 0.0), 1, 0), std::invalid_argument);
+  EXPECT_THROW(Simulation(smooth_elastic(0, 0.3), 1, 0), std::invalid_argument);
+}
+
+TEST(Simulation, CollisionLimitAndTimeSemantics) {
+  Simulation s(smooth_elastic(200), 5, 0);
+  EXPECT_EQ(s.advance(1e9, 1234), AdvanceStatus::collision_limit);
+  EXPECT_EQ(s.counters().collisions, 1234u);
+  const double t = s.time();
+  EXPECT_GT(t, 0.0);
+  EXPECT_EQ(s.advance(1e9, 1234), AdvanceStatus::collision_limit);
+  EXPECT_EQ(s.time(), t);
+  EXPECT_EQ(s.advance(t + 0.5), AdvanceStatus::reached_time);
+  EXPECT_EQ(s.time(), t + 0.5);
+}
+
+TEST(Simulation, SmallSystemsRun) {
+  for (int N : {2, 3}) {
+    for (double nu : {0.34, 0.7}) {
+      Model m = rough_driven(N, nu);
+      Simulation s(m, 3, 0);
+      EXPECT_GE(s.min_gap(), 0.0);
+      for (int k = 1; k <= 20; ++k) {
+        const auto st = s.advance(50.0 * k);
+        EXPECT_EQ(st, AdvanceStatus::reached_time);
+        EXPECT_GE(s.min_gap(), -1e-9) << "N=" << N << " nu=" << nu;
+      }
+      EXPECT_GT(s.counters().collisions, 0u) << "N=" << N << " nu=" << nu;
+      EXPECT_GT(s.counters().kicks, 0u);
+    }
+  }
+}
+
+TEST(Simulation, DenseLatticeStartRuns) {
+  for (double nu : {0.7, 0.8}) {
+    Simulation s(smooth_elastic(1000, nu), 1, 0);
+    EXPECT_GE(s.min_gap(), 0.0) << nu;
+    const double E0 = s.kinetic_energy();
+    s.advance(1e9, 50000);
+    EXPECT_GE(s.min_gap(), -1e-9) << nu;
+    EXPECT_NEAR(s.kinetic_energy() / E0, 1.0, 1e-10);
+  }
+}
+
+TEST(Simulation, InitialTemperaturesAndMomentum) {
+  Model m = rough_driven(500);
+  m.T_tr0 = 0.7;
+  m.T_rot0 = 2.5;
+  Simulation s(m, 9, 4);
+  EXPECT_NEAR(s.T_tr(), 0.7, 1e-12);
+  EXPECT_NEAR(s.T_rot(), 2.5, 1e-12);
+  double px = 0, py = 0;
+  for (double v : s.vx()) px += v;
+  for (double v : s.vy()) py += v;
+  EXPECT_NEAR(px, 0.0, 1e-10);
+  EXPECT_NEAR(py, 0.0, 1e-10);
+  EXPECT_GE(s.min_gap(), 0.0);
+}
+
+// Renumbering and many re-basings keep energy and correctness (N = 20000 renumbers).
+TEST(Simulation, RebaseAndRenumberKeepPhysics) {
+  Simulation s(smooth_elastic(20000), 2, 0);
+  const double E0 = s.kinetic_energy();
+  s.advance(1e9, 400000);
+  EXPECT_GE(s.stats().rebases, 1u);
+  EXPECT_GE(s.stats().renumbers, 1u);
+  EXPECT_NEAR(s.kinetic_energy() / E0, 1.0, 1e-11);
+  EXPECT_GE(s.min_gap(), -1e-9);
+  std::vector<std::byte> buf;
+  s.save(buf);
+  Simulation r = Simulation::load(buf);
+  s.advance(1e9, 500000);
+  r.advance(1e9, 500000);
+  expect_identical(s, r);
+
+  Simulation small(smooth_elastic(50), 2, 0);
+  small.advance(1e9, 200000);
+  EXPECT_GE(small.stats().rebases, 10u);
+  EXPECT_NEAR(small.kinetic_energy() / (50.0), 1.0, 1e-11);
+  EXPECT_GE(small.min_gap(), -1e-9);
+}
+
+}  // namespace

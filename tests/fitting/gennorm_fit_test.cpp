@@ -1,0 +1,192 @@
+#include "fitting/gennorm_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "fitting/bootstrap.hpp"
+#include "synth.hpp"
+
+namespace rf = roughgas::fitting;
+namespace rt = roughgas::fitting::test;
+
+TEST(Gennorm, PaperParametersTestVectors) {
+  // statistics.md: alpha -> (A sigma, B) for the normalised distribution with variance sigma^2.
+  struct Row {
+    double alpha, A, B;
+  };
+  for (const Row& row : {Row{2.0, 0.398942, 0.5}, Row{1.5, 0.475967, 0.796632},
+                         Row{1.0, 0.707107, 1.414214}, Row{3.0, 0.342095, 0.228064}}) {
+    EXPECT_NEAR(rf::gennorm_A(row.alpha), row.A, 5e-7) << row.alpha;
+    EXPECT_NEAR(rf::gennorm_B(row.alpha), row.B, 5e-7) << row.alpha;
+    EXPECT_NEAR(rf::gennorm_A(row.alpha, 2.0), row.A / 2.0, 5e-7);
+  }
+  EXPECT_NEAR(rf::gennorm_scale(2.0), std::sqrt(2.0), 1e-14);
+}
+
+TEST(Gennorm, KurtosisAndItsInverse) {
+  EXPECT_NEAR(rf::gennorm_kurtosis(2.0), 3.0, 1e-12);
+  EXPECT_NEAR(rf::gennorm_kurtosis(1.92), 3.085, 5e-4);
+  EXPECT_NEAR(rf::gennorm_kurtosis(1.41), 3.990, 5e-4);
+  for (double a : {0.5, 1.0, 1.41, 2.0, 5.0}) {
+    EXPECT_NEAR(rf::alpha_from_kurtosis(rf::gennorm_kurtosis(a)), a, 1e-9);
+  }
+}
+
+TEST(Gennorm, DefaultFitRecoversAlpha) {
+  const double lo = -8.0, hi = 8.0;
+  int k = 0;
+  for (double alpha : {1.0, 1.41, 1.92, 2.0}) {
+    auto rng = rt::make_rng(2024, k++);
+    const auto x = rt::draw(rng.get(), alpha, 100000);
+    const auto h = rt::histogram(x, lo, hi, 200);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto f = rf::fit_gennorm(h, lo, hi);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(f.converged) << f.message;
+    ASSERT_TRUE(f.covariance_ok) << f.message;
+    EXPECT_LT(std::abs(f.alpha - alpha) / f.alpha_error, 3.0) << alpha;
+    EXPECT_NEAR(f.sigma, 1.0, 5.0 * f.sigma_error + 1e-3);
+    EXPECT_EQ(f.bins_used, 200);
+    EXPECT_EQ(f.ndf, 200 - 1 - 2);
+    EXPECT_LT(f.chi2_lambda / f.ndf, 1.6);
+    EXPECT_EQ(f.covariance.rows(), 2);
+    EXPECT_NEAR(f.A, rf::gennorm_A(f.alpha, f.sigma), 1e-14);
+    EXPECT_FALSE(f.method.empty());
+    std::printf("alpha %.2f: fit %.4f +- %.4f  sigma %.4f  chi2/ndf %.1f/%d  evals %d (%d NLL)  %.1f ms\n",
+                alpha, f.alpha, f.alpha_error, f.sigma, f.chi2_lambda, f.ndf, f.evaluations,
+                f.likelihood_evaluations, ms);
+    // The unbinned profile likelihood agrees.
+    const auto u = rf::fit_gennorm_unbinned(x);
+    ASSERT_TRUE(u.converged) << u.message;
+    EXPECT_LT(std::abs(u.alpha - alpha) / u.alpha_error, 3.0) << alpha;
+    EXPECT_NEAR(u.alpha, f.alpha, 0.5 * f.alpha_error);
+    EXPECT_NEAR(u.alpha_error / f.alpha_error, 1.0, 0.1);
+    EXPECT_NEAR(u.sigma, 1.0, 0.01);
+  }
+}
+
+TEST(Gennorm, AlgorithmsAndOptionsAgree) {
+  auto rng = rt::make_rng(77, 0);
+  const auto x = rt::draw(rng.get(), 1.5, 20000);
+  const auto h = rt::histogram(x, -6.0, 6.0, 60);
+  const auto a = rf::fit_gennorm(h, -6.0, 6.0);
+  rf::GennormFitOptions ob;
+  ob.algorithm = rf::FitAlgorithm::lbfgs;
+  const auto b = rf::fit_gennorm(h, -6.0, 6.0, ob);
+  ASSERT_TRUE(a.converged && b.converged) << a.message << " / " << b.message;
+  EXPECT_NEAR(a.alpha, b.alpha, 1e-4 * a.alpha_error + 1e-6);
+  EXPECT_NEAR(a.chi2_lambda, b.chi2_lambda, 1e-6);
+  std::printf("BOBYQA %d calls (%d NLL), LBFGS %d calls\n", a.evaluations,
+              a.likelihood_evaluations, b.evaluations);
+  // Free location: same alpha within errors, location near 0, 3x3 covariance.
+  rf::GennormFitOptions ol;
+  ol.free_location = true;
+  const auto l = rf::fit_gennorm(h, -6.0, 6.0, ol);
+  ASSERT_TRUE(l.converged) << l.message;
+  EXPECT_EQ(l.covariance.rows(), 3);
+  EXPECT_EQ(l.parameter_names.size(), 3u);
+  EXPECT_NEAR(l.location, 0.0, 3.0 * l.location_error);
+  EXPECT_NEAR(l.alpha, a.alpha, 0.2 * a.alpha_error);
+  EXPECT_EQ(l.ndf, 60 - 1 - 3);
+  // Integer counts give the same fit.
+  std::vector<std::uint64_t> hu(h.begin(), h.end());
+  const auto u = rf::fit_gennorm(std::span<const std::uint64_t>(hu), -6.0, 6.0);
+  EXPECT_EQ(u.alpha, a.alpha);
+  // chi2_lambda at the optimum is what gennorm_chi2_lambda says.
+  EXPECT_NEAR(rf::gennorm_chi2_lambda({h, -6.0, 6.0}, a.alpha, a.sigma, 0.0), a.chi2_lambda,
+              1e-9);
+}
+
+TEST(Gennorm, FitRangeSelectsWholeBins) {
+  auto rng = rt::make_rng(5, 1);
+  const auto x = rt::draw(rng.get(), 1.41, 50000);
+  const auto h = rt::histogram(x, -8.0, 8.0, 200);  // width 0.08
+  rf::GennormFitOptions o;
+  o.x_max = 3.0;
+  const auto f = rf::fit_gennorm(h, -8.0, 8.0, o);
+  ASSERT_TRUE(f.converged) << f.message;
+  EXPECT_EQ(f.bins_used, 74);  // 3/0.08 = 37.5: 37 whole bins on each side
+  EXPECT_NEAR(f.range_hi, 2.96, 1e-9);
+  EXPECT_NEAR(f.range_lo, -2.96, 1e-9);
+  EXPECT_LT(std::abs(f.alpha - 1.41) / f.alpha_error, 3.0);
+
+  const auto sys = rf::alpha_vs_fit_range({h, -8.0, 8.0});
+  ASSERT_EQ(sys.points.size(), 4u);
+  EXPECT_EQ(sys.n_converged, 4);
+  for (const auto& p : sys.points) {
+    EXPECT_TRUE(p.converged);
+    EXPECT_LT(std::abs(p.alpha - 1.41) / p.alpha_error, 3.0) << p.x_max;
+  }
+  EXPECT_GE(sys.spread, 0.0);
+  EXPECT_LT(sys.spread, 3.0 * sys.points.front().alpha_error);
+}
+
+TEST(Gennorm, MalformedInput) {
+  const std::vector<double> h = {1, 2, 3};
+  EXPECT_THROW(rf::fit_gennorm(h, 1.0, -1.0), std::invalid_argument);
+  const std::vector<double> neg = {1, -2, 3, 4, 5};
+  EXPECT_THROW(rf::fit_gennorm(neg, -1.0, 1.0), std::invalid_argument);
+  const std::vector<double> empty(20, 0.0);
+  const auto f = rf::fit_gennorm(empty, -1.0, 1.0);
+  EXPECT_FALSE(f.converged);
+  EXPECT_FALSE(f.message.empty());
+  const auto g = rf::fit_gennorm(h, -1.0, 1.0);
+  EXPECT_FALSE(g.converged);  // too few bins
+}
+
+TEST(Gennorm, ToyGoodnessOfFit) {
+  auto rng = rt::make_rng(99, 0);
+  const auto x = rt::draw(rng.get(), 1.41, 20000);
+  const auto h = rt::histogram(x, -6.0, 6.0, 60);
+  const auto f = rf::fit_gennorm(h, -6.0, 6.0);
+  ASSERT_TRUE(f.converged);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto g = rf::toy_goodness_of_fit({h, -6.0, 6.0}, f, {}, 100, 3);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(g.ok) << g.message;
+  EXPECT_EQ(g.n_valid, 100);
+  EXPECT_GT(g.p_value, 0.01);
+  std::printf("toy GOF: chi2 %.1f/%d, p_toy %.2f, p_asymptotic %.2f, 100 toys in %.2f s\n",
+              g.chi2_observed, f.ndf, g.p_value, g.p_asymptotic, s);
+  // Same seed, same answer.
+  const auto g2 = rf::toy_goodness_of_fit({h, -6.0, 6.0}, f, {}, 100, 3);
+  EXPECT_EQ(g.n_at_least, g2.n_at_least);
+
+  // A bimodal sample is not a generalized normal: p ~ 0.
+  std::vector<double> y = rt::draw(rng.get(), 2.0, 20000);
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = 0.6 * y[i] + (i % 2 ? 0.8 : -0.8);
+  const auto hb = rt::histogram(y, -6.0, 6.0, 60);
+  const auto fb = rf::fit_gennorm(hb, -6.0, 6.0);
+  const auto gb = rf::toy_goodness_of_fit({hb, -6.0, 6.0}, fb, {}, 50, 3);
+  ASSERT_TRUE(gb.ok) << gb.message;
+  EXPECT_EQ(gb.p_value, 0.0);
+}
+
+#include "studies.hpp"
+
+TEST(GennormStudy, DefaultFitUnbiasedLeastSquaresBiased) {
+  // statistics.md toy study: alpha = 1.5, 60 bins over +-6 sigma, 2e4 samples, 200 sets.
+  const auto s = rt::bias_study(1.5, 200, 20000, 60, 6.0, 31337);
+  EXPECT_EQ(s.failed, 0);
+  EXPECT_LT(std::abs(s.fit.mean), 0.1 * s.fit.sd);
+  EXPECT_GT(s.pull.sd, 0.85);
+  EXPECT_LT(s.pull.sd, 1.15);
+  EXPECT_GT(s.least_sq.mean, 0.3 * s.least_sq.sd);
+  EXPECT_GT(s.least_sq.mean, std::abs(s.fit.mean));
+}
+
+TEST(GennormStudy, BootstrapCoverageSmall) {
+  // Smaller version of the long test (40 ensembles instead of 200, B = 100): the binomial
+  // error of the coverage is 7 %, hence the wide band; the long test uses 0.60-0.76.
+  const auto c = rt::coverage_study(1.5, 40, 16, 1250, 100, 60, 6.0, 4242);
+  EXPECT_EQ(c.failed, 0);
+  EXPECT_GE(c.fraction(c.in_percentile68), 0.50);
+  EXPECT_LE(c.fraction(c.in_percentile68), 0.86);
+  EXPECT_NEAR(c.se.mean / c.estimate.sd, 1.0, 0.35);
+}
