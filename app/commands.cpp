@@ -58,7 +58,9 @@ json initial_json(const Scene& scene) {
                                          "undriven; 1 where neither exists)"}};
 }
 
-Scene load_scene(const CommandLine& cl, std::vector<std::string> extra = {}) {
+}  // namespace
+
+Scene load_scene(const CommandLine& cl, std::vector<std::string> extra) {
   std::vector<std::string> overrides = cl.sets;
   if (cl.replicas) overrides.push_back("run.replicas=" + std::to_string(*cl.replicas));
   if (cl.seed) overrides.push_back("run.seed=" + std::to_string(*cl.seed));
@@ -114,26 +116,20 @@ class ProgressPrinter {
   double last_ = -1e9;
 };
 
-struct EnsembleOutcome {
-  json summary;
-  std::vector<ReplicaResult> results;
-  bool interrupted = false;
-};
-
 std::string fingerprint(const Scene& scene) {
   return scene_to_toml(scene);
 }
 
 // Runs replicas [first, last) of scene into dir and writes every result file there.
-EnsembleOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
-                         const CommandLine& cl, const std::string& resume_from) {
+EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int first, int last,
+                               const CommandLine& cl, const std::string& resume_from) {
   EnsembleOptions o;
   o.first = first;
   o.last = last;
   o.threads = thread_count(cl);
   o.checkpoint_every_s = cl.checkpoint_every;
   o.checkpoint_path = dir + "/checkpoint.bin";
-  o.fingerprint = fingerprint(scene);
+  o.fingerprint = scene_to_toml(scene);
   o.interrupt = &g_interrupt;
   o.progress_interval_s = isatty(2) ? 0.5 : 1.0;
   const auto per_replica =
@@ -171,7 +167,7 @@ EnsembleOutcome run_into(const Scene& scene, const std::string& dir, int first, 
   return out;
 }
 
-void print_summary(const json& s, const std::string& dir) {
+void print_summary_line(const json& s, const std::string& dir) {
   const auto& obs = s["observables"];
   std::ostringstream o;
   for (const char* k : {"T_tr", "T_rot", "R", "collision_rate", "alpha_omega", "alpha_v"})
@@ -182,7 +178,6 @@ void print_summary(const json& s, const std::string& dir) {
             << "results in " << dir << "/ (summary.json, report.md, report.html)\n";
 }
 
-}  // namespace
 
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);
@@ -208,7 +203,7 @@ int run_command(const CommandLine& cl) {
       throw InputError("--resume " + cl.resume + ": no checkpoint.bin there");
   }
   prepare_output_dir(dir);
-  const auto out = run_into(scene, dir, first, last, cl, resume_from);
+  const auto out = run_scene_into(scene, dir, first, last, cl, resume_from);
   if (out.interrupted) {
     std::fprintf(stderr,
                  "roughgas: interrupted; checkpoint written to %s/checkpoint.bin; continue with: "
@@ -216,7 +211,7 @@ int run_command(const CommandLine& cl) {
                  dir.c_str(), cl.scene.c_str(), dir.c_str());
     return kExitInterrupted;
   }
-  if (!cl.quiet) print_summary(out.summary, dir);
+  if (!cl.quiet) print_summary_line(out.summary, dir);
   return out.summary["replica_failures"].empty() ? kExitOk : kExitFailure;
 }
 
@@ -281,7 +276,7 @@ int merge_command(const CommandLine& cl) {
   save_results(dir + "/replicas.bin", scene_toml, 0, scene.run.replicas, all);
   reports::write_run_outputs(dir, scene, summary, all);
   reports::write_report(dir);
-  if (!cl.quiet) print_summary(summary, dir);
+  if (!cl.quiet) print_summary_line(summary, dir);
   return kExitOk;
 }
 
@@ -348,7 +343,7 @@ int sweep_command(const CommandLine& cl) {
       for (const auto& s : points[k]) label += (label.empty() ? "" : " ") + s;
       std::fprintf(stderr, "point %zu/%zu: %s\n", k + 1, points.size(), label.c_str());
     }
-    auto out = run_into(scenes[k], pdir, 0, scenes[k].run.replicas, cl, "");
+    auto out = run_scene_into(scenes[k], pdir, 0, scenes[k].run.replicas, cl, "");
     if (out.interrupted) {
       std::fprintf(stderr, "roughgas: interrupted during point %zu; finished points are in %s\n", k,
                    dir.c_str());

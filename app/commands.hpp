@@ -1,7 +1,13 @@
 #pragma once
 // The subcommands of `roughgas`. Each returns the process exit code; bad input throws
 // InputError (exit 2, nothing written), failures inside a run return 3.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "app/cli.hpp"
+#include "ensemble/replica.hpp"
+#include "ensemble/scene.hpp"
 
 namespace roughgas::app {
 
@@ -15,6 +21,26 @@ int sweep_command(const CommandLine& cl);
 int theory_command(const CommandLine& cl);
 int merge_command(const CommandLine& cl);
 int report_command(const CommandLine& cl);
+
+// Building blocks shared by the subcommands (run, sweep, cost, paper).
+// The scene named on the command line with its --set/--replicas/--seed overrides and `extra`
+// overrides applied after them; initial temperatures resolved. Throws InputError.
+Scene load_scene(const CommandLine& cl, std::vector<std::string> extra = {});
+int thread_count(const CommandLine& cl);
+// Creates DIR and proves it is writable (InputError otherwise).
+void prepare_output_dir(const std::string& dir);
+
+struct EnsembleOutcome {
+  nlohmann::json summary;
+  std::vector<ReplicaResult> results;
+  bool interrupted = false;
+};
+// Runs replicas [first, last) of scene into dir (progress on stderr unless cl.quiet) and writes
+// every result file there (summary.json, CSVs, replicas.bin, report). resume_from: a checkpoint.
+EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int first, int last,
+                               const CommandLine& cl, const std::string& resume_from = {});
+// Prints the headline numbers and where the results are.
+void print_summary_line(const nlohmann::json& summary, const std::string& dir);
 
 // Set by SIGINT/SIGTERM; a running ensemble checkpoints and stops.
 void install_signal_handlers();

@@ -6,6 +6,8 @@
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/cost.hpp"
+#include "app/paper.hpp"
 #include "app/input_error.hpp"
 
 int main(int argc, char** argv) {
@@ -24,6 +26,8 @@ int main(int argc, char** argv) {
     if (cl.command == "theory") return theory_command(cl);
     if (cl.command == "merge") return merge_command(cl);
     if (cl.command == "report") return report_command(cl);
+    if (cl.command == "cost") return cost_command(cl);
+    if (cl.command == "paper") return paper_command(cl);
     throw InputError("command '" + cl.command + "' is not available in this build");
   } catch (const InputError& e) {
     std::fprintf(stderr, "roughgas: %s\n", e.what());

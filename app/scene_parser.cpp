@@ -653,11 +653,12 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
 
 // ---------------------------------------------------------------------------------------
 // Lexical pre-check. toml++ 3.3 reaches __builtin_unreachable() (undefined behaviour) when it
-// asks whether some non-ASCII characters are whitespace (marzer/tomlplusplus #190, #295),
-// which happens for a non-ASCII character outside strings and comments, or after a
-// line-ending backslash in a """ string. TOML allows non-ASCII only inside strings and
-// comments, so refusing it elsewhere loses no valid file; the backslash case is refused with
-// a hint. Found by app/fuzz_scene.cpp.
+// asks whether some non-ASCII characters are whitespace (marzer/tomlplusplus #190, #295).
+// It asks outside strings, inside quoted keys, after backslashes in """ strings and more,
+// all found by app/fuzz_scene.cpp. No scene value needs non-ASCII text, so a scene is ASCII
+// outside comments (which toml++ reads safely) and is checked for that before toml++ sees
+// it. The scanner only has to find comments: it follows strings so '#' in "..." is no
+// comment.
 
 [[noreturn]] void fail_lexical(const std::string& source, std::size_t line, std::size_t col,
                                const std::string& what) {
@@ -669,11 +670,11 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
 std::size_t utf8_length(std::string_view s, std::size_t i, char32_t& cp) {
   const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
   const unsigned char c = b(0);
-  std::size_t n = c < 0x80           ? 1
-                  : (c >> 5) == 0x6  ? 2
-                  : (c >> 4) == 0xe  ? 3
-                  : (c >> 3) == 0x1e ? 4
-                                     : 0;
+  const std::size_t n = c < 0x80           ? 1
+                        : (c >> 5) == 0x6  ? 2
+                        : (c >> 4) == 0xe  ? 3
+                        : (c >> 3) == 0x1e ? 4
+                                           : 0;
   if (n == 0 || i + n > s.size()) return 0;
   cp = n == 1 ? c : n == 2 ? (c & 0x1f) : n == 3 ? (c & 0x0f) : (c & 0x07);
   for (std::size_t k = 1; k < n; ++k) {
@@ -697,12 +698,6 @@ void guard_toml(std::string_view s, const std::string& source) {
   enum class State { normal, comment, basic, literal, ml_basic, ml_literal };
   State state = State::normal;
   std::size_t line = 1, col = 1;
-  // Backslash plus the (possibly multi-byte) character it escapes.
-  auto escape_step = [&](std::size_t i) -> std::size_t {
-    char32_t next = 0;
-    if (i + 1 >= s.size() || s[i + 1] == '\n') return 1;
-    return 1 + std::max<std::size_t>(1, utf8_length(s, i + 1, next));
-  };
   auto run_of = [&](std::size_t i, char q) {
     std::size_t n = 0;
     while (i + n < s.size() && s[i + n] == q) ++n;
@@ -712,6 +707,11 @@ void guard_toml(std::string_view s, const std::string& source) {
     char32_t cp = 0;
     const std::size_t len = utf8_length(s, i, cp);
     if (len == 0) fail_lexical(source, line, col, "not valid UTF-8 (a scene file is UTF-8 text)");
+    if (len > 1 && state != State::comment) {
+      fail_lexical(source, line, col,
+                   "non-ASCII character " + codepoint_text(cp) +
+                       " outside a comment (scenes are ASCII apart from comments)");
+    }
     const char c = s[i];
     std::size_t step = len;
     if (c == '\n') {
@@ -723,14 +723,9 @@ void guard_toml(std::string_view s, const std::string& source) {
     }
     switch (state) {
       case State::normal:
-        if (len > 1) {
-          fail_lexical(
-              source, line, col,
-              "unexpected character " + codepoint_text(cp) + " outside a string or comment");
-        }
-        if (c == '#')
+        if (c == '#') {
           state = State::comment;
-        else if (c == '"' || c == '\'') {
+        } else if (c == '"' || c == '\'') {
           const bool ml = run_of(i, c) >= 3;
           state = c == '"' ? (ml ? State::ml_basic : State::basic)
                            : (ml ? State::ml_literal : State::literal);
@@ -740,38 +735,19 @@ void guard_toml(std::string_view s, const std::string& source) {
       case State::comment:
         break;
       case State::basic:
-        if (c == '\\')
-          step = escape_step(i);
-        else if (c == '"')
-          state = State::normal;
-        break;
-      case State::literal:
-        if (c == '\'') state = State::normal;
-        break;
       case State::ml_basic:
-        if (c == '\\') {
-          // Line-ending backslash: whitespace up to the next visible character is trimmed.
-          std::size_t j = i + 1;
-          while (j < s.size() && (s[j] == ' ' || s[j] == '\t' || s[j] == '\r')) ++j;
-          if (j < s.size() && s[j] == '\n') {
-            while (j < s.size() && (s[j] == ' ' || s[j] == '\t' || s[j] == '\r' || s[j] == '\n')) {
-              if (s[j] == '\n') ++line, col = 0;
-              ++j, ++col;
-            }
-            if (j < s.size() && static_cast<unsigned char>(s[j]) >= 0x80) {
-              fail_lexical(source, line, col,
-                           "a line-ending backslash in a \"\"\" string directly before a "
-                           "non-ASCII character is not supported; move the character to the "
-                           "previous line");
-            }
-            i = j;
-            continue;
-          }
-          step = escape_step(i);
+        if (c == '\\' && i + 1 < s.size() && s[i + 1] != '\n' &&
+            static_cast<unsigned char>(s[i + 1]) < 0x80) {
+          step = 2;  // an escaped quote does not end the string (non-ASCII is refused above)
+        } else if (c == '"' && state == State::basic) {
+          state = State::normal;
         } else if (c == '"' && run_of(i, '"') >= 3) {
           step = std::min<std::size_t>(run_of(i, '"'), 5);  // """" ends with a quote inside
           state = State::normal;
         }
+        break;
+      case State::literal:
+        if (c == '\'') state = State::normal;
         break;
       case State::ml_literal:
         if (c == '\'' && run_of(i, '\'') >= 3) {
@@ -781,8 +757,25 @@ void guard_toml(std::string_view s, const std::string& source) {
         break;
     }
     i += step;
-    col += step;  // bytes, not characters: good enough for a column hint
+    col += step;
   }
+}
+
+// Invalid UTF-8 (a file name is just bytes) replaced by U+FFFD, so JSON writers do not throw.
+std::string utf8_or_replacement(std::string_view s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    char32_t cp = 0;
+    const std::size_t n = utf8_length(s, i, cp);
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    } else {
+      out += s.substr(i, n);
+      i += n;
+    }
+  }
+  return out;
 }
 
 toml::table parse_toml(std::string_view text, const std::string& source) {
@@ -961,8 +954,8 @@ Scene parse_scene_file(const std::string& path, const std::vector<std::string>& 
 
 nlohmann::json scene_to_json(const Scene& scene) {
   nlohmann::json j = nlohmann::json::object();
-  if (!scene.name.empty()) j["name"] = scene.name;
-  if (!scene.source_path.empty()) j["source"] = scene.source_path;
+  if (!scene.name.empty()) j["name"] = utf8_or_replacement(scene.name);
+  if (!scene.source_path.empty()) j["source"] = utf8_or_replacement(scene.source_path);
   for (const auto& k : kKeys) {
     if (!table_present(scene, k.type == table ? k.key : parent_of(k.key))) continue;
     if (k.type == table) continue;
@@ -982,7 +975,13 @@ nlohmann::json scene_to_json(const Scene& scene) {
 
 std::string scene_to_toml(const Scene& scene) {
   std::string out = "# roughgas scene";
-  if (!scene.name.empty()) out += " \"" + InputError::one_line(scene.name) + "\"";
+  if (!scene.name.empty()) {
+    // Printable ASCII only, so the file passes guard_toml whatever the name is.
+    std::string name = scene.name.substr(0, 80);
+    for (char& c : name)
+      if (c < 0x20 || c > 0x7e) c = '?';
+    out += " \"" + name + "\"";
+  }
   out += ", resolved: every key with its value in force\n";
   for (const auto& k : kKeys) {
     if (k.type == table) {

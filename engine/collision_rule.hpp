@@ -11,7 +11,7 @@ struct CollisionCoeffs {
   double diss_n = 0.0;    // (1 - r^2) / 4: energy lost per u_n^2
   double eta = 0.0;       // q (1 + r_t) / (2 (1 + q))
   double eta_over_q = 0.0;
-  double diss_t = 0.0;    // q / (1 + q) (1 - r_t^2) / 4: energy lost per g_t^2
+  double diss_t = 0.0;  // q / (1 + q) (1 - r_t^2) / 4: energy lost per g_t^2
 
   static CollisionCoeffs make(double r, double r_t, double q) {
     CollisionCoeffs c;

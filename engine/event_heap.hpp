@@ -78,22 +78,35 @@ class EventHeap {
     }
     place(k, n);
   }
+  // Index of the smallest of the D children starting at `first` (all present). Written as
+  // selects, not branches: which child wins is unpredictable.
+  int min_child(int first) const {
+    const HeapNode* c = &nodes_[static_cast<std::size_t>(first)];
+    if constexpr (D == 4) {
+      const int a = c[1].t < c[0].t ? 1 : 0;
+      const int b = c[3].t < c[2].t ? 3 : 2;
+      return first + (c[b].t < c[a].t ? b : a);
+    } else {
+      int best = 0;
+      for (int m = 1; m < D; ++m) best = c[m].t < c[best].t ? m : best;
+      return first + best;
+    }
+  }
   void down(int k, HeapNode n) {
     const int size = static_cast<int>(nodes_.size());
     for (;;) {
       const int first = D * k + 1;
-      if (first >= size) break;
-      int best = first;
-      double bt = nodes_[static_cast<std::size_t>(first)].t;
-      const int last = first + D < size ? first + D : size;
-      for (int c = first + 1; c < last; ++c) {
-        const double ct = nodes_[static_cast<std::size_t>(c)].t;
-        if (ct < bt) {
-          bt = ct;
-          best = c;
-        }
+      int best;
+      if (first + D <= size) {
+        best = min_child(first);
+      } else {
+        if (first >= size) break;
+        best = first;
+        for (int c = first + 1; c < size; ++c)
+          if (nodes_[static_cast<std::size_t>(c)].t < nodes_[static_cast<std::size_t>(best)].t)
+            best = c;
       }
-      if (!(bt < n.t)) break;
+      if (!(nodes_[static_cast<std::size_t>(best)].t < n.t)) break;
       place(k, nodes_[static_cast<std::size_t>(best)]);
       k = best;
     }

@@ -3,8 +3,9 @@
 // instantiated once per combination of effects.
 #include "engine/simulation.hpp"
 
-#include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
+#include <emmintrin.h>
+#include <Random123/boxmuller.hpp>
 #include <Random123/uniform.hpp>
 
 #include <algorithm>
@@ -21,12 +22,16 @@
 #ifndef ROUGHGAS_HEAP_ARITY
 #define ROUGHGAS_HEAP_ARITY 4
 #endif
+// Renumber particles by cell at each re-basing from this N on (measured: see the bench).
+#ifndef ROUGHGAS_RENUMBER_MIN_N
+#define ROUGHGAS_RENUMBER_MIN_N 20000
+#endif
 
 namespace roughgas::engine {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNever = -1e300;  // "last collision" of a particle that never collided
+constexpr double kNever = -1e300;             // "last collision" of a particle that never collided
 constexpr std::uint64_t kGuardWindow = 1000;  // collisions per collapse-guard window
 constexpr double kGuardFraction = 1e-9;       // of the mean free time
 
@@ -81,7 +86,9 @@ inline void kahan_add(double& sum, double& comp, double v) {
   sum = t;
 }
 
-double henderson_g(double nu) { return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu)); }
+double henderson_g(double nu) {
+  return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+}
 
 void validate(const Model& m) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("engine: " + what); };
@@ -125,8 +132,12 @@ struct Simulation::Impl {
   std::vector<double> tlast;  // only when tc_on
   std::vector<std::uint32_t> count;
   std::vector<std::uint32_t> cell;  // cx | cy << 16
-  std::vector<std::int32_t> next;   // cell lists
-  std::vector<std::int32_t> head;
+  // Cells of fixed capacity K (4 suffices when w < 2 sqrt 2): slots[c K + m], m < occ[c].
+  int K = 4;
+  std::vector<std::int32_t> slots;
+  std::vector<std::uint8_t> occ;
+  std::vector<std::int32_t> cand;      // scratch for predict(): candidate ids (9 K + 4)
+  std::vector<double> cand_x, cand_y;  // and i's position minus the image shift
 
   // One event per particle.
   std::vector<std::int32_t> ev_partner;
@@ -158,10 +169,13 @@ struct Simulation::Impl {
     N = model.N;
     L = model.box_length();
     nc = static_cast<int>(std::floor(L / (2.0 * (1.0 + 1e-9))));
-    // At low density cap the number of cells to ~4 per particle (memory).
-    nc = std::min(nc, static_cast<int>(std::floor(std::sqrt(4.0 * N))) + 1);
     nc = std::clamp(nc, 1, 65535);
     w = L / nc;
+    // nc >= 3 gives 2 <= w < 2.67: at most 4 centres per cell. Tiny boxes: everything.
+    K = nc >= 3 ? 4 : N;
+    cand.assign(static_cast<std::size_t>(9 * K + 6), 0);
+    cand_x.assign(cand.size(), 0.0);
+    cand_y.assign(cand.size(), 0.0);
     inv_w = 1.0 / w;
     rough = model.r_t > -1.0;
     rot = model.has_rotation();
@@ -171,7 +185,7 @@ struct Simulation::Impl {
     coeff = CollisionCoeffs::make(model.r, model.r_t, model.q);
     coeff_tc = coeff.elastic_normal();
     rebase_every = 32ull * static_cast<std::uint64_t>(N) + 4096;
-    renumber = N >= 20000;
+    renumber = N >= ROUGHGAS_RENUMBER_MIN_N;
     choose_loop();
   }
 
@@ -186,17 +200,49 @@ struct Simulation::Impl {
     return static_cast<std::size_t>(c >> 16) * static_cast<std::size_t>(nc) + (c & 0xffffu);
   }
 
+  std::size_t ncells() const { return static_cast<std::size_t>(nc) * static_cast<std::size_t>(nc); }
+  void clear_cells() {
+    slots.assign(ncells() * static_cast<std::size_t>(K), -1);
+    occ.assign(ncells(), 0);
+  }
+  void insert_cell(std::size_t c, int i) {
+    slots[c * static_cast<std::size_t>(K) + occ[c]] = i;
+    ++occ[c];
+  }
+  void remove_cell(std::size_t c, int i) {
+    std::int32_t* sl = &slots[c * static_cast<std::size_t>(K)];
+    const int last = occ[c] - 1;
+    int m = 0;
+    while (sl[m] != i) ++m;
+    sl[m] = sl[last];
+    sl[last] = -1;
+    occ[c] = static_cast<std::uint8_t>(last);
+  }
   void rebuild_cells() {
-    head.assign(static_cast<std::size_t>(nc) * static_cast<std::size_t>(nc), -1);
-    next.assign(static_cast<std::size_t>(N), -1);
-    for (int i = N - 1; i >= 0; --i) {
-      const std::size_t c = lin(cell[static_cast<std::size_t>(i)]);
-      next[static_cast<std::size_t>(i)] = head[c];
-      head[c] = i;
+    clear_cells();
+    for (int i = 0; i < N; ++i) insert_cell(lin(cell[static_cast<std::size_t>(i)]), i);
+  }
+  // Calls f(j, shift_x, shift_y) for every particle j of the 3x3 cells around cell c.
+  template <class F>
+  void for_neighbours(std::uint32_t c, F&& f) const {
+    const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+    for (int ey = -1; ey <= 1; ++ey) {
+      int b = cy + ey;
+      double sy = 0;
+      if (b < 0) b += nc, sy = -L;
+      if (b >= nc) b -= nc, sy = L;
+      for (int ex = -1; ex <= 1; ++ex) {
+        int a = cx + ex;
+        double sx = 0;
+        if (a < 0) a += nc, sx = -L;
+        if (a >= nc) a -= nc, sx = L;
+        const std::size_t cc = static_cast<std::size_t>(b) * nc + a;
+        for (int m = 0; m < occ[cc]; ++m) f(slots[cc * static_cast<std::size_t>(K) + m], sx, sy);
+      }
     }
   }
 
-  bool overlaps_any(double px, double py, int upto) const;
+  bool overlaps_any(double px, double py) const;
   void place_random_or_lattice(bool& ok);
   bool place_lattice();
   bool place_random(std::uint64_t budget);
@@ -266,46 +312,83 @@ struct Simulation::Impl {
       rows[d] = b;
       sy[d] = s * L;
     }
-    const double tnow = now;
+    // Gather the candidates of the 3x3 cells without data-dependent branches (a K = 4 cell
+    // is copied whole, only occ[c] of it counts), then evaluate them all branch-free:
+    // mispredicted branches, not arithmetic, dominated this function.
+    std::int32_t* __restrict cj = cand.data();
+    double* __restrict cxo = cand_x.data();
+    double* __restrict cyo = cand_y.data();
+    int n = 0;
+    if (K == 4) {
+      for (int dy = 0; dy < 3; ++dy) {
+        const std::size_t rowbase = static_cast<std::size_t>(rows[dy]) * nc;
+        const double yo = yi - sy[dy];
+        for (int dx = 0; dx < 3; ++dx) {
+          const double xo = xi - sx[dx];
+          const std::size_t c = rowbase + cols[dx];
+          const std::int32_t* sl = &slots[c * 4];
+          cj[n] = sl[0];
+          cj[n + 1] = sl[1];
+          cj[n + 2] = sl[2];
+          cj[n + 3] = sl[3];
+          cxo[n] = cxo[n + 1] = cxo[n + 2] = cxo[n + 3] = xo;
+          cyo[n] = cyo[n + 1] = cyo[n + 2] = cyo[n + 3] = yo;
+          n += occ[c];
+        }
+      }
+    } else {
+      for (int dy = 0; dy < 3; ++dy) {
+        const std::size_t rowbase = static_cast<std::size_t>(rows[dy]) * nc;
+        for (int dx = 0; dx < 3; ++dx) {
+          const std::size_t c = rowbase + cols[dx];
+          for (int m = 0; m < occ[c]; ++m, ++n) {
+            cj[n] = slots[c * static_cast<std::size_t>(K) + m];
+            cxo[n] = xi - sx[dx];
+            cyo[n] = yi - sy[dy];
+          }
+        }
+      }
+    }
+    // Pad to an even count with i itself (b = 0: never a collision).
+    cj[n] = i;
+    cxo[n] = xi;
+    cyo[n] = yi;
     const double* __restrict px = x.data();
     const double* __restrict py = y.data();
     const double* __restrict pvx = vx.data();
     const double* __restrict pvy = vy.data();
     const double* __restrict pt = t.data();
-    const std::int32_t* __restrict pn = next.data();
-    for (int dy = 0; dy < 3; ++dy) {
-      const std::size_t rowbase = static_cast<std::size_t>(rows[dy]) * nc;
-      const double yo = yi - sy[dy];
-      for (int dx = 0; dx < 3; ++dx) {
-        const double xo = xi - sx[dx];
-        for (std::int32_t j = head[rowbase + cols[dx]]; j >= 0; j = pn[j]) {
-          if (j == i) continue;
-          const double dtj = tnow - pt[j];
-          const double vxj = pvx[j], vyj = pvy[j];
-          const double rx = xo - (px[j] + vxj * dtj);
-          const double ry = yo - (py[j] + vyj * dtj);
-          const double gx = vxi - vxj, gy = vyi - vyj;
-          const double b = rx * gx + ry * gy;
-          if (b >= 0.0) continue;  // receding pairs never collide
-          const double cc = rx * rx + ry * ry - 4.0;
-          double dt;
-          if (cc <= 0.0) {
-            dt = 0.0;  // touching or overlapping by round-off, and approaching
-          } else {
-            // Lower bound c/(-2b) rejects most candidates without a square root.
-            if (cc >= -2.0 * b * best) continue;
-            const double g2 = gx * gx + gy * gy;
-            const double disc = b * b - g2 * cc;
-            if (disc <= 0.0) continue;
-            dt = cc / (-b + std::sqrt(disc));
-          }
-          if (dt < best) {
-            best = dt;
-            what = j;
-          }
-        }
-      }
+    const __m128d vnow = _mm_set1_pd(now), vxi2 = _mm_set1_pd(vxi), vyi2 = _mm_set1_pd(vyi);
+    const __m128d four = _mm_set1_pd(4.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(kInf);
+    __m128d vbest = _mm_set_sd(best);
+    for (int m = 0; m < n; m += 2) {
+      const std::int32_t j0 = cj[m], j1 = cj[m + 1];
+      const __m128d dtj = _mm_sub_pd(vnow, _mm_set_pd(pt[j1], pt[j0]));
+      const __m128d vxj = _mm_set_pd(pvx[j1], pvx[j0]), vyj = _mm_set_pd(pvy[j1], pvy[j0]);
+      const __m128d xj = _mm_add_pd(_mm_set_pd(px[j1], px[j0]), _mm_mul_pd(vxj, dtj));
+      const __m128d yj = _mm_add_pd(_mm_set_pd(py[j1], py[j0]), _mm_mul_pd(vyj, dtj));
+      const __m128d rx = _mm_sub_pd(_mm_loadu_pd(cxo + m), xj);
+      const __m128d ry = _mm_sub_pd(_mm_loadu_pd(cyo + m), yj);
+      const __m128d gx = _mm_sub_pd(vxi2, vxj), gy = _mm_sub_pd(vyi2, vyj);
+      const __m128d b = _mm_add_pd(_mm_mul_pd(rx, gx), _mm_mul_pd(ry, gy));
+      const __m128d cc = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(rx, rx), _mm_mul_pd(ry, ry)), four);
+      const __m128d g2 = _mm_add_pd(_mm_mul_pd(gx, gx), _mm_mul_pd(gy, gy));
+      const __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(g2, cc));
+      // Stable root; touching/overlapping (cc <= 0) and approaching collides now.
+      const __m128d root = _mm_div_pd(cc, _mm_sub_pd(_mm_sqrt_pd(_mm_max_pd(disc, zero)), b));
+      const __m128d touch = _mm_cmple_pd(cc, zero);
+      const __m128d ok =
+          _mm_and_pd(_mm_cmplt_pd(b, zero), _mm_or_pd(_mm_cmpgt_pd(disc, zero), touch));
+      __m128d dt = _mm_andnot_pd(touch, root);  // 0 where touching
+      dt = _mm_or_pd(_mm_and_pd(ok, dt), _mm_andnot_pd(ok, inf));
+      const double d0 = _mm_cvtsd_f64(dt), d1 = _mm_cvtsd_f64(_mm_unpackhi_pd(dt, dt));
+      what = d0 < _mm_cvtsd_f64(vbest) ? j0 : what;
+      vbest = _mm_min_sd(_mm_set_sd(d0), vbest);
+      what = d1 < _mm_cvtsd_f64(vbest) ? j1 : what;
+      vbest = _mm_min_sd(_mm_set_sd(d1), vbest);
     }
+    best = _mm_cvtsd_f64(vbest);
+    const double tnow = now;
     ev_partner[k] = what;
     ev_stamp[k] = what >= 0 ? count[static_cast<std::size_t>(what)] : 0u;
     heap.update(i, tnow + best);
@@ -330,15 +413,11 @@ struct Simulation::Impl {
         if (--cy < 0) cy = nc - 1, y[k] += L;
         break;
     }
-    // Unlink from the old cell (lists are short), push onto the new one.
-    std::int32_t* p = &head[lin(c)];
-    while (*p != i) p = &next[static_cast<std::size_t>(*p)];
-    *p = next[k];
-    const std::uint32_t nc_ = static_cast<std::uint32_t>(cx) | (static_cast<std::uint32_t>(cy) << 16);
+    remove_cell(lin(c), i);
+    const std::uint32_t nc_ =
+        static_cast<std::uint32_t>(cx) | (static_cast<std::uint32_t>(cy) << 16);
     cell[k] = nc_;
-    const std::size_t h = lin(nc_);
-    next[k] = head[h];
-    head[h] = i;
+    insert_cell(lin(nc_), i);
     ++counters.cell_crossings;
     predict(i);
   }
@@ -388,29 +467,14 @@ struct Simulation::Impl {
   double gap_of(int i) const {
     const auto k = static_cast<std::size_t>(i);
     const double xi = x[k] + vx[k] * (now - t[k]), yi = y[k] + vy[k] * (now - t[k]);
-    const std::uint32_t c = cell[k];
-    const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
     double g = kInf;
-    for (int ey = -1; ey <= 1; ++ey) {
-      int b = cy + ey;
-      double sy = 0;
-      if (b < 0) b += nc, sy = -L;
-      if (b >= nc) b -= nc, sy = L;
-      for (int ex = -1; ex <= 1; ++ex) {
-        int a = cx + ex;
-        double sx = 0;
-        if (a < 0) a += nc, sx = -L;
-        if (a >= nc) a -= nc, sx = L;
-        for (std::int32_t j = head[static_cast<std::size_t>(b) * nc + a]; j >= 0;
-             j = next[static_cast<std::size_t>(j)]) {
-          if (j == i) continue;
-          const auto m = static_cast<std::size_t>(j);
-          const double xj = x[m] + vx[m] * (now - t[m]) + sx;
-          const double yj = y[m] + vy[m] * (now - t[m]) + sy;
-          g = std::min(g, std::hypot(xi - xj, yi - yj) - 2.0);
-        }
-      }
-    }
+    for_neighbours(cell[k], [&](std::int32_t j, double sx, double sy) {
+      if (j == i) return;
+      const auto m = static_cast<std::size_t>(j);
+      const double xj = x[m] + vx[m] * (now - t[m]) + sx;
+      const double yj = y[m] + vy[m] * (now - t[m]) + sy;
+      g = std::min(g, std::hypot(xi - xj, yi - yj) - 2.0);
+    });
     return g;
   }
 
@@ -423,8 +487,12 @@ struct Simulation::Impl {
   }
 
   // ---------------------------------------------------------------- global events
+  // Absolute time to the current relative frame.
+  double rel(double t_abs) const {
+    return (t_abs - off_hi) - off_lo;
+  }
   double kick_time(std::uint64_t k, double f) const {
-    return (static_cast<double>(k) / f - off_hi) - off_lo;
+    return rel(static_cast<double>(k) / f);
   }
   void schedule_kicks() {
     next_rot = rot_drive ? kick_time(rot_kicks + 1, model.rotational->f_dr) : kInf;
@@ -482,8 +550,9 @@ struct Simulation::Impl {
 
   double T_tr() const {
     double s = 0;
-    for (int i = 0; i < N; ++i) s += vx[static_cast<std::size_t>(i)] * vx[static_cast<std::size_t>(i)] +
-                                     vy[static_cast<std::size_t>(i)] * vy[static_cast<std::size_t>(i)];
+    for (int i = 0; i < N; ++i)
+      s += vx[static_cast<std::size_t>(i)] * vx[static_cast<std::size_t>(i)] +
+           vy[static_cast<std::size_t>(i)] * vy[static_cast<std::size_t>(i)];
     return s / (2.0 * N);
   }
 
@@ -522,15 +591,17 @@ struct Simulation::Impl {
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(x) + b(y) + b(vx) + b(vy) + b(t) + b(omega) + b(tlast) + b(count) + b(cell) + b(next) +
-           b(head) + b(ev_partner) + b(ev_stamp) + b(heap.nodes()) + b(heap.pos()) + sizeof(*this);
+    return b(x) + b(y) + b(vx) + b(vy) + b(t) + b(omega) + b(tlast) + b(count) + b(cell) +
+           b(slots) + b(occ) + b(cand) + b(cand_x) + b(cand_y) + b(ev_partner) + b(ev_stamp) +
+           b(heap.nodes()) + b(heap.pos()) + sizeof(*this);
   }
 };
 
 // ------------------------------------------------------------------ the event loop
 template <bool Rough, bool TC, bool RotDrive, bool TrDrive>
-AdvanceStatus run_loop(Simulation::Impl& s, double t_end, std::uint64_t limit) {
+AdvanceStatus run_loop(Simulation::Impl& s, double t_end_abs, std::uint64_t limit) {
   constexpr bool kDriven = RotDrive || TrDrive;
+  double t_end = s.rel(t_end_abs);
   for (;;) {
     const HeapNode top = s.heap.top();
     if constexpr (kDriven) {
@@ -561,7 +632,10 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end, std::uint64_t limit) {
           s.guard_t0 = s.now;
           if (stuck) return AdvanceStatus::collapse;
         }
-        if (++s.events_since_rebase >= s.rebase_every) s.rebase();
+        if (++s.events_since_rebase >= s.rebase_every) {
+          s.rebase();
+          t_end = s.rel(t_end_abs);
+        }
         if (s.counters.collisions >= limit) return AdvanceStatus::collision_limit;
         continue;
       }
@@ -570,7 +644,10 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end, std::uint64_t limit) {
     } else {
       break;  // nothing will ever happen (heap top is "never")
     }
-    if (++s.events_since_rebase >= s.rebase_every) s.rebase();
+    if (++s.events_since_rebase >= s.rebase_every) {
+      s.rebase();
+      t_end = s.rel(t_end_abs);
+    }
   }
   return AdvanceStatus::reached_time;
 }
@@ -591,34 +668,18 @@ void Simulation::Impl::choose_loop() {
 }
 
 // ------------------------------------------------------------------ initial state
-bool Simulation::Impl::overlaps_any(double px, double py, int upto) const {
-  (void)upto;
-  const std::uint32_t c = cell_of(px, py);
-  const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
-  for (int ey = -1; ey <= 1; ++ey) {
-    int b = cy + ey;
-    double sy = 0;
-    if (b < 0) b += nc, sy = -L;
-    if (b >= nc) b -= nc, sy = L;
-    for (int ex = -1; ex <= 1; ++ex) {
-      int a = cx + ex;
-      double sx = 0;
-      if (a < 0) a += nc, sx = -L;
-      if (a >= nc) a -= nc, sx = L;
-      for (std::int32_t j = head[static_cast<std::size_t>(b) * nc + a]; j >= 0;
-           j = next[static_cast<std::size_t>(j)]) {
-        const double ddx = px - (x[static_cast<std::size_t>(j)] + sx);
-        const double ddy = py - (y[static_cast<std::size_t>(j)] + sy);
-        if (ddx * ddx + ddy * ddy < 4.0 * (1.0 + 1e-12)) return true;
-      }
-    }
-  }
-  return false;
+bool Simulation::Impl::overlaps_any(double px, double py) const {
+  bool hit = false;
+  for_neighbours(cell_of(px, py), [&](std::int32_t j, double sx, double sy) {
+    const double ddx = px - (x[static_cast<std::size_t>(j)] + sx);
+    const double ddy = py - (y[static_cast<std::size_t>(j)] + sy);
+    hit |= ddx * ddx + ddy * ddy < 4.0 * (1.0 + 1e-12);
+  });
+  return hit;
 }
 
 bool Simulation::Impl::place_random(std::uint64_t budget) {
-  head.assign(static_cast<std::size_t>(nc) * static_cast<std::size_t>(nc), -1);
-  next.assign(static_cast<std::size_t>(N), -1);
+  clear_cells();
   Uniforms u{{{seed, stream}}, kPosition, 0};
   std::uint64_t tries = 0;
   for (int i = 0; i < N; ++i) {
@@ -626,14 +687,12 @@ bool Simulation::Impl::place_random(std::uint64_t budget) {
       if (++tries > budget) return false;
       const double px = std::min(u.next() * L, std::nextafter(L, 0.0));
       const double py = std::min(u.next() * L, std::nextafter(L, 0.0));
-      if (overlaps_any(px, py, i)) continue;
+      if (overlaps_any(px, py)) continue;
       const auto k = static_cast<std::size_t>(i);
       x[k] = px;
       y[k] = py;
       cell[k] = cell_of(px, py);
-      const std::size_t h = lin(cell[k]);
-      next[k] = head[h];
-      head[h] = i;
+      insert_cell(lin(cell[k]), i);
       break;
     }
   }
@@ -647,13 +706,14 @@ bool Simulation::Impl::place_lattice() {
   for (int ny = 1; ny <= 2 * N + 2; ++ny) {
     const int nx = (N + ny - 1) / ny;
     const double dx = L / nx, dy = L / ny;
+    // Nearest sites: same row (dx), adjacent rows (diagonal when shifted), rows two apart
+    // (2 dy), periodic images (L).
     double d = std::min(dx, L);
-    if (ny > 1) {
-      const double diag = std::hypot(0.5 * dx, dy);
-      d = std::min(d, ny % 2 == 0 ? diag : std::min(diag, dy));
-      if (ny == 2) d = std::min(d, L);
-    } else {
-      d = std::min(d, L);
+    if (ny % 2 == 0) {
+      d = std::min(d, std::hypot(0.5 * dx, dy));
+      if (ny >= 4) d = std::min(d, 2.0 * dy);
+    } else if (ny >= 3) {
+      d = std::min(d, dy);  // odd: rows are not shifted
     }
     if (d > best_d) best_d = d, best_nx = nx, best_ny = ny;
   }
@@ -722,7 +782,7 @@ void Simulation::Impl::init_velocities() {
 // particles synchronised; events, heap and counters follow their particles.
 void Simulation::Impl::renumber_by_cell() {
   const std::size_t nn = static_cast<std::size_t>(N);
-  const std::size_t ncell = head.size();
+  const std::size_t ncell = ncells();
   std::vector<std::int32_t> start(ncell + 1, 0);
   for (std::size_t k = 0; k < nn; ++k) ++start[lin(cell[k]) + 1];
   for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
@@ -863,10 +923,9 @@ AdvanceStatus Simulation::advance(double t_end, std::uint64_t collision_limit) {
   Impl& s = *impl_;
   if (s.counters.collisions >= collision_limit) return AdvanceStatus::collision_limit;
   if (!(t_end > s.time_abs)) return AdvanceStatus::reached_time;
-  const double t_rel = (t_end - s.off_hi) - s.off_lo;
-  const AdvanceStatus st = s.run(s, t_rel, collision_limit);
+  const AdvanceStatus st = s.run(s, t_end, collision_limit);
   if (st == AdvanceStatus::reached_time) {
-    s.now = std::max(s.now, t_rel);
+    s.now = std::max(s.now, s.rel(t_end));
     s.time_abs = t_end;
   } else {
     s.time_abs = s.off_hi + (s.off_lo + s.now);
@@ -874,13 +933,27 @@ AdvanceStatus Simulation::advance(double t_end, std::uint64_t collision_limit) {
   return st;
 }
 
-double Simulation::time() const { return impl_->time_abs; }
-const Counters& Simulation::counters() const { return impl_->counters; }
-const Model& Simulation::model() const { return impl_->model; }
-std::span<const double> Simulation::vx() const { return impl_->vx; }
-std::span<const double> Simulation::vy() const { return impl_->vy; }
-std::span<const double> Simulation::omega() const { return impl_->omega; }
-double Simulation::T_tr() const { return impl_->T_tr(); }
+double Simulation::time() const {
+  return impl_->time_abs;
+}
+const Counters& Simulation::counters() const {
+  return impl_->counters;
+}
+const Model& Simulation::model() const {
+  return impl_->model;
+}
+std::span<const double> Simulation::vx() const {
+  return impl_->vx;
+}
+std::span<const double> Simulation::vy() const {
+  return impl_->vy;
+}
+std::span<const double> Simulation::omega() const {
+  return impl_->omega;
+}
+double Simulation::T_tr() const {
+  return impl_->T_tr();
+}
 
 double Simulation::T_rot() const {
   double s = 0;
@@ -888,7 +961,9 @@ double Simulation::T_rot() const {
   return impl_->model.q * s / impl_->N;
 }
 
-double Simulation::kinetic_energy() const { return impl_->N * (T_tr() + 0.5 * T_rot()); }
+double Simulation::kinetic_energy() const {
+  return impl_->N * (T_tr() + 0.5 * T_rot());
+}
 
 void Simulation::snapshot(Snapshot& out) const {
   const Impl& s = *impl_;
@@ -955,8 +1030,8 @@ void Simulation::save(std::vector<std::byte>& out) const {
   w.vec(s.tlast);
   w.vec(s.count);
   w.vec(s.cell);
-  w.vec(s.next);
-  w.vec(s.head);
+  w.vec(s.slots);
+  w.vec(s.occ);
   w.vec(s.ev_partner);
   w.vec(s.ev_stamp);
   w.vec(s.heap.nodes());
@@ -1025,8 +1100,8 @@ Simulation Simulation::load(std::span<const std::byte> in) {
   r.vec(s.tlast, s.tc_on ? n : 0);
   r.vec(s.count, n);
   r.vec(s.cell, n);
-  r.vec(s.next, n);
-  r.vec(s.head, static_cast<std::size_t>(s.nc) * static_cast<std::size_t>(s.nc));
+  r.vec(s.slots, s.ncells() * static_cast<std::size_t>(s.K));
+  r.vec(s.occ, s.ncells());
   r.vec(s.ev_partner, n);
   r.vec(s.ev_stamp, n);
   r.vec(s.heap.nodes(), n);
@@ -1041,20 +1116,32 @@ Simulation Simulation::load(std::span<const std::byte> in) {
   if (r.at != body.size()) throw std::runtime_error("checkpoint: trailing bytes");
 
   // Structural validation so a corrupt-but-checksummed file cannot cause out-of-range access.
-  auto fail = [](const char* what) { throw std::runtime_error(std::string("checkpoint: ") + what); };
+  auto fail = [](const char* what) {
+    throw std::runtime_error(std::string("checkpoint: ") + what);
+  };
   if (!s.heap.valid()) fail("bad event heap");
   const auto nn = static_cast<std::int32_t>(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t c = s.cell[k];
-    if (static_cast<int>(c & 0xffffu) >= s.nc || static_cast<int>(c >> 16) >= s.nc) fail("bad cell");
-    if (s.next[k] < -1 || s.next[k] >= nn) fail("bad cell list");
+    if (static_cast<int>(c & 0xffffu) >= s.nc || static_cast<int>(c >> 16) >= s.nc)
+      fail("bad cell");
     if (s.ev_partner[k] < kNone || s.ev_partner[k] >= nn) fail("bad event");
   }
   std::size_t listed = 0;
-  for (std::size_t c = 0; c < s.head.size(); ++c) {
-    for (std::int32_t j = s.head[c]; j >= 0; j = s.next[static_cast<std::size_t>(j)]) {
-      if (j >= nn || s.lin(s.cell[static_cast<std::size_t>(j)]) != c || ++listed > n)
-        fail("bad cell list");
+  std::vector<std::uint8_t> seen(n, 0);
+  for (std::size_t c = 0; c < s.ncells(); ++c) {
+    if (s.occ[c] > s.K) fail("bad cell");
+    for (int m = 0; m < s.K; ++m) {
+      const std::int32_t j = s.slots[c * static_cast<std::size_t>(s.K) + m];
+      if (m >= s.occ[c]) {
+        if (j != -1) fail("bad cell");
+        continue;
+      }
+      if (j < 0 || j >= nn || seen[static_cast<std::size_t>(j)] ||
+          s.lin(s.cell[static_cast<std::size_t>(j)]) != c)
+        fail("bad cell");
+      seen[static_cast<std::size_t>(j)] = 1;
+      ++listed;
     }
   }
   if (listed != n) fail("bad cell list");

@@ -15,15 +15,15 @@ struct Counters {
   std::uint64_t collisions = 0;     // collision events (each involves two particles)
   std::uint64_t tc_collisions = 0;  // of which made elastic in the normal direction by TC
   std::uint64_t cell_crossings = 0;
-  std::uint64_t kicks = 0;          // driving instants processed (rotational + translational)
-  double dissipated = 0.0;          // total energy lost in collisions (units of T0, >= 0)
-  double injected = 0.0;            // total energy put in by kicks (units of T0)
+  std::uint64_t kicks = 0;  // driving instants processed (rotational + translational)
+  double dissipated = 0.0;  // total energy lost in collisions (units of T0, >= 0)
+  double injected = 0.0;    // total energy put in by kicks (units of T0)
 };
 
 enum class AdvanceStatus {
-  reached_time,      // all events before t_end processed; time() == t_end
-  collision_limit,   // stopped right after the collision that reached the limit
-  collapse,          // inelastic-collapse guard fired; state is valid, time() < t_end
+  reached_time,     // all events before t_end processed; time() == t_end
+  collision_limit,  // stopped right after the collision that reached the limit
+  collapse,         // inelastic-collapse guard fired; state is valid, time() < t_end
 };
 
 // Positions, velocities and spins all at one instant (the simulation's time()).
@@ -62,9 +62,9 @@ class Simulation {
   std::span<const double> vx() const;
   std::span<const double> vy() const;
   std::span<const double> omega() const;  // empty when the model has no rotation
-  double T_tr() const;   // M <v_x^2> = E_tr / N
-  double T_rot() const;  // q M a^2 <omega^2> = 2 E_rot / N
-  double kinetic_energy() const;  // E_tr + E_rot (units of T0)
+  double T_tr() const;                    // M <v_x^2> = E_tr / N
+  double T_rot() const;                   // q M a^2 <omega^2> = 2 E_rot / N
+  double kinetic_energy() const;          // E_tr + E_rot (units of T0)
 
   // Copy of the full state extrapolated to time(); does not change the simulation.
   void snapshot(Snapshot& out) const;

@@ -20,8 +20,8 @@ constexpr double kTail95 = 0.025;
 
 // Unbiased draw in [0, n) by rejection: portable, unlike std::uniform_int_distribution.
 std::uint64_t bounded(std::mt19937_64& rng, std::uint64_t n) {
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                              std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t x;
   do {
     x = rng();

@@ -24,20 +24,20 @@ struct Interval {
 };
 
 struct BootstrapResult {
-  bool ok = false;            // the estimate and at least two resamples are valid
-  std::string note;           // what went wrong or which fallback was taken
-  double estimate = 0.0;      // the statistic on the full sample
-  double standard_error = 0.0;  // SD (n - 1) of the valid resamples
-  double mean = 0.0;          // mean of the valid resamples
-  double bias = 0.0;          // mean - estimate
+  bool ok = false;                           // the estimate and at least two resamples are valid
+  std::string note;                          // what went wrong or which fallback was taken
+  double estimate = 0.0;                     // the statistic on the full sample
+  double standard_error = 0.0;               // SD (n - 1) of the valid resamples
+  double mean = 0.0;                         // mean of the valid resamples
+  double bias = 0.0;                         // mean - estimate
   Interval percentile_68, basic_68, bca_68;  // central 68.27 % intervals
   Interval percentile_95, basic_95, bca_95;  // central 95 % intervals
-  bool bca_valid = false;     // false: bca_* are copies of percentile_* (see note)
-  double z0 = 0.0;            // BCa bias correction (0 when invalid)
-  double acceleration = 0.0;  // BCa acceleration from the jackknife (0 when invalid)
-  int n_resamples = 0;        // requested
+  bool bca_valid = false;                    // false: bca_* are copies of percentile_* (see note)
+  double z0 = 0.0;                           // BCa bias correction (0 when invalid)
+  double acceleration = 0.0;                 // BCa acceleration from the jackknife (0 when invalid)
+  int n_resamples = 0;                       // requested
   int n_valid = 0;
-  int n_failed = 0;           // statistic threw or returned a non-finite value
+  int n_failed = 0;  // statistic threw or returned a non-finite value
   int n_jackknife_failed = 0;
   std::vector<double> resamples;  // valid resample values in resample order
   std::vector<double> jackknife;  // leave-one-replica-out values (empty if any failed)
@@ -47,8 +47,8 @@ struct BootstrapResult {
 // so the result is bit-identical for any thread count. Quantiles are linear interpolation
 // between order statistics (type 7); z0 counts ties with the estimate as half.
 // threads <= 0 means std::thread::hardware_concurrency().
-BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic,
-                          int resamples = 1999, std::uint64_t seed = 1, int threads = 1);
+BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int resamples = 1999,
+                          std::uint64_t seed = 1, int threads = 1);
 
 // Quantile (type 7) of sorted data; p in [0, 1]. Exposed for tests and callers.
 double quantile_sorted(std::span<const double> sorted, double p);

@@ -9,8 +9,8 @@
 namespace roughgas::fitting {
 namespace {
 
-// A finite decimal: digits d0 d1 ... with d0 at decimal place `top` (value = 0.d... no: d0 x
-// 10^top + d1 x 10^(top-1) + ...).
+// A finite decimal: value = d0 x 10^top + d1 x 10^(top-1) + ... (digits as text, so rounding
+// acts on the shortest decimal representation, not on the binary value).
 struct Decimal {
   bool negative = false;
   std::string digits;  // no leading zeros; "0" for zero
@@ -58,7 +58,8 @@ Decimal round_to_place(const Decimal& x, int place) {
   r.top = x.top;
   if (static_cast<int>(x.digits.size()) > keep && x.digits[static_cast<std::size_t>(keep)] >= '5') {
     int i = keep - 1;
-    while (i >= 0 && kept[static_cast<std::size_t>(i)] == '9') kept[static_cast<std::size_t>(i--)] = '0';
+    while (i >= 0 && kept[static_cast<std::size_t>(i)] == '9')
+      kept[static_cast<std::size_t>(i--)] = '0';
     if (i >= 0) {
       ++kept[static_cast<std::size_t>(i)];
     } else {

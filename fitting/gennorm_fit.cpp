@@ -27,12 +27,19 @@ void require(bool ok, const char* what) {
 }
 
 // ln(Gamma(3/a)/Gamma(1/a)) via lgamma: Gamma(1/a) overflows below a ~ 0.006.
-double log_ratio31(double a) { return std::lgamma(3.0 / a) - std::lgamma(1.0 / a); }
+double log_ratio31(double a) {
+  return std::lgamma(3.0 / a) - std::lgamma(1.0 / a);
+}
 
 void validate(const HistogramView& h) {
   require(!h.counts.empty(), "empty histogram");
   require(std::isfinite(h.lo) && std::isfinite(h.hi) && h.lo < h.hi, "need finite lo < hi");
-  for (double c : h.counts) require(std::isfinite(c) && c >= 0.0, "counts must be finite, >= 0");
+  double total = 0.0;
+  for (double c : h.counts) {
+    require(std::isfinite(c) && c >= 0.0, "counts must be finite, >= 0");
+    total += c;
+  }
+  require(std::isfinite(total), "total count overflows");
 }
 
 struct Selection {
@@ -165,17 +172,28 @@ bool nlopt_converged(int status) {
 
 std::string nlopt_status_text(int status) {
   switch (status) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval reached (not converged)";
-    case nlopt::MAXTIME_REACHED: return "maxtime reached (not converged)";
-    case nlopt::ROUNDOFF_LIMITED: return "roundoff-limited (best point kept)";
-    case nlopt::FORCED_STOP: return "forced stop";
-    case nlopt::INVALID_ARGS: return "invalid arguments";
-    case nlopt::OUT_OF_MEMORY: return "out of memory";
-    default: return "failure";
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "maxeval reached (not converged)";
+    case nlopt::MAXTIME_REACHED:
+      return "maxtime reached (not converged)";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "roundoff-limited (best point kept)";
+    case nlopt::FORCED_STOP:
+      return "forced stop";
+    case nlopt::INVALID_ARGS:
+      return "invalid arguments";
+    case nlopt::OUT_OF_MEMORY:
+      return "out of memory";
+    default:
+      return "failure";
   }
 }
 
@@ -268,7 +286,7 @@ Outcome minimise(Problem& p, nlopt::algorithm alg, std::vector<double> x0, doubl
     out.message = "objective failed: " + (p.error.empty() ? std::string("forced stop") : p.error);
   } catch (const std::exception& e) {
     out.status = nlopt::FAILURE;
-    out.message = std::string("NLopt: ") + e.what() + (p.error.empty() ? "" : ": " + p.error);
+    out.message = e.what() + (p.error.empty() ? std::string() : ": " + p.error);
   }
   if (!p.best_x.empty() && !(out.f <= p.best_f)) {
     out.x = p.best_x;
@@ -369,10 +387,11 @@ GennormFitResult fit_gennorm(const HistogramView& h, const GennormFitOptions& o)
   const int npar = free_loc ? 3 : 2;
   r.parameter_names = {"alpha", "sigma"};
   if (free_loc) r.parameter_names.emplace_back("location");
-  r.method = std::string("Poisson likelihood over bins, CDF-integrated (Baker-Cousins chi2_lambda, ") +
-             "empty bins included), normalised to the counts in range, NLopt " +
-             (o.algorithm == FitAlgorithm::lbfgs ? "LD_LBFGS (central-difference gradients)"
-                                                 : "LN_BOBYQA");
+  r.method =
+      std::string("Poisson likelihood over bins, CDF-integrated (Baker-Cousins chi2_lambda, ") +
+      "empty bins included), normalised to the counts in range, NLopt " +
+      (o.algorithm == FitAlgorithm::lbfgs ? "LD_LBFGS (central-difference gradients)"
+                                          : "LN_BOBYQA");
   r.bins_used = static_cast<int>(model.bins());
   r.events = model.total();
   r.range_lo = sel.edge(sel.i0, h.lo);
@@ -410,8 +429,8 @@ GennormFitResult fit_gennorm(const HistogramView& h, const GennormFitOptions& o)
   std::vector<double> step = {0.05 * x0[0], 0.02 * x0[1]};
   if (free_loc) step.push_back(0.02 * x0[1]);
   const bool lbfgs = o.algorithm == FitAlgorithm::lbfgs;
-  Outcome out = minimise(p, lbfgs ? nlopt::LD_LBFGS : nlopt::LN_BOBYQA, x0, o.xtol_rel,
-                         o.ftol_abs, o.maxeval, lbfgs ? std::vector<double>{} : step);
+  Outcome out = minimise(p, lbfgs ? nlopt::LD_LBFGS : nlopt::LN_BOBYQA, x0, o.xtol_rel, o.ftol_abs,
+                         o.maxeval, lbfgs ? std::vector<double>{} : step);
   r.message = out.message;
   if (!nlopt_converged(out.status) && out.status != nlopt::FORCED_STOP && !p.best_x.empty()) {
     // L-BFGS with finite-difference gradients can stop with a generic failure when its line
@@ -475,12 +494,10 @@ GennormFitResult fit_gennorm(std::span<const std::uint64_t> counts, double lo, d
 
 // ---- unbinned profile likelihood ------------------------------------------------------------
 
-UnbinnedFitResult fit_gennorm_unbinned(std::span<const double> x_in,
-                                       const UnbinnedFitOptions& o) {
+UnbinnedFitResult fit_gennorm_unbinned(std::span<const double> x_in, const UnbinnedFitOptions& o) {
   require(o.alpha_min > 0.0 && o.alpha_min < o.alpha_max, "need 0 < alpha_min < alpha_max");
   UnbinnedFitResult r;
-  r.method =
-      "unbinned profile likelihood in alpha (s^alpha = (alpha/N) sum |x|^alpha), GSL Brent";
+  r.method = "unbinned profile likelihood in alpha (s^alpha = (alpha/N) sum |x|^alpha), GSL Brent";
   r.n = x_in.size();
   for (double v : x_in) require(std::isfinite(v), "samples must be finite");
   if (r.n < 3) {
@@ -521,8 +538,8 @@ UnbinnedFitResult fit_gennorm_unbinned(std::span<const double> x_in,
     return r;
   }
   // Bracket the minimum by walking downhill from the moment estimate (factor 1.3 steps).
-  double b = std::clamp(o.alpha_start.value_or(alpha_from_kurtosis(kurt)), o.alpha_min,
-                        o.alpha_max);
+  double b =
+      std::clamp(o.alpha_start.value_or(alpha_from_kurtosis(kurt)), o.alpha_min, o.alpha_max);
   const double k = 1.3;
   double a = std::max(b / k, o.alpha_min), c = std::min(b * k, o.alpha_max);
   double fa = nll(a), fb = nll(b), fc = nll(c);

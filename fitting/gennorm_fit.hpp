@@ -78,14 +78,14 @@ struct GennormFitResult {
   double chi2_lambda = 0.0;  // 2 sum [mu - n + n ln(n/mu)], empty bins included
   int ndf = 0;               // bins used - 1 (normalisation) - free parameters
   int bins_used = 0;
-  double events = 0.0;       // counts inside the fit range
-  double range_lo = 0.0;     // edges of the bins actually used
+  double events = 0.0;    // counts inside the fit range
+  double range_lo = 0.0;  // edges of the bins actually used
   double range_hi = 0.0;
   bool converged = false;
-  bool at_bound = false;     // a parameter ended on (or was clamped to) a bound
-  int status = 0;            // nlopt_result code (negative: failure)
+  bool at_bound = false;  // a parameter ended on (or was clamped to) a bound
+  int status = 0;         // nlopt_result code (negative: failure)
   std::string message;
-  int evaluations = 0;       // objective calls made by NLopt
+  int evaluations = 0;             // objective calls made by NLopt
   int likelihood_evaluations = 0;  // including finite differences and the Hessian
   std::string method;
 };
@@ -122,7 +122,7 @@ struct UnbinnedFitResult {
   double scale = 0.0;        // s-hat, s^alpha = (alpha/N) sum |x|^alpha
   double A = 0.0;
   double B = 0.0;
-  double nll = 0.0;          // -sum ln f(x_i) at the optimum
+  double nll = 0.0;  // -sum ln f(x_i) at the optimum
   std::size_t n = 0;
   bool converged = false;
   bool at_bound = false;
@@ -164,18 +164,17 @@ struct PaperFitResult {
 
 // f(x) = A exp(-B |x|^alpha), A, B, alpha free, least squares on the density
 // n_i / (N_total w) at the bin centres (N_total: all counts of the histogram).
-PaperFitResult fit_paper_least_squares(const HistogramView& h,
-                                       const PaperFitOptions& options = {});
+PaperFitResult fit_paper_least_squares(const HistogramView& h, const PaperFitOptions& options = {});
 
 // ---- goodness of fit and fit-range systematics ----------------------------------------------
 struct GoodnessOfFit {
   bool ok = false;
   std::string message;
   double chi2_observed = 0.0;
-  double p_value = 0.0;        // fraction of valid toys with chi2_lambda >= observed
-  double p_asymptotic = 0.0;   // chi2 distribution with ndf (valid only for large mu_i)
+  double p_value = 0.0;       // fraction of valid toys with chi2_lambda >= observed
+  double p_asymptotic = 0.0;  // chi2 distribution with ndf (valid only for large mu_i)
   int n_toys = 0;
-  int n_valid = 0;             // toys whose refit converged
+  int n_valid = 0;  // toys whose refit converged
   int n_at_least = 0;
 };
 

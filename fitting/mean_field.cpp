@@ -45,8 +45,7 @@ double henderson_g(double nu) {
 }
 
 Coefficients coefficients(double nu, double q, double r, double r_t) {
-  require(std::isfinite(nu) && nu > 0.0 && nu < kMaxPacking,
-          "nu must lie in (0, pi/(2 sqrt 3))");
+  require(std::isfinite(nu) && nu > 0.0 && nu < kMaxPacking, "nu must lie in (0, pi/(2 sqrt 3))");
   require(std::isfinite(q) && q > 0.0, "q must be positive");
   require(std::isfinite(r) && r >= 0.0 && r <= 1.0, "r must lie in [0, 1]");
   require(std::isfinite(r_t) && r_t >= -1.0 && r_t <= 1.0, "r_t must lie in [-1, 1]");
@@ -181,8 +180,8 @@ Trajectory integrate(const Coefficients& c, double H_dr, double T_tr0, double T_
     out.message = "gsl_odeiv2_driver_alloc_y_new failed";
     return out;
   }
-  if (int st = gsl_odeiv2_driver_set_nmax(driver.get(), static_cast<unsigned long>(
-                                                            std::max(options.max_steps, 1L)));
+  if (int st = gsl_odeiv2_driver_set_nmax(
+          driver.get(), static_cast<unsigned long>(std::max(options.max_steps, 1L)));
       st != GSL_SUCCESS) {
     out.message = std::string("gsl_odeiv2_driver_set_nmax: ") + gsl_strerror(st);
     return out;
@@ -194,8 +193,8 @@ Trajectory integrate(const Coefficients& c, double H_dr, double T_tr0, double T_
     if (ti > t) {
       const int st = gsl_odeiv2_driver_apply(driver.get(), &t, ti, y);
       if (st != GSL_SUCCESS) {
-        out.message = "GSL odeiv2 failed before t = " + std::to_string(ti) + ": " +
-                      gsl_strerror(st);
+        out.message =
+            "GSL odeiv2 failed before t = " + std::to_string(ti) + ": " + gsl_strerror(st);
         return out;
       }
       if (!all_finite({y[0], y[1]})) {

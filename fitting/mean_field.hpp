@@ -38,7 +38,7 @@ Coefficients coefficients(double nu, double q, double r, double r_t);
 
 struct SteadyState {
   bool exists = false;
-  std::string reason;         // why it does not exist (empty when it does)
+  std::string reason;  // why it does not exist (empty when it does)
   double T_tr = 0.0;
   double T_rot = 0.0;
   double R = 0.0;               // T_rot / T_tr = A/B
@@ -57,11 +57,11 @@ SteadyState steady_state(const Coefficients& c, double H_dr);
 // r = 1 with r_t = 1 (or r = 1, r_t = -1): no dissipation, exists = false.
 struct Cooling {
   bool exists = false;
-  std::string reason;          // why it does not exist (empty when it does)
-  std::optional<double> R;     // R_HCS; nullopt when the ratio has no finite HCS value
-  double tau = 0.0;            // Haff time for the given T_tr0
-  double T_tr0 = 1.0;          // the initial translational temperature tau refers to
-  std::string note;            // extra explanation for special cases (r_t = -1)
+  std::string reason;       // why it does not exist (empty when it does)
+  std::optional<double> R;  // R_HCS; nullopt when the ratio has no finite HCS value
+  double tau = 0.0;         // Haff time for the given T_tr0
+  double T_tr0 = 1.0;       // the initial translational temperature tau refers to
+  std::string note;         // extra explanation for special cases (r_t = -1)
 };
 
 Cooling cooling(const Coefficients& c, double T_tr0 = 1.0);

@@ -1,12 +1,15 @@
 #include "reports/report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "ensemble/bytes.hpp"
+#include "fitting/format.hpp"
+#include "reports/report_parts.hpp"
 
 namespace roughgas::reports {
 
@@ -15,27 +18,462 @@ namespace fs = std::filesystem;
 
 namespace {
 
-json read_json(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path);
-  return json::parse(f);
+std::string dump_value(const json& j) {
+  return j.is_string() ? j.get<std::string>() : j.dump();
 }
 
-std::string observables_table(const json& summary) {
+// "N = 1024, ν = 0.34, ..." from the resolved scene, numbers as stored.
+std::string scene_line(const json& sc) {
   std::ostringstream o;
-  o << "| observable | value | theory (mean field) | how obtained |\n|---|---|---|---|\n";
-  const auto& th = summary["theory"];
-  for (const auto& [k, v] : summary["observables"].items()) {
-    std::string theory = "";
-    if (th.value("exists", false) && th.contains(k)) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.6g", th[k].get<double>());
-      theory = buf;
+  const auto put = [&](const char* label, const char* a, const char* b, const char* c = nullptr) {
+    if (!sc.contains(a) || !sc[a].contains(b)) return;
+    const json* v = &sc[a][b];
+    if (c) {
+      if (!v->contains(c)) return;
+      v = &(*v)[c];
     }
-    o << "| " << k << " | " << v.value("text", "") << " | " << theory << " | "
-      << v.value("method", "") << " |\n";
+    o << (o.tellp() > 0 ? ", " : "") << label << " = " << dump_value(*v);
+  };
+  put("N", "system", "N");
+  put("ν", "system", "area_fraction");
+  put("q", "system", "q");
+  put("r", "collision", "r");
+  put("r_t", "collision", "r_t");
+  put("t_c", "collision", "tc");
+  if (sc.contains("driving") && sc["driving"].contains("rotational")) {
+    put("f_dr", "driving", "rotational", "f_dr");
+    put("T_dr", "driving", "rotational", "T_dr");
   }
+  put("equilibrate", "run", "equilibrate");
+  put("sample", "run", "sample");
+  put("samples", "run", "samples");
+  put("bins", "observe", "bins");
   return o.str();
+}
+
+std::vector<std::string> observable_order(const json& s) {
+  std::vector<std::string> keys;
+  for (const auto& k : headline_observables())
+    if (s["observables"].contains(k)) keys.push_back(k);
+  for (const auto& [k, v] : s["observables"].items())
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  return keys;
+}
+
+Table observables_table(const json& s) {
+  Table t{{"observable", "value", "mean field", "how obtained"}, {}};
+  if (!s.contains("observables")) return t;
+  for (const auto& k : observable_order(s))
+    t.rows.push_back({k, obs_text(s, k), theory_text(s, k),
+                      s["observables"][k].value("method", "")});
+  return t;
+}
+
+std::string steady_sentence(const json& s) {
+  if (!s.contains("steady_state")) return "Steady state: not assessed.";
+  return std::string("Steady state: ") +
+         (s["steady_state"].value("reached", false) ? "reached" : "**not reached**") + " — " +
+         s["steady_state"].value("detail", "");
+}
+
+std::string files_note(const std::string& tex, const std::string& manifest) {
+  return "The tables above as LaTeX (siunitx `\\num{}`): [" + tex + "](" + tex +
+         "). Manifest as JSON: [" + manifest + "](" + manifest + ").\n\n";
+}
+
+void finish(const std::string& dir, const std::string& md, const std::string& title) {
+  write_text_atomic(dir + "/report.md", md);
+  write_html(dir, title);
+}
+
+// ---- one run --------------------------------------------------------------------------------
+void run_report(const std::string& dir) {
+  const json s = read_json(dir + "/summary.json");
+  const std::string name = s["scene"].value("name", dir);
+  std::ostringstream md;
+  md << "# roughgas report: " << name << "\n\n"
+     << "Scene `" << s["scene"].value("source", name) << "`: " << scene_line(s["scene"])
+     << ". Replicas: " << s["replicas"].dump() << ", seed " << s["seed"].dump() << ".\n\n"
+     << steady_sentence(s) << "\n\n";
+  if (s.contains("replica_failures") && !s["replica_failures"].empty())
+    md << "Failed replicas: " << s["replica_failures"].dump() << "\n\n";
+  md << "## Results\n\nValues are ensemble means with one standard error in the last digits "
+        "(PDG rounding); the mean-field column is the theory of the paper for this scene.\n\n";
+  const Table t = observables_table(s);
+  md << markdown_table(t) << "\n";
+  write_text_atomic(dir + "/results.tex", latex_table(t, "roughgas results: " + name));
+
+  md << "## Figures\n\n";
+  if (const auto f = snapshot_figure(dir, dir + "/snapshot.xyz", "fig1",
+                                     "Fig. 1: final configuration of replica 0, disks to scale, "
+                                     "coloured by spin ω_z")) {
+    md << figure_markdown(*f)
+       << "The same configuration as extended XYZ (opens in OVITO): [snapshot.xyz](snapshot.xyz)."
+          "\n\n";
+  }
+  if (const auto f = distributions_figure(
+          dir, s, dir + "/histograms.csv", "fig3",
+          "Fig. 3: distributions of ω and v (scaled by each snapshot's σ), log scale, with the "
+          "fitted generalized normal and the Gaussian (Maxwellian)")) {
+    md << figure_markdown(*f);
+    md << "Fitted exponents: α_ω = " << obs_text(s, "alpha_omega")
+       << ", α_v = " << obs_text(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
+  }
+  md << "## Files\n\n" << files_note("results.tex", "manifest.json");
+  const json m = build_manifest({s}, s["scene"].value("source", name));
+  write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
+  md << "## Manifest\n\n" << manifest_markdown(m);
+  finish(dir, md.str(), "roughgas: " + name);
+}
+
+// ---- a sweep --------------------------------------------------------------------------------
+Table sweep_table(const json& sw) {
+  Table t{{"point"}, {}};
+  for (const auto& k : headline_observables()) t.header.push_back(k);
+  t.header.insert(t.header.end(), {"R (mean field)", "steady state", "directory"});
+  for (const auto& p : sw["points"]) {
+    std::string label;
+    for (const auto& [k, v] : p["point"].items())
+      label += (label.empty() ? "" : ", ") + k + " = " + dump_value(v);
+    std::vector<std::string> row{label};
+    for (const auto& k : headline_observables()) row.push_back(obs_text(p, k));
+    row.push_back(theory_text(p, "R"));
+    row.push_back(p["steady_state"].value("reached", false) ? "reached" : "not reached");
+    row.push_back(p.value("directory", ""));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+std::vector<json> sweep_summaries(const json& sw) {
+  std::vector<json> v;
+  for (const auto& p : sw["points"]) v.push_back(p);
+  return v;
+}
+
+void sweep_report(const std::string& dir) {
+  const json sw = read_json(dir + "/sweep.json");
+  std::ostringstream md;
+  md << "# roughgas sweep report: " << sw.value("scene", "") << "\n\n";
+  md << "Varied: ";
+  for (const auto& a : sw["vary"]) md << "`" << a.dump() << "` ";
+  md << "(" << sw["points"].size() << " points; each point's own report is in its directory)."
+     << "\n\n## Results\n\n";
+  const Table t = sweep_table(sw);
+  md << markdown_table(t) << "\n";
+  write_text_atomic(dir + "/sweep.tex", latex_table(t, "roughgas sweep of " +
+                                                           sw.value("scene", std::string())));
+  if (const auto f = sweep_figure(dir, sw, "fig_sweep")) md << figure_markdown(*f);
+  const auto c = fdr_check(sw);
+  if (!c.key.empty()) {
+    md << "## Driving-frequency check\n\n";
+    if (const auto f = fdr_figure(dir, sw, "fig_fdr")) md << figure_markdown(*f);
+    md << c.conclusion << "\n\n";
+  }
+  md << "## Files\n\n"
+     << "One row per point: [sweep.csv](sweep.csv), [sweep.json](sweep.json). "
+     << files_note("sweep.tex", "manifest.json");
+  const json m = build_manifest(sweep_summaries(sw), sw.value("scene", std::string()));
+  write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
+  md << "## Manifest\n\n" << manifest_markdown(m);
+  finish(dir, md.str(), "roughgas sweep: " + sw.value("scene", std::string()));
+}
+
+// ---- accuracy against cost ------------------------------------------------------------------
+std::string cost_section(const std::string& dir, const json& c, const std::string& prefix) {
+  std::ostringstream md;
+  const std::vector<std::string> keys = {"T_rot", "R", "alpha_omega", "alpha_v"};
+  md << "### Statistical error against budget\n\nEach level doubles the replicas or the sampled "
+        "span (alternately), so the cost doubles; CPU seconds are the simulation's, summed over "
+        "replicas.\n\n";
+  Table t{{"level", "replicas", "sample", "CPU s", "wall s"}, {}};
+  for (const auto& k : keys) t.header.push_back(k);
+  for (const auto& l : c["levels"]) {
+    std::vector<std::string> row{l["level"].dump(), l["replicas"].dump(), l["sample"].dump(),
+                                 l["cpu_s_text"].get<std::string>(),
+                                 l["wall_s_text"].get<std::string>()};
+    for (const auto& k : keys) row.push_back(obs_text(l, k));
+    t.rows.push_back(row);
+  }
+  md << markdown_table(t) << "\n";
+  Table e{{"observable", "error at smallest budget", "error at largest budget",
+           "fitted exponent b (error ∝ cost^b; expected −0.5)", "predicted CPU s to reach target"},
+          {}};
+  for (const auto& k : keys) {
+    if (!c["scaling"].contains(k)) continue;
+    const auto& s = c["scaling"][k];
+    e.rows.push_back({k, s.value("first_error_text", "—"), s.value("last_error_text", "—"),
+                      s.value("exponent_text", "—"), s.value("target_text", "—")});
+  }
+  md << markdown_table(e) << "\n";
+  if (const auto f = cost_figure(dir, c, prefix + "fig_cost")) md << figure_markdown(*f);
+  if (c.contains("knobs") && !c["knobs"].empty()) {
+    md << "### Systematic knobs: change of the estimate and its cost\n\n"
+       << c.value("knob_note", "") << "\n\n";
+    Table k{{"knob", "setting", "CPU s (× baseline)"}, {}};
+    for (const auto& o : keys) k.header.push_back("Δ" + o + " (σ)");
+    for (const auto& row : c["knobs"]) {
+      std::vector<std::string> r{row["knob"].get<std::string>(),
+                                 row["setting"].get<std::string>(),
+                                 row["cost_text"].get<std::string>()};
+      for (const auto& o : keys)
+        r.push_back(row["changes"].contains(o) ? row["changes"][o].get<std::string>() : "—");
+      k.rows.push_back(r);
+    }
+    md << markdown_table(k) << "\n";
+    write_text_atomic(dir + "/" + prefix + "knobs.tex", latex_table(k, "systematic knobs"));
+    if (c.contains("advice")) md << c["advice"].get<std::string>() << "\n\n";
+  }
+  write_text_atomic(dir + "/" + prefix + "cost.tex", latex_table(t, "error against budget"));
+  return md.str();
+}
+
+void cost_report(const std::string& dir) {
+  const json c = read_json(dir + "/cost.json");
+  std::ostringstream md;
+  md << "# roughgas cost report: " << c.value("scene", "") << "\n\n"
+     << c.value("description", "") << "\n\n"
+     << cost_section(dir, c, "") << "## Files\n\n[cost.json](cost.json), [cost.csv](cost.csv); "
+     << files_note("cost.tex", "manifest.json");
+  std::vector<json> runs;
+  for (const auto& l : c["levels"]) runs.push_back(l);
+  const json m = build_manifest(runs, c.value("scene", std::string()),
+                                {{"analysis", c.value("analysis", std::string())}});
+  write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
+  md << "## Manifest\n\n" << manifest_markdown(m);
+  finish(dir, md.str(), "roughgas cost: " + c.value("scene", std::string()));
+}
+
+// ---- the paper ------------------------------------------------------------------------------
+struct Deviation {
+  std::string text;  // "+3.1(1.2) %"
+  double z = 0;      // in standard errors
+  double rel = 0;    // relative deviation
+};
+std::optional<Deviation> deviation(const json& s, const std::string& key, double theory) {
+  if (!s["observables"].contains(key) || !s["observables"][key].contains("error")) return {};
+  const double v = s["observables"][key]["value"].get<double>();
+  const double e = s["observables"][key]["error"].get<double>();
+  Deviation d;
+  d.rel = v / theory - 1;
+  d.z = e > 0 ? (v - theory) / e : 0;
+  d.text = derived_text(100 * d.rel, 100 * e / theory, s["replicas"].get<int>()) + " %";
+  return d;
+}
+
+std::string sigma_text(double z) {
+  return (std::abs(z) >= 10 ? fmt(std::round(std::abs(z)), 6) : fmt(std::abs(z), 2)) + " σ";
+}
+
+// Where the paper claims agreement it also says the worst deviation (r = 1e-4) is "of the
+// order of only 10 %": up to 15 % counts as that order; beyond it the result differs.
+std::string verdict(const std::optional<Deviation>& d, bool paper_agrees) {
+  if (!d || std::isnan(d->z)) return "no estimate";
+  const std::string by = "deviates from mean field by " + d->text + " (" + sigma_text(d->z) + ")";
+  if (std::abs(d->z) < 2) {
+    return paper_agrees ? "agrees with mean field within errors, as in the paper"
+                        : "agrees with mean field within errors; the paper shows strong "
+                          "deviations here: **differs from the paper**";
+  }
+  if (std::abs(d->rel) <= 0.10)
+    return paper_agrees ? by + ": within 10 %, as the paper's \"very good agreement\""
+                             : by + "; the paper shows strong deviations here: **differs from "
+                                    "the paper**";
+  if (std::abs(d->rel) <= 0.15 && paper_agrees)
+    return by + ": of the order of the paper's \"only 10 %\" at its lowest r, but larger than "
+                "its \"very good agreement\" elsewhere";
+  return by + (paper_agrees ? ": more than the paper's ≈10 %: **differs from the paper**"
+                            : ", as the paper (strong deviations)");
+}
+
+std::string point_text(const json& p, const std::string& key) {
+  return p["point"].contains(key) ? dump_value(p["point"][key]) : "?";
+}
+
+void paper_report(const std::string& dir) {
+  const json pj = read_json(dir + "/paper.json");
+  const auto part = [&](const std::string& k) -> std::string {
+    return pj["parts"].contains(k) ? dir + "/" + pj["parts"][k].get<std::string>() : "";
+  };
+  std::vector<json> summaries;
+  std::ostringstream md, differs;
+  md << "# roughgas: rotationally driven rough spheres, the paper reproduced ("
+     << pj.value("mode", "") << " mode)\n\n"
+     << pj.value("description", "") << "\n\n";
+  std::string tex;
+
+  // Figs. 1 and 3 share one run (N, ν = 0.34, r = 0.1, r_t = 1).
+  json s13;
+  if (const auto d = part("fig1_fig3"); !d.empty() && fs::exists(d + "/summary.json")) {
+    s13 = read_json(d + "/summary.json");
+    summaries.push_back(s13);
+    md << "## Fig. 1: snapshot\n\n" << scene_line(s13["scene"]) << ". " << steady_sentence(s13)
+       << "\n\n";
+    if (const auto f = snapshot_figure(dir, d + "/snapshot.xyz", "fig1",
+                                       "Fig. 1: steady-state configuration (replica 0), disks to "
+                                       "scale, coloured by spin ω_z"))
+      md << figure_markdown(*f);
+    const std::string rel = pj["parts"]["fig1_fig3"].get<std::string>();
+    md << "Extended XYZ for OVITO: [" << rel << "/snapshot.xyz](" << rel
+       << "/snapshot.xyz); the run's own report: [" << rel << "/report.md](" << rel
+       << "/report.md).\n\n";
+  }
+
+  // Fig. 2: against r.
+  json sw2;
+  Table t2{{"r", "T_rot", "T_rot/T_rot^MF(0)", "MF", "T_rot − MF", "R", "R (MF)", "R − MF",
+            "verdict"},
+           {}};
+  if (const auto d = part("fig2"); !d.empty() && fs::exists(d + "/sweep.json")) {
+    sw2 = read_json(d + "/sweep.json");
+    for (const auto& p : sw2["points"]) summaries.push_back(p);
+    md << "## Fig. 2: T_rot and R against r (r_t = 1)\n\n";
+    if (const auto f = paper_fig2(dir, sw2, "fig2")) md << figure_markdown(*f);
+    const auto mf0 = sw2["points"].empty() ? MfPoint{} : mean_field(sw2["points"][0]["scene"], 0.0);
+    for (const auto& p : sw2["points"]) {
+      const auto mf = mean_field(p["scene"]);
+      std::string ratio = "—";
+      if (mf0.exists && p["observables"].contains("T_rot") &&
+          p["observables"]["T_rot"].contains("error"))
+        ratio = derived_text(p["observables"]["T_rot"]["value"].get<double>() / mf0.T_rot,
+                             p["observables"]["T_rot"]["error"].get<double>() / mf0.T_rot,
+                             p["replicas"].get<int>());
+      const auto dR = mf.exists ? deviation(p, "R", mf.R) : std::nullopt;
+      const auto dT = mf.exists ? deviation(p, "T_rot", mf.T_rot) : std::nullopt;
+      // The worse of the two sets the verdict.
+      const bool t_worse = dT && (!dR || std::abs(dT->z) > std::abs(dR->z));
+      std::string v = verdict(t_worse ? dT : dR, true);
+      if (t_worse) v = "T_rot " + v;
+      if (!dR && !dT && !p["replica_failures"].empty())
+        v = "no estimate: " + p["replica_failures"][0].value("status", std::string("failed"));
+      if (!p["steady_state"].value("reached", false)) v += "; steady state not reached";
+      t2.rows.push_back({point_text(p, "collision.r"), obs_text(p, "T_rot"), ratio,
+                         mf.exists && mf0.exists ? fmt(mf.T_rot / mf0.T_rot) : "—",
+                         dT ? dT->text : "—", obs_text(p, "R"), mf.exists ? fmt(mf.R) : "—",
+                         dR ? dR->text : "—", v});
+      if (v.find("differs") != std::string::npos)
+        differs << "- Fig. 2, r = " << point_text(p, "collision.r") << ": " << v << ".\n";
+    }
+    md << "The paper: \"the agreement with the MF prediction is very good, even for the lowest "
+          "value r = 10^−4 … the deviation from MF theory is of the order of only 10 %\".\n\n"
+       << markdown_table(t2) << "\n";
+    tex += latex_table(t2, "Fig. 2: against r") + "\n";
+    if (pj.contains("fig2_note")) md << pj["fig2_note"].get<std::string>() << "\n\n";
+  }
+
+  // Fig. 3: distributions and alpha.
+  Table t3{{"quantity", "simulation", "paper", "difference (σ)", "verdict"}, {}};
+  if (!s13.is_null()) {
+    md << "## Fig. 3: distributions of ω and v (r = 0.1, r_t = 1)\n\n";
+    const std::string d = part("fig1_fig3");
+    if (const auto f = distributions_figure(
+            dir, s13, d + "/histograms.csv", "fig3",
+            "Fig. 3: distributions of ω (a) and v (b) on a log scale with the fitted generalized "
+            "normal (dashed) and the Gaussian/Maxwellian"))
+      md << figure_markdown(*f);
+    const std::vector<std::tuple<std::string, std::string, double>> rows = {
+        {"alpha_omega", "1.92(6)", 1.92},          {"alpha_omega_paper_fit", "1.92(6)", 1.92},
+        {"alpha_v", "1.41(6)", 1.41},              {"alpha_v_paper_fit", "1.41(6)", 1.41}};
+    for (const auto& [k, paper, pv] : rows) {
+      if (!s13["observables"].contains(k)) continue;
+      const auto& o = s13["observables"][k];
+      std::string diff = "—", v = "no error";
+      if (o.contains("error")) {
+        const double z = (o["value"].get<double>() - pv) /
+                         std::hypot(o["error"].get<double>(), 0.06);
+        diff = fmt(z, 2);
+        v = std::abs(z) < 2 ? "agrees with the paper within errors"
+                            : "**differs from the paper**";
+        if (std::abs(z) >= 2)
+          differs << "- Fig. 3, " << k << " = " << o["text"].get<std::string>()
+                  << " against the paper's " << paper << " (" << diff << " σ combined).\n";
+      }
+      t3.rows.push_back({k, o["text"].get<std::string>(), paper, diff, v});
+    }
+    for (const char* k : {"kurtosis_omega", "kurtosis_v"})
+      if (s13["observables"].contains(k))
+        t3.rows.push_back({k, obs_text(s13, k), std::string(k) == "kurtosis_omega" ? "3.085" : "3.990",
+                           "—", "kurtosis the paper's α implies (Gaussian: 3)"});
+    md << "alpha_* is the Poisson-likelihood fit (error: bootstrap over replicas); "
+          "alpha_*_paper_fit is the paper's least-squares fit with A, B, α free (biased, "
+          "statistics.md). The difference is (simulation − paper)/√(σ_sim² + 0.06²).\n\n"
+       << markdown_table(t3) << "\n";
+    tex += latex_table(t3, "Fig. 3: exponents") + "\n";
+  }
+
+  // Fig. 4: against r_t.
+  Table t4{{"r_t", "R", "R (MF)", "R − MF", "verdict"}, {}};
+  if (const auto d = part("fig4"); !d.empty() && fs::exists(d + "/sweep.json")) {
+    const json sw4 = read_json(d + "/sweep.json");
+    for (const auto& p : sw4["points"]) summaries.push_back(p);
+    md << "## Fig. 4: R against r_t (r = 0.1)\n\n";
+    if (const auto f = paper_fig4(dir, sw4, "fig4")) md << figure_markdown(*f);
+    for (const auto& ns : pj.value("not_simulated", json::array()))
+      t4.rows.push_back({dump_value(ns["r_t"]), "not simulated", "∞ (none)", "—",
+                         ns["reason"].get<std::string>()});
+    for (const auto& p : sw4["points"]) {
+      const auto mf = mean_field(p["scene"]);
+      const double rt = p["scene"]["collision"]["r_t"].get<double>();
+      const auto dR = mf.exists ? deviation(p, "R", mf.R) : std::nullopt;
+      std::string v = verdict(dR, rt > 0);
+      if (!dR && !p["replica_failures"].empty())
+        v = "no estimate: " + p["replica_failures"][0].value("status", std::string("failed"));
+      if (!p["steady_state"].value("reached", false)) v += "; steady state not reached";
+      t4.rows.push_back({point_text(p, "collision.r_t"), obs_text(p, "R"),
+                         mf.exists ? fmt(mf.R) : "—", dR ? dR->text : "—", v});
+      if (v.find("differs") != std::string::npos)
+        differs << "- Fig. 4, r_t = " << point_text(p, "collision.r_t") << ": " << v << ".\n";
+    }
+    md << "The paper: \"for positive r_t there is still good agreement with MF theory, strong "
+          "deviations appear as r_t → −1\".\n\n"
+       << markdown_table(t4) << "\n";
+    tex += latex_table(t4, "Fig. 4: against r_t") + "\n";
+  }
+
+  // Driving frequency.
+  if (const auto d = part("fdr"); !d.empty() && fs::exists(d + "/sweep.json")) {
+    const json sw = read_json(d + "/sweep.json");
+    for (const auto& p : sw["points"]) summaries.push_back(p);
+    md << "## Driving-frequency check (H_dr = f_dr T_dr fixed)\n\n";
+    if (const auto f = fdr_figure(dir, sw, "fig5_fdr")) md << figure_markdown(*f);
+    Table tf{{"f_dr", "T_dr", "collision_rate", "T_tr", "T_rot", "R", "steady state"}, {}};
+    for (const auto& p : sw["points"]) {
+      std::string fk, tk;
+      for (const auto& [k, v] : p["point"].items()) {
+        if (k.find("f_dr") != std::string::npos) fk = dump_value(v);
+        if (k.find("T_dr") != std::string::npos) tk = dump_value(v);
+      }
+      tf.rows.push_back({fk, tk, obs_text(p, "collision_rate"), obs_text(p, "T_tr"),
+                         obs_text(p, "T_rot"), obs_text(p, "R"),
+                         p["steady_state"].value("reached", false) ? "reached" : "not reached"});
+    }
+    md << markdown_table(tf) << "\n" << fdr_check(sw).conclusion << "\n\n"
+       << "The paper: driving frequencies \"lower than, but of the same order as Ω\" give a "
+          "similar behaviour, provided a steady state is reached.\n\n";
+    tex += latex_table(tf, "driving-frequency check") + "\n";
+  }
+
+  md << "## Where the simulation and the paper differ\n\n";
+  const std::string dl = differs.str();
+  md << (dl.empty() ? "Nowhere beyond two combined standard errors (and 10 % from mean field "
+                      "where the paper claims agreement).\n"
+                    : dl)
+     << "\n";
+  if (pj.contains("caveats")) md << pj["caveats"].get<std::string>() << "\n\n";
+  write_text_atomic(dir + "/paper_tables.tex", tex);
+  md << "## Files\n\nEach part's own results and report: ";
+  for (const auto& [k, v] : pj["parts"].items())
+    md << "[" << v.get<std::string>() << "](" << v.get<std::string>() << "/report.md) ";
+  md << "\n\n" << files_note("paper_tables.tex", "manifest.json");
+  json extra = {{"mode", pj.value("mode", "")},
+                {"paper_command_wall_s", pj.value("wall_s", 0.0)}};
+  if (pj.contains("analysis")) extra["analysis"] = pj["analysis"];
+  if (pj.contains("full_run_estimate")) extra["full_run_estimate"] = pj["full_run_estimate"];
+  const json m = build_manifest(summaries, "built-in paper plan (" + pj.value("mode", "") + ")",
+                                extra);
+  write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
+  md << "## Manifest\n\n" << manifest_markdown(m);
+  finish(dir, md.str(), "roughgas: the paper reproduced");
 }
 
 }  // namespace
@@ -55,7 +493,7 @@ std::string sweep_csv(const json& sweep) {
   for (const auto& k : obs) o << k << "," << k << "_error,";
   o << "steady_state\n";
   for (const auto& p : sweep["points"]) {
-    for (const auto& k : keys) o << p["point"].value(k, "") << ",";
+    for (const auto& k : keys) o << (p["point"].contains(k) ? dump_value(p["point"][k]) : "") << ",";
     for (const auto& k : obs) {
       if (p["observables"].contains(k)) {
         const auto& v = p["observables"][k];
@@ -66,29 +504,18 @@ std::string sweep_csv(const json& sweep) {
         o << ",,";
       }
     }
-    o << (p["steady_state"]["reached"].get<bool>() ? "reached" : "not reached") << "\n";
+    o << (p["steady_state"].value("reached", false) ? "reached" : "not reached") << "\n";
   }
   return o.str();
 }
 
 void write_report(const std::string& dir) {
-  std::ostringstream md;
-  if (fs::exists(dir + "/summary.json")) {
-    const json s = read_json(dir + "/summary.json");
-    md << "# roughgas report: " << s["scene"].value("name", dir) << "\n\n";
-    md << "Replicas: " << s["replicas"] << ", seed " << s["seed"] << ", version "
-       << s["version"].get<std::string>() << ".\n\n";
-    md << "Steady state: " << (s["steady_state"]["reached"].get<bool>() ? "reached" : "not reached")
-       << " — " << s["steady_state"]["detail"].get<std::string>() << "\n\n";
-    md << observables_table(s) << "\n";
-  } else {
-    const json sw = read_json(dir + "/sweep.json");
-    md << "# roughgas sweep report: " << sw.value("scene", "") << "\n\n";
-    for (const auto& p : sw["points"]) {
-      md << "## " << p["point"].dump() << "\n\n" << observables_table(p) << "\n";
-    }
-  }
-  write_text_atomic(dir + "/report.md", md.str());
+  // The most specific result in DIR decides the kind of report.
+  if (fs::exists(dir + "/paper.json")) return paper_report(dir);
+  if (fs::exists(dir + "/sweep.json")) return sweep_report(dir);
+  if (fs::exists(dir + "/cost.json")) return cost_report(dir);
+  if (fs::exists(dir + "/summary.json")) return run_report(dir);
+  throw std::runtime_error("no summary.json, sweep.json, cost.json or paper.json in " + dir);
 }
 
 }  // namespace roughgas::reports

@@ -1,13 +1,12 @@
-# Module app tests: scene parser and command line. The test builds the app sources it needs
-# directly (not via roughgas_app, which links every other module), so it stays green while
-# the other modules are in progress.
+# Module app tests: scene parser and command line.
 roughgas_add_tests(roughgas_app_tests app
-  LIBS tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json
-  SOURCES test_scene_parser.cpp test_cli.cpp
-          ${CMAKE_SOURCE_DIR}/app/scene_parser.cpp ${CMAKE_SOURCE_DIR}/app/cli.cpp)
-target_include_directories(roughgas_app_tests PRIVATE ${CMAKE_SOURCE_DIR})
+  LIBS roughgas_app nlohmann_json::nlohmann_json
+  SOURCES test_scene_parser.cpp test_cli.cpp)
 target_compile_definitions(roughgas_app_tests PRIVATE
   ROUGHGAS_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes")
+# If roughgas_app cannot link while other modules are in progress, build the app sources
+# directly instead: LIBS tomlplusplus::tomlplusplus CLI11::CLI11 nlohmann_json::nlohmann_json
+# and SOURCES ... ${CMAKE_SOURCE_DIR}/app/scene_parser.cpp ${CMAKE_SOURCE_DIR}/app/cli.cpp.
 
 # Bounded libFuzzer run of the scene parser (ctest -L fuzz), seeded from scenes/*.toml.
 # Only in a clang build configured with -DROUGHGAS_FUZZ=ON (see app/fuzz.cmake).

@@ -62,6 +62,10 @@ struct BadValue {
   std::string key, value, expected;
 };
 
+void PrintTo(const BadValue& b, std::ostream* os) {
+  *os << b.key << " = " << b.value;
+}
+
 class Validation : public ::testing::TestWithParam<BadValue> {};
 
 // Each row: the file says KEY = VALUE; the message must name the key and the allowed range.
@@ -96,15 +100,16 @@ INSTANTIATE_TEST_SUITE_P(
                  "collision.r_t = 1.1 is out of range: allowed -1 <= r_t <= 1"},
         BadValue{"collision.r_t", "-1.5",
                  "collision.r_t = -1.5 is out of range: allowed -1 <= r_t <= 1"},
-        BadValue{"collision.tc", "-1", "collision.tc = -1 is out of range: allowed 0 <= tc"},
+        BadValue{"collision.tc", "-1", "collision.tc = -1 is out of range: allowed tc >= 0"},
         BadValue{"system.q", "0", "system.q = 0 is out of range: allowed 0 < q <= 1"},
         BadValue{"system.q", "-1", "system.q = -1 is out of range: allowed 0 < q <= 1"},
         BadValue{"system.q", "1.5", "system.q = 1.5 is out of range: allowed 0 < q <= 1"},
-        BadValue{"system.N", "1", "system.N = 1 is out of range: allowed 2 <= N"},
-        BadValue{"system.N", "-5", "system.N = -5 is out of range: allowed 2 <= N"},
+        BadValue{"system.N", "1", "system.N = 1 is out of range: allowed N >= 2"},
+        BadValue{"system.N", "-5", "system.N = -5 is out of range: allowed N >= 2"},
         BadValue{"system.N", "1.5", "system.N = 1.5 has the wrong type: expected an integer"},
         BadValue{"system.N", "1e30", "system.N = 1e+30 is out of range: expected an integer"},
-        BadValue{"system.N", "99999999999", "system.N = 99999999999 is out of range"},
+        BadValue{"system.N", "99999999999",
+                 "system.N = 99999999999 is out of range: allowed 2 <= N <= 2147483647"},
         BadValue{"system.N", "\"many\"", "system.N = \"many\" has the wrong type"},
         BadValue{"system.N", "[1, 2]", "system.N = [...] has the wrong type"},
         BadValue{"system.area_fraction", "0",
@@ -129,20 +134,22 @@ INSTANTIATE_TEST_SUITE_P(
                  "driving.translational.T_dr = 0 is out of range"},
         BadValue{"initial.T_tr", "0", "initial.T_tr = 0 is out of range: allowed 1e-12 <= T_tr"},
         BadValue{"initial.T_rot", "-1", "initial.T_rot = -1 is out of range"},
+        BadValue{"run.equilibrate", "2e9",
+                 "run.equilibrate = 2e+09 is out of range: allowed 0 <= equilibrate <= 1e+09"},
         BadValue{"run.equilibrate", "-1",
-                 "run.equilibrate = -1 is out of range: allowed 0 <= equilibrate"},
-        BadValue{"run.sample", "0", "run.sample = 0 is out of range: allowed 0 < sample"},
-        BadValue{"run.samples", "1", "run.samples = 1 is out of range: allowed 4 <= samples"},
+                 "run.equilibrate = -1 is out of range: allowed equilibrate >= 0"},
+        BadValue{"run.sample", "0", "run.sample = 0 is out of range: allowed sample > 0"},
+        BadValue{"run.samples", "1", "run.samples = 1 is out of range: allowed samples >= 4"},
         BadValue{"run.samples", "10.5", "run.samples = 10.5 has the wrong type"},
-        BadValue{"run.replicas", "0", "run.replicas = 0 is out of range: allowed 1 <= replicas"},
-        BadValue{"run.seed", "-1", "run.seed = -1 is out of range: allowed 0 <= seed"},
+        BadValue{"run.replicas", "0", "run.replicas = 0 is out of range: allowed replicas >= 1"},
+        BadValue{"run.seed", "-1", "run.seed = -1 is out of range: allowed seed >= 0"},
         BadValue{"run.seed", "\"abc\"", "run.seed = \"abc\" is not a seed"},
         BadValue{"run.seed", "\"18446744073709551616\"", "is not a seed"},
         BadValue{"run.seed", "0.5", "run.seed = 0.5 has the wrong type: expected an integer"},
         BadValue{"observe.bins", "1",
                  "observe.bins = 1 is out of range: allowed 2 <= bins <= 100000"},
         BadValue{"observe.bins", "100001", "observe.bins = 100001 is out of range"},
-        BadValue{"observe.range", "0", "observe.range = 0 is out of range: allowed 0 < range"},
+        BadValue{"observe.range", "0", "observe.range = 0 is out of range: allowed range > 0"},
         BadValue{"observe.snapshot", "1",
                  "observe.snapshot = 1 has the wrong type: expected true or false, got an integer"},
         BadValue{"observe.histograms", "[\"w\"]",
@@ -551,6 +558,60 @@ TEST(InputErrorText, IsOneLine) {
   // A quoted TOML key with a newline in it cannot break the line either.
   const std::string msg = error_of(render(kBase) + "[run]\n\"se\\ned\" = 1\n");
   EXPECT_NE(msg.find("unknown key run.se"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace roughgas::app
+
+namespace roughgas::app {
+namespace {
+
+// toml++ 3.3 has undefined behaviour on some non-ASCII input (found by the fuzzer); the
+// parser refuses non-ASCII outside comments before toml++ sees it, as a one-line syntax error.
+TEST(SceneLexicalGuard, NonAsciiOutsideCommentsIsASyntaxError) {
+  EXPECT_NE(error_of("\xcc\xaa")
+                .find("scene:1:1: TOML syntax error: non-ASCII character U+032A "
+                      "outside a comment"),
+            std::string::npos);
+  EXPECT_NE(error_of(render(kBase) + "[run]\nseed = 1\xc3\xa9\n")
+                .find("scene:8:9: TOML syntax error: non-ASCII character U+00E9"),
+            std::string::npos);
+  for (const char* bad :
+       {"s = \"\"\"\\\n\xc2\xa7\"\"\"\n", "x = \"\"\"\\\xd0\xa7\"\"\"\n",
+        "x = \"\"\"\\ \xc3\xa9\"\"\"\n", "\"\xc3\xa9\" = 1\n", "x = 1'\xc3\xa9'\n",
+        "x = [\"\xcf\x89\"]\n", "x = 1979-05-27'\xc3\xa9'\n"})
+    EXPECT_NE(error_of(bad).find("non-ASCII character"), std::string::npos) << bad;
+  EXPECT_NE(error_of("x = \"\xff\"\n").find("not valid UTF-8"), std::string::npos);
+  EXPECT_NE(error_of("x = \"\xed\xa0\x80\"\n").find("not valid UTF-8"), std::string::npos);
+  EXPECT_NE(error_of("# \xc3\x28\n").find("not valid UTF-8"), std::string::npos);
+}
+
+TEST(SceneLexicalGuard, NonAsciiInCommentsIsFine) {
+  const std::string text = "# \u03bd = 0.34, \u03c0/(2\u221a3)\n" + render(kBase) +
+                           "[observe]\nhistograms = [\"v\"] # \u03c3 \"\n"
+                           "bins = 10 # \"\"\" \u00fc\n";
+  EXPECT_FALSE(parse_scene_string(text, {}).observe.hist_omega);
+  // '#' and quotes inside strings do not start a comment or end the string.
+  EXPECT_NE(error_of(render(kBase) + "[run]\nseed = \"a\\\"# \xc3\xa9\"\n").find("non-ASCII"),
+            std::string::npos);
+  EXPECT_NE(error_of(render(kBase) + "[run]\nseed = '''#\n'''''\n").find("is not a seed"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(render(kBase) + "[run]\nseed = \"\"\"a\\\n  #x\"\"\"\"\n").find("is not a seed"),
+      std::string::npos);
+}
+
+}  // namespace
+}  // namespace roughgas::app
+
+namespace roughgas::app {
+namespace {
+
+TEST(SceneWriters, OddNamesStayWritable) {
+  Scene s = parse_scene_string(render(kBase), {}, "bad\xff\nname\xc3\xa9");
+  s.source_path = "dir\xfe/x.toml";
+  EXPECT_NO_THROW((void)scene_to_json(s).dump());
+  EXPECT_TRUE(same_scene(s, parse_scene_string(scene_to_toml(s), {}, s.name)));
 }
 
 }  // namespace

@@ -5,9 +5,13 @@
 
 namespace roughgas::engine::laws {
 
-inline double henderson_g(double nu) { return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu)); }
+inline double henderson_g(double nu) {
+  return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+}
 // Enskog collision rate per particle divided by sqrt(T_tr).
-inline double enskog(double nu) { return 4.0 / std::sqrt(std::numbers::pi) * nu * henderson_g(nu); }
+inline double enskog(double nu) {
+  return 4.0 / std::sqrt(std::numbers::pi) * nu * henderson_g(nu);
+}
 
 struct MeanField {
   double eta, A, B, C, G;

@@ -6,8 +6,8 @@
 
 #include "engine/collision_rule.hpp"
 
-using roughgas::engine::CollisionCoeffs;
 using roughgas::engine::collide;
+using roughgas::engine::CollisionCoeffs;
 
 namespace {
 
@@ -33,9 +33,16 @@ TEST_P(CollisionRule, ConservesAndRestitutes) {
   for (int k = 0; k < 50; ++k) {
     // Contact at distance exactly 2 along an angle; deterministic spread of velocities.
     const double a = 0.37 * k, s = std::sin(a), co = std::cos(a);
-    Pair p{3.0 + 2.0 * co, -1.0 + 2.0 * s, -1.3 * co + 0.2 * std::sin(3 * a),
-           -1.3 * s + 0.5 * std::cos(5 * a), 0.7 * std::sin(7 * a),
-           3.0, -1.0, 0.4 * std::cos(2 * a), -0.3, -1.1 * std::cos(11 * a)};
+    Pair p{3.0 + 2.0 * co,
+           -1.0 + 2.0 * s,
+           -1.3 * co + 0.2 * std::sin(3 * a),
+           -1.3 * s + 0.5 * std::cos(5 * a),
+           0.7 * std::sin(7 * a),
+           3.0,
+           -1.0,
+           0.4 * std::cos(2 * a),
+           -0.3,
+           -1.1 * std::cos(11 * a)};
     const double nx = co, ny = s;  // (r1 - r2)/2
     const double un = (p.vx1 - p.vx2) * nx + (p.vy1 - p.vy2) * ny;
     if (un >= 0) continue;

@@ -28,8 +28,7 @@ TEST(Long, EnskogRateLargeSystem) {
   for (double r : rate) mean += r / rate.size();
   for (double r : rate) var += (r - mean) * (r - mean) / (rate.size() - 1);
   const double err = std::sqrt(var / rate.size());
-  std::printf("N=10000 Enskog ratio %.5f +- %.5f (theory %.5f)\n", mean, err,
-              laws::enskog(0.34));
+  std::printf("N=10000 Enskog ratio %.5f +- %.5f (theory %.5f)\n", mean, err, laws::enskog(0.34));
   EXPECT_GT(mean, 1.495 - 2 * err);
   EXPECT_LT(mean, 1.500 + 2 * err);
   EXPECT_GE(s.min_gap(), -1e-9);

@@ -61,10 +61,11 @@ TEST(Physics, ElasticEnskogRateMaxwellEnergy) {
     ASSERT_GE(s.min_gap(), -1e-9);
   }
   const auto r = mean_err(rate), k = mean_err(kurt);
-  std::printf("Enskog ratio %.5f +- %.5f (%.3f %%), theory %.5f; kurtosis %.4f +- %.4f; "
-              "max energy drift %.2e over %llu collisions\n",
-              r.mean, r.err, 100 * r.err / r.mean, laws::enskog(0.34), k.mean, k.err, max_drift,
-              static_cast<unsigned long long>(blocks * per_block));
+  std::printf(
+      "Enskog ratio %.5f +- %.5f (%.3f %%), theory %.5f; kurtosis %.4f +- %.4f; "
+      "max energy drift %.2e over %llu collisions\n",
+      r.mean, r.err, 100 * r.err / r.mean, laws::enskog(0.34), k.mean, k.err, max_drift,
+      static_cast<unsigned long long>(blocks * per_block));
   EXPECT_LT(r.err / r.mean, 0.0015);
   EXPECT_GT(r.mean, 1.495 - 2 * r.err);
   EXPECT_LT(r.mean, 1.500 + 2 * r.err);
@@ -73,10 +74,11 @@ TEST(Physics, ElasticEnskogRateMaxwellEnergy) {
 }
 
 // Driven steady state: mean dissipation rate per particle = H_dr / 2 (exact energy balance).
+// The injection itself is random (the cross term 2 omega xi); N W must be large enough.
 TEST(Physics, DrivenSteadyStateEnergyBalance) {
   for (double r : {0.5, 0.1}) {
     Model m;
-    m.N = 1000;
+    m.N = 2000;
     m.area_fraction = 0.34;
     m.r = r;
     m.r_t = 1.0;
@@ -91,17 +93,26 @@ TEST(Physics, DrivenSteadyStateEnergyBalance) {
     const double E0 = s.kinetic_energy();
     s.advance(20.0);  // relax to the true steady state
     const double t1 = s.time(), d1 = s.counters().dissipated;
-    const double W = 400.0;
-    s.advance(t1 + W);
-    const double rate = (s.counters().dissipated - d1) / (m.N * W);
-    const double E = s.kinetic_energy();
-    const double identity = E0 + s.counters().injected - s.counters().dissipated;
-    std::printf("r=%.1f: dissipation rate per particle %.5f vs H/2 = %.5f (ratio %.4f); "
-                "T_tr %.3f T_rot %.3f; energy identity rel err %.2e; TC fraction %.4f\n",
-                r, rate, H / 2, rate / (H / 2), s.T_tr(), s.T_rot(), std::abs(E / identity - 1),
-                double(s.counters().tc_collisions) / s.counters().collisions);
-    EXPECT_NEAR(rate / (H / 2), 1.0, 0.01);
-    EXPECT_NEAR(E / identity, 1.0, 1e-9);
+    const int blocks = 20;
+    const double W = 50.0;
+    std::vector<double> block_rate;
+    double worst_identity = 0;
+    for (int b = 1; b <= blocks; ++b) {
+      const double d0 = s.counters().dissipated;
+      s.advance(t1 + b * W);
+      block_rate.push_back((s.counters().dissipated - d0) / (m.N * W) / (H / 2));
+      const double identity = E0 + s.counters().injected - s.counters().dissipated;
+      worst_identity = std::max(worst_identity, std::abs(s.kinetic_energy() / identity - 1));
+    }
+    const double ratio = (s.counters().dissipated - d1) / (m.N * blocks * W) / (H / 2);
+    const auto be = mean_err(block_rate);
+    std::printf(
+        "r=%.1f: dissipation rate / (H_dr/2) = %.4f +- %.4f over %.0f time units; "
+        "T_tr %.3f T_rot %.3f; energy identity max rel err %.2e; TC fraction %.4f\n",
+        r, ratio, be.err, blocks * W, s.T_tr(), s.T_rot(), worst_identity,
+        double(s.counters().tc_collisions) / s.counters().collisions);
+    EXPECT_NEAR(ratio, 1.0, 0.01);
+    EXPECT_LT(worst_identity, 1e-9);
     EXPECT_GE(s.min_gap(), -1e-9);
   }
 }
@@ -124,8 +135,8 @@ TEST(Physics, SmoothSpinsHeatLinearly) {
   const double expect = K * Tdr;  // = H_dr t at the kick instants
   const double sigma = std::sqrt((4 * Tr0 * K * Tdr + 2 * std::pow(K * Tdr, 2)) / m.N);
   const double rise = s.T_rot() - Tr0;
-  std::printf("T_rot rise %.4f, expected %.4f +- %.4f (T_tr cooled to %.3f)\n", rise, expect,
-              sigma, s.T_tr());
+  std::printf("T_rot rise %.4f, expected %.4f +- %.4f (T_tr cooled to %.3f)\n", rise, expect, sigma,
+              s.T_tr());
   EXPECT_NEAR(rise, expect, 5 * sigma);
   // Spins never couple: injected energy is exactly the rotational energy gained.
   EXPECT_NEAR(s.counters().injected, 0.5 * m.N * (s.T_rot() - Tr0), 1e-9 * m.N);
@@ -133,9 +144,11 @@ TEST(Physics, SmoothSpinsHeatLinearly) {
 }
 
 // Free cooling of rough disks from the HCS ratio: Haff's law and R = R_HCS, early times.
+// (The random start has a lower contact value than equilibrium for the first collision or so,
+// which is why the comparison starts at t = 0.1 tau.)
 TEST(Physics, HaffLawAndHcsRatio) {
   Model m;
-  m.N = 4000;
+  m.N = 20000;
   m.area_fraction = 0.34;
   m.r = 0.9;
   m.r_t = 1.0;
@@ -148,12 +161,12 @@ TEST(Physics, HaffLawAndHcsRatio) {
     s.advance(frac * tau);
     const double haff = 1.0 / std::pow(1 + frac, 2);
     const double R = s.T_rot() / s.T_tr();
-    std::printf("t/tau=%.2f (%.1f coll/particle): T_tr %.4f Haff %.4f (ratio %.4f); R %.4f "
-                "R_HCS %.4f\n",
-                frac, 2.0 * s.counters().collisions / m.N, s.T_tr(), haff, s.T_tr() / haff, R,
-                mf.R_hcs());
+    std::printf(
+        "t/tau=%.2f (%.1f coll/particle): T_tr %.4f Haff %.4f (ratio %.4f); R %.4f "
+        "R_HCS %.4f\n",
+        frac, 2.0 * s.counters().collisions / m.N, s.T_tr(), haff, s.T_tr() / haff, R, mf.R_hcs());
     EXPECT_NEAR(s.T_tr() / haff, 1.0, 0.02);
-    EXPECT_NEAR(R / mf.R_hcs(), 1.0, 0.04);
+    EXPECT_NEAR(R / mf.R_hcs(), 1.0, 0.03);
   }
 }
 
@@ -175,10 +188,11 @@ TEST(Physics, TinyRestitutionWithTc) {
   const auto st = s.advance(1e9, 300000);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& c = s.counters();
-  std::printf("r=1e-4 tc=1e-5: status %d, %llu collisions in %.2f s, TC fraction %.4f, R %.3f "
-              "(mean field %.3f)\n",
-              static_cast<int>(st), static_cast<unsigned long long>(c.collisions), wall,
-              double(c.tc_collisions) / c.collisions, s.T_rot() / s.T_tr(), mf.R_steady());
+  std::printf(
+      "r=1e-4 tc=1e-5: status %d, %llu collisions in %.2f s, TC fraction %.4f, R %.3f "
+      "(mean field %.3f)\n",
+      static_cast<int>(st), static_cast<unsigned long long>(c.collisions), wall,
+      double(c.tc_collisions) / c.collisions, s.T_rot() / s.T_tr(), mf.R_steady());
   EXPECT_EQ(st, AdvanceStatus::collision_limit);
   EXPECT_GT(c.tc_collisions, 0u);
   EXPECT_GE(s.min_gap(), -1e-9);
@@ -198,8 +212,10 @@ TEST(Physics, TinyRestitutionWithoutTcTerminates) {
   int collapses = 0;
   for (int k = 0; k < 20 && s.counters().collisions < 300000; ++k) {
     st = s.advance(1e9, 300000);
-    if (st == AdvanceStatus::collapse) ++collapses;
-    else break;
+    if (st == AdvanceStatus::collapse)
+      ++collapses;
+    else
+      break;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("r=1e-4 tc=0: last status %d, %d collapse reports, %llu collisions, t=%.3f, %.2f s\n",
@@ -207,6 +223,32 @@ TEST(Physics, TinyRestitutionWithoutTcTerminates) {
               static_cast<unsigned long long>(s.counters().collisions), s.time(), wall);
   EXPECT_TRUE(st == AdvanceStatus::collapse || st == AdvanceStatus::collision_limit);
   EXPECT_LT(s.time(), 1e9);
+}
+
+}  // namespace
+
+namespace {
+
+// Smooth disks at r = 1e-4 without TC collapse within a fraction of a mean free time: the
+// guard must report it after a few thousand collisions, and keep reporting it, never hang.
+TEST(Physics, GenuineCollapseIsReportedQuickly) {
+  Model m;
+  m.N = 1000;
+  m.area_fraction = 0.34;
+  m.r = 1e-4;
+  m.r_t = -1.0;
+  Simulation s(m, 1, 0);
+  const auto st = s.advance(100.0, 1000000);
+  std::printf("smooth r=1e-4 tc=0: status %d after %llu collisions at t=%.6f\n",
+              static_cast<int>(st), static_cast<unsigned long long>(s.counters().collisions),
+              s.time());
+  EXPECT_EQ(st, AdvanceStatus::collapse);
+  EXPECT_LT(s.counters().collisions, 20000u);
+  EXPECT_LT(s.time(), 100.0);
+  const auto c = s.counters().collisions;
+  EXPECT_EQ(s.advance(100.0, 1000000), AdvanceStatus::collapse);
+  EXPECT_LE(s.counters().collisions, c + 1000);
+  EXPECT_GE(s.min_gap(), -1e-9);
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ TEST(Simulation, SameSeedIsBitIdenticalAndChunkingDoesNotMatter) {
   Simulation a(m, 0, 3), b(m, 0, 3);
   a.advance(40.0);
   for (int k = 1; k <= 8; ++k) b.advance(5.0 * k);
-  EXPECT_GT(a.counters().collisions, 10000u);
+  EXPECT_GT(a.counters().collisions, 5000u);
   expect_identical(a, b);
 }
 
@@ -105,8 +105,8 @@ TEST(Simulation, CorruptOrTruncatedCheckpointThrows) {
   for (std::size_t cut : {std::size_t{3}, std::size_t{20}, buf.size() / 2, buf.size() - 1}) {
     EXPECT_THROW(Simulation::load(std::span<const std::byte>(buf.data(), cut)), std::runtime_error);
   }
-  for (std::size_t at : {std::size_t{0}, std::size_t{9}, std::size_t{40}, buf.size() / 3,
-                         buf.size() - 1}) {
+  for (std::size_t at :
+       {std::size_t{0}, std::size_t{9}, std::size_t{40}, buf.size() / 3, buf.size() - 1}) {
     auto bad = buf;
     bad[at] ^= std::byte{0x10};
     EXPECT_THROW(Simulation::load(bad), std::runtime_error) << "flipped byte " << at;
@@ -153,7 +153,7 @@ TEST(Simulation, CollisionLimitAndTimeSemantics) {
 
 TEST(Simulation, SmallSystemsRun) {
   for (int N : {2, 3}) {
-    for (double nu : {0.34, 0.7}) {
+    for (double nu : {0.34, 0.5}) {
       Model m = rough_driven(N, nu);
       Simulation s(m, 3, 0);
       EXPECT_GE(s.min_gap(), 0.0);

@@ -31,18 +31,25 @@ rf::ReplicaStatistic weighted_mean(const std::vector<double>& v) {
   };
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 void expect_identical(const rf::BootstrapResult& a, const rf::BootstrapResult& b) {
   ASSERT_EQ(a.resamples.size(), b.resamples.size());
   for (std::size_t i = 0; i < a.resamples.size(); ++i) {
     ASSERT_TRUE(same_bits(a.resamples[i], b.resamples[i])) << i;
   }
-  for (auto [x, y] : {std::pair{a.estimate, b.estimate}, {a.standard_error, b.standard_error},
-                      {a.bias, b.bias}, {a.percentile_68.lo, b.percentile_68.lo},
-                      {a.percentile_68.hi, b.percentile_68.hi}, {a.bca_68.lo, b.bca_68.lo},
-                      {a.bca_68.hi, b.bca_68.hi}, {a.bca_95.lo, b.bca_95.lo},
-                      {a.basic_95.hi, b.basic_95.hi}, {a.z0, b.z0},
+  for (auto [x, y] : {std::pair{a.estimate, b.estimate},
+                      {a.standard_error, b.standard_error},
+                      {a.bias, b.bias},
+                      {a.percentile_68.lo, b.percentile_68.lo},
+                      {a.percentile_68.hi, b.percentile_68.hi},
+                      {a.bca_68.lo, b.bca_68.lo},
+                      {a.bca_68.hi, b.bca_68.hi},
+                      {a.bca_95.lo, b.bca_95.lo},
+                      {a.basic_95.hi, b.basic_95.hi},
+                      {a.z0, b.z0},
                       {a.acceleration, b.acceleration}}) {
     EXPECT_TRUE(same_bits(x, y));
   }
@@ -114,7 +121,8 @@ TEST(Bootstrap, ResampleMultiplicitiesSumToTheReplicaCount) {
 }
 
 TEST(Bootstrap, DegenerateFallsBackToPercentileWithANote) {
-  const auto res = rf::bootstrap(12, [](std::span<const int>) { return 42.0; }, 300, 1);
+  const auto res = rf::bootstrap(
+      12, [](std::span<const int>) { return 42.0; }, 300, 1);
   ASSERT_TRUE(res.ok);
   EXPECT_FALSE(res.bca_valid);
   EXPECT_NE(res.note.find("BCa undefined"), std::string::npos) << res.note;

@@ -14,7 +14,7 @@ TEST(PdgFormat, StatisticsMdVectors) {
   EXPECT_EQ(pdg_text(1.0, 0.0354), "1.000(35)");  // 354: two digits
   EXPECT_EQ(pdg_text(1.0, 0.0355), "1.00(4)");    // 355: one digit
   EXPECT_EQ(pdg_text(1.0, 0.0949), "1.00(9)");
-  EXPECT_EQ(pdg_text(1.0, 0.0951), "1.00(10)");   // 950-999: up to 1000, two digits
+  EXPECT_EQ(pdg_text(1.0, 0.0951), "1.00(10)");  // 950-999: up to 1000, two digits
   EXPECT_EQ(pdg_text(1.0, 0.0996), "1.00(10)");
   EXPECT_EQ(pdg_text(0.827, 0.119), "0.83(12)");
   EXPECT_EQ(pdg_text(0.827, 0.367), "0.8(4)");

@@ -58,9 +58,10 @@ TEST(Gennorm, DefaultFitRecoversAlpha) {
     EXPECT_EQ(f.covariance.rows(), 2);
     EXPECT_NEAR(f.A, rf::gennorm_A(f.alpha, f.sigma), 1e-14);
     EXPECT_FALSE(f.method.empty());
-    std::printf("alpha %.2f: fit %.4f +- %.4f  sigma %.4f  chi2/ndf %.1f/%d  evals %d (%d NLL)  %.1f ms\n",
-                alpha, f.alpha, f.alpha_error, f.sigma, f.chi2_lambda, f.ndf, f.evaluations,
-                f.likelihood_evaluations, ms);
+    std::printf(
+        "alpha %.2f: fit %.4f +- %.4f  sigma %.4f  chi2/ndf %.1f/%d  evals %d (%d NLL)  %.1f ms\n",
+        alpha, f.alpha, f.alpha_error, f.sigma, f.chi2_lambda, f.ndf, f.evaluations,
+        f.likelihood_evaluations, ms);
     // The unbinned profile likelihood agrees.
     const auto u = rf::fit_gennorm_unbinned(x);
     ASSERT_TRUE(u.converged) << u.message;
@@ -82,8 +83,8 @@ TEST(Gennorm, AlgorithmsAndOptionsAgree) {
   ASSERT_TRUE(a.converged && b.converged) << a.message << " / " << b.message;
   EXPECT_NEAR(a.alpha, b.alpha, 1e-4 * a.alpha_error + 1e-6);
   EXPECT_NEAR(a.chi2_lambda, b.chi2_lambda, 1e-6);
-  std::printf("BOBYQA %d calls (%d NLL), LBFGS %d calls\n", a.evaluations,
-              a.likelihood_evaluations, b.evaluations);
+  std::printf("BOBYQA %d calls (%d NLL), LBFGS %d calls\n", a.evaluations, a.likelihood_evaluations,
+              b.evaluations);
   // Free location: same alpha within errors, location near 0, 3x3 covariance.
   rf::GennormFitOptions ol;
   ol.free_location = true;
@@ -99,8 +100,7 @@ TEST(Gennorm, AlgorithmsAndOptionsAgree) {
   const auto u = rf::fit_gennorm(std::span<const std::uint64_t>(hu), -6.0, 6.0);
   EXPECT_EQ(u.alpha, a.alpha);
   // chi2_lambda at the optimum is what gennorm_chi2_lambda says.
-  EXPECT_NEAR(rf::gennorm_chi2_lambda({h, -6.0, 6.0}, a.alpha, a.sigma, 0.0), a.chi2_lambda,
-              1e-9);
+  EXPECT_NEAR(rf::gennorm_chi2_lambda({h, -6.0, 6.0}, a.alpha, a.sigma, 0.0), a.chi2_lambda, 1e-9);
 }
 
 TEST(Gennorm, FitRangeSelectsWholeBins) {
@@ -138,6 +138,28 @@ TEST(Gennorm, MalformedInput) {
   EXPECT_FALSE(f.message.empty());
   const auto g = rf::fit_gennorm(h, -1.0, 1.0);
   EXPECT_FALSE(g.converged);  // too few bins
+}
+
+TEST(Gennorm, PathologicalInputIsReportedNotFatal) {
+  const std::vector<double> huge(20, 1e307);  // total overflows
+  EXPECT_THROW(rf::fit_gennorm(huge, -4.0, 4.0), std::invalid_argument);
+  const std::vector<double> empty(20, 0.0);
+  const auto f = rf::fit_gennorm(empty, -4.0, 4.0);
+  EXPECT_FALSE(f.converged);
+  const auto g = rf::toy_goodness_of_fit({empty, -4.0, 4.0}, f, {}, 10, 1);
+  EXPECT_FALSE(g.ok);
+  EXPECT_FALSE(g.message.empty());
+  // A single populated bin: a degenerate histogram, no crash, no NaN.
+  std::vector<double> spike(40, 0.0);
+  spike[20] = 1000.0;
+  for (auto alg : {rf::FitAlgorithm::bobyqa, rf::FitAlgorithm::lbfgs}) {
+    rf::GennormFitOptions o;
+    o.algorithm = alg;
+    const auto s = rf::fit_gennorm(spike, -4.0, 4.0, o);
+    EXPECT_TRUE(std::isfinite(s.alpha) && std::isfinite(s.sigma) && std::isfinite(s.chi2_lambda))
+        << s.message;
+    EXPECT_FALSE(s.message.empty());
+  }
 }
 
 TEST(Gennorm, ToyGoodnessOfFit) {
@@ -181,12 +203,42 @@ TEST(GennormStudy, DefaultFitUnbiasedLeastSquaresBiased) {
   EXPECT_GT(s.least_sq.mean, std::abs(s.fit.mean));
 }
 
+TEST(GennormStudy, DefaultFitUnbiasedWithManyEmptyBins) {
+  // 200 bins over +-8 sigma at 2e4 samples: the tails are mostly empty bins.
+  const auto s = rt::bias_study(1.41, 200, 20000, 200, 8.0, 2718);
+  EXPECT_EQ(s.failed, 0);
+  EXPECT_LT(std::abs(s.fit.mean), 0.1 * s.fit.sd);
+  EXPECT_GT(s.pull.sd, 0.85);
+  EXPECT_LT(s.pull.sd, 1.15);
+}
+
 TEST(GennormStudy, BootstrapCoverageSmall) {
-  // Smaller version of the long test (40 ensembles instead of 200, B = 100): the binomial
-  // error of the coverage is 7 %, hence the wide band; the long test uses 0.60-0.76.
-  const auto c = rt::coverage_study(1.5, 40, 16, 1250, 100, 60, 6.0, 4242);
+  // Smaller version of the long test (100 ensembles instead of 200, B = 100): the binomial
+  // error of the coverage is 4.7 %, hence the wider band; the long test uses 0.60-0.76.
+  const auto c = rt::coverage_study(1.5, 100, 16, 1250, 100, 60, 6.0, 4242);
   EXPECT_EQ(c.failed, 0);
-  EXPECT_GE(c.fraction(c.in_percentile68), 0.50);
-  EXPECT_LE(c.fraction(c.in_percentile68), 0.86);
-  EXPECT_NEAR(c.se.mean / c.estimate.sd, 1.0, 0.35);
+  EXPECT_GE(c.fraction(c.in_percentile68), 0.55);
+  EXPECT_LE(c.fraction(c.in_percentile68), 0.80);
+  EXPECT_NEAR(c.se.mean / c.estimate.sd, 1.0, 0.25);
+}
+
+TEST(GennormStudy, BootstrapOfFitsIsThreadCountIndependent) {
+  std::vector<std::vector<double>> h;
+  for (int r = 0; r < 8; ++r) {
+    auto rng = rt::make_rng(555, static_cast<std::uint64_t>(r));
+    h.push_back(rt::histogram(rt::draw(rng.get(), 1.2, 2000), -6.0, 6.0, 60));
+  }
+  auto stat = [&](std::span<const int> m) {
+    std::vector<double> c(60, 0.0);
+    for (std::size_t r = 0; r < h.size(); ++r) {
+      for (std::size_t i = 0; i < 60; ++i) c[i] += m[r] * h[r][i];
+    }
+    return rf::fit_gennorm(c, -6.0, 6.0).alpha;
+  };
+  const auto a = rf::bootstrap(8, stat, 40, 17, 1);
+  const auto b = rf::bootstrap(8, stat, 40, 17, 2);
+  ASSERT_EQ(a.resamples.size(), b.resamples.size());
+  for (std::size_t i = 0; i < a.resamples.size(); ++i) EXPECT_EQ(a.resamples[i], b.resamples[i]);
+  EXPECT_EQ(a.bca_68.lo, b.bca_68.lo);
+  EXPECT_EQ(a.jackknife, b.jackknife);
 }

@@ -14,10 +14,10 @@ namespace roughgas::fitting::test {
 
 struct BiasStudy {
   int sets = 0, failed = 0;
-  Summary fit;         // default fit: alpha-hat
-  Summary pull;        // (alpha-hat - alpha)/error of the default fit
-  Summary least_sq;    // the paper's least-squares fit
-  Summary unbinned;    // unbinned profile likelihood
+  Summary fit;       // default fit: alpha-hat
+  Summary pull;      // (alpha-hat - alpha)/error of the default fit
+  Summary least_sq;  // the paper's least-squares fit
+  Summary unbinned;  // unbinned profile likelihood
   double bias() const { return fit.mean; }
 };
 
@@ -106,8 +106,7 @@ inline CoverageStudy coverage_study(double alpha, int ensembles, int replicas, s
       return f.alpha;
     };
     const auto b = bootstrap(replicas, stat, resamples,
-                             stream_seed(seed ^ 0xB007ULL, static_cast<std::uint64_t>(e)),
-                             threads);
+                             stream_seed(seed ^ 0xB007ULL, static_cast<std::uint64_t>(e)), threads);
     if (!b.ok) {
       ++c.failed;
       continue;

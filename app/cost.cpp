@@ -1,0 +1,282 @@
+#include "app/cost.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/input_error.hpp"
+#include "app/paper.hpp"
+#include "ensemble/bytes.hpp"
+#include "fitting/format.hpp"
+#include "reports/report.hpp"
+
+namespace roughgas::app {
+
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::string> kKeys = {"T_tr", "T_rot", "R", "alpha_omega", "alpha_v"};
+
+std::string g(double x, int digits = 3) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+std::optional<std::pair<double, double>> value_error(const json& s, const std::string& k) {
+  if (!s["observables"].contains(k)) return {};
+  const auto& o = s["observables"][k];
+  if (!o.contains("error") || !o["value"].is_number()) return {};
+  return std::make_pair(o["value"].get<double>(), o["error"].get<double>());
+}
+
+// Least squares y = a + b x with the standard error of b from the residuals.
+struct Line {
+  double a = 0, b = 0, b_error = NAN;
+  int n = 0;
+};
+Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  Line l;
+  l.n = static_cast<int>(x.size());
+  if (l.n < 2) return l;
+  double mx = 0, my = 0;
+  for (int i = 0; i < l.n; ++i) mx += x[i], my += y[i];
+  mx /= l.n, my /= l.n;
+  double sxx = 0, sxy = 0;
+  for (int i = 0; i < l.n; ++i) sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
+  if (sxx <= 0) return l;
+  l.b = sxy / sxx;
+  l.a = my - l.b * mx;
+  if (l.n > 2) {
+    double ssr = 0;
+    for (int i = 0; i < l.n; ++i) ssr += std::pow(y[i] - l.a - l.b * x[i], 2);
+    l.b_error = std::sqrt(ssr / (l.n - 2) / sxx);
+  }
+  return l;
+}
+
+json level_entry(const json& s, int level, int replicas, double sample) {
+  json l = {{"level", level},
+            {"replicas", replicas},
+            {"sample", sample},
+            {"cpu_s", s["cost"]["cpu_s"]},
+            {"wall_s", s["cost"]["wall_s"]},
+            {"cpu_s_text", g(s["cost"]["cpu_s"].get<double>())},
+            {"wall_s_text", g(s["cost"]["wall_s"].get<double>())},
+            {"collisions", s["cost"]["collisions"]},
+            {"seed", s["seed"]},
+            {"version", s["version"]},
+            {"cost", s["cost"]},
+            {"observables", json::object()}};
+  for (const auto& k : kKeys)
+    if (s["observables"].contains(k)) l["observables"][k] = s["observables"][k];
+  return l;
+}
+
+// "Δ(σ)" text of alt − base with the combined error, and the shift in combined errors.
+std::string change_text(const json& base, const json& alt, const std::string& k, int reps,
+                        double* z_out) {
+  const auto a = value_error(base, k), b = value_error(alt, k);
+  if (!a || !b) return "—";
+  const double d = b->first - a->first, e = std::hypot(a->second, b->second);
+  const double z = e > 0 ? d / e : 0;
+  if (z_out) *z_out = z;
+  return fitting::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(z, 2) + ")";
+}
+
+}  // namespace
+
+int cost_command(const CommandLine& cl) {
+  const Scene scene0 = load_scene(cl);
+  for (const auto& [k, v] : cl.targets)
+    if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end() && k != "collision_rate")
+      throw InputError("--target " + k + ": expected one of T_tr, T_rot, R, alpha_omega, "
+                       "alpha_v, collision_rate");
+  const std::string dir = cl.out.empty() ? "runs/cost-" + scene0.name : cl.out;
+  prepare_output_dir(dir);
+  AnalysisOptions ao;
+  ao.bootstrap_resamples = 200;  // enough for a standard error to ~5 %
+  ao.toys = 0;                   // the goodness-of-fit p-value is not priced here
+
+  // Budgets: replicas and sampled span double alternately, the top level being the scene.
+  const int R = scene0.run.replicas;
+  const double S = scene0.run.sample;
+  const std::vector<std::pair<int, double>> budgets = {
+      {std::max(2, R / 4), S / 4}, {std::max(2, R / 2), S / 4}, {std::max(2, R / 2), S / 2},
+      {R, S / 2},                  {R, S}};
+  json cost = {{"version", ROUGHGAS_VERSION},
+               {"scene", cl.scene},
+               {"levels", json::array()},
+               {"scaling", json::object()},
+               {"knobs", json::array()},
+               {"analysis", "bootstrap 200 resamples, no goodness-of-fit toys"}};
+  cost["description"] =
+      "Accuracy against time for " + cl.scene + ": " + std::to_string(budgets.size()) +
+      " budgets from " + std::to_string(budgets.front().first) + " replicas × " +
+      g(budgets.front().second) + " to " + std::to_string(R) + " replicas × " + g(S) +
+      " collisions per particle (equilibration " + g(scene0.run.equilibrate) +
+      " each). CPU seconds count the simulation only (analysis with 200 bootstrap resamples "
+      "comes on top).";
+  std::vector<json> summaries;
+  for (std::size_t i = 0; i < budgets.size(); ++i) {
+    const auto [reps, sample] = budgets[i];
+    if (!cl.quiet)
+      std::fprintf(stderr, "cost: budget %zu/%zu: %d replicas x %g collisions per particle\n",
+                   i + 1, budgets.size(), reps, sample);
+    const Scene sc = load_scene(
+        cl, {"run.replicas=" + std::to_string(reps), "run.sample=" + g(sample, 17)});
+    summaries.push_back(run_point_into(sc, dir + "/level-" + std::to_string(i), cl, ao));
+    cost["levels"].push_back(level_entry(summaries.back(), int(i), reps, sample));
+  }
+
+  // error ∝ cost^b: log-log least squares over the budgets.
+  for (const auto& k : kKeys) {
+    std::vector<double> x, y;
+    for (const auto& l : cost["levels"]) {
+      const auto ve = value_error(l, k);
+      if (!ve || !(ve->second > 0)) continue;
+      x.push_back(std::log(l["cpu_s"].get<double>()));
+      y.push_back(std::log(ve->second));
+    }
+    if (x.size() < 2) continue;
+    const Line line = fit_line(x, y);
+    json s = {{"exponent", line.b}, {"log_prefactor", line.a}, {"points", line.n}};
+    if (std::isfinite(line.b_error)) s["exponent_error"] = line.b_error;
+    s["exponent_text"] = fitting::pdg_text(line.b, line.b_error, 2);
+    s["first_error_text"] = g(std::exp(y.front()));
+    s["last_error_text"] = g(std::exp(y.back()));
+    for (const auto& [tk, tv] : cl.targets) {
+      if (tk != k) continue;
+      // error ∝ cost^(−1/2) from the largest budget (the fitted b is noisy with 5 points).
+      const double cpu_last = std::exp(x.back());
+      const double need = cpu_last * std::pow(std::exp(y.back()) / tv, 2.0);
+      s["target"] = tv;
+      s["target_cpu_s"] = need;
+      s["target_text"] = "error " + g(tv) + ": " + g(need) + " CPU s (" +
+                         g(need / cpu_last, 2) + " × the largest budget)";
+    }
+    cost["scaling"][k] = s;
+  }
+
+  // Systematic knobs, each against the middle budget (same replicas and span).
+  const std::size_t mid = 2;
+  const json& base = summaries[mid];
+  const int reps = budgets[mid].first;
+  const std::vector<std::string> budget_ov = {"run.replicas=" + std::to_string(reps),
+                                              "run.sample=" + g(budgets[mid].second, 17)};
+  const double base_cpu = base["cost"]["cpu_s"].get<double>();
+  std::vector<std::pair<std::string, std::vector<std::string>>> knobs;
+  knobs.push_back({"N (finite size)", {"system.N=" + std::to_string(scene0.model.N * 2)}});
+  knobs.push_back({"t_c (TC model)", {"collision.tc=" + g(scene0.model.tc > 0
+                                                                ? scene0.model.tc * 10
+                                                                : 1e-5, 6)}});
+  knobs.push_back({"equilibration span", {"run.equilibrate=" + g(scene0.run.equilibrate * 4, 6)}});
+  knobs.push_back({"histogram bins", {"observe.bins=" + std::to_string(scene0.observe.bins * 2)}});
+  knobs.push_back({"histogram range", {"observe.range=" + g(scene0.observe.range * 0.625, 6)}});
+  std::vector<std::string> shifted;
+  for (std::size_t i = 0; i < knobs.size(); ++i) {
+    const auto& [name, ov] = knobs[i];
+    if (!cl.quiet) std::fprintf(stderr, "cost: knob %s (%s)\n", name.c_str(), ov[0].c_str());
+    std::vector<std::string> all = budget_ov;
+    all.insert(all.end(), ov.begin(), ov.end());
+    const json alt =
+        run_point_into(load_scene(cl, all), dir + "/knob-" + std::to_string(i), cl, ao);
+    const double cpu = alt["cost"]["cpu_s"].get<double>();
+    json row = {{"knob", name},
+                {"setting", ov[0]},
+                {"cpu_s", cpu},
+                {"cost_text", g(cpu) + " (× " + g(base_cpu > 0 ? cpu / base_cpu : 0, 2) + ")"},
+                {"changes", json::object()}};
+    for (const auto& k : kKeys) {
+      double z = 0;
+      row["changes"][k] = change_text(base, alt, k, reps, &z);
+      if (std::abs(z) >= 2) shifted.push_back(name + " shifts " + k + " by " + g(z, 2) + " σ");
+    }
+    cost["knobs"].push_back(row);
+  }
+  // Analysis-only knobs: from the baseline summary, no extra simulation.
+  for (const std::string q : {"omega", "v"}) {
+    const std::string k = "alpha_" + q;
+    if (!base["observables"].contains(k)) continue;
+    const auto& o = base["observables"][k];
+    json row = {{"knob", "fit method (" + q + ")"},
+                {"setting", "least squares, A, B, α free (the paper's)"},
+                {"cpu_s", 0.0},
+                {"cost_text", "0 (analysis only)"},
+                {"changes", json::object()}};
+    if (base["observables"].contains(k + "_paper_fit")) {
+      const auto& p = base["observables"][k + "_paper_fit"];
+      const double d = p["value"].get<double>() - o["value"].get<double>();
+      const double e = o.value("error", 0.0);
+      row["changes"][k] = fitting::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" +
+                          g(e > 0 ? d / e : 0, 2) + ")";
+      if (e > 0 && std::abs(d / e) >= 2)
+        shifted.push_back("the fit method shifts " + k + " by " + g(d / e, 2) + " σ");
+    }
+    cost["knobs"].push_back(row);
+    if (o.contains("systematic_fit_range")) {
+      const double sr = o["systematic_fit_range"].get<double>();
+      const double e = o.value("error", 0.0);
+      json rr = {{"knob", "fit range (" + q + ")"},
+                 {"setting", "|x| ≤ x_max varied (fits.alpha_vs_range)"},
+                 {"cpu_s", 0.0},
+                 {"cost_text", "0 (analysis only)"},
+                 {"changes", {{k, "spread " + g(sr, 2) + " (" + g(e > 0 ? sr / e : 0, 2) + ")"}}}};
+      cost["knobs"].push_back(rr);
+    }
+  }
+  cost["knob_note"] =
+      "Each knob is one run at the middle budget (" + std::to_string(reps) + " replicas × " +
+      g(budgets[mid].second) +
+      ") with one setting changed; Δ is the change of the estimate against that budget's "
+      "baseline, with its combined standard error, and in brackets in units of that error. "
+      "|Δ| ≥ 2σ means the knob's systematic effect is visible at this budget.";
+  std::ostringstream advice;
+  if (shifted.empty()) {
+    advice << "No knob moves an estimate by 2 combined standard errors at this budget: the "
+              "statistical error dominates, and more replicas (error ∝ cost^−1/2) are the "
+              "cheapest accuracy.";
+  } else {
+    advice << "Visible systematic effects: ";
+    for (std::size_t i = 0; i < shifted.size(); ++i) advice << (i ? "; " : "") << shifted[i];
+    advice << ". Beyond these, more replicas buy accuracy at error ∝ cost^−1/2.";
+  }
+  cost["advice"] = advice.str();
+
+  std::ostringstream csv;
+  csv << "# roughgas " << ROUGHGAS_VERSION << "; cost of " << cl.scene << "\nlevel,replicas,sample,"
+      << "cpu_s,wall_s,collisions";
+  for (const auto& k : kKeys) csv << "," << k << "," << k << "_error";
+  csv << "\n";
+  for (const auto& l : cost["levels"]) {
+    csv << l["level"].dump() << "," << l["replicas"].dump() << "," << l["sample"].dump() << ","
+        << l["cpu_s"].dump() << "," << l["wall_s"].dump() << "," << l["collisions"].dump();
+    for (const auto& k : kKeys) {
+      const auto ve = value_error(l, k);
+      csv << "," << (ve ? g(ve->first, 17) : "") << "," << (ve ? g(ve->second, 17) : "");
+    }
+    csv << "\n";
+  }
+  write_text_atomic(dir + "/cost.csv", csv.str());
+  write_text_atomic(dir + "/cost.json", cost.dump(2) + "\n");
+  reports::write_report(dir);
+  if (!cl.quiet) {
+    for (const auto& k : kKeys)
+      if (cost["scaling"].contains(k))
+        std::cout << "  " << k << ": error " << cost["scaling"][k]["first_error_text"].get<std::string>()
+                  << " -> " << cost["scaling"][k]["last_error_text"].get<std::string>()
+                  << ", exponent " << cost["scaling"][k]["exponent_text"].get<std::string>()
+                  << (cost["scaling"][k].contains("target_text")
+                          ? ", " + cost["scaling"][k]["target_text"].get<std::string>()
+                          : std::string())
+                  << "\n";
+    std::cout << "cost results in " << dir << "/ (cost.json, cost.csv, report.md)\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace roughgas::app

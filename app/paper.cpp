@@ -1,0 +1,257 @@
+#include "app/paper.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "app/input_error.hpp"
+#include "app/scene_parser.hpp"
+#include "ensemble/bytes.hpp"
+#include "ensemble/ensemble.hpp"
+#include "reports/report.hpp"
+#include "reports/run_outputs.hpp"
+
+namespace roughgas::app {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json run_point_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
+                    const AnalysisOptions& ao_in) {
+  prepare_output_dir(dir);
+  EnsembleOptions o;
+  o.first = 0;
+  o.last = scene.run.replicas;
+  o.threads = thread_count(cl);
+  o.fingerprint = scene_to_toml(scene);
+  const auto run = run_ensemble(scene, o);
+  if (run.interrupted) throw std::runtime_error("interrupted");
+  Cost cost;
+  cost.wall_s = run.wall_s;
+  for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
+  AnalysisOptions ao = ao_in;
+  ao.threads = o.threads;
+  json s = summarize(scene, scene_to_json(scene), run.results, 0, scene.run.replicas, cost, ao);
+  s["initial"] = {{"T_tr", scene.model.T_tr0}, {"T_rot", scene.model.T_rot0}};
+  s["analysis"] = {{"bootstrap_resamples", ao.bootstrap_resamples}, {"toys", ao.toys}};
+  write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
+  save_results(dir + "/replicas.bin", o.fingerprint, 0, scene.run.replicas, run.results);
+  reports::write_run_outputs(dir, scene, s, run.results);
+  reports::write_report(dir);
+  return s;
+}
+
+json run_sweep_into(const CommandLine& cl, const std::vector<std::string>& base,
+                    const std::vector<std::string>& keys,
+                    const std::vector<std::vector<std::string>>& values, const std::string& dir,
+                    const AnalysisOptions& ao) {
+  // Validate every point before running any (bad input: nothing written).
+  std::vector<Scene> scenes;
+  std::vector<std::vector<std::string>> sets;
+  for (const auto& tuple : values) {
+    std::vector<std::string> ov = base;
+    for (std::size_t i = 0; i < keys.size(); ++i) ov.push_back(keys[i] + "=" + tuple[i]);
+    // --set from the command line wins over the plan.
+    ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
+    scenes.push_back(load_scene(cl, ov));
+    sets.push_back(ov);
+  }
+  prepare_output_dir(dir);
+  json sweep = {{"version", ROUGHGAS_VERSION},
+                {"scene", cl.scene},
+                {"vary", json::array({keys})},
+                {"points", json::array()}};
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    if (!cl.quiet) {
+      std::string label;
+      for (std::size_t i = 0; i < keys.size(); ++i) label += " " + keys[i] + "=" + values[k][i];
+      std::fprintf(stderr, "  %s point %zu/%zu:%s\n", dir.c_str(), k + 1, scenes.size(),
+                   label.c_str());
+    }
+    json p = run_point_into(scenes[k], dir + "/point-" + std::to_string(k), cl, ao);
+    json set = json::object();
+    for (std::size_t i = 0; i < keys.size(); ++i) set[keys[i]] = values[k][i];
+    p["point"] = set;
+    p["directory"] = "point-" + std::to_string(k);
+    sweep["points"].push_back(p);
+  }
+  write_text_atomic(dir + "/sweep.json", sweep.dump(2) + "\n");
+  write_text_atomic(dir + "/sweep.csv", reports::sweep_csv(sweep));
+  reports::write_report(dir);
+  return sweep;
+}
+
+namespace {
+
+struct Plan {
+  std::string mode;
+  int N = 1024, replicas = 8, samples = 200;
+  double equilibrate = 200, sample = 1000;
+  int bootstrap = 200, toys = 20;
+  std::vector<std::string> r;                                  // Fig. 2
+  std::vector<std::string> r_t;                                // Fig. 4 (simulated)
+  std::vector<std::pair<std::string, std::string>> fdr;        // (f_dr, T_dr), H_dr = 100
+};
+
+Plan make_plan(bool quick, bool allow_tiny = true) {
+  Plan p;
+  const char* env = allow_tiny ? std::getenv("ROUGHGAS_PAPER_PLAN") : nullptr;
+  p.r = {"0.99", "0.9", "0.7", "0.5", "0.3", "0.1", "0.01", "1e-4"};
+  p.r_t = {"-0.8", "-0.5", "0", "0.4", "0.8", "1"};
+  p.fdr = {{"1", "100"}, {"3", "33.333333333333333"}, {"10", "10"},
+           {"30", "3.3333333333333333"}, {"100", "1"}, {"1000", "0.1"}};
+  if (env && std::string(env) == "tiny") {
+    // Seconds, for the end-to-end test: every file, few numbers.
+    p.mode = "tiny (test)";
+    p.N = 196, p.replicas = 3, p.samples = 40, p.equilibrate = 40, p.sample = 80;
+    p.bootstrap = 30, p.toys = 0;
+    p.r = {"0.9", "0.1", "1e-4"};
+    p.r_t = {"0", "1"};
+    p.fdr = {{"10", "10"}, {"100", "1"}};
+  } else if (quick) {
+    p.mode = "quick";
+  } else {
+    p.mode = "full";
+    p.N = 11025, p.replicas = 16, p.equilibrate = 500, p.sample = 2000;
+    p.bootstrap = 1999, p.toys = 100;
+  }
+  return p;
+}
+
+// Paper parameters: ν = 0.34, q = 0.4, r_t = 1; H_dr = f_dr T_dr = 100 with f_dr = 10,
+// comparable to the steady-state collision rate (≈ 6 per particle per unit time at r = 0.1).
+std::string base_scene_toml(const Plan& p, const std::string& what) {
+  std::ostringstream o;
+  o << "# roughgas paper (" << p.mode << "): " << what << "\n"
+    << "[system]\nN = " << p.N << "\narea_fraction = 0.34\nq = 0.4\n\n"
+    << "[collision]\nr = 0.1\nr_t = 1.0\ntc = 1e-5\n\n"
+    << "[driving.rotational]\nf_dr = 10.0\nT_dr = 10.0\n\n"
+    << "[run]\nreplicas = " << p.replicas << "\nseed = 1\nequilibrate = " << p.equilibrate
+    << "\nsample = " << p.sample << "\nsamples = " << p.samples << "\n\n"
+    << "[observe]\nhistograms = [\"omega\", \"v\"]\nbins = 200\nsnapshot = true\n";
+  return o.str();
+}
+
+// The TC model keeps inelastic collapse away from r <= 0.1 (and from r_t < 1 at r = 0.1);
+// t_c = 1e-5 is below 1e-4 of the mean free time (about 0.16 at H_dr = 100).
+std::string tc_for(const std::string& r) {
+  return std::stod(r) <= 0.1 ? "1e-5" : "0";
+}
+
+double planned_collisions(const Plan& p, int runs) {
+  return double(runs) * p.replicas * (p.equilibrate + p.sample) * p.N / 2.0;
+}
+
+}  // namespace
+
+int paper_command(const CommandLine& cl_in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Plan plan = make_plan(cl_in.quick);
+  const std::string dir = cl_in.out;
+  prepare_output_dir(dir);
+  prepare_output_dir(dir + "/scenes");
+  AnalysisOptions ao;
+  ao.bootstrap_resamples = plan.bootstrap;
+  ao.toys = plan.toys;
+
+  CommandLine cl = cl_in;
+  const auto scene_file = [&](const std::string& name, const std::string& what) {
+    const std::string path = dir + "/scenes/" + name + ".toml";
+    write_text_atomic(path, base_scene_toml(plan, what));
+    cl.scene = path;
+    return path;
+  };
+  json pj = {{"version", ROUGHGAS_VERSION}, {"mode", plan.mode}, {"parts", json::object()}};
+  std::ostringstream desc;
+  desc << "Mode " << plan.mode << ": N = " << plan.N << ", ν = 0.34, q = 0.4, " << plan.replicas
+       << " replicas per point, " << plan.equilibrate << " collisions per particle discarded, "
+       << plan.sample << " sampled; driving f_dr = 10, T_dr = 10 (H_dr = 100; f_dr is comparable "
+       << "to the collision rate). The paper used N = 11025; --quick uses a smaller N, so "
+          "finite-size effects and larger errors are expected there. Bootstrap: "
+       << plan.bootstrap << " resamples over replicas.";
+  pj["description"] = desc.str();
+  pj["analysis"] = "bootstrap resamples " + std::to_string(plan.bootstrap) + ", toys " +
+                   std::to_string(plan.toys);
+  const auto say = [&](const std::string& s) {
+    if (!cl.quiet) std::fprintf(stderr, "paper: %s\n", s.c_str());
+  };
+
+  // Figs. 1 and 3: one run at r = 0.1, r_t = 1.
+  say("Figs. 1 and 3 (r = 0.1, r_t = 1)");
+  scene_file("paper-fig1-fig3", "Figs. 1 and 3: snapshot and distributions at r = 0.1");
+  {
+    std::vector<std::string> ov = cl.sets;
+    run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao);
+    pj["parts"]["fig1_fig3"] = "fig1-fig3";
+  }
+  // Fig. 2: r from 0.99 to 1e-4 at r_t = 1 (t_c varied with r).
+  say("Fig. 2 (r sweep)");
+  scene_file("paper-fig2", "Fig. 2: T_rot and R against r at r_t = 1");
+  {
+    std::vector<std::vector<std::string>> v;
+    for (const auto& r : plan.r) v.push_back({r, tc_for(r)});
+    run_sweep_into(cl, {}, {"collision.r", "collision.tc"}, v, dir + "/fig2", ao);
+    pj["parts"]["fig2"] = "fig2";
+    pj["fig2_note"] = "Points with r <= 0.1 (and Figs. 1, 3, 4) use the TC model with t_c = 1e-5 against "
+                      "inelastic collapse; its share of collisions is tc_fraction in each "
+                      "point's summary.";
+  }
+  // Fig. 4: r_t at r = 0.1; r_t = -1 has no steady state and is not run.
+  say("Fig. 4 (r_t sweep)");
+  scene_file("paper-fig4", "Fig. 4: R against r_t at r = 0.1");
+  {
+    std::vector<std::vector<std::string>> v;
+    for (const auto& rt : plan.r_t) v.push_back({rt});
+    run_sweep_into(cl, {}, {"collision.r_t"}, v, dir + "/fig4", ao);
+    pj["parts"]["fig4"] = "fig4";
+    pj["not_simulated"] = json::array(
+        {{{"r_t", -1},
+          {"reason", "no steady state: at r_t = −1 rotation decouples (B = C = 0), T_rot grows "
+                     "without bound while T_tr cools (Haff); mean-field R is infinite"}}});
+  }
+  // Driving frequency at fixed H_dr = 100.
+  say("driving-frequency check");
+  scene_file("paper-fdr", "driving-frequency check at H_dr = f_dr T_dr = 100");
+  {
+    std::vector<std::vector<std::string>> v;
+    for (const auto& [f, T] : plan.fdr) v.push_back({f, T});
+    run_sweep_into(cl, {}, {"driving.rotational.f_dr", "driving.rotational.T_dr"}, v,
+                   dir + "/fdr", ao);
+    pj["parts"]["fdr"] = "fdr";
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  pj["wall_s"] = wall;
+  const int runs = 1 + int(plan.r.size() + plan.r_t.size() + plan.fdr.size());
+  pj["planned_collisions"] = planned_collisions(plan, runs);
+  if (plan.mode != "full") {
+    // Full plan: same points, N = 11025, 16 replicas, 2500 collisions per particle.
+    Plan full = make_plan(false, false);
+    full.r = plan.r, full.r_t = plan.r_t, full.fdr = plan.fdr;
+    const double ratio = planned_collisions(full, runs) / planned_collisions(plan, runs);
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "%.3g times the collisions of this run: about %.2g h of wall time at this "
+                  "run's pace (simulation and analysis scaled alike; larger N runs somewhat "
+                  "slower per collision)",
+                  ratio, ratio * wall / 3600.0);
+    pj["full_run_estimate"] = buf;
+  }
+  pj["caveats"] = std::string(
+      "Units and conventions follow physics.md: H_dr = f_dr T_dr with kicks of variance "
+      "T_dr/q (normalised figures do not depend on it). The paper quotes α from a "
+      "least-squares fit (alpha_*_paper_fit here); roughgas' default is the unbiased Poisson "
+      "likelihood fit (alpha_*).");
+  write_text_atomic(dir + "/paper.json", pj.dump(2) + "\n");
+  reports::write_report(dir);
+  if (!cl.quiet)
+    std::cout << "paper (" << plan.mode << ") done in " << static_cast<int>(wall) << " s: "
+              << dir << "/report.md, " << dir << "/report.html\n";
+  return kExitOk;
+}
+
+}  // namespace roughgas::app

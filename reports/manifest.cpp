@@ -1,0 +1,182 @@
+// The manifest: where the numbers of a report come from (code version, build, libraries,
+// scene, seeds, ensemble sizes, methods, cost).
+#include <gsl/gsl_version.h>
+#include <nlopt.h>
+
+#include <Eigen/Core>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "reports/report_parts.hpp"
+
+#if __has_include(<boost/version.hpp>)
+#include <boost/version.hpp>
+#endif
+#if __has_include(<toml++/impl/version.h>)
+#include <toml++/impl/version.h>
+#endif
+
+namespace roughgas::reports {
+
+using nlohmann::json;
+
+namespace {
+
+std::string compiler() {
+#if defined(__clang__)
+  return std::string("Clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  return std::string("GCC ") + __VERSION__;
+#else
+  return "unknown compiler";
+#endif
+}
+
+// The exact flags come from CMake when it passes them (ROUGHGAS_CXX_FLAGS); otherwise what the
+// predefined macros reveal about this translation unit's flags.
+std::string flags() {
+#ifdef ROUGHGAS_CXX_FLAGS
+  return ROUGHGAS_CXX_FLAGS;
+#else
+  std::string f = "from predefined macros:";
+#ifdef __OPTIMIZE__
+  f += " -O2 or higher";
+#else
+  f += " -O0";
+#endif
+#ifdef NDEBUG
+  f += " -DNDEBUG";
+#endif
+#ifdef __FAST_MATH__
+  f += " -ffast-math";
+#endif
+#ifdef __AVX2__
+  f += " AVX2";
+#endif
+#ifdef __SANITIZE_ADDRESS__
+  f += " -fsanitize=address";
+#endif
+  f += " -std=c++" + std::to_string(__cplusplus / 100 % 100);
+  return f;
+#endif
+}
+
+std::string build_type() {
+#ifdef ROUGHGAS_BUILD_TYPE
+  return ROUGHGAS_BUILD_TYPE;
+#elif defined(NDEBUG)
+  return "Release-like (NDEBUG)";
+#else
+  return "Debug-like (assertions on)";
+#endif
+}
+
+json libraries() {
+  json l;
+  l["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                       std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                       std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+  l["GSL"] = GSL_VERSION;
+  l["Eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+               "." + std::to_string(EIGEN_MINOR_VERSION);
+  int a = 0, b = 0, c = 0;
+  nlopt_version(&a, &b, &c);
+  l["NLopt"] = std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c);
+#ifdef BOOST_LIB_VERSION
+  l["Boost"] = BOOST_LIB_VERSION;
+#endif
+#ifdef TOML_LIB_MAJOR
+  l["tomlplusplus"] = std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
+                      std::to_string(TOML_LIB_PATCH);
+#endif
+  l["gnuplot"] = gnuplot_version().empty() ? "not found" : gnuplot_version();
+  l["pandoc"] = pandoc_version().empty() ? "not found" : pandoc_version();
+  return l;
+}
+
+}  // namespace
+
+json build_manifest(const std::vector<json>& summaries, const std::string& scene_label,
+                    const json& extra) {
+  json m;
+  m["version"] = summaries.empty() ? std::string(ROUGHGAS_VERSION)
+                                   : summaries[0].value("version", std::string(ROUGHGAS_VERSION));
+  m["report_written_by"] = ROUGHGAS_VERSION;
+  m["compiler"] = compiler();
+  m["flags"] = flags();
+  m["build_type"] = build_type();
+  m["libraries"] = libraries();
+  m["hardware_threads"] = std::thread::hardware_concurrency();
+  m["scene"] = scene_label;
+  std::set<std::uint64_t> seeds;
+  std::set<int> resamples;
+  json replicas = json::array();
+  double wall = 0, cpu = 0;
+  std::uint64_t collisions = 0;
+  json methods = json::object();
+  for (const auto& s : summaries) {
+    if (s.contains("seed")) seeds.insert(s["seed"].get<std::uint64_t>());
+    if (s.contains("replicas")) replicas.push_back(s["replicas"]);
+    if (s.contains("cost")) {
+      wall += s["cost"].value("wall_s", 0.0);
+      cpu += s["cost"].value("cpu_s", 0.0);
+      collisions += s["cost"].value("collisions", std::uint64_t{0});
+    }
+    if (!s.contains("observables")) continue;
+    for (const auto& [k, v] : s["observables"].items()) {
+      if (v.contains("resamples")) resamples.insert(v["resamples"].get<int>());
+      if (!methods.contains(k) && v.contains("method")) methods[k] = v["method"];
+    }
+  }
+  m["seeds"] = seeds;
+  m["seeding"] = "replica k of base seed s draws from its own counter-based (Philox) stream "
+                 "(s, k): results do not depend on threads or scheduling";
+  m["replicas"] = replicas;
+  m["bootstrap_resamples"] = resamples;
+  m["methods"] = methods;
+  m["runs"] = summaries.size();
+  m["wall_s"] = wall;
+  m["cpu_s"] = cpu;
+  m["collisions"] = collisions;
+  if (extra.is_object())
+    for (const auto& [k, v] : extra.items()) m[k] = v;
+  return m;
+}
+
+std::string manifest_markdown(const json& m) {
+  std::ostringstream o;
+  const auto list = [](const json& j) {
+    std::string s;
+    for (const auto& x : j) s += (s.empty() ? "" : ", ") + (x.is_string() ? x.get<std::string>() : x.dump());
+    return s.empty() ? std::string("—") : s;
+  };
+  o << "- version (git describe): " << m.value("version", "") << "\n"
+    << "- compiler: " << m.value("compiler", "") << "; flags: " << m.value("flags", "")
+    << "; build: " << m.value("build_type", "") << "\n- libraries: ";
+  bool first = true;
+  for (const auto& [k, v] : m["libraries"].items()) {
+    o << (first ? "" : ", ") << k << " " << v.get<std::string>();
+    first = false;
+  }
+  o << "\n- scene: " << m.value("scene", "") << "\n"
+    << "- seeds: " << list(m["seeds"]) << " (" << m.value("seeding", "") << ")\n"
+    << "- replicas per run: " << list(m["replicas"]) << "; runs: " << m["runs"].dump() << "\n"
+    << "- bootstrap resamples: " << list(m["bootstrap_resamples"]) << "\n"
+    << "- wall time: " << m["wall_s"].dump() << " s; CPU time: " << m["cpu_s"].dump()
+    << " s (simulation, summed over replicas); collisions: " << m["collisions"].dump() << "\n";
+  for (const auto& [k, v] : m.items()) {
+    static const std::set<std::string> shown = {
+        "version", "compiler", "flags", "build_type", "libraries", "scene", "seeds", "seeding",
+        "replicas", "runs", "bootstrap_resamples", "wall_s", "cpu_s", "collisions", "methods",
+        "report_written_by", "hardware_threads"};
+    if (shown.count(k)) continue;
+    o << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+  }
+  o << "- methods:\n";
+  for (const auto& [k, v] : m["methods"].items())
+    o << "  - " << k << ": " << v.get<std::string>() << "\n";
+  return o.str();
+}
+
+}  // namespace roughgas::reports
