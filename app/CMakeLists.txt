@@ -1,6 +1,7 @@
 # Module app: every .cpp in this folder except main.cpp goes into roughgas_app.
 file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER _sources EXCLUDE REGEX ".*/main\\.cpp$")
+list(FILTER _sources EXCLUDE REGEX ".*/fuzz_.*\\.cpp$")
 if(_sources)
   add_library(roughgas_app STATIC ${_sources})
   set(_kind PUBLIC)
@@ -19,3 +20,4 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   # The contract: the executable is build/roughgas.
   set_target_properties(roughgas PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)

@@ -154,6 +154,7 @@ EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int f
   for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
   AnalysisOptions ao;
   ao.threads = o.threads;
+  ao.bootstrap_resamples = scene.observe.bootstrap;
   json resolved = scene_to_json(scene);
   out.summary = summarize(scene, resolved, run.results, first, last, cost, ao);
   out.summary["initial"] = initial_json(scene);
@@ -269,6 +270,7 @@ int merge_command(const CommandLine& cl) {
   for (const auto& r : all) cost.collisions += r.collisions_total;
   AnalysisOptions ao;
   ao.threads = thread_count(cl);
+  ao.bootstrap_resamples = scene.observe.bootstrap;
   scene.name = parse_scene_string(scene_toml, {}).name;
   auto summary = summarize(scene, scene_to_json(scene), all, 0, scene.run.replicas, cost, ao);
   summary["initial"] = initial_json(scene);

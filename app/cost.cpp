@@ -94,7 +94,8 @@ int cost_command(const CommandLine& cl) {
   const Scene scene0 = load_scene(cl);
   for (const auto& [k, v] : cl.targets)
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end() && k != "collision_rate")
-      throw InputError("--target " + k + ": expected one of T_tr, T_rot, R, alpha_omega, "
+      throw InputError("--target " + k +
+                       ": expected one of T_tr, T_rot, R, alpha_omega, "
                        "alpha_v, collision_rate");
   const std::string dir = cl.out.empty() ? "runs/cost-" + scene0.name : cl.out;
   prepare_output_dir(dir);
@@ -105,9 +106,11 @@ int cost_command(const CommandLine& cl) {
   // Budgets: replicas and sampled span double alternately, the top level being the scene.
   const int R = scene0.run.replicas;
   const double S = scene0.run.sample;
-  const std::vector<std::pair<int, double>> budgets = {
-      {std::max(2, R / 4), S / 4}, {std::max(2, R / 2), S / 4}, {std::max(2, R / 2), S / 2},
-      {R, S / 2},                  {R, S}};
+  const std::vector<std::pair<int, double>> budgets = {{std::max(2, R / 4), S / 4},
+                                                       {std::max(2, R / 2), S / 4},
+                                                       {std::max(2, R / 2), S / 2},
+                                                       {R, S / 2},
+                                                       {R, S}};
   json cost = {{"version", ROUGHGAS_VERSION},
                {"scene", cl.scene},
                {"levels", json::array()},
@@ -127,8 +130,8 @@ int cost_command(const CommandLine& cl) {
     if (!cl.quiet)
       std::fprintf(stderr, "cost: budget %zu/%zu: %d replicas x %g collisions per particle\n",
                    i + 1, budgets.size(), reps, sample);
-    const Scene sc = load_scene(
-        cl, {"run.replicas=" + std::to_string(reps), "run.sample=" + g(sample, 17)});
+    const Scene sc =
+        load_scene(cl, {"run.replicas=" + std::to_string(reps), "run.sample=" + g(sample, 17)});
     summaries.push_back(run_point_into(sc, dir + "/level-" + std::to_string(i), cl, ao));
     cost["levels"].push_back(level_entry(summaries.back(), int(i), reps, sample));
   }
@@ -156,8 +159,8 @@ int cost_command(const CommandLine& cl) {
       const double need = cpu_last * std::pow(std::exp(y.back()) / tv, 2.0);
       s["target"] = tv;
       s["target_cpu_s"] = need;
-      s["target_text"] = "error " + g(tv) + ": " + g(need) + " CPU s (" +
-                         g(need / cpu_last, 2) + " × the largest budget)";
+      s["target_text"] = "error " + g(tv) + ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) +
+                         " × the largest budget)";
     }
     cost["scaling"][k] = s;
   }
@@ -171,9 +174,8 @@ int cost_command(const CommandLine& cl) {
   const double base_cpu = base["cost"]["cpu_s"].get<double>();
   std::vector<std::pair<std::string, std::vector<std::string>>> knobs;
   knobs.push_back({"N (finite size)", {"system.N=" + std::to_string(scene0.model.N * 2)}});
-  knobs.push_back({"t_c (TC model)", {"collision.tc=" + g(scene0.model.tc > 0
-                                                                ? scene0.model.tc * 10
-                                                                : 1e-5, 6)}});
+  knobs.push_back({"t_c (TC model)",
+                   {"collision.tc=" + g(scene0.model.tc > 0 ? scene0.model.tc * 10 : 1e-5, 6)}});
   knobs.push_back({"equilibration span", {"run.equilibrate=" + g(scene0.run.equilibrate * 4, 6)}});
   knobs.push_back({"histogram bins", {"observe.bins=" + std::to_string(scene0.observe.bins * 2)}});
   knobs.push_back({"histogram range", {"observe.range=" + g(scene0.observe.range * 0.625, 6)}});
@@ -212,8 +214,8 @@ int cost_command(const CommandLine& cl) {
       const auto& p = base["observables"][k + "_paper_fit"];
       const double d = p["value"].get<double>() - o["value"].get<double>();
       const double e = o.value("error", 0.0);
-      row["changes"][k] = fitting::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" +
-                          g(e > 0 ? d / e : 0, 2) + ")";
+      row["changes"][k] =
+          fitting::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(e > 0 ? d / e : 0, 2) + ")";
       if (e > 0 && std::abs(d / e) >= 2)
         shifted.push_back("the fit method shifts " + k + " by " + g(d / e, 2) + " σ");
     }
@@ -227,6 +229,8 @@ int cost_command(const CommandLine& cl) {
                  {"cost_text", "0 (analysis only)"},
                  {"changes", {{k, "spread " + g(sr, 2) + " (" + g(e > 0 ? sr / e : 0, 2) + ")"}}}};
       cost["knobs"].push_back(rr);
+      if (e > 0 && sr / e >= 2)
+        shifted.push_back("the fit range moves " + k + " by " + g(sr / e, 2) + " σ");
     }
   }
   cost["knob_note"] =
@@ -267,9 +271,10 @@ int cost_command(const CommandLine& cl) {
   if (!cl.quiet) {
     for (const auto& k : kKeys)
       if (cost["scaling"].contains(k))
-        std::cout << "  " << k << ": error " << cost["scaling"][k]["first_error_text"].get<std::string>()
-                  << " -> " << cost["scaling"][k]["last_error_text"].get<std::string>()
-                  << ", exponent " << cost["scaling"][k]["exponent_text"].get<std::string>()
+        std::cout << "  " << k << ": error "
+                  << cost["scaling"][k]["first_error_text"].get<std::string>() << " -> "
+                  << cost["scaling"][k]["last_error_text"].get<std::string>() << ", exponent "
+                  << cost["scaling"][k]["exponent_text"].get<std::string>()
                   << (cost["scaling"][k].contains("target_text")
                           ? ", " + cost["scaling"][k]["target_text"].get<std::string>()
                           : std::string())

@@ -7,8 +7,8 @@
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/cost.hpp"
-#include "app/paper.hpp"
 #include "app/input_error.hpp"
+#include "app/paper.hpp"
 
 int main(int argc, char** argv) {
   using namespace roughgas::app;

@@ -1,5 +1,6 @@
 #include "app/paper.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -92,9 +93,9 @@ struct Plan {
   int N = 1024, replicas = 8, samples = 200;
   double equilibrate = 200, sample = 1000;
   int bootstrap = 200, toys = 20;
-  std::vector<std::string> r;                                  // Fig. 2
-  std::vector<std::string> r_t;                                // Fig. 4 (simulated)
-  std::vector<std::pair<std::string, std::string>> fdr;        // (f_dr, T_dr), H_dr = 100
+  std::vector<std::string> r;                            // Fig. 2
+  std::vector<std::string> r_t;                          // Fig. 4 (simulated)
+  std::vector<std::pair<std::string, std::string>> fdr;  // (f_dr, T_dr), H_dr = 100
 };
 
 Plan make_plan(bool quick, bool allow_tiny = true) {
@@ -102,8 +103,9 @@ Plan make_plan(bool quick, bool allow_tiny = true) {
   const char* env = allow_tiny ? std::getenv("ROUGHGAS_PAPER_PLAN") : nullptr;
   p.r = {"0.99", "0.9", "0.7", "0.5", "0.3", "0.1", "0.01", "1e-4"};
   p.r_t = {"-0.8", "-0.5", "0", "0.4", "0.8", "1"};
-  p.fdr = {{"1", "100"}, {"3", "33.333333333333333"}, {"10", "10"},
-           {"30", "3.3333333333333333"}, {"100", "1"}, {"1000", "0.1"}};
+  p.fdr = {{"1", "100"}, {"3", "33.333333333333333"},
+           {"10", "10"}, {"30", "3.3333333333333333"},
+           {"100", "1"}, {"1000", "0.1"}};
   if (env && std::string(env) == "tiny") {
     // Seconds, for the end-to-end test: every file, few numbers.
     p.mode = "tiny (test)";
@@ -176,6 +178,10 @@ int paper_command(const CommandLine& cl_in) {
   pj["description"] = desc.str();
   pj["analysis"] = "bootstrap resamples " + std::to_string(plan.bootstrap) + ", toys " +
                    std::to_string(plan.toys);
+  double sim_wall = 0;  // wall seconds of the ensembles themselves (the rest is analysis)
+  const auto add_sim = [&](const json& sweep) {
+    for (const auto& p : sweep["points"]) sim_wall += p["cost"]["wall_s"].get<double>();
+  };
   const auto say = [&](const std::string& s) {
     if (!cl.quiet) std::fprintf(stderr, "paper: %s\n", s.c_str());
   };
@@ -185,7 +191,8 @@ int paper_command(const CommandLine& cl_in) {
   scene_file("paper-fig1-fig3", "Figs. 1 and 3: snapshot and distributions at r = 0.1");
   {
     std::vector<std::string> ov = cl.sets;
-    run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao);
+    sim_wall += run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao)["cost"]["wall_s"]
+                    .get<double>();
     pj["parts"]["fig1_fig3"] = "fig1-fig3";
   }
   // Fig. 2: r from 0.99 to 1e-4 at r_t = 1 (t_c varied with r).
@@ -194,11 +201,12 @@ int paper_command(const CommandLine& cl_in) {
   {
     std::vector<std::vector<std::string>> v;
     for (const auto& r : plan.r) v.push_back({r, tc_for(r)});
-    run_sweep_into(cl, {}, {"collision.r", "collision.tc"}, v, dir + "/fig2", ao);
+    add_sim(run_sweep_into(cl, {}, {"collision.r", "collision.tc"}, v, dir + "/fig2", ao));
     pj["parts"]["fig2"] = "fig2";
-    pj["fig2_note"] = "Points with r <= 0.1 (and Figs. 1, 3, 4) use the TC model with t_c = 1e-5 against "
-                      "inelastic collapse; its share of collisions is tc_fraction in each "
-                      "point's summary.";
+    pj["fig2_note"] =
+        "Points with r <= 0.1 (and Figs. 1, 3, 4) use the TC model with t_c = 1e-5 against "
+        "inelastic collapse; its share of collisions is tc_fraction in each "
+        "point's summary.";
   }
   // Fig. 4: r_t at r = 0.1; r_t = -1 has no steady state and is not run.
   say("Fig. 4 (r_t sweep)");
@@ -206,12 +214,13 @@ int paper_command(const CommandLine& cl_in) {
   {
     std::vector<std::vector<std::string>> v;
     for (const auto& rt : plan.r_t) v.push_back({rt});
-    run_sweep_into(cl, {}, {"collision.r_t"}, v, dir + "/fig4", ao);
+    add_sim(run_sweep_into(cl, {}, {"collision.r_t"}, v, dir + "/fig4", ao));
     pj["parts"]["fig4"] = "fig4";
-    pj["not_simulated"] = json::array(
-        {{{"r_t", -1},
-          {"reason", "no steady state: at r_t = −1 rotation decouples (B = C = 0), T_rot grows "
-                     "without bound while T_tr cools (Haff); mean-field R is infinite"}}});
+    pj["not_simulated"] =
+        json::array({{{"r_t", -1},
+                      {"reason",
+                       "no steady state: at r_t = −1 rotation decouples (B = C = 0), T_rot grows "
+                       "without bound while T_tr cools (Haff); mean-field R is infinite"}}});
   }
   // Driving frequency at fixed H_dr = 100.
   say("driving-frequency check");
@@ -219,12 +228,11 @@ int paper_command(const CommandLine& cl_in) {
   {
     std::vector<std::vector<std::string>> v;
     for (const auto& [f, T] : plan.fdr) v.push_back({f, T});
-    run_sweep_into(cl, {}, {"driving.rotational.f_dr", "driving.rotational.T_dr"}, v,
-                   dir + "/fdr", ao);
+    add_sim(run_sweep_into(cl, {}, {"driving.rotational.f_dr", "driving.rotational.T_dr"}, v,
+                           dir + "/fdr", ao));
     pj["parts"]["fdr"] = "fdr";
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   pj["wall_s"] = wall;
   const int runs = 1 + int(plan.r.size() + plan.r_t.size() + plan.fdr.size());
   pj["planned_collisions"] = planned_collisions(plan, runs);
@@ -232,25 +240,33 @@ int paper_command(const CommandLine& cl_in) {
     // Full plan: same points, N = 11025, 16 replicas, 2500 collisions per particle.
     Plan full = make_plan(false, false);
     full.r = plan.r, full.r_t = plan.r_t, full.fdr = plan.fdr;
+    // Simulation scales with collisions, the analysis with resamples x replicas.
     const double ratio = planned_collisions(full, runs) / planned_collisions(plan, runs);
-    char buf[300];
+    const double aratio =
+        double(full.bootstrap) * full.replicas / (double(plan.bootstrap) * plan.replicas);
+    const double est = ratio * sim_wall + aratio * std::max(0.0, wall - sim_wall);
+    char buf[400];
     std::snprintf(buf, sizeof buf,
-                  "%.3g times the collisions of this run: about %.2g h of wall time at this "
-                  "run's pace (simulation and analysis scaled alike; larger N runs somewhat "
-                  "slower per collision)",
-                  ratio, ratio * wall / 3600.0);
+                  "full mode (N = 11025, 16 replicas, 2500 collisions per particle, 1999 "
+                  "resamples): %.3g times the collisions of this run; at this run's pace "
+                  "(%.0f s simulating, %.0f s analysing) about %.2g h of wall time with the same "
+                  "threads (larger N runs somewhat slower per collision)",
+                  ratio, sim_wall, std::max(0.0, wall - sim_wall), est / 3600.0);
+    pj["full_run_estimate_s"] = est;
     pj["full_run_estimate"] = buf;
   }
   pj["caveats"] = std::string(
       "Units and conventions follow physics.md: H_dr = f_dr T_dr with kicks of variance "
       "T_dr/q (normalised figures do not depend on it). The paper quotes α from a "
       "least-squares fit (alpha_*_paper_fit here); roughgas' default is the unbiased Poisson "
-      "likelihood fit (alpha_*).");
+      "likelihood fit (alpha_*). tc_fraction is the share of collisions the TC model made "
+      "elastic in the normal direction; where it is large (r_t < 0 at r = 0.1, r <= 0.01) the "
+      "results depend on t_c, which `roughgas cost` prices.");
   write_text_atomic(dir + "/paper.json", pj.dump(2) + "\n");
   reports::write_report(dir);
   if (!cl.quiet)
-    std::cout << "paper (" << plan.mode << ") done in " << static_cast<int>(wall) << " s: "
-              << dir << "/report.md, " << dir << "/report.html\n";
+    std::cout << "paper (" << plan.mode << ") done in " << static_cast<int>(wall) << " s: " << dir
+              << "/report.md, " << dir << "/report.html\n";
   return kExitOk;
 }
 

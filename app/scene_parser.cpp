@@ -98,6 +98,9 @@ constexpr std::array kKeys = {
             "histograms span [−range, range] in units of each snapshot's σ", "span width"},
     KeySpec{"observe.snapshot", boolean, false, 0, 0, false, false, true,
             "keep the final configuration of replica 0", "configuration final"},
+    KeySpec{"observe.bootstrap", integer, false, 0, 1000000, false, false, true,
+            "bootstrap resamples over replicas for the fitted exponents (0: Hessian error only)",
+            "resamples nboot"},
 };
 
 constexpr std::array<std::string_view, 2> kHistogramNames = {"omega", "v"};
@@ -381,6 +384,7 @@ Value get_value(const Scene& s, std::string_view key) {
   if (key == "observe.bins") return std::int64_t{s.observe.bins};
   if (key == "observe.range") return s.observe.range;
   if (key == "observe.snapshot") return s.observe.snapshot;
+  if (key == "observe.bootstrap") return std::int64_t{s.observe.bootstrap};
   return false;  // tables have no value
 }
 
@@ -426,6 +430,8 @@ void set_value(Scene& s, std::string_view key, const Value& v) {
     s.observe.range = d();
   else if (key == "observe.snapshot")
     s.observe.snapshot = std::get<bool>(v);
+  else if (key == "observe.bootstrap")
+    s.observe.bootstrap = i();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1057,7 +1063,8 @@ bool same_scene(const Scene& a, const Scene& b) {
          a.run.equilibrate == b.run.equilibrate && a.run.sample == b.run.sample &&
          a.run.samples == b.run.samples && a.observe.hist_omega == b.observe.hist_omega &&
          a.observe.hist_v == b.observe.hist_v && a.observe.bins == b.observe.bins &&
-         a.observe.range == b.observe.range && a.observe.snapshot == b.observe.snapshot;
+         a.observe.range == b.observe.range && a.observe.snapshot == b.observe.snapshot &&
+         a.observe.bootstrap == b.observe.bootstrap;
 }
 
 std::vector<std::string> split_value_list(std::string_view list) {

@@ -138,6 +138,7 @@ struct Simulation::Impl {
   std::vector<std::uint8_t> occ;
   std::vector<std::int32_t> cand;      // scratch for predict(): candidate ids (9 K + 4)
   std::vector<double> cand_x, cand_y;  // and i's position minus the image shift
+  std::vector<double> kick_x, kick_y;  // scratch for translational kicks
 
   // One event per particle.
   std::vector<std::int32_t> ev_partner;
@@ -523,7 +524,10 @@ struct Simulation::Impl {
     sync_all();
     Normals g{{{seed, stream}}, kTrKick, tr_kicks};
     const double s = std::sqrt(model.translational->T_dr);
-    std::vector<double> kx(static_cast<std::size_t>(N)), ky(static_cast<std::size_t>(N));
+    auto& kx = kick_x;
+    auto& ky = kick_y;
+    kx.resize(static_cast<std::size_t>(N));
+    ky.resize(static_cast<std::size_t>(N));
     double mx = 0, my = 0;
     for (std::size_t k = 0; k < kx.size(); ++k) {
       kx[k] = s * g.next();
@@ -829,6 +833,7 @@ std::uint64_t fnv1a(const std::byte* p, std::size_t n) {
 struct Writer {
   std::vector<std::byte>& out;
   void raw(const void* p, std::size_t n) {
+    if (n == 0) return;
     const auto* b = static_cast<const std::byte*>(p);
     out.insert(out.end(), b, b + n);
   }
@@ -848,6 +853,7 @@ struct Reader {
   std::size_t at = 0;
   void raw(void* p, std::size_t n) {
     if (n > in.size() - at) throw std::runtime_error("checkpoint: truncated");
+    if (n == 0) return;  // empty arrays: memcpy must not see their null data()
     std::memcpy(p, in.data() + at, n);
     at += n;
   }

@@ -23,6 +23,7 @@ struct ObserveParams {
   int bins = 200;
   double range = 8.0;      // histograms span [-range, range] in units of the snapshot's sigma
   bool snapshot = true;    // keep the final configuration of replica 0 (Fig. 1)
+  int bootstrap = 1999;    // resamples over replicas for the fitted exponents
 };
 
 struct Scene {

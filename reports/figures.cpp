@@ -63,8 +63,7 @@ std::vector<std::pair<double, const json*>> sorted_points(const json& sweep,
   std::vector<std::pair<double, const json*>> out;
   for (const auto& p : sweep["points"])
     if (const auto x = point_number(p, key)) out.push_back({*x, &p});
-  std::sort(out.begin(), out.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   return out;
 }
 
@@ -160,7 +159,8 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
   // Colour range ±2.5 sigma_omega, symmetric so zero spin is the middle of the palette.
   const double cb = std::max(1e-12, 2.5 * std::sqrt(s2 / n));
   std::ostringstream gp;
-  gp << kStyle << "set offsets 0, 0, 0, 0\nunset key\nset size ratio -1\nset xrange [0:" << num(L) << "]\nset yrange [0:" << num(L)
+  gp << kStyle << "set offsets 0, 0, 0, 0\nunset key\nset size ratio -1\nset xrange [0:" << num(L)
+     << "]\nset yrange [0:" << num(L)
      << "]\nset xlabel 'x / a'\nset ylabel 'y / a'\nset cblabel 'ω_z'\n"
      << "set palette defined (0 '#3b4cc0', 1 '#dddddd', 2 '#b40426')\n"
      << "set cbrange [" << num(-cb) << ":" << num(cb) << "]\nset title "
@@ -203,8 +203,8 @@ std::optional<Figure> distributions_figure(const std::string& dir, const json& s
     if (!summary.contains("fits") || !summary["fits"].contains(q)) return {};
     const auto& f = summary["fits"][q]["default"];
     if (!f.value("converged", false)) return {};
-    return f["A"].get<double>() * std::exp(-f["B"].get<double>() *
-                                           std::pow(std::abs(x), f["alpha"].get<double>()));
+    return f["A"].get<double>() *
+           std::exp(-f["B"].get<double>() * std::pow(std::abs(x), f["alpha"].get<double>()));
   };
   const std::vector<std::string> qs = {"omega", "v"};
   std::size_t nb = 0;
@@ -230,7 +230,8 @@ std::optional<Figure> distributions_figure(const std::string& dir, const json& s
   const std::string data = name + "_distributions.csv";
   write_text_atomic(dir + "/" + data, csv.str());
   std::ostringstream gp;
-  gp << kStyle << "set offsets 0, 0, 0, 0\nset logscale y\nset format y '10^{%L}'\nset yrange [1e-7:1]\n"
+  gp << kStyle
+     << "set offsets 0, 0, 0, 0\nset logscale y\nset format y '10^{%L}'\nset yrange [1e-7:1]\n"
      << "set multiplot layout 1," << (h.size() > 1 ? 2 : 1) << "\n";
   int col = 2;
   for (const auto& q : qs) {
@@ -271,7 +272,8 @@ std::optional<Figure> sweep_figure(const std::string& dir, const json& sweep,
   const std::string data = name + ".csv";
   write_text_atomic(dir + "/" + data, csv.str());
   std::ostringstream gp;
-  gp << kStyle << (wants_log(xs) ? "set logscale x\n" : "") << "set xlabel " << gp_quote(key)
+  gp << kStyle << "set key below\n"
+     << (wants_log(xs) ? "set logscale x\n" : "") << "set xlabel " << gp_quote(key)
      << "\nset multiplot layout 1,2\nset title '(a) temperatures'\nset ylabel 'T / T_0'\n"
      << "plot '" << data << "' skip 1 using 1:4:5 with yerrorbars ls 1 title 'T_{rot}', '' "
      << "skip 1 using 1:9 with lines ls 1 dt 2 title 'T_{rot} MF', '' skip 1 using 1:2:3 with "
@@ -280,8 +282,9 @@ std::optional<Figure> sweep_figure(const std::string& dir, const json& sweep,
      << "set title '(b) R = T_{rot}/T_{tr}'\nset ylabel 'R'\nplot '" << data
      << "' skip 1 using 1:6:7 with yerrorbars ls 1 title 'simulation', '' skip 1 using 1:10 with "
         "lines ls 4 title 'mean field'\n";
-  return render_figure(dir, name, "R and temperatures against " + key +
-                                      " (points: simulation, ±1 standard error; lines: mean field)",
+  return render_figure(dir, name,
+                       "R and temperatures against " + key +
+                           " (points: simulation, ±1 standard error; lines: mean field)",
                        data, gp.str(), 1100, 480);
 }
 
@@ -324,8 +327,8 @@ FdrCheck fdr_check(const json& sweep) {
   o << "Reference: the highest frequency, " << c.key << " = " << text(ref, c.key)
     << " (collision rate there " << obs_text(ref, "collision_rate") << "). ";
   if (first_ok == 0) {
-    o << "All " << pts.size() << " frequencies, down to " << c.key << " = "
-      << text(agree, c.key) << " (collision rate " << obs_text(agree, "collision_rate")
+    o << "All " << pts.size() << " frequencies, down to " << c.key << " = " << text(agree, c.key)
+      << " (collision rate " << obs_text(agree, "collision_rate")
       << "), give T_tr, T_rot and R within 2 combined standard errors of the reference: "
          "within these errors the steady state does not depend on f_dr over this range.";
   } else {
@@ -364,7 +367,8 @@ std::optional<Figure> fdr_figure(const std::string& dir, const json& sweep,
   const std::string data = name + ".csv";
   write_text_atomic(dir + "/" + data, csv.str());
   std::ostringstream gp;
-  gp << kStyle << "set logscale x\nset xlabel 'f_{dr} (H_{dr} = f_{dr} T_{dr} fixed)'\n"
+  gp << kStyle
+     << "set key below\nset logscale x\nset xlabel 'f_{dr} (H_{dr} = f_{dr} T_{dr} fixed)'\n"
      << "set multiplot layout 1,3\n";
   // Dotted line: from here on the values agree with the highest-frequency point.
   if (c.f_agree)
@@ -372,8 +376,9 @@ std::optional<Figure> fdr_figure(const std::string& dir, const json& sweep,
        << ", graph 1 nohead dt 3 lc rgb '#888888'\n";
   const char* titles[] = {"(a) T_{rot}", "(b) T_{tr}", "(c) R"};
   for (int i = 0; i < 3; ++i) {
-    gp << "set title '" << titles[i] << "'\nset ylabel ''\nplot '" << data << "' skip 1 using 1:"
-       << 2 + 2 * i << ":" << 3 + 2 * i << " with yerrorbars ls 1 title 'simulation', '' skip 1 "
+    gp << "set title '" << titles[i] << "'\nset ylabel ''\nplot '" << data
+       << "' skip 1 using 1:" << 2 + 2 * i << ":" << 3 + 2 * i
+       << " with yerrorbars ls 1 title 'simulation', '' skip 1 "
        << "using 1:" << 8 + i << " with lines ls 4 title 'mean field'";
     gp << "\n";
   }
@@ -418,7 +423,8 @@ std::optional<Figure> paper_fig2(const std::string& dir, const json& sweep,
   const std::string data = name + "_temperature_vs_r.csv";
   write_text_atomic(dir + "/" + data, csv.str());
   std::ostringstream gp;
-  gp << kStyle << "set offsets 0, 0, graph 0.06, graph 0.06\nset logscale x\nset format x '10^{%L}'\n"
+  gp << kStyle
+     << "set offsets 0, 0, graph 0.06, graph 0.06\nset logscale x\nset format x '10^{%L}'\n"
      << "set xrange [5e-5:1.2]\nset xlabel 'r'\nset key top left\n"
      << "set multiplot layout 2,1\nset title '(a) T_{rot} / T_{rot}^{MF}(r = 0)'\n"
      << "set ylabel 'T_{rot} / T_{rot}^{MF}(0)'\nset logscale y\nset format y '%g'\nplot '" << data
@@ -442,8 +448,8 @@ std::optional<Figure> paper_fig4(const std::string& dir, const json& sweep,
   std::vector<std::pair<double, std::string>> rows;
   for (const auto& [x, p] : pts) {
     const auto mf = mean_field((*p)["scene"]);
-    rows.push_back({x, num(x) + "," + cell(obs_value(*p, "R")) + "," +
-                           cell(obs_error(*p, "R")) + "," + (mf.exists ? num(mf.R) : "")});
+    rows.push_back({x, num(x) + "," + cell(obs_value(*p, "R")) + "," + cell(obs_error(*p, "R")) +
+                           "," + (mf.exists ? num(mf.R) : "")});
   }
   for (int i = 0; i <= 80; ++i) {
     const double x = std::min(1.0, -0.96 + 1.96 * i / 80.0);

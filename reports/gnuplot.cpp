@@ -73,7 +73,7 @@ namespace {
 const std::string& png_terminal() {
   static const std::string t = [] {
     return run_shell("gnuplot -e \"set terminal pngcairo\" >/dev/null 2>&1") == 0 ? "pngcairo"
-                                                                                    : "png";
+                                                                                  : "png";
   }();
   return t;
 }
@@ -110,9 +110,8 @@ Figure render_figure(const std::string& dir, const std::string& name, const std:
   std::error_code ec;
   fs::remove(d / (name + ".svg"), ec);
   fs::remove(d / (name + ".png"), ec);
-  const int st = run_shell("cd " + shell_quote(dir) + " && gnuplot " +
-                           shell_quote(name + ".gp") + " > " + shell_quote(name + ".log") +
-                           " 2>&1");
+  const int st = run_shell("cd " + shell_quote(dir) + " && gnuplot " + shell_quote(name + ".gp") +
+                           " > " + shell_quote(name + ".log") + " 2>&1");
   f.svg = non_empty(d / (name + ".svg"));
   f.png = non_empty(d / (name + ".png"));
   if (st != 0) {

@@ -130,8 +130,9 @@ json build_manifest(const std::vector<json>& summaries, const std::string& scene
     }
   }
   m["seeds"] = seeds;
-  m["seeding"] = "replica k of base seed s draws from its own counter-based (Philox) stream "
-                 "(s, k): results do not depend on threads or scheduling";
+  m["seeding"] =
+      "replica k of base seed s draws from its own counter-based (Philox) stream "
+      "(s, k): results do not depend on threads or scheduling";
   m["replicas"] = replicas;
   m["bootstrap_resamples"] = resamples;
   m["methods"] = methods;
@@ -148,7 +149,8 @@ std::string manifest_markdown(const json& m) {
   std::ostringstream o;
   const auto list = [](const json& j) {
     std::string s;
-    for (const auto& x : j) s += (s.empty() ? "" : ", ") + (x.is_string() ? x.get<std::string>() : x.dump());
+    for (const auto& x : j)
+      s += (s.empty() ? "" : ", ") + (x.is_string() ? x.get<std::string>() : x.dump());
     return s.empty() ? std::string("—") : s;
   };
   o << "- version (git describe): " << m.value("version", "") << "\n"
@@ -166,10 +168,23 @@ std::string manifest_markdown(const json& m) {
     << "- wall time: " << m["wall_s"].dump() << " s; CPU time: " << m["cpu_s"].dump()
     << " s (simulation, summed over replicas); collisions: " << m["collisions"].dump() << "\n";
   for (const auto& [k, v] : m.items()) {
-    static const std::set<std::string> shown = {
-        "version", "compiler", "flags", "build_type", "libraries", "scene", "seeds", "seeding",
-        "replicas", "runs", "bootstrap_resamples", "wall_s", "cpu_s", "collisions", "methods",
-        "report_written_by", "hardware_threads"};
+    static const std::set<std::string> shown = {"version",
+                                                "compiler",
+                                                "flags",
+                                                "build_type",
+                                                "libraries",
+                                                "scene",
+                                                "seeds",
+                                                "seeding",
+                                                "replicas",
+                                                "runs",
+                                                "bootstrap_resamples",
+                                                "wall_s",
+                                                "cpu_s",
+                                                "collisions",
+                                                "methods",
+                                                "report_written_by",
+                                                "hardware_threads"};
     if (shown.count(k)) continue;
     o << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
   }

@@ -64,8 +64,8 @@ Table observables_table(const json& s) {
   Table t{{"observable", "value", "mean field", "how obtained"}, {}};
   if (!s.contains("observables")) return t;
   for (const auto& k : observable_order(s))
-    t.rows.push_back({k, obs_text(s, k), theory_text(s, k),
-                      s["observables"][k].value("method", "")});
+    t.rows.push_back(
+        {k, obs_text(s, k), theory_text(s, k), s["observables"][k].value("method", "")});
   return t;
 }
 
@@ -161,8 +161,8 @@ void sweep_report(const std::string& dir) {
      << "\n\n## Results\n\n";
   const Table t = sweep_table(sw);
   md << markdown_table(t) << "\n";
-  write_text_atomic(dir + "/sweep.tex", latex_table(t, "roughgas sweep of " +
-                                                           sw.value("scene", std::string())));
+  write_text_atomic(dir + "/sweep.tex",
+                    latex_table(t, "roughgas sweep of " + sw.value("scene", std::string())));
   if (const auto f = sweep_figure(dir, sw, "fig_sweep")) md << figure_markdown(*f);
   const auto c = fdr_check(sw);
   if (!c.key.empty()) {
@@ -213,8 +213,7 @@ std::string cost_section(const std::string& dir, const json& c, const std::strin
     Table k{{"knob", "setting", "CPU s (× baseline)"}, {}};
     for (const auto& o : keys) k.header.push_back("Δ" + o + " (σ)");
     for (const auto& row : c["knobs"]) {
-      std::vector<std::string> r{row["knob"].get<std::string>(),
-                                 row["setting"].get<std::string>(),
+      std::vector<std::string> r{row["knob"].get<std::string>(), row["setting"].get<std::string>(),
                                  row["cost_text"].get<std::string>()};
       for (const auto& o : keys)
         r.push_back(row["changes"].contains(o) ? row["changes"][o].get<std::string>() : "—");
@@ -277,11 +276,12 @@ std::string verdict(const std::optional<Deviation>& d, bool paper_agrees) {
   }
   if (std::abs(d->rel) <= 0.10)
     return paper_agrees ? by + ": within 10 %, as the paper's \"very good agreement\""
-                             : by + "; the paper shows strong deviations here: **differs from "
-                                    "the paper**";
+                        : by + "; the paper shows strong deviations here: **differs from "
+                               "the paper**";
   if (std::abs(d->rel) <= 0.15 && paper_agrees)
-    return by + ": of the order of the paper's \"only 10 %\" at its lowest r, but larger than "
-                "its \"very good agreement\" elsewhere";
+    return by +
+           ": of the order of the paper's \"only 10 %\" at its lowest r, but larger than "
+           "its \"very good agreement\" elsewhere";
   return by + (paper_agrees ? ": more than the paper's ≈10 %: **differs from the paper**"
                             : ", as the paper (strong deviations)");
 }
@@ -307,8 +307,8 @@ void paper_report(const std::string& dir) {
   if (const auto d = part("fig1_fig3"); !d.empty() && fs::exists(d + "/summary.json")) {
     s13 = read_json(d + "/summary.json");
     summaries.push_back(s13);
-    md << "## Fig. 1: snapshot\n\n" << scene_line(s13["scene"]) << ". " << steady_sentence(s13)
-       << "\n\n";
+    md << "## Fig. 1: snapshot\n\n"
+       << scene_line(s13["scene"]) << ". " << steady_sentence(s13) << "\n\n";
     if (const auto f = snapshot_figure(dir, d + "/snapshot.xyz", "fig1",
                                        "Fig. 1: steady-state configuration (replica 0), disks to "
                                        "scale, coloured by spin ω_z"))
@@ -322,7 +322,7 @@ void paper_report(const std::string& dir) {
   // Fig. 2: against r.
   json sw2;
   Table t2{{"r", "T_rot", "T_rot/T_rot^MF(0)", "MF", "T_rot − MF", "R", "R (MF)", "R − MF",
-            "verdict"},
+            "tc_fraction", "verdict"},
            {}};
   if (const auto d = part("fig2"); !d.empty() && fs::exists(d + "/sweep.json")) {
     sw2 = read_json(d + "/sweep.json");
@@ -350,8 +350,8 @@ void paper_report(const std::string& dir) {
       t2.rows.push_back({point_text(p, "collision.r"), obs_text(p, "T_rot"), ratio,
                          mf.exists && mf0.exists ? fmt(mf.T_rot / mf0.T_rot) : "—",
                          dT ? dT->text : "—", obs_text(p, "R"), mf.exists ? fmt(mf.R) : "—",
-                         dR ? dR->text : "—", v});
-      if (v.find("differs") != std::string::npos)
+                         dR ? dR->text : "—", obs_text(p, "tc_fraction"), v});
+      if (v.find("differs") != std::string::npos || v.find("larger than") != std::string::npos)
         differs << "- Fig. 2, r = " << point_text(p, "collision.r") << ": " << v << ".\n";
     }
     md << "The paper: \"the agreement with the MF prediction is very good, even for the lowest "
@@ -372,18 +372,19 @@ void paper_report(const std::string& dir) {
             "normal (dashed) and the Gaussian/Maxwellian"))
       md << figure_markdown(*f);
     const std::vector<std::tuple<std::string, std::string, double>> rows = {
-        {"alpha_omega", "1.92(6)", 1.92},          {"alpha_omega_paper_fit", "1.92(6)", 1.92},
-        {"alpha_v", "1.41(6)", 1.41},              {"alpha_v_paper_fit", "1.41(6)", 1.41}};
+        {"alpha_omega", "1.92(6)", 1.92},
+        {"alpha_omega_paper_fit", "1.92(6)", 1.92},
+        {"alpha_v", "1.41(6)", 1.41},
+        {"alpha_v_paper_fit", "1.41(6)", 1.41}};
     for (const auto& [k, paper, pv] : rows) {
       if (!s13["observables"].contains(k)) continue;
       const auto& o = s13["observables"][k];
       std::string diff = "—", v = "no error";
       if (o.contains("error")) {
-        const double z = (o["value"].get<double>() - pv) /
-                         std::hypot(o["error"].get<double>(), 0.06);
+        const double z =
+            (o["value"].get<double>() - pv) / std::hypot(o["error"].get<double>(), 0.06);
         diff = fmt(z, 2);
-        v = std::abs(z) < 2 ? "agrees with the paper within errors"
-                            : "**differs from the paper**";
+        v = std::abs(z) < 2 ? "agrees with the paper within errors" : "**differs from the paper**";
         if (std::abs(z) >= 2)
           differs << "- Fig. 3, " << k << " = " << o["text"].get<std::string>()
                   << " against the paper's " << paper << " (" << diff << " σ combined).\n";
@@ -392,8 +393,9 @@ void paper_report(const std::string& dir) {
     }
     for (const char* k : {"kurtosis_omega", "kurtosis_v"})
       if (s13["observables"].contains(k))
-        t3.rows.push_back({k, obs_text(s13, k), std::string(k) == "kurtosis_omega" ? "3.085" : "3.990",
-                           "—", "kurtosis the paper's α implies (Gaussian: 3)"});
+        t3.rows.push_back({k, obs_text(s13, k),
+                           std::string(k) == "kurtosis_omega" ? "3.085" : "3.990", "—",
+                           "kurtosis the paper's α implies (Gaussian: 3)"});
     md << "alpha_* is the Poisson-likelihood fit (error: bootstrap over replicas); "
           "alpha_*_paper_fit is the paper's least-squares fit with A, B, α free (biased, "
           "statistics.md). The difference is (simulation − paper)/√(σ_sim² + 0.06²).\n\n"
@@ -402,14 +404,14 @@ void paper_report(const std::string& dir) {
   }
 
   // Fig. 4: against r_t.
-  Table t4{{"r_t", "R", "R (MF)", "R − MF", "verdict"}, {}};
+  Table t4{{"r_t", "R", "R (MF)", "R − MF", "tc_fraction", "verdict"}, {}};
   if (const auto d = part("fig4"); !d.empty() && fs::exists(d + "/sweep.json")) {
     const json sw4 = read_json(d + "/sweep.json");
     for (const auto& p : sw4["points"]) summaries.push_back(p);
     md << "## Fig. 4: R against r_t (r = 0.1)\n\n";
     if (const auto f = paper_fig4(dir, sw4, "fig4")) md << figure_markdown(*f);
     for (const auto& ns : pj.value("not_simulated", json::array()))
-      t4.rows.push_back({dump_value(ns["r_t"]), "not simulated", "∞ (none)", "—",
+      t4.rows.push_back({dump_value(ns["r_t"]), "not simulated", "∞ (none)", "—", "—",
                          ns["reason"].get<std::string>()});
     for (const auto& p : sw4["points"]) {
       const auto mf = mean_field(p["scene"]);
@@ -420,7 +422,8 @@ void paper_report(const std::string& dir) {
         v = "no estimate: " + p["replica_failures"][0].value("status", std::string("failed"));
       if (!p["steady_state"].value("reached", false)) v += "; steady state not reached";
       t4.rows.push_back({point_text(p, "collision.r_t"), obs_text(p, "R"),
-                         mf.exists ? fmt(mf.R) : "—", dR ? dR->text : "—", v});
+                         mf.exists ? fmt(mf.R) : "—", dR ? dR->text : "—",
+                         obs_text(p, "tc_fraction"), v});
       if (v.find("differs") != std::string::npos)
         differs << "- Fig. 4, r_t = " << point_text(p, "collision.r_t") << ": " << v << ".\n";
     }
@@ -447,7 +450,8 @@ void paper_report(const std::string& dir) {
                          obs_text(p, "T_rot"), obs_text(p, "R"),
                          p["steady_state"].value("reached", false) ? "reached" : "not reached"});
     }
-    md << markdown_table(tf) << "\n" << fdr_check(sw).conclusion << "\n\n"
+    md << markdown_table(tf) << "\n"
+       << fdr_check(sw).conclusion << "\n\n"
        << "The paper: driving frequencies \"lower than, but of the same order as Ω\" give a "
           "similar behaviour, provided a steady state is reached.\n\n";
     tex += latex_table(tf, "driving-frequency check") + "\n";
@@ -465,12 +469,11 @@ void paper_report(const std::string& dir) {
   for (const auto& [k, v] : pj["parts"].items())
     md << "[" << v.get<std::string>() << "](" << v.get<std::string>() << "/report.md) ";
   md << "\n\n" << files_note("paper_tables.tex", "manifest.json");
-  json extra = {{"mode", pj.value("mode", "")},
-                {"paper_command_wall_s", pj.value("wall_s", 0.0)}};
+  json extra = {{"mode", pj.value("mode", "")}, {"paper_command_wall_s", pj.value("wall_s", 0.0)}};
   if (pj.contains("analysis")) extra["analysis"] = pj["analysis"];
   if (pj.contains("full_run_estimate")) extra["full_run_estimate"] = pj["full_run_estimate"];
-  const json m = build_manifest(summaries, "built-in paper plan (" + pj.value("mode", "") + ")",
-                                extra);
+  const json m =
+      build_manifest(summaries, "built-in paper plan (" + pj.value("mode", "") + ")", extra);
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
   md << "## Manifest\n\n" << manifest_markdown(m);
   finish(dir, md.str(), "roughgas: the paper reproduced");
@@ -493,7 +496,8 @@ std::string sweep_csv(const json& sweep) {
   for (const auto& k : obs) o << k << "," << k << "_error,";
   o << "steady_state\n";
   for (const auto& p : sweep["points"]) {
-    for (const auto& k : keys) o << (p["point"].contains(k) ? dump_value(p["point"][k]) : "") << ",";
+    for (const auto& k : keys)
+      o << (p["point"].contains(k) ? dump_value(p["point"][k]) : "") << ",";
     for (const auto& k : obs) {
       if (p["observables"].contains(k)) {
         const auto& v = p["observables"][k];

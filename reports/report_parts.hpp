@@ -50,8 +50,8 @@ std::optional<Figure> distributions_figure(const std::string& dir, const nlohman
 std::optional<Figure> sweep_figure(const std::string& dir, const nlohmann::json& sweep,
                                    const std::string& name);
 struct FdrCheck {
-  std::string key;          // the varied frequency key
-  std::string conclusion;   // the sentence for the report
+  std::string key;                // the varied frequency key
+  std::string conclusion;         // the sentence for the report
   std::optional<double> f_agree;  // lowest f_dr from which on all agree with the highest
 };
 FdrCheck fdr_check(const nlohmann::json& sweep);

@@ -38,14 +38,27 @@ std::string latex_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': case '%': case '$': case '#': case '_': case '{': case '}':
+      case '&':
+      case '%':
+      case '$':
+      case '#':
+      case '_':
+      case '{':
+      case '}':
         o += '\\';
         o += c;
         break;
-      case '~': o += "\\textasciitilde{}"; break;
-      case '^': o += "\\textasciicircum{}"; break;
-      case '\\': o += "\\textbackslash{}"; break;
-      default: o += c;
+      case '~':
+        o += "\\textasciitilde{}";
+        break;
+      case '^':
+        o += "\\textasciicircum{}";
+        break;
+      case '\\':
+        o += "\\textbackslash{}";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -69,7 +82,8 @@ std::string markdown_table(const Table& t) {
 
 std::string latex_cell(const std::string& text) {
   // value(uncertainty) as written by fitting::pdg_text, optionally with an exponent.
-  static const std::regex numeric(R"(^-?[0-9]+(\.[0-9]+)?(\([0-9]+(\.[0-9]+)?\))?([eE][-+]?[0-9]+)?$)");
+  static const std::regex numeric(
+      R"(^-?[0-9]+(\.[0-9]+)?(\([0-9]+(\.[0-9]+)?\))?([eE][-+]?[0-9]+)?$)");
   static const std::regex leading(R"(^(-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?) (.*)$)");
   std::smatch m;
   if (std::regex_match(text, numeric)) return "\\num{" + text + "}";
@@ -94,8 +108,8 @@ std::string latex_table(const Table& t, const std::string& caption) {
 }
 
 const std::vector<std::string>& headline_observables() {
-  static const std::vector<std::string> k = {"T_tr", "T_rot", "R", "collision_rate",
-                                             "alpha_omega", "alpha_v"};
+  static const std::vector<std::string> k = {"T_tr",           "T_rot",       "R",
+                                             "collision_rate", "alpha_omega", "alpha_v"};
   return k;
 }
 

@@ -28,7 +28,7 @@ case "$mode" in
     # Fuzzing the scene parser for a bounded time (clang's libFuzzer).
     CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DROUGHGAS_FUZZ=ON \
       -DROUGHGAS_TESTS=ON -DROUGHGAS_BENCH=OFF -DROUGHGAS_WERROR=OFF >/dev/null
-    cmake --build build-fuzz -j"$jobs" --target fuzz_scene
+    cmake --build build-fuzz -j"$jobs" --target roughgas_fuzz_scene
     (cd build-fuzz && ctest --output-on-failure -L fuzz)
     ;;
   *)

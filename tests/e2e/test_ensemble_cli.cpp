@@ -54,7 +54,7 @@ TEST(EnsembleCli, ShardsMergeToTheUnshardedResult) {
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 0:2 --out " + d / "s0").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 2:6 --out " + d / "s1").code, 0);
   // Shards in any order on the command line.
-  const auto m = run_cli("merge " + d / "merged" + " " + d / "s1" + " " + d / "s0" + " --quiet");
+  const auto m = run_cli("merge " + d / "merged" + " " + d / "s1" + " " + d / "s0");
   ASSERT_EQ(m.code, 0) << m.output;
   EXPECT_EQ(summary_without_timing(d / "all"), summary_without_timing(d / "merged"));
   EXPECT_EQ(read_text(d / "all/histograms.csv"), read_text(d / "merged/histograms.csv"));

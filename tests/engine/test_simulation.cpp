@@ -32,7 +32,8 @@ Model smooth_elastic(int N, double nu = 0.34) {
 
 // Bitwise comparison of two states.
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  if (a.size() != b.size()) return false;
+  return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 void expect_identical(const Simulation& a, const Simulation& b) {
   Snapshot sa, sb;

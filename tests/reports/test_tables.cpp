@@ -32,10 +32,9 @@ TEST(LatexTable, HasOneRowPerRow) {
 
 TEST(MeanField, PaperReferenceValues) {
   // physics.md: R(r = 0.1, r_t = 1) = 3.4255; T_rot ratio at r = 0.9 is 1.2853.
-  const nlohmann::json scene = {
-      {"system", {{"area_fraction", 0.34}, {"q", 0.4}}},
-      {"collision", {{"r", 0.1}, {"r_t", 1.0}}},
-      {"driving", {{"rotational", {{"f_dr", 10.0}, {"T_dr", 10.0}}}}}};
+  const nlohmann::json scene = {{"system", {{"area_fraction", 0.34}, {"q", 0.4}}},
+                                {"collision", {{"r", 0.1}, {"r_t", 1.0}}},
+                                {"driving", {{"rotational", {{"f_dr", 10.0}, {"T_dr", 10.0}}}}}};
   const auto m = mean_field(scene);
   ASSERT_TRUE(m.exists);
   EXPECT_NEAR(m.R, 3.4255, 1e-4);
