@@ -150,6 +150,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   paper->add_option("--out", cl.out, "output directory")->type_name("DIR")->required();
   paper->add_flag("--quick", cl.quick, "smaller ensembles, minutes instead of hours");
   threads_option(paper);
+  set_option(paper);
+  paper->add_flag("--quiet", cl.quiet, "no progress on stderr");
 
   try {
     app.parse(argc, argv);

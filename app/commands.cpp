@@ -284,8 +284,10 @@ int merge_command(const CommandLine& cl) {
 
 int report_command(const CommandLine& cl) {
   const std::string dir = cl.dir;
-  if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json"))
-    throw InputError("report " + dir + ": no summary.json or sweep.json there");
+  if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json") &&
+      !fs::exists(dir + "/paper.json") && !fs::exists(dir + "/cost.json"))
+    throw InputError("report " + dir +
+                     ": no summary.json, sweep.json, cost.json or paper.json there");
   reports::write_report(dir);
   std::cout << "report rebuilt in " << dir << "/report.md\n";
   return kExitOk;

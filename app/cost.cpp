@@ -90,7 +90,12 @@ std::string change_text(const json& base, const json& alt, const std::string& k,
 
 }  // namespace
 
-int cost_command(const CommandLine& cl) {
+int cost_command(const CommandLine& cl_in) {
+  // 200 bootstrap resamples give a standard error to ~5 %, unless --set says otherwise.
+  CommandLine cl = cl_in;
+  if (std::none_of(cl.sets.begin(), cl.sets.end(),
+                   [](const std::string& s) { return s.rfind("observe.bootstrap=", 0) == 0; }))
+    cl.sets.insert(cl.sets.begin(), "observe.bootstrap=200");
   const Scene scene0 = load_scene(cl);
   for (const auto& [k, v] : cl.targets)
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end() && k != "collision_rate")
@@ -100,8 +105,8 @@ int cost_command(const CommandLine& cl) {
   const std::string dir = cl.out.empty() ? "runs/cost-" + scene0.name : cl.out;
   prepare_output_dir(dir);
   AnalysisOptions ao;
-  ao.bootstrap_resamples = 200;  // enough for a standard error to ~5 %
-  ao.toys = 0;                   // the goodness-of-fit p-value is not priced here
+  ao.bootstrap_resamples = scene0.observe.bootstrap;
+  ao.toys = 0;  // the goodness-of-fit p-value is not priced here
 
   // Budgets: replicas and sampled span double alternately, the top level being the scene.
   const int R = scene0.run.replicas;
@@ -116,14 +121,15 @@ int cost_command(const CommandLine& cl) {
                {"levels", json::array()},
                {"scaling", json::object()},
                {"knobs", json::array()},
-               {"analysis", "bootstrap 200 resamples, no goodness-of-fit toys"}};
+               {"analysis", "bootstrap " + std::to_string(scene0.observe.bootstrap) +
+                                " resamples, no goodness-of-fit toys"}};
   cost["description"] =
       "Accuracy against time for " + cl.scene + ": " + std::to_string(budgets.size()) +
       " budgets from " + std::to_string(budgets.front().first) + " replicas × " +
       g(budgets.front().second) + " to " + std::to_string(R) + " replicas × " + g(S) +
       " collisions per particle (equilibration " + g(scene0.run.equilibrate) +
-      " each). CPU seconds count the simulation only (analysis with 200 bootstrap resamples "
-      "comes on top).";
+      " each). CPU seconds count the simulation only (analysis with " +
+      std::to_string(scene0.observe.bootstrap) + " bootstrap resamples comes on top).";
   std::vector<json> summaries;
   for (std::size_t i = 0; i < budgets.size(); ++i) {
     const auto [reps, sample] = budgets[i];

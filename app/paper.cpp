@@ -36,6 +36,8 @@ json run_point_into(const Scene& scene, const std::string& dir, const CommandLin
   for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
   AnalysisOptions ao = ao_in;
   ao.threads = o.threads;
+  // The scene's observe.bootstrap decides, so scene.toml and summary.json say what was done.
+  ao.bootstrap_resamples = scene.observe.bootstrap;
   json s = summarize(scene, scene_to_json(scene), run.results, 0, scene.run.replicas, cost, ao);
   s["initial"] = {{"T_tr", scene.model.T_tr0}, {"T_rot", scene.model.T_rot0}};
   s["analysis"] = {{"bootstrap_resamples", ao.bootstrap_resamples}, {"toys", ao.toys}};
@@ -134,7 +136,8 @@ std::string base_scene_toml(const Plan& p, const std::string& what) {
     << "[driving.rotational]\nf_dr = 10.0\nT_dr = 10.0\n\n"
     << "[run]\nreplicas = " << p.replicas << "\nseed = 1\nequilibrate = " << p.equilibrate
     << "\nsample = " << p.sample << "\nsamples = " << p.samples << "\n\n"
-    << "[observe]\nhistograms = [\"omega\", \"v\"]\nbins = 200\nsnapshot = true\n";
+    << "[observe]\nhistograms = [\"omega\", \"v\"]\nbins = 200\nsnapshot = true\nbootstrap = "
+    << p.bootstrap << "\n";
   return o.str();
 }
 

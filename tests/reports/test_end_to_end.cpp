@@ -230,7 +230,7 @@ TEST(EndToEnd, RunThenReportRebuildsTheSameReport) {
                 ROUGHGAS_SOURCE_DIR
                 "/scenes/demo.toml --threads 2 --quiet "
                 "--replicas 2 --set system.N=144 --set run.sample=60 --set run.equilibrate=20 "
-                "--set run.samples=20 --out " +
+                "--set run.samples=20 --set observe.bootstrap=50 --out " +
                 d.string()),
             0)
       << slurp(work_dir() / "last.log");
