@@ -137,6 +137,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   CLI::App* merge = app.add_subcommand("merge", "combine replica shards (--replicas A:B) into OUT");
   merge->add_option("OUT", cl.out, "output directory for the merged result")->required();
   merge->add_option("SHARD", cl.shards, "shard output directories")->required();
+  merge->add_flag("--quiet", cl.quiet, "print nothing on success");
+  threads_option(merge);
 
   CLI::App* cost = app.add_subcommand("cost", "estimate the replicas and time a target needs");
   run_options(cost);

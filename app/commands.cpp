@@ -17,6 +17,9 @@
 #include "app/scene_parser.hpp"
 #include "ensemble/bytes.hpp"
 #include "ensemble/ensemble.hpp"
+#ifdef ROUGHGAS_MPI
+#include "ensemble/mpi/mpi_ensemble.hpp"
+#endif
 #include "fitting/mean_field.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
@@ -31,6 +34,22 @@ namespace {
 std::atomic<bool> g_interrupt{false};
 extern "C" void on_signal(int) {
   g_interrupt.store(true);
+}
+
+// Under mpirun every rank computes; only rank 0 writes files and prints.
+bool writer_rank() {
+#ifdef ROUGHGAS_MPI
+  return mpi::world_rank() == 0;
+#else
+  return true;
+#endif
+}
+bool distributed() {
+#ifdef ROUGHGAS_MPI
+  return mpi::world_size() > 1;
+#else
+  return false;
+#endif
 }
 
 // Without [initial], start where the replica should end up, so little of the run is transient:
@@ -72,6 +91,9 @@ Scene load_scene(const CommandLine& cl, std::vector<std::string> extra) {
 
 int thread_count(const CommandLine& cl) {
   if (cl.threads) return *cl.threads;
+#ifdef ROUGHGAS_MPI
+  if (distributed()) return mpi::default_threads();  // the node's cores shared by its ranks
+#endif
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
@@ -120,6 +142,37 @@ std::string fingerprint(const Scene& scene) {
   return scene_to_toml(scene);
 }
 
+namespace {
+
+// Summary and every result file of finished replicas [first, last) of scene, into dir.
+EnsembleOutcome write_scene_outputs(const Scene& scene, const std::string& dir, int first,
+                                    int last, const CommandLine& cl, EnsembleRun run) {
+  EnsembleOutcome out;
+  if (run.interrupted) {
+    out.interrupted = true;
+    return out;
+  }
+  Cost cost;
+  cost.wall_s = run.wall_s;
+  for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
+  AnalysisOptions ao;
+  ao.threads = thread_count(cl);
+  ao.bootstrap_resamples = scene.observe.bootstrap;
+  json resolved = scene_to_json(scene);
+  out.summary = summarize(scene, resolved, run.results, first, last, cost, ao);
+  out.summary["initial"] = initial_json(scene);
+  write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
+  save_results(dir + "/replicas.bin", scene_to_toml(scene), first, last, run.results);
+  reports::write_run_outputs(dir, scene, out.summary, run.results);
+  reports::write_report(dir);
+  std::error_code ec;
+  fs::remove(dir + "/checkpoint.bin", ec);
+  out.results = std::move(run.results);
+  return out;
+}
+
+}  // namespace
+
 // Runs replicas [first, last) of scene into dir and writes every result file there.
 EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int first, int last,
                                const CommandLine& cl, const std::string& resume_from) {
@@ -137,6 +190,14 @@ EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int f
   o.on_progress = ProgressPrinter(cl.quiet, per_replica * (last - first));
 
   EnsembleRun run;
+#ifdef ROUGHGAS_MPI
+  if (distributed()) {
+    auto d = mpi::run_distributed({{&scene, first, last, o.fingerprint, dir}}, o);
+    if (!d.writer) return {};
+    if (!d.complete) throw std::runtime_error(d.failure);
+    return write_scene_outputs(scene, dir, first, last, cl, std::move(d.runs[0]));
+  }
+#endif
   try {
     run = run_ensemble(scene, o, resume_from);
   } catch (const std::runtime_error& e) {
@@ -144,28 +205,7 @@ EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int f
       throw InputError("cannot resume from " + resume_from + ": " + e.what());
     throw;
   }
-  EnsembleOutcome out;
-  if (run.interrupted) {
-    out.interrupted = true;
-    return out;
-  }
-  Cost cost;
-  cost.wall_s = run.wall_s;
-  for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
-  AnalysisOptions ao;
-  ao.threads = o.threads;
-  ao.bootstrap_resamples = scene.observe.bootstrap;
-  json resolved = scene_to_json(scene);
-  out.summary = summarize(scene, resolved, run.results, first, last, cost, ao);
-  out.summary["initial"] = initial_json(scene);
-  write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
-  save_results(dir + "/replicas.bin", o.fingerprint, first, last, run.results);
-  reports::write_run_outputs(dir, scene, out.summary, run.results);
-  reports::write_report(dir);
-  std::error_code ec;
-  fs::remove(o.checkpoint_path, ec);
-  out.results = std::move(run.results);
-  return out;
+  return write_scene_outputs(scene, dir, first, last, cl, std::move(run));
 }
 
 void print_summary_line(const json& s, const std::string& dir) {
@@ -202,9 +242,13 @@ int run_command(const CommandLine& cl) {
     resume_from = cl.resume + "/checkpoint.bin";
     if (!fs::exists(resume_from))
       throw InputError("--resume " + cl.resume + ": no checkpoint.bin there");
+    if (distributed())
+      throw InputError("--resume continues a single-process run: run it without mpirun (an "
+                       "MPI run saves finished replicas as shards in DIR/partial instead)");
   }
-  prepare_output_dir(dir);
+  if (writer_rank()) prepare_output_dir(dir);
   const auto out = run_scene_into(scene, dir, first, last, cl, resume_from);
+  if (!writer_rank()) return kExitOk;
   if (out.interrupted) {
     std::fprintf(stderr,
                  "roughgas: interrupted; checkpoint written to %s/checkpoint.bin; continue with: "
@@ -227,6 +271,7 @@ int merge_command(const CommandLine& cl) {
   std::vector<SavedResults> shards;
   std::string scene_toml;
   json cost_sum = {{"wall_s", 0.0}, {"cpu_s", 0.0}};
+  json resolved, initial;  // as the shards recorded them (name and source included)
   for (const auto& d : cl.shards) {
     try {
       shards.push_back(load_results(d + "/replicas.bin"));
@@ -239,6 +284,7 @@ int merge_command(const CommandLine& cl) {
     std::ifstream sf(d + "/summary.json");
     try {
       const auto s = json::parse(sf);
+      if (resolved.is_null()) resolved = s.at("scene"), initial = s.value("initial", json());
       cost_sum["wall_s"] = cost_sum["wall_s"].get<double>() + s["cost"]["wall_s"].get<double>();
       cost_sum["cpu_s"] = cost_sum["cpu_s"].get<double>() + s["cost"]["cpu_s"].get<double>();
     } catch (const std::exception&) {
@@ -271,9 +317,15 @@ int merge_command(const CommandLine& cl) {
   AnalysisOptions ao;
   ao.threads = thread_count(cl);
   ao.bootstrap_resamples = scene.observe.bootstrap;
-  scene.name = parse_scene_string(scene_toml, {}).name;
-  auto summary = summarize(scene, scene_to_json(scene), all, 0, scene.run.replicas, cost, ao);
-  summary["initial"] = initial_json(scene);
+  resolve_initial_state(scene);
+  if (resolved.is_null()) {
+    resolved = scene_to_json(scene);
+    initial = initial_json(scene);
+  }
+  scene.name = resolved.value("name", scene.name);
+  scene.source_path = resolved.value("source", scene.source_path);
+  auto summary = summarize(scene, resolved, all, 0, scene.run.replicas, cost, ao);
+  summary["initial"] = initial;
   write_text_atomic(dir + "/scene.toml", scene_toml);
   save_results(dir + "/replicas.bin", scene_toml, 0, scene.run.replicas, all);
   reports::write_run_outputs(dir, scene, summary, all);
@@ -333,7 +385,33 @@ int sweep_command(const CommandLine& cl) {
   std::vector<Scene> scenes;
   for (const auto& p : points) scenes.push_back(load_scene(cl, p));
   const std::string dir = cl.out.empty() ? "runs/sweep-" + scenes[0].name : cl.out;
-  prepare_output_dir(dir);
+  if (writer_rank()) prepare_output_dir(dir);
+  std::vector<EnsembleRun> distributed_runs;
+#ifdef ROUGHGAS_MPI
+  // Under mpirun all points x replicas form one pool, so no rank idles between points.
+  if (distributed()) {
+    EnsembleOptions o;
+    o.threads = thread_count(cl);
+    o.checkpoint_every_s = cl.checkpoint_every;
+    o.interrupt = &g_interrupt;
+    o.progress_interval_s = isatty(2) ? 0.5 : 1.0;
+    std::uint64_t expected = 0;
+    std::vector<mpi::Job> jobs;
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+      const auto& sc = scenes[k];
+      expected += static_cast<std::uint64_t>((sc.run.equilibrate + sc.run.sample) * sc.model.N /
+                                             2.0 * sc.run.replicas);
+      const std::string pdir = dir + "/point-" + std::to_string(k);
+      if (writer_rank()) prepare_output_dir(pdir);
+      jobs.push_back({&sc, 0, sc.run.replicas, scene_to_toml(sc), pdir});
+    }
+    o.on_progress = ProgressPrinter(cl.quiet, expected);
+    auto d = mpi::run_distributed(jobs, o);
+    if (!d.writer) return kExitOk;
+    if (!d.complete) throw std::runtime_error(d.failure);
+    distributed_runs = std::move(d.runs);
+  }
+#endif
 
   json sweep = {{"version", ROUGHGAS_VERSION}, {"scene", cl.scene}, {"points", json::array()}};
   json vary = json::array();
@@ -347,7 +425,10 @@ int sweep_command(const CommandLine& cl) {
       for (const auto& s : points[k]) label += (label.empty() ? "" : " ") + s;
       std::fprintf(stderr, "point %zu/%zu: %s\n", k + 1, points.size(), label.c_str());
     }
-    auto out = run_scene_into(scenes[k], pdir, 0, scenes[k].run.replicas, cl, "");
+    auto out = distributed_runs.empty()
+                   ? run_scene_into(scenes[k], pdir, 0, scenes[k].run.replicas, cl, "")
+                   : write_scene_outputs(scenes[k], pdir, 0, scenes[k].run.replicas, cl,
+                                         std::move(distributed_runs[k]));
     if (out.interrupted) {
       std::fprintf(stderr, "roughgas: interrupted during point %zu; finished points are in %s\n", k,
                    dir.c_str());

@@ -9,18 +9,37 @@
 #include "app/cost.hpp"
 #include "app/input_error.hpp"
 #include "app/paper.hpp"
+#ifdef ROUGHGAS_MPI
+#include "ensemble/mpi/mpi_ensemble.hpp"
+#endif
 
-int main(int argc, char** argv) {
+namespace {
+// Under mpirun only rank 0 prints what every rank would print alike (help, bad input).
+bool echo_rank() {
+#ifdef ROUGHGAS_MPI
+  return roughgas::mpi::world_rank() == 0;
+#else
+  return true;
+#endif
+}
+}  // namespace
+
+static int run_main(int argc, char** argv) {
   using namespace roughgas::app;
   // GSL's default handler aborts the process; every status is checked instead.
   gsl_set_error_handler_off();
   try {
     const CommandLine cl = parse_command_line(argc, argv);
     if (!cl.help_text.empty()) {
-      std::cout << cl.help_text;
+      if (echo_rank()) std::cout << cl.help_text;
       return kExitOk;
     }
     install_signal_handlers();
+#ifdef ROUGHGAS_MPI
+    if (roughgas::mpi::world_size() > 1 && cl.command != "run" && cl.command != "sweep")
+      throw InputError(cl.command + " runs in one process: start it without mpirun (only run " +
+                       "and sweep distribute over MPI ranks)");
+#endif
     if (cl.command == "run") return run_command(cl);
     if (cl.command == "sweep") return sweep_command(cl);
     if (cl.command == "theory") return theory_command(cl);
@@ -30,10 +49,20 @@ int main(int argc, char** argv) {
     if (cl.command == "paper") return paper_command(cl);
     throw InputError("command '" + cl.command + "' is not available in this build");
   } catch (const InputError& e) {
-    std::fprintf(stderr, "roughgas: %s\n", e.what());
+    if (echo_rank()) std::fprintf(stderr, "roughgas: %s\n", e.what());
     return kExitInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "roughgas: error: %s\n", InputError::one_line(e.what()).c_str());
     return kExitFailure;
   }
+}
+
+int main(int argc, char** argv) {
+#ifdef ROUGHGAS_MPI
+  // MPI_Init_thread here, MPI_Finalize (or MPI_Abort after a failure) in finish().
+  roughgas::mpi::Session mpi(argc, argv);
+  return mpi.finish(run_main(argc, argv));
+#else
+  return run_main(argc, argv);
+#endif
 }

@@ -1,0 +1,634 @@
+#include "ensemble/mpi/mpi_ensemble.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "ensemble/bytes.hpp"
+
+namespace roughgas::mpi {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Messages: worker -> 0: request (int), result (bytes), heartbeat (uint64 collisions), bye
+// (int); 0 -> worker: assign (int[2] = job, replica; -1 = no more), stop (int).
+enum Tag : int { kRequest = 1, kAssign, kResult, kHeartbeat, kStop, kBye };
+
+bool g_initialized = false;
+bool g_clean = false;  // this rank left the distributed run with every rank accounted for
+bool g_lost = false;   // some rank stopped answering: MPI_Finalize could wait for it forever
+int g_threads = 1;
+
+void check(int rc, const char* what) {
+  if (rc == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  MPI_Error_string(rc, text, &len);
+  throw std::runtime_error(std::string("MPI ") + what + " failed: " + std::string(text, len));
+}
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// A worker silent for this long (no heartbeat, which comes every second) is taken as lost.
+double lost_after_s() {
+  if (const char* s = std::getenv("ROUGHGAS_MPI_TIMEOUT")) {
+    const double v = std::atof(s);
+    if (v > 0) return v;
+  }
+  return 60.0;
+}
+
+struct Item {
+  int job = -1, replica = -1;
+  auto operator<=>(const Item&) const = default;
+};
+
+// One replica to its result; nullopt when *stop interrupted it. A replica that throws comes
+// back as a failed result, as in the thread runner, so one bad replica does not end the run.
+std::optional<ReplicaResult> run_item(const Scene& scene, int index, const std::atomic<bool>* stop,
+                                      std::atomic<std::uint64_t>* progress) {
+  try {
+    ReplicaRun run(scene, index);
+    if (!run.run(stop, progress)) return std::nullopt;
+    return std::move(run.result());
+  } catch (const std::exception& e) {
+    ReplicaResult failed;
+    failed.index = index;
+    failed.status = std::string("failed: ") + e.what();
+    return failed;
+  } catch (...) {
+    ReplicaResult failed;
+    failed.index = index;
+    failed.status = "failed: unknown exception";
+    return failed;
+  }
+}
+
+std::string range_text(int a, int b) {
+  return std::to_string(a) + ":" + std::to_string(b);
+}
+
+// ---- worker ranks ---------------------------------------------------------------------------
+
+void work(const std::vector<Job>& jobs, const EnsembleOptions& o) {
+  struct Done {
+    int job;
+    std::optional<ReplicaResult> result;
+  };
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<Done> done;
+  std::atomic<bool> stop{false};
+  std::uint64_t finished_collisions = 0;
+  std::vector<std::unique_ptr<std::atomic<std::uint64_t>>> progress;
+  std::vector<std::jthread> threads;
+  int active = 0;
+  bool no_more = false, stopping = false, waiting = false;
+  int assign[2] = {-1, -1};
+  MPI_Request assign_req = MPI_REQUEST_NULL;
+  auto last_beat = Clock::now() - std::chrono::hours(1);
+  const int slots = std::max(1, o.threads);
+
+  for (;;) {
+    if (!waiting && !no_more && !stopping && active < slots) {
+      const int want = 1;
+      check(MPI_Send(&want, 1, MPI_INT, 0, kRequest, MPI_COMM_WORLD), "send");
+      check(MPI_Irecv(assign, 2, MPI_INT, 0, kAssign, MPI_COMM_WORLD, &assign_req), "irecv");
+      waiting = true;
+    }
+    if (waiting) {
+      int flag = 0;
+      check(MPI_Test(&assign_req, &flag, MPI_STATUS_IGNORE), "test");
+      if (flag) {
+        waiting = false;
+        if (assign[0] < 0) {
+          no_more = true;
+        } else if (!stopping) {
+          const int job = assign[0], idx = assign[1];
+          progress.push_back(std::make_unique<std::atomic<std::uint64_t>>(0));
+          auto* counter = progress.back().get();
+          ++active;
+          threads.emplace_back([&, job, idx, counter] {
+            auto r = run_item(*jobs[job].scene, idx, &stop, counter);
+            std::lock_guard lock(mu);
+            done.push_back({job, std::move(r)});
+            cv.notify_all();
+          });
+          continue;  // ask for the next one at once while slots are free
+        }
+      }
+    }
+    std::deque<Done> ready;
+    {
+      std::unique_lock lock(mu);
+      cv.wait_for(lock, std::chrono::milliseconds(2), [&] { return !done.empty(); });
+      ready.swap(done);
+    }
+    for (auto& d : ready) {
+      --active;
+      if (!d.result) continue;  // stopped unfinished: rank 0 lists it as missing
+      finished_collisions += d.result->collisions_total;
+      ByteWriter w;
+      w.put<std::int32_t>(d.job);
+      write_result(w, *d.result);
+      check(MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, 0, kResult,
+                     MPI_COMM_WORLD),
+            "send");
+    }
+    int flag = 0;
+    check(MPI_Iprobe(0, kStop, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE), "iprobe");
+    if (flag) {
+      int dummy = 0;
+      check(MPI_Recv(&dummy, 1, MPI_INT, 0, kStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "recv");
+    }
+    if (!stopping && (flag || (o.interrupt && o.interrupt->load()))) {
+      stopping = true;
+      stop = true;
+    }
+    if ((no_more || stopping) && active == 0 && !waiting) break;
+    if (seconds_since(last_beat) >= 1.0) {
+      last_beat = Clock::now();
+      std::uint64_t c = finished_collisions;
+      for (const auto& p : progress) c += p->load(std::memory_order_relaxed);
+      check(MPI_Send(&c, 1, MPI_UINT64_T, 0, kHeartbeat, MPI_COMM_WORLD), "send");
+    }
+  }
+  threads.clear();
+  const int bye = 0;
+  check(MPI_Send(&bye, 1, MPI_INT, 0, kBye, MPI_COMM_WORLD), "send");
+}
+
+// ---- rank 0 ---------------------------------------------------------------------------------
+
+class Coordinator {
+ public:
+  Coordinator(const std::vector<Job>& jobs, const EnsembleOptions& o) : jobs_(jobs), o_(o) {
+    results_.resize(jobs.size());
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      results_[j].resize(std::max(0, jobs[j].last - jobs[j].first));
+      total_ += static_cast<int>(results_[j].size());
+    }
+    cursor_ = {0, jobs.empty() ? 0 : jobs[0].first};
+    skip_empty_jobs();
+  }
+
+  DistributedRun run();
+
+ private:
+  struct Rank {
+    bool retired = false, lost = false;
+    Clock::time_point last_seen = Clock::now();
+    std::uint64_t collisions = 0;
+    std::set<Item> in_flight;
+  };
+
+  void skip_empty_jobs() {
+    while (cursor_.job < static_cast<int>(jobs_.size()) && cursor_.replica >= jobs_[cursor_.job].last) {
+      ++cursor_.job;
+      if (cursor_.job < static_cast<int>(jobs_.size())) cursor_.replica = jobs_[cursor_.job].first;
+    }
+  }
+  bool has_item_locked() const {
+    return !requeued_.empty() || cursor_.job < static_cast<int>(jobs_.size());
+  }
+  std::optional<Item> take_locked() {
+    if (closed_) return std::nullopt;
+    if (!requeued_.empty()) {
+      const Item it = requeued_.front();
+      requeued_.pop_front();
+      return it;
+    }
+    if (cursor_.job >= static_cast<int>(jobs_.size())) return std::nullopt;
+    const Item it = cursor_;
+    ++cursor_.replica;
+    skip_empty_jobs();
+    return it;
+  }
+  void store_locked(const Item& it, ReplicaResult r) {
+    auto& slot = results_[it.job][it.replica - jobs_[it.job].first];
+    if (slot) return;  // a rank taken for lost delivered after all: same bits, keep the first
+    slot = std::move(r);
+    ++done_;
+  }
+  void local_thread();
+  void handle(const MPI_Status& st);
+  void send_assign(int rank, std::optional<Item> it);
+  void save_partial();
+  std::string in_flight_text();
+
+  const std::vector<Job>& jobs_;
+  const EnsembleOptions& o_;
+  std::vector<Rank> ranks_;
+  std::vector<int> pending_;  // ranks waiting for an item while none was free
+
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::vector<std::vector<std::optional<ReplicaResult>>> results_;
+  Item cursor_;
+  std::deque<Item> requeued_;  // in flight on a lost rank: handed out again first
+  bool closed_ = false;        // nothing more will be handed out
+  int done_ = 0, total_ = 0, local_active_ = 0;
+  std::atomic<bool> stop_{false};
+  std::set<Item> local_in_flight_;
+  std::vector<std::pair<Item, std::atomic<std::uint64_t>*>> local_progress_;
+  std::uint64_t local_collisions_done_ = 0;
+  std::string reason_;
+};
+
+void Coordinator::local_thread() {
+  for (;;) {
+    Item it;
+    std::atomic<std::uint64_t> counter{0};
+    {
+      std::unique_lock lock(mu_);
+      cv_.wait(lock, [&] { return closed_ || stop_ || has_item_locked(); });
+      if (closed_ || stop_) return;
+      it = *take_locked();
+      ++local_active_;
+      local_in_flight_.insert(it);
+      local_progress_.emplace_back(it, &counter);
+    }
+    auto r = run_item(*jobs_[it.job].scene, it.replica, &stop_, &counter);
+    std::lock_guard lock(mu_);
+    --local_active_;
+    local_in_flight_.erase(it);
+    std::erase_if(local_progress_, [&](const auto& p) { return p.second == &counter; });
+    if (r) {
+      local_collisions_done_ += r->collisions_total;
+      store_locked(it, std::move(*r));
+    }
+    cv_.notify_all();
+  }
+}
+
+void Coordinator::send_assign(int rank, std::optional<Item> it) {
+  const int msg[2] = {it ? it->job : -1, it ? it->replica : -1};
+  if (MPI_Send(msg, 2, MPI_INT, rank, kAssign, MPI_COMM_WORLD) != MPI_SUCCESS) {
+    ranks_[rank].lost = ranks_[rank].retired = true;
+    g_lost = true;
+    std::lock_guard lock(mu_);
+    if (it) requeued_.push_front(*it);
+    cv_.notify_all();
+    return;
+  }
+  if (it) ranks_[rank].in_flight.insert(*it);
+}
+
+void Coordinator::handle(const MPI_Status& st) {
+  const int src = st.MPI_SOURCE;
+  auto& rk = ranks_[src];
+  rk.last_seen = Clock::now();
+  switch (st.MPI_TAG) {
+    case kRequest: {
+      int want = 0;
+      check(MPI_Recv(&want, 1, MPI_INT, src, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+            "recv");
+      std::unique_lock lock(mu_);
+      if (closed_ || stop_ || rk.lost) {
+        lock.unlock();
+        send_assign(src, std::nullopt);
+      } else if (auto it = take_locked()) {
+        lock.unlock();
+        send_assign(src, it);
+      } else {
+        pending_.push_back(src);  // answered when an item is requeued or the run closes
+      }
+      break;
+    }
+    case kResult: {
+      int n = 0;
+      check(MPI_Get_count(&st, MPI_BYTE, &n), "get_count");
+      std::vector<std::byte> buf(n);
+      check(MPI_Recv(buf.data(), n, MPI_BYTE, src, kResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+            "recv");
+      ByteReader r(buf);
+      const int job = r.get<std::int32_t>();
+      auto res = read_result(r);
+      if (job < 0 || job >= static_cast<int>(jobs_.size()) || res.index < jobs_[job].first ||
+          res.index >= jobs_[job].last || !r.done())
+        throw std::runtime_error("malformed result from rank " + std::to_string(src));
+      rk.in_flight.erase({job, res.index});
+      std::lock_guard lock(mu_);
+      store_locked({job, res.index}, std::move(res));
+      break;
+    }
+    case kHeartbeat:
+      check(MPI_Recv(&rk.collisions, 1, MPI_UINT64_T, src, kHeartbeat, MPI_COMM_WORLD,
+                     MPI_STATUS_IGNORE),
+            "recv");
+      break;
+    case kBye: {
+      int dummy = 0;
+      check(MPI_Recv(&dummy, 1, MPI_INT, src, kBye, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "recv");
+      rk.retired = true;
+      break;
+    }
+    default:
+      throw std::runtime_error("unexpected MPI message tag " + std::to_string(st.MPI_TAG));
+  }
+}
+
+std::string Coordinator::in_flight_text() {
+  std::string out;
+  const auto add = [&](int rank, const std::set<Item>& items) {
+    if (items.empty()) return;
+    out += (out.empty() ? "" : "; ") + std::string("rank ") + std::to_string(rank) + ":";
+    for (const auto& it : items)
+      out += " " + (jobs_.size() > 1 ? "point " + std::to_string(it.job) + " " : std::string()) +
+             "replica " + std::to_string(it.replica);
+  };
+  {
+    std::lock_guard lock(mu_);
+    add(0, local_in_flight_);
+  }
+  for (std::size_t r = 1; r < ranks_.size(); ++r) add(static_cast<int>(r), ranks_[r].in_flight);
+  return out.empty() ? "none" : out;
+}
+
+// Finished replicas of each job as shards `merge` accepts: one per contiguous finished range,
+// DIR/partial/replicas-A-B/replicas.bin, next to the resolved scene and a note (MISSING.txt)
+// with the commands that complete the result.
+void Coordinator::save_partial() {
+  std::lock_guard lock(mu_);
+  for (std::size_t j = 0; j < jobs_.size(); ++j) {
+    const auto& job = jobs_[j];
+    const auto& res = results_[j];
+    if (job.dir.empty() || std::none_of(res.begin(), res.end(), [](auto& r) { return bool(r); }))
+      continue;
+    const fs::path part = fs::path(job.dir) / "partial";
+    std::error_code ec;
+    fs::remove_all(part, ec);  // the previous save; every shard below is rewritten
+    fs::create_directories(part);
+    // Named as the scene, so a run of this file records the same fingerprint.
+    const std::string scene_file = (part / (job.scene->name + ".toml")).string();
+    write_text_atomic(scene_file, job.fingerprint);
+    std::vector<std::pair<int, int>> have, missing;
+    for (int i = job.first; i < job.last;) {
+      const bool ok = res[i - job.first].has_value();
+      int k = i;
+      while (k < job.last && res[k - job.first].has_value() == ok) ++k;
+      (ok ? have : missing).emplace_back(i, k);
+      i = k;
+    }
+    for (const auto& [a, b] : have) {
+      const fs::path shard = part / ("replicas-" + std::to_string(a) + "-" + std::to_string(b));
+      fs::create_directories(shard);
+      std::vector<ReplicaResult> rs;
+      for (int i = a; i < b; ++i) rs.push_back(*res[i - job.first]);
+      save_results((shard / "replicas.bin").string(), job.fingerprint, a, b, rs);
+      write_text_atomic((shard / "scene.toml").string(), job.fingerprint);
+    }
+    std::string note = "Replicas " + range_text(job.first, job.last) + " of this ensemble were run";
+    note += " over MPI ranks; the run stopped before all finished (" + reason_ + ").\n";
+    note += "Finished:";
+    for (const auto& [a, b] : have) note += " " + range_text(a, b);
+    note += "\nMissing:";
+    for (const auto& [a, b] : missing) note += " " + range_text(a, b);
+    note += "\n\nComplete the result (any machine, with or without mpirun):\n";
+    for (const auto& [a, b] : missing)
+      note += "  roughgas run " + scene_file + " --replicas " + range_text(a, b) + " --out " +
+              (part / ("replicas-" + std::to_string(a) + "-" + std::to_string(b))).string() +
+              "\n";
+    note += "  roughgas merge " + job.dir + " " + (part / "replicas-*").string() + "\n";
+    if (job.first != 0 || job.last != job.scene->run.replicas)
+      note += "(merge needs shards covering all " + std::to_string(job.scene->run.replicas) +
+              " replicas: add the other shards of the ensemble)\n";
+    write_text_atomic((part / "MISSING.txt").string(), note);
+  }
+}
+
+DistributedRun Coordinator::run() {
+  const auto t_start = Clock::now();
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  ranks_.resize(size);
+  ranks_[0].retired = true;  // rank 0 is this thread
+  const double lost_s = lost_after_s();
+  bool stopping = false;
+  auto last_save = Clock::now(), last_progress = Clock::now();
+  std::vector<std::jthread> pool;
+  for (int i = 0; i < std::max(1, o_.threads); ++i) pool.emplace_back([this] { local_thread(); });
+
+  const auto report = [&] {
+    if (!o_.on_progress) return;
+    Progress p;
+    std::lock_guard lock(mu_);
+    p.total = total_;
+    p.done = done_;
+    p.collisions = local_collisions_done_;
+    for (const auto& [it, c] : local_progress_) p.collisions += c->load(std::memory_order_relaxed);
+    for (const auto& rk : ranks_) p.collisions += rk.collisions;
+    p.elapsed_s = seconds_since(t_start);
+    o_.on_progress(p);
+  };
+
+  for (;;) {
+    bool any = false;
+    for (;;) {
+      int flag = 0;
+      MPI_Status st;
+      check(MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "iprobe");
+      if (!flag) break;
+      any = true;
+      handle(st);
+    }
+    // A rank gone silent: what it had in flight is handed out again (same bits wherever it
+    // runs), so the result still completes. Open MPI usually ends the whole job first.
+    for (int r = 1; r < size; ++r) {
+      auto& rk = ranks_[r];
+      if (rk.retired || seconds_since(rk.last_seen) < lost_s) continue;
+      rk.lost = rk.retired = true;
+      g_lost = true;
+      std::string items;
+      for (const auto& it : rk.in_flight) items += " " + std::to_string(it.replica);
+      std::fprintf(stderr,
+                   "roughgas: rank %d silent for %.0f s, taken as lost; its replicas%s %s\n", r,
+                   lost_s, items.empty() ? " (none)" : items.c_str(),
+                   stopping ? "are missing" : "are rerun on the other ranks");
+      std::lock_guard lock(mu_);
+      if (!stopping)
+        for (const auto& it : rk.in_flight) requeued_.push_back(it);
+      rk.in_flight.clear();
+      std::erase(pending_, r);
+      cv_.notify_all();
+    }
+    if (!stopping && o_.interrupt && o_.interrupt->load()) {
+      // Save first: when a rank dies, mpirun sends SIGTERM and SIGKILL shortly after.
+      stopping = true;
+      reason_ = "interrupted by a signal; in flight: " + in_flight_text();
+      save_partial();
+      {
+        std::lock_guard lock(mu_);
+        stop_ = true;
+        closed_ = true;
+      }
+      cv_.notify_all();
+      for (int r = 1; r < size; ++r)
+        if (!ranks_[r].retired) {
+          const int s = 0;
+          MPI_Send(&s, 1, MPI_INT, r, kStop, MPI_COMM_WORLD);
+        }
+    }
+    bool finished;
+    {
+      std::unique_lock lock(mu_);
+      if (done_ == total_ && !closed_) {
+        closed_ = true;
+        cv_.notify_all();
+      }
+      std::vector<std::pair<int, std::optional<Item>>> answers;
+      while (!pending_.empty() && (closed_ || has_item_locked())) {
+        answers.emplace_back(pending_.front(), take_locked());
+        pending_.erase(pending_.begin());
+      }
+      lock.unlock();
+      for (const auto& [r, it] : answers) send_assign(r, it);
+      lock.lock();
+      finished = closed_ && local_active_ == 0 &&
+                 std::all_of(ranks_.begin(), ranks_.end(), [](const Rank& r) { return r.retired; });
+    }
+    if (finished) break;
+    if (!stopping && o_.checkpoint_every_s > 0 &&
+        seconds_since(last_save) >= o_.checkpoint_every_s) {
+      last_save = Clock::now();
+      reason_ = "saved while running; in flight: " + in_flight_text();
+      save_partial();
+    }
+    if (seconds_since(last_progress) >= o_.progress_interval_s) {
+      last_progress = Clock::now();
+      report();
+    }
+    if (!any) {
+      std::unique_lock lock(mu_);
+      cv_.wait_for(lock, std::chrono::milliseconds(1));
+    }
+  }
+  pool.clear();
+  report();
+
+  DistributedRun out;
+  out.writer = true;
+  out.complete = done_ == total_;
+  // Again with what arrived while stopping (replicas that finished after the first save).
+  if (!out.complete) save_partial();
+  const double wall = seconds_since(t_start);
+  for (std::size_t j = 0; j < jobs_.size(); ++j) {
+    EnsembleRun run;
+    run.wall_s = wall;
+    const bool full =
+        std::all_of(results_[j].begin(), results_[j].end(), [](auto& r) { return bool(r); });
+    if (full)
+      for (auto& r : results_[j]) run.results.push_back(std::move(*r));
+    else
+      run.interrupted = true;
+    out.runs.push_back(std::move(run));
+  }
+  if (out.complete) {
+    std::error_code ec;
+    for (const auto& job : jobs_)
+      if (!job.dir.empty()) fs::remove_all(fs::path(job.dir) / "partial", ec);
+  } else {
+    out.failure = "the distributed run stopped before every replica finished (" + reason_ +
+                  "); the finished replicas are saved as shards:";
+    for (const auto& job : jobs_)
+      if (!job.dir.empty()) out.failure += " " + job.dir + "/partial/MISSING.txt";
+    out.failure += " lists the missing replicas and the commands that complete the result";
+  }
+  return out;
+}
+
+}  // namespace
+
+Session::Session(int& argc, char**& argv) {
+  int provided = 0;
+  // Only each rank's main thread calls MPI; replicas run on other threads.
+  if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) return;
+  g_initialized = true;
+  // Errors come back as codes, so rank 0 can treat a failed send as a lost rank.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  // Collective, so done once here where every rank passes.
+  MPI_Comm node;
+  int local = 1;
+  if (MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node) ==
+      MPI_SUCCESS) {
+    MPI_Comm_size(node, &local);
+    MPI_Comm_free(&node);
+  }
+  g_threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / local);
+}
+
+Session::~Session() {
+  if (g_initialized && !finished_) MPI_Abort(MPI_COMM_WORLD, 1);
+}
+
+int Session::finish(int exit_code) {
+  finished_ = true;
+  if (!g_initialized) return exit_code;
+  std::fflush(stdout);
+  std::fflush(stderr);
+  // Finalize waits for every rank; after a failure outside the protocol or a lost rank, some
+  // rank may never get there, so the job is ended instead.
+  if (g_lost || (exit_code != 0 && !g_clean)) MPI_Abort(MPI_COMM_WORLD, exit_code);
+  // Wait at a non-blocking barrier with sleeps: a blocking one spins and would take CPU from
+  // rank 0 while it analyzes and writes.
+  MPI_Request req;
+  if (MPI_Ibarrier(MPI_COMM_WORLD, &req) == MPI_SUCCESS) {
+    for (int flag = 0; !flag;) {
+      if (MPI_Test(&req, &flag, MPI_STATUS_IGNORE) != MPI_SUCCESS) break;
+      if (!flag) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  MPI_Finalize();
+  return exit_code;
+}
+
+int world_rank() {
+  int r = 0;
+  if (g_initialized) MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int world_size() {
+  int s = 1;
+  if (g_initialized) MPI_Comm_size(MPI_COMM_WORLD, &s);
+  return s;
+}
+
+int default_threads() {
+  return g_threads;
+}
+
+DistributedRun run_distributed(const std::vector<Job>& jobs, const EnsembleOptions& options) {
+  g_clean = false;
+  DistributedRun out;
+  if (world_rank() == 0) {
+    Coordinator c(jobs, options);
+    out = c.run();
+  } else {
+    work(jobs, options);
+  }
+  g_clean = !g_lost;
+  return out;
+}
+
+}  // namespace roughgas::mpi
