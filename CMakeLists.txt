@@ -42,6 +42,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 QUIET)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+if(ROUGHGAS_MPI)
+  # The C API only: keep the deprecated MPI-2 C++ bindings out of mpi.h.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # Version string shown in every output (git describe when available).
 execute_process(COMMAND git describe --always --dirty --tags

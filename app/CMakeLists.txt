@@ -14,6 +14,12 @@ target_link_libraries(roughgas_app ${_kind} roughgas_reports tomlplusplus::tomlp
 if(CLI11_FOUND)
   target_link_libraries(roughgas_app ${_kind} CLI11::CLI11)
 endif()
+# Replicas over MPI ranks: compiled only in the -DROUGHGAS_MPI=ON build (outside ensemble/'s glob).
+if(ROUGHGAS_MPI)
+  target_sources(roughgas_app PRIVATE ${CMAKE_SOURCE_DIR}/ensemble/mpi/mpi_ensemble.cpp)
+  target_link_libraries(roughgas_app PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(roughgas_app PUBLIC ROUGHGAS_MPI=1)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(roughgas main.cpp)
   target_link_libraries(roughgas PRIVATE roughgas_app)

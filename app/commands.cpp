@@ -145,8 +145,8 @@ std::string fingerprint(const Scene& scene) {
 namespace {
 
 // Summary and every result file of finished replicas [first, last) of scene, into dir.
-EnsembleOutcome write_scene_outputs(const Scene& scene, const std::string& dir, int first,
-                                    int last, const CommandLine& cl, EnsembleRun run) {
+EnsembleOutcome write_scene_outputs(const Scene& scene, const std::string& dir, int first, int last,
+                                    const CommandLine& cl, EnsembleRun run) {
   EnsembleOutcome out;
   if (run.interrupted) {
     out.interrupted = true;
@@ -173,6 +173,29 @@ EnsembleOutcome write_scene_outputs(const Scene& scene, const std::string& dir, 
 
 }  // namespace
 
+#ifdef ROUGHGAS_MPI
+namespace {
+// The `roughgas run` command that recreates the scene exactly (same fingerprint, name and
+// source; overrides in load_scene's order), for the note listing what a stopped MPI run misses.
+std::string rerun_command(const CommandLine& cl, const std::vector<std::string>& extra) {
+  const auto quote = [](const std::string& s) {
+    if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_./=:,+-") == std::string::npos)
+      return s;
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  std::string c = "roughgas run " + quote(cl.scene);
+  for (const auto& s : cl.sets) c += " --set " + quote(s);
+  if (cl.replicas) c += " --set run.replicas=" + std::to_string(*cl.replicas);
+  if (cl.seed) c += " --set run.seed=" + std::to_string(*cl.seed);
+  for (const auto& s : extra) c += " --set " + quote(s);
+  return c;
+}
+}  // namespace
+#endif
+
 // Runs replicas [first, last) of scene into dir and writes every result file there.
 EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int first, int last,
                                const CommandLine& cl, const std::string& resume_from) {
@@ -192,7 +215,8 @@ EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int f
   EnsembleRun run;
 #ifdef ROUGHGAS_MPI
   if (distributed()) {
-    auto d = mpi::run_distributed({{&scene, first, last, o.fingerprint, dir}}, o);
+    auto d =
+        mpi::run_distributed({{&scene, first, last, o.fingerprint, dir, rerun_command(cl, {})}}, o);
     if (!d.writer) return {};
     if (!d.complete) throw std::runtime_error(d.failure);
     return write_scene_outputs(scene, dir, first, last, cl, std::move(d.runs[0]));
@@ -219,7 +243,6 @@ void print_summary_line(const json& s, const std::string& dir) {
             << "results in " << dir << "/ (summary.json, report.md, report.html)\n";
 }
 
-
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -243,8 +266,9 @@ int run_command(const CommandLine& cl) {
     if (!fs::exists(resume_from))
       throw InputError("--resume " + cl.resume + ": no checkpoint.bin there");
     if (distributed())
-      throw InputError("--resume continues a single-process run: run it without mpirun (an "
-                       "MPI run saves finished replicas as shards in DIR/partial instead)");
+      throw InputError(
+          "--resume continues a single-process run: run it without mpirun (an "
+          "MPI run saves finished replicas as shards in DIR/partial instead)");
   }
   if (writer_rank()) prepare_output_dir(dir);
   const auto out = run_scene_into(scene, dir, first, last, cl, resume_from);
@@ -403,7 +427,8 @@ int sweep_command(const CommandLine& cl) {
                                              2.0 * sc.run.replicas);
       const std::string pdir = dir + "/point-" + std::to_string(k);
       if (writer_rank()) prepare_output_dir(pdir);
-      jobs.push_back({&sc, 0, sc.run.replicas, scene_to_toml(sc), pdir});
+      jobs.push_back(
+          {&sc, 0, sc.run.replicas, scene_to_toml(sc), pdir, rerun_command(cl, points[k])});
     }
     o.on_progress = ProgressPrinter(cl.quiet, expected);
     auto d = mpi::run_distributed(jobs, o);

@@ -35,13 +35,27 @@ constexpr double kNever = -1e300;             // "last collision" of a particle 
 constexpr std::uint64_t kGuardWindow = 1000;  // collisions per collapse-guard window
 constexpr double kGuardFraction = 1e-9;       // of the mean free time
 
-// Event codes stored in ev_partner (>= 0: collision partner).
+// Event codes stored in the heap nodes (>= 0: collision partner).
 constexpr std::int32_t kCrossXp = -1, kCrossXm = -2, kCrossYp = -3, kCrossYm = -4, kNone = -5;
 
 // Random streams: counter = {index, sub-index, purpose, 0}, key = {seed, stream}.
 enum Purpose : std::uint64_t { kPosition = 1, kVelocity = 2, kSpin = 3, kRotKick = 4, kTrKick = 5 };
 
 using Philox = r123::Philox4x64;
+
+// The hot state of one particle in one cache line: a prediction reads a candidate's
+// position, velocity and clock together (one miss instead of five at large N), and the
+// owner's best collision candidate so a cell crossing can keep it (see Impl::cross).
+struct alignas(64) Particle {
+  double x, y, vx, vy;  // position valid at clock t
+  double t;
+  double col_t;              // time of the best collision found by the last prediction
+  std::uint32_t count;       // collisions so far (invalidates partners' events)
+  std::uint32_t cell;        // cx | cy << 16
+  std::int32_t col_partner;  // that collision's partner, -1 if none
+  std::uint32_t col_stamp;   // partner's count when predicted
+};
+static_assert(sizeof(Particle) == 64, "one cache line, no padding (checkpointed raw)");
 
 struct Normals {
   Philox::key_type key;
@@ -126,12 +140,13 @@ struct Simulation::Impl {
   bool rough = false, rot = false, tc_on = false, rot_drive = false, tr_drive = false;
   CollisionCoeffs coeff, coeff_tc;
 
-  // Particles (structure of arrays). Positions are valid at the particle's clock t.
-  std::vector<double> x, y, vx, vy, t;
+  // Particles. Spins stay a separate array: they never enter a prediction, kicks stream
+  // through them, and omega() is a span of them.
+  std::vector<Particle> p;
   std::vector<double> omega;  // only when rot
   std::vector<double> tlast;  // only when tc_on
-  std::vector<std::uint32_t> count;
-  std::vector<std::uint32_t> cell;  // cx | cy << 16
+  // vx()/vy() are spans; filled from p on demand (sampling instants only).
+  mutable std::vector<double> vx_out, vy_out;
   // Cells of fixed capacity K (4 suffices when w < 2 sqrt 2): slots[c K + m], m < occ[c].
   int K = 4;
   std::vector<std::int32_t> slots;
@@ -140,9 +155,7 @@ struct Simulation::Impl {
   std::vector<double> cand_x, cand_y;  // and i's position minus the image shift
   std::vector<double> kick_x, kick_y;  // scratch for translational kicks
 
-  // One event per particle.
-  std::vector<std::int32_t> ev_partner;
-  std::vector<std::uint32_t> ev_stamp;
+  // One event per particle; its kind (partner or crossing code) is in the heap node.
   Heap heap;
 
   // Clocks: absolute time = off_hi + off_lo + now (double-double offset, kept exactly).
@@ -221,7 +234,7 @@ struct Simulation::Impl {
   }
   void rebuild_cells() {
     clear_cells();
-    for (int i = 0; i < N; ++i) insert_cell(lin(cell[static_cast<std::size_t>(i)]), i);
+    for (int i = 0; i < N; ++i) insert_cell(lin(p[static_cast<std::size_t>(i)].cell), i);
   }
   // Calls f(j, shift_x, shift_y) for every particle j of the 3x3 cells around cell c.
   template <class F>
@@ -256,118 +269,102 @@ struct Simulation::Impl {
 
   // ---------------------------------------------------------------- hot path
   void advance_particle(int i) {
-    const auto k = static_cast<std::size_t>(i);
-    const double dt = now - t[k];
-    x[k] += vx[k] * dt;
-    y[k] += vy[k] * dt;
-    t[k] = now;
+    Particle& q = p[static_cast<std::size_t>(i)];
+    const double dt = now - q.t;
+    q.x += q.vx * dt;
+    q.y += q.vy * dt;
+    q.t = now;
   }
 
-  // Earliest of i's cell crossing and its collisions with the particles of the 3x3 cells
-  // around it; i must be at `now`.
-  void predict(int i) {
-    const auto k = static_cast<std::size_t>(i);
-    const double xi = x[k], yi = y[k], vxi = vx[k], vyi = vy[k];
-    const std::uint32_t c = cell[k];
-    const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
-
+  // Time from `now` to i's next cell crossing (>= 0) and its event code.
+  void crossing(const Particle& q, double& dt, std::int32_t& code) const {
+    const int cx = static_cast<int>(q.cell & 0xffffu), cy = static_cast<int>(q.cell >> 16);
     double tx = kInf, ty = kInf;
     std::int32_t ex = kNone, ey = kNone;
-    if (vxi > 0) {
-      tx = ((cx + 1) * w - xi) / vxi;
+    if (q.vx > 0) {
+      tx = ((cx + 1) * w - q.x) / q.vx;
       ex = kCrossXp;
-    } else if (vxi < 0) {
-      tx = (cx * w - xi) / vxi;
+    } else if (q.vx < 0) {
+      tx = (cx * w - q.x) / q.vx;
       ex = kCrossXm;
     }
-    if (vyi > 0) {
-      ty = ((cy + 1) * w - yi) / vyi;
+    if (q.vy > 0) {
+      ty = ((cy + 1) * w - q.y) / q.vy;
       ey = kCrossYp;
-    } else if (vyi < 0) {
-      ty = (cy * w - yi) / vyi;
+    } else if (q.vy < 0) {
+      ty = (cy * w - q.y) / q.vy;
       ey = kCrossYm;
     }
-    double best;
-    std::int32_t what;
     if (tx < ty) {
-      best = tx;
-      what = ex;
+      dt = tx;
+      code = ex;
     } else {
-      best = ty;
-      what = ey;
+      dt = ty;
+      code = ey;
     }
-    best = std::max(best, 0.0);
+    dt = std::max(dt, 0.0);
+  }
 
-    int cols[3], rows[3];
-    double sx[3], sy[3];
-    for (int d = 0; d < 3; ++d) {
-      int a = cx + d - 1, s = 0;
-      if (a < 0) a += nc, s = -1;
-      if (a >= nc) a -= nc, s = 1;
-      cols[d] = a;
-      sx[d] = s * L;
-      int b = cy + d - 1;
-      s = 0;
-      if (b < 0) b += nc, s = -1;
-      if (b >= nc) b -= nc, s = 1;
-      rows[d] = b;
-      sy[d] = s * L;
-    }
-    // Gather the candidates of the 3x3 cells without data-dependent branches (a K = 4 cell
-    // is copied whole, only occ[c] of it counts), then evaluate them all branch-free:
-    // mispredicted branches, not arithmetic, dominated this function.
+  // Wraps cell coordinate a into [0, nc); returns the image shift (-L, 0, L) of what it holds.
+  double wrap(int& a) const {
+    if (a < 0) return a += nc, -L;
+    if (a >= nc) return a -= nc, L;
+    return 0.0;
+  }
+
+  // Appends the particles of cell c to the candidates, with i's position (xo, yo) minus the
+  // image shift. A K = 4 cell is copied whole without data-dependent branches (only occ[c]
+  // of it counts): mispredicted branches, not arithmetic, dominated the prediction.
+  int gather(int n, std::size_t c, double xo, double yo) {
     std::int32_t* __restrict cj = cand.data();
     double* __restrict cxo = cand_x.data();
     double* __restrict cyo = cand_y.data();
-    int n = 0;
     if (K == 4) {
-      for (int dy = 0; dy < 3; ++dy) {
-        const std::size_t rowbase = static_cast<std::size_t>(rows[dy]) * nc;
-        const double yo = yi - sy[dy];
-        for (int dx = 0; dx < 3; ++dx) {
-          const double xo = xi - sx[dx];
-          const std::size_t c = rowbase + cols[dx];
-          const std::int32_t* sl = &slots[c * 4];
-          cj[n] = sl[0];
-          cj[n + 1] = sl[1];
-          cj[n + 2] = sl[2];
-          cj[n + 3] = sl[3];
-          cxo[n] = cxo[n + 1] = cxo[n + 2] = cxo[n + 3] = xo;
-          cyo[n] = cyo[n + 1] = cyo[n + 2] = cyo[n + 3] = yo;
-          n += occ[c];
-        }
-      }
-    } else {
-      for (int dy = 0; dy < 3; ++dy) {
-        const std::size_t rowbase = static_cast<std::size_t>(rows[dy]) * nc;
-        for (int dx = 0; dx < 3; ++dx) {
-          const std::size_t c = rowbase + cols[dx];
-          for (int m = 0; m < occ[c]; ++m, ++n) {
-            cj[n] = slots[c * static_cast<std::size_t>(K) + m];
-            cxo[n] = xi - sx[dx];
-            cyo[n] = yi - sy[dy];
-          }
-        }
-      }
+      // One 16-byte copy of the ids and four 16-byte stores of the offsets.
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(cj + n),
+                       _mm_loadu_si128(reinterpret_cast<const __m128i*>(&slots[c * 4])));
+      const __m128d vx2 = _mm_set1_pd(xo), vy2 = _mm_set1_pd(yo);
+      _mm_storeu_pd(cxo + n, vx2);
+      _mm_storeu_pd(cxo + n + 2, vx2);
+      _mm_storeu_pd(cyo + n, vy2);
+      _mm_storeu_pd(cyo + n + 2, vy2);
+      return n + occ[c];
     }
+    for (int m = 0; m < occ[c]; ++m, ++n) {
+      cj[n] = slots[c * static_cast<std::size_t>(K) + m];
+      cxo[n] = xo;
+      cyo[n] = yo;
+    }
+    return n;
+  }
+
+  // Earliest collision time from `now` of particle i (at `now`) with candidates [0, n),
+  // evaluated two at a time branch-free; who = -1 and best = inf when there is none.
+  void earliest(int i, int n, double& best_out, std::int32_t& who) {
+    const Particle& q = p[static_cast<std::size_t>(i)];
+    std::int32_t* __restrict cj = cand.data();
+    double* __restrict cxo = cand_x.data();
+    double* __restrict cyo = cand_y.data();
     // Pad to an even count with i itself (b = 0: never a collision).
     cj[n] = i;
-    cxo[n] = xi;
-    cyo[n] = yi;
-    const double* __restrict px = x.data();
-    const double* __restrict py = y.data();
-    const double* __restrict pvx = vx.data();
-    const double* __restrict pvy = vy.data();
-    const double* __restrict pt = t.data();
-    const __m128d vnow = _mm_set1_pd(now), vxi2 = _mm_set1_pd(vxi), vyi2 = _mm_set1_pd(vyi);
+    cxo[n] = q.x;
+    cyo[n] = q.y;
+    const Particle* __restrict pp = p.data();
+    const __m128d vnow = _mm_set1_pd(now), vxi2 = _mm_set1_pd(q.vx), vyi2 = _mm_set1_pd(q.vy);
     const __m128d four = _mm_set1_pd(4.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(kInf);
-    __m128d vbest = _mm_set_sd(best);
+    __m128d vbest = _mm_set_sd(kInf);
+    std::int32_t what = -1;
     for (int m = 0; m < n; m += 2) {
       const std::int32_t j0 = cj[m], j1 = cj[m + 1];
-      const __m128d dtj = _mm_sub_pd(vnow, _mm_set_pd(pt[j1], pt[j0]));
-      const __m128d vxj = _mm_set_pd(pvx[j1], pvx[j0]), vyj = _mm_set_pd(pvy[j1], pvy[j0]);
-      const __m128d xj = _mm_add_pd(_mm_set_pd(px[j1], px[j0]), _mm_mul_pd(vxj, dtj));
-      const __m128d yj = _mm_add_pd(_mm_set_pd(py[j1], py[j0]), _mm_mul_pd(vyj, dtj));
+      const Particle& a = pp[j0];
+      const Particle& b1 = pp[j1];
+      // (x, y) and (vx, vy) are adjacent in the record: two loads and a transpose each.
+      const __m128d pa = _mm_load_pd(&a.x), pb = _mm_load_pd(&b1.x);
+      const __m128d va = _mm_load_pd(&a.vx), vb = _mm_load_pd(&b1.vx);
+      const __m128d dtj = _mm_sub_pd(vnow, _mm_loadh_pd(_mm_load_sd(&a.t), &b1.t));
+      const __m128d vxj = _mm_unpacklo_pd(va, vb), vyj = _mm_unpackhi_pd(va, vb);
+      const __m128d xj = _mm_add_pd(_mm_unpacklo_pd(pa, pb), _mm_mul_pd(vxj, dtj));
+      const __m128d yj = _mm_add_pd(_mm_unpackhi_pd(pa, pb), _mm_mul_pd(vyj, dtj));
       const __m128d rx = _mm_sub_pd(_mm_loadu_pd(cxo + m), xj);
       const __m128d ry = _mm_sub_pd(_mm_loadu_pd(cyo + m), yj);
       const __m128d gx = _mm_sub_pd(vxi2, vxj), gy = _mm_sub_pd(vyi2, vyj);
@@ -388,39 +385,137 @@ struct Simulation::Impl {
       what = d1 < _mm_cvtsd_f64(vbest) ? j1 : what;
       vbest = _mm_min_sd(_mm_set_sd(d1), vbest);
     }
-    best = _mm_cvtsd_f64(vbest);
-    const double tnow = now;
-    ev_partner[k] = what;
-    ev_stamp[k] = what >= 0 ? count[static_cast<std::size_t>(what)] : 0u;
-    heap.update(i, tnow + best);
+    best_out = _mm_cvtsd_f64(vbest);
+    who = what;
   }
 
+  // Keys i's event: its stored collision candidate or its crossing (ties: the crossing).
+  void schedule(int i, double dt_cross, std::int32_t code) {
+    const Particle& q = p[static_cast<std::size_t>(i)];
+    const double tc = now + dt_cross;
+    if (q.col_t < tc) {
+      heap.update(i, q.col_t, q.col_partner);
+    } else {
+      heap.update(i, tc, code);
+    }
+  }
+
+  void set_candidate(Particle& q, double dt, std::int32_t who) {
+    q.col_t = now + dt;
+    q.col_partner = who;
+    q.col_stamp = who >= 0 ? p[static_cast<std::size_t>(who)].count : 0u;
+  }
+
+  // Earliest of i's cell crossing and its collisions with the particles of the 3x3 cells
+  // around it; i must be at `now`.
+  void predict(int i) {
+    Particle& q = p[static_cast<std::size_t>(i)];
+    double dt_cross;
+    std::int32_t code;
+    crossing(q, dt_cross, code);
+    const int cx = static_cast<int>(q.cell & 0xffffu), cy = static_cast<int>(q.cell >> 16);
+    int cols[3];
+    double sx[3];
+    for (int d = 0; d < 3; ++d) {
+      cols[d] = cx + d - 1;
+      sx[d] = wrap(cols[d]);
+    }
+    int n = 0;
+    for (int d = 0; d < 3; ++d) {
+      int b = cy + d - 1;
+      const double yo = q.y - wrap(b);
+      const std::size_t rowbase = static_cast<std::size_t>(b) * nc;
+      for (int e = 0; e < 3; ++e) n = gather(n, rowbase + cols[e], q.x - sx[e], yo);
+    }
+    double dt;
+    std::int32_t who;
+    earliest(i, n, dt, who);
+    set_candidate(q, dt, who);
+    schedule(i, dt_cross, code);
+  }
+
+  // A crossing changes no velocity, so i's stored best collision stays exact while its
+  // partner has not collided since (every other pair it covered is re-predicted by the
+  // other particle if that one's velocity changes): only the row or column of cells that
+  // just became adjacent needs checking, 3 cells instead of 9. Small grids (nc < 4, where
+  // images alias) and stale candidates take the full prediction.
   void cross(int i, std::int32_t what) {
     const auto k = static_cast<std::size_t>(i);
     advance_particle(i);
-    const std::uint32_t c = cell[k];
+    Particle& q = p[k];
+    const std::uint32_t c = q.cell;
     int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
     switch (what) {
       case kCrossXp:
-        if (++cx == nc) cx = 0, x[k] -= L;
+        if (++cx == nc) cx = 0, q.x -= L;
         break;
       case kCrossXm:
-        if (--cx < 0) cx = nc - 1, x[k] += L;
+        if (--cx < 0) cx = nc - 1, q.x += L;
         break;
       case kCrossYp:
-        if (++cy == nc) cy = 0, y[k] -= L;
+        if (++cy == nc) cy = 0, q.y -= L;
         break;
       default:
-        if (--cy < 0) cy = nc - 1, y[k] += L;
+        if (--cy < 0) cy = nc - 1, q.y += L;
         break;
     }
     remove_cell(lin(c), i);
     const std::uint32_t nc_ =
         static_cast<std::uint32_t>(cx) | (static_cast<std::uint32_t>(cy) << 16);
-    cell[k] = nc_;
+    q.cell = nc_;
     insert_cell(lin(nc_), i);
     ++counters.cell_crossings;
-    predict(i);
+    const bool keep = nc >= 4 && (q.col_partner < 0 ||
+                                  p[static_cast<std::size_t>(q.col_partner)].count == q.col_stamp);
+    if (!keep) {
+      predict(i);
+      return;
+    }
+    double dt_cross;
+    std::int32_t code;
+    crossing(q, dt_cross, code);
+    int n = 0;
+    if (what == kCrossXp || what == kCrossXm) {
+      int a = cx + (what == kCrossXp ? 1 : -1);
+      const double xo = q.x - wrap(a);
+      for (int d = -1; d <= 1; ++d) {
+        int b = cy + d;
+        const double yo = q.y - wrap(b);
+        n = gather(n, static_cast<std::size_t>(b) * nc + a, xo, yo);
+      }
+    } else {
+      int b = cy + (what == kCrossYp ? 1 : -1);
+      const double yo = q.y - wrap(b);
+      for (int d = -1; d <= 1; ++d) {
+        int a = cx + d;
+        const double xo = q.x - wrap(a);
+        n = gather(n, static_cast<std::size_t>(b) * nc + a, xo, yo);
+      }
+    }
+    double dt;
+    std::int32_t who;
+    earliest(i, n, dt, who);
+    if (now + dt < q.col_t) set_candidate(q, dt, who);
+    schedule(i, dt_cross, code);
+  }
+
+  // Starts loading the cell lists of i's 3x3 cells and i's heap slot (large N: misses).
+  void prefetch_neighbourhood(int i) const {
+    if (nc < 4) return;
+    const std::uint32_t c = p[static_cast<std::size_t>(i)].cell;
+    int a = static_cast<int>(c & 0xffffu) - 1;
+    wrap(a);
+    a = std::min(a, nc - 3);  // the three columns' lines, near enough at the wrap
+    const int cy = static_cast<int>(c >> 16);
+    for (int d = -1; d <= 1; ++d) {
+      int b = cy + d;
+      wrap(b);
+      const std::size_t first = static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a);
+      __builtin_prefetch(&slots[first * static_cast<std::size_t>(K)]);
+      __builtin_prefetch(&slots[(first + 2) * static_cast<std::size_t>(K)]);
+      __builtin_prefetch(&occ[first]);
+    }
+    heap.prefetch_slot(i);
   }
 
   template <bool Rough, bool TC>
@@ -428,7 +523,9 @@ struct Simulation::Impl {
     const auto ki = static_cast<std::size_t>(i), kj = static_cast<std::size_t>(j);
     advance_particle(i);
     advance_particle(j);
-    double dx = x[ki] - x[kj], dy = y[ki] - y[kj];
+    Particle& a = p[ki];
+    Particle& b = p[kj];
+    double dx = a.x - b.x, dy = a.y - b.y;
     const double half = 0.5 * L;
     if (dx > half) dx -= L;
     if (dx < -half) dx += L;
@@ -447,33 +544,34 @@ struct Simulation::Impl {
     }
     double lost;
     if constexpr (Rough) {
-      lost = collide<true>(*cf, nx, ny, vx[ki], vy[ki], omega[ki], vx[kj], vy[kj], omega[kj]);
+      lost = collide<true>(*cf, nx, ny, a.vx, a.vy, omega[ki], b.vx, b.vy, omega[kj]);
     } else {
       double w1 = 0, w2 = 0;
-      lost = collide<false>(*cf, nx, ny, vx[ki], vy[ki], w1, vx[kj], vy[kj], w2);
+      lost = collide<false>(*cf, nx, ny, a.vx, a.vy, w1, b.vx, b.vy, w2);
     }
     kahan_add(counters.dissipated, diss_comp, lost);
-    ++count[ki];
-    ++count[kj];
+    ++a.count;
+    ++b.count;
     ++counters.collisions;
 #if defined(ROUGHGAS_CHECK_OVERLAPS) && ROUGHGAS_CHECK_OVERLAPS
     check_overlap(i);
     check_overlap(j);
 #endif
+    prefetch_neighbourhood(j);  // overlaps j's cell misses with predict(i)
     predict(i);
     predict(j);
   }
 
   // Minimum gap of particle i to every other particle near it, at `now`.
   double gap_of(int i) const {
-    const auto k = static_cast<std::size_t>(i);
-    const double xi = x[k] + vx[k] * (now - t[k]), yi = y[k] + vy[k] * (now - t[k]);
+    const Particle& q = p[static_cast<std::size_t>(i)];
+    const double xi = q.x + q.vx * (now - q.t), yi = q.y + q.vy * (now - q.t);
     double g = kInf;
-    for_neighbours(cell[k], [&](std::int32_t j, double sx, double sy) {
+    for_neighbours(q.cell, [&](std::int32_t j, double sx, double sy) {
       if (j == i) return;
-      const auto m = static_cast<std::size_t>(j);
-      const double xj = x[m] + vx[m] * (now - t[m]) + sx;
-      const double yj = y[m] + vy[m] * (now - t[m]) + sy;
+      const Particle& o = p[static_cast<std::size_t>(j)];
+      const double xj = o.x + o.vx * (now - o.t) + sx;
+      const double yj = o.y + o.vy * (now - o.t) + sy;
       g = std::min(g, std::hypot(xi - xj, yi - yj) - 2.0);
     });
     return g;
@@ -486,7 +584,6 @@ struct Simulation::Impl {
                              std::to_string(i));
     }
   }
-
   // ---------------------------------------------------------------- global events
   // Absolute time to the current relative frame.
   double rel(double t_abs) const {
@@ -539,10 +636,11 @@ struct Simulation::Impl {
     my /= N;
     double sum = 0;
     for (std::size_t k = 0; k < kx.size(); ++k) {
-      const double ox = vx[k], oy = vy[k];
-      vx[k] += kx[k] - mx;
-      vy[k] += ky[k] - my;
-      sum += (vx[k] * vx[k] - ox * ox) + (vy[k] * vy[k] - oy * oy);
+      Particle& q = p[k];
+      const double ox = q.vx, oy = q.vy;
+      q.vx += kx[k] - mx;
+      q.vy += ky[k] - my;
+      sum += (q.vx * q.vx - ox * ox) + (q.vy * q.vy - oy * oy);
     }
     kahan_add(counters.injected, inj_comp, 0.5 * sum);
     ++tr_kicks;
@@ -554,9 +652,7 @@ struct Simulation::Impl {
 
   double T_tr() const {
     double s = 0;
-    for (int i = 0; i < N; ++i)
-      s += vx[static_cast<std::size_t>(i)] * vx[static_cast<std::size_t>(i)] +
-           vy[static_cast<std::size_t>(i)] * vy[static_cast<std::size_t>(i)];
+    for (const Particle& q : p) s += q.vx * q.vx + q.vy * q.vy;
     return s / (2.0 * N);
   }
 
@@ -572,7 +668,10 @@ struct Simulation::Impl {
   void rebase() {
     sync_all();
     const double d = now;
-    for (auto& v : t) v = 0.0;
+    for (Particle& q : p) {
+      q.t = 0.0;
+      q.col_t -= d;  // same rounding as the heap keys below
+    }
     for (auto& v : tlast) v -= d;
     heap.shift(d);
     // off += d exactly, as a double-double (two-sum).
@@ -595,9 +694,8 @@ struct Simulation::Impl {
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(x) + b(y) + b(vx) + b(vy) + b(t) + b(omega) + b(tlast) + b(count) + b(cell) +
-           b(slots) + b(occ) + b(cand) + b(cand_x) + b(cand_y) + b(ev_partner) + b(ev_stamp) +
-           b(heap.nodes()) + b(heap.pos()) + sizeof(*this);
+    return b(p) + b(omega) + b(tlast) + b(vx_out) + b(vy_out) + b(slots) + b(occ) + b(cand) +
+           b(cand_x) + b(cand_y) + b(kick_x) + b(kick_y) + heap.bytes() + sizeof(*this);
   }
 };
 
@@ -622,9 +720,9 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end_abs, std::uint64_t limi
     s.now = top.t;
     ++s.events;
     const int i = top.id;
-    const std::int32_t what = s.ev_partner[static_cast<std::size_t>(i)];
+    const std::int32_t what = top.what;
     if (what >= 0) {
-      if (s.count[static_cast<std::size_t>(what)] != s.ev_stamp[static_cast<std::size_t>(i)]) {
+      if (s.p[static_cast<std::size_t>(what)].count != s.p[static_cast<std::size_t>(i)].col_stamp) {
         ++s.stale;
         s.advance_particle(i);
         s.predict(i);
@@ -675,8 +773,8 @@ void Simulation::Impl::choose_loop() {
 bool Simulation::Impl::overlaps_any(double px, double py) const {
   bool hit = false;
   for_neighbours(cell_of(px, py), [&](std::int32_t j, double sx, double sy) {
-    const double ddx = px - (x[static_cast<std::size_t>(j)] + sx);
-    const double ddy = py - (y[static_cast<std::size_t>(j)] + sy);
+    const double ddx = px - (p[static_cast<std::size_t>(j)].x + sx);
+    const double ddy = py - (p[static_cast<std::size_t>(j)].y + sy);
     hit |= ddx * ddx + ddy * ddy < 4.0 * (1.0 + 1e-12);
   });
   return hit;
@@ -693,10 +791,10 @@ bool Simulation::Impl::place_random(std::uint64_t budget) {
       const double py = std::min(u.next() * L, std::nextafter(L, 0.0));
       if (overlaps_any(px, py)) continue;
       const auto k = static_cast<std::size_t>(i);
-      x[k] = px;
-      y[k] = py;
-      cell[k] = cell_of(px, py);
-      insert_cell(lin(cell[k]), i);
+      p[k].x = px;
+      p[k].y = py;
+      p[k].cell = cell_of(px, py);
+      insert_cell(lin(p[k].cell), i);
       break;
     }
   }
@@ -727,9 +825,9 @@ bool Simulation::Impl::place_lattice() {
   for (int i = 0; i < N; ++i) {
     const int row = i / best_nx, col = i % best_nx;
     const auto k = static_cast<std::size_t>(i);
-    x[k] = (col + 0.25 + (shift_rows && row % 2 ? 0.5 : 0.0)) * dx;
-    y[k] = (row + 0.5) * dy;
-    cell[k] = cell_of(x[k], y[k]);
+    p[k].x = (col + 0.25 + (shift_rows && row % 2 ? 0.5 : 0.0)) * dx;
+    p[k].y = (row + 0.5) * dy;
+    p[k].cell = cell_of(p[k].x, p[k].y);
   }
   rebuild_cells();
   return true;
@@ -747,23 +845,23 @@ void Simulation::Impl::init_velocities() {
   const double s = std::sqrt(model.T_tr0);
   for (int i = 0; i < N; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    vx[k] = s * g.next();
-    vy[k] = s * g.next();
-    mx += vx[k];
-    my += vy[k];
+    p[k].vx = s * g.next();
+    p[k].vy = s * g.next();
+    mx += p[k].vx;
+    my += p[k].vy;
   }
   mx /= N;
   my /= N;
-  for (int i = 0; i < N; ++i) {
-    vx[static_cast<std::size_t>(i)] -= mx;
-    vy[static_cast<std::size_t>(i)] -= my;
+  for (Particle& q : p) {
+    q.vx -= mx;
+    q.vy -= my;
   }
   const double T = T_tr();
   if (T > 0) {
     const double f = std::sqrt(model.T_tr0 / T);
-    for (int i = 0; i < N; ++i) {
-      vx[static_cast<std::size_t>(i)] *= f;
-      vy[static_cast<std::size_t>(i)] *= f;
+    for (Particle& q : p) {
+      q.vx *= f;
+      q.vy *= f;
     }
   }
   if (rot) {
@@ -788,28 +886,20 @@ void Simulation::Impl::renumber_by_cell() {
   const std::size_t nn = static_cast<std::size_t>(N);
   const std::size_t ncell = ncells();
   std::vector<std::int32_t> start(ncell + 1, 0);
-  for (std::size_t k = 0; k < nn; ++k) ++start[lin(cell[k]) + 1];
+  for (std::size_t k = 0; k < nn; ++k) ++start[lin(p[k].cell) + 1];
   for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
   std::vector<std::int32_t> new_of(nn);
-  for (std::size_t k = 0; k < nn; ++k) new_of[k] = start[lin(cell[k])]++;
+  for (std::size_t k = 0; k < nn; ++k) new_of[k] = start[lin(p[k].cell)]++;
   auto permute = [&](auto& v) {
     if (v.empty()) return;
     auto tmp = v;
     for (std::size_t k = 0; k < nn; ++k) v[static_cast<std::size_t>(new_of[k])] = tmp[k];
   };
-  permute(x);
-  permute(y);
-  permute(vx);
-  permute(vy);
-  permute(t);
+  for (Particle& q : p)
+    if (q.col_partner >= 0) q.col_partner = new_of[static_cast<std::size_t>(q.col_partner)];
+  permute(p);
   permute(omega);
   permute(tlast);
-  permute(count);
-  permute(cell);
-  permute(ev_stamp);
-  for (auto& p : ev_partner)
-    if (p >= 0) p = new_of[static_cast<std::size_t>(p)];
-  permute(ev_partner);
   heap.rename(new_of);
   rebuild_cells();
   ++renumbers;
@@ -819,7 +909,7 @@ void Simulation::Impl::renumber_by_cell() {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'G', 'A', 'S', 'E', 'N', 'G', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: particle records, event kind in the heap
 
 std::uint64_t fnv1a(const std::byte* p, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -843,6 +933,10 @@ struct Writer {
   }
   template <class T>
   void vec(const std::vector<T>& v) {
+    span(std::span<const T>(v));
+  }
+  template <class T>
+  void span(std::span<const T> v) {
     pod(static_cast<std::uint64_t>(v.size()));
     raw(v.data(), v.size() * sizeof(T));
   }
@@ -898,17 +992,9 @@ Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t str
   s.stream = stream;
   s.setup_geometry();
   const auto n = static_cast<std::size_t>(s.N);
-  s.x.resize(n);
-  s.y.resize(n);
-  s.vx.resize(n);
-  s.vy.resize(n);
-  s.t.assign(n, 0.0);
+  s.p.assign(n, Particle{0.0, 0.0, 0.0, 0.0, 0.0, kInf, 0u, 0u, -1, 0u});
   if (s.rot) s.omega.assign(n, 0.0);
   if (s.tc_on) s.tlast.assign(n, kNever);
-  s.count.assign(n, 0);
-  s.cell.resize(n);
-  s.ev_partner.assign(n, kNone);
-  s.ev_stamp.assign(n, 0);
   bool ok = false;
   s.place_random_or_lattice(ok);
   if (!ok) throw std::invalid_argument("engine: cannot place the disks at this area fraction");
@@ -948,11 +1034,19 @@ const Counters& Simulation::counters() const {
 const Model& Simulation::model() const {
   return impl_->model;
 }
+// Copies out of the particle records (O(N); meant for sampling instants). The span stays
+// valid until the next call or advance.
 std::span<const double> Simulation::vx() const {
-  return impl_->vx;
+  const Impl& s = *impl_;
+  s.vx_out.resize(s.p.size());
+  for (std::size_t k = 0; k < s.p.size(); ++k) s.vx_out[k] = s.p[k].vx;
+  return s.vx_out;
 }
 std::span<const double> Simulation::vy() const {
-  return impl_->vy;
+  const Impl& s = *impl_;
+  s.vy_out.resize(s.p.size());
+  for (std::size_t k = 0; k < s.p.size(); ++k) s.vy_out[k] = s.p[k].vy;
+  return s.vy_out;
 }
 std::span<const double> Simulation::omega() const {
   return impl_->omega;
@@ -979,15 +1073,20 @@ void Simulation::snapshot(Snapshot& out) const {
   out.x.resize(n);
   out.y.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    double px = s.x[k] + s.vx[k] * (s.now - s.t[k]);
-    double py = s.y[k] + s.vy[k] * (s.now - s.t[k]);
+    const Particle& q = s.p[k];
+    double px = q.x + q.vx * (s.now - q.t);
+    double py = q.y + q.vy * (s.now - q.t);
     px -= s.L * std::floor(px / s.L);
     py -= s.L * std::floor(py / s.L);
     out.x[k] = px < s.L ? px : 0.0;
     out.y[k] = py < s.L ? py : 0.0;
   }
-  out.vx = s.vx;
-  out.vy = s.vy;
+  out.vx.resize(n);
+  out.vy.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out.vx[k] = s.p[k].vx;
+    out.vy[k] = s.p[k].vy;
+  }
   out.omega = s.omega;
 }
 
@@ -1027,20 +1126,12 @@ void Simulation::save(std::vector<std::byte>& out) const {
   w.pod(s.seed);
   w.pod(s.stream);
   w.pod(s.nc);
-  w.vec(s.x);
-  w.vec(s.y);
-  w.vec(s.vx);
-  w.vec(s.vy);
-  w.vec(s.t);
+  w.vec(s.p);
   w.vec(s.omega);
   w.vec(s.tlast);
-  w.vec(s.count);
-  w.vec(s.cell);
   w.vec(s.slots);
   w.vec(s.occ);
-  w.vec(s.ev_partner);
-  w.vec(s.ev_stamp);
-  w.vec(s.heap.nodes());
+  w.span(s.heap.nodes());
   w.vec(s.heap.pos());
   for (double v : {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp,
                    s.inj_comp, s.guard_t0, s.guard_eps})
@@ -1097,20 +1188,16 @@ Simulation Simulation::load(std::span<const std::byte> in) {
   s.setup_geometry();
   if (r.pod<int>() != s.nc) throw std::runtime_error("checkpoint: geometry mismatch");
   const auto n = static_cast<std::size_t>(s.N);
-  r.vec(s.x, n);
-  r.vec(s.y, n);
-  r.vec(s.vx, n);
-  r.vec(s.vy, n);
-  r.vec(s.t, n);
+  r.vec(s.p, n);
   r.vec(s.omega, s.rot ? n : 0);
   r.vec(s.tlast, s.tc_on ? n : 0);
-  r.vec(s.count, n);
-  r.vec(s.cell, n);
   r.vec(s.slots, s.ncells() * static_cast<std::size_t>(s.K));
   r.vec(s.occ, s.ncells());
-  r.vec(s.ev_partner, n);
-  r.vec(s.ev_stamp, n);
-  r.vec(s.heap.nodes(), n);
+  {
+    std::vector<HeapNode> nodes;
+    r.vec(nodes, n);
+    s.heap.set_nodes(nodes);
+  }
   r.vec(s.heap.pos(), n);
   for (double* v : {&s.now, &s.off_hi, &s.off_lo, &s.time_abs, &s.next_rot, &s.next_tr,
                     &s.diss_comp, &s.inj_comp, &s.guard_t0, &s.guard_eps})
@@ -1128,10 +1215,10 @@ Simulation Simulation::load(std::span<const std::byte> in) {
   if (!s.heap.valid()) fail("bad event heap");
   const auto nn = static_cast<std::int32_t>(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t c = s.cell[k];
+    const std::uint32_t c = s.p[k].cell;
     if (static_cast<int>(c & 0xffffu) >= s.nc || static_cast<int>(c >> 16) >= s.nc)
       fail("bad cell");
-    if (s.ev_partner[k] < kNone || s.ev_partner[k] >= nn) fail("bad event");
+    if (s.p[k].col_partner < -1 || s.p[k].col_partner >= nn) fail("bad event");
   }
   std::size_t listed = 0;
   std::vector<std::uint8_t> seen(n, 0);
@@ -1144,7 +1231,7 @@ Simulation Simulation::load(std::span<const std::byte> in) {
         continue;
       }
       if (j < 0 || j >= nn || seen[static_cast<std::size_t>(j)] ||
-          s.lin(s.cell[static_cast<std::size_t>(j)]) != c)
+          s.lin(s.p[static_cast<std::size_t>(j)].cell) != c)
         fail("bad cell");
       seen[static_cast<std::size_t>(j)] = 1;
       ++listed;

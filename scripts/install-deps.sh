@@ -9,6 +9,12 @@ packages=(
   gnuplot-nox pandoc
   clang libclang-rt-14-dev
 )
+# Optional: the MPI build (-DROUGHGAS_MPI=ON) and its tests. Open MPI is large, so the default
+# set-up leaves it out; ROUGHGAS_WITH_MPI=1 adds it.
+mpi_packages=(openmpi-bin libopenmpi-dev)
+if [ "${ROUGHGAS_WITH_MPI:-0}" = 1 ]; then
+  packages+=("${mpi_packages[@]}")
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

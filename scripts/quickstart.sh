@@ -3,12 +3,15 @@
 #   scripts/quickstart.sh run    install what is missing, build (Release), run the demo scene
 #   scripts/quickstart.sh test   install what is missing, build, run the whole default test suite
 #                                (Release suite, then engine + hard cases under ASan/UBSan,
-#                                then a bounded libFuzzer run of the scene parser)
+#                                then a bounded libFuzzer run of the scene parser, then the
+#                                MPI build's tests with 1, 2 and 4 ranks)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-run}
 jobs=$(nproc)
 
+# The test suite includes the MPI build (about 6 extra minutes); ROUGHGAS_WITH_MPI=0 skips it.
+if [ "$mode" = test ]; then export ROUGHGAS_WITH_MPI=${ROUGHGAS_WITH_MPI:-1}; fi
 scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$jobs"
@@ -30,6 +33,19 @@ case "$mode" in
       -DROUGHGAS_TESTS=ON -DROUGHGAS_BENCH=OFF -DROUGHGAS_WERROR=OFF >/dev/null
     cmake --build build-fuzz -j"$jobs" --target roughgas_fuzz_scene
     (cd build-fuzz && ctest --output-on-failure -L fuzz)
+    # MPI build and its tests (1, 2, 4 ranks on this machine), when Open MPI is installed.
+    mpi_h=no
+    for d in $(mpicxx --showme:incdirs 2>/dev/null); do [ -f "$d/mpi.h" ] && mpi_h=yes; done
+    if command -v mpirun >/dev/null && [ "$mpi_h" = yes ]; then
+      cmake -S . -B build-mpi -G Ninja -DCMAKE_BUILD_TYPE=Release -DROUGHGAS_MPI=ON \
+        -DROUGHGAS_BENCH=OFF >/dev/null
+      cmake --build build-mpi -j"$jobs" --target roughgas roughgas_mpi_tests
+      (cd build-mpi && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+        OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 \
+        ctest --output-on-failure -L mpi)
+    else
+      echo "MPI tests skipped: no Open MPI (ROUGHGAS_WITH_MPI=1 scripts/install-deps.sh)" >&2
+    fi
     ;;
   *)
     echo "usage: scripts/quickstart.sh run|test" >&2

@@ -36,6 +36,16 @@ bool g_initialized = false;
 bool g_clean = false;  // this rank left the distributed run with every rank accounted for
 bool g_lost = false;   // some rank stopped answering: MPI_Finalize could wait for it forever
 int g_threads = 1;
+bool g_agreed = false;  // this rank took part in the start agreement below
+
+// Every rank takes part exactly once: at the start of the distributed run, or in
+// Session::finish when it failed before (bad input, an output directory rank 0 cannot
+// create). So either all ranks run, or none does and all can still finalize cleanly.
+bool agree_to_start(bool ok) {
+  g_agreed = true;
+  int in = ok ? 1 : 0, all = 0;
+  return MPI_Allreduce(&in, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) == MPI_SUCCESS && all == 1;
+}
 
 void check(int rc, const char* what) {
   if (rc == MPI_SUCCESS) return;
@@ -203,7 +213,8 @@ class Coordinator {
   };
 
   void skip_empty_jobs() {
-    while (cursor_.job < static_cast<int>(jobs_.size()) && cursor_.replica >= jobs_[cursor_.job].last) {
+    while (cursor_.job < static_cast<int>(jobs_.size()) &&
+           cursor_.replica >= jobs_[cursor_.job].last) {
       ++cursor_.job;
       if (cursor_.job < static_cast<int>(jobs_.size())) cursor_.replica = jobs_[cursor_.job].first;
     }
@@ -301,8 +312,7 @@ void Coordinator::handle(const MPI_Status& st) {
   switch (st.MPI_TAG) {
     case kRequest: {
       int want = 0;
-      check(MPI_Recv(&want, 1, MPI_INT, src, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-            "recv");
+      check(MPI_Recv(&want, 1, MPI_INT, src, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "recv");
       std::unique_lock lock(mu_);
       if (closed_ || stop_ || rk.lost) {
         lock.unlock();
@@ -398,17 +408,18 @@ void Coordinator::save_partial() {
       save_results((shard / "replicas.bin").string(), job.fingerprint, a, b, rs);
       write_text_atomic((shard / "scene.toml").string(), job.fingerprint);
     }
-    std::string note = "Replicas " + range_text(job.first, job.last) + " of this ensemble were run";
-    note += " over MPI ranks; the run stopped before all finished (" + reason_ + ").\n";
+    std::string note = "Replicas " + range_text(job.first, job.last) +
+                       " of this ensemble were run over MPI ranks and did not all finish; saved " +
+                       reason_ + ".\n";
     note += "Finished:";
     for (const auto& [a, b] : have) note += " " + range_text(a, b);
     note += "\nMissing:";
     for (const auto& [a, b] : missing) note += " " + range_text(a, b);
     note += "\n\nComplete the result (any machine, with or without mpirun):\n";
+    const std::string rerun = job.rerun.empty() ? "roughgas run " + scene_file : job.rerun;
     for (const auto& [a, b] : missing)
-      note += "  roughgas run " + scene_file + " --replicas " + range_text(a, b) + " --out " +
-              (part / ("replicas-" + std::to_string(a) + "-" + std::to_string(b))).string() +
-              "\n";
+      note += "  " + rerun + " --replicas " + range_text(a, b) + " --out " +
+              (part / ("replicas-" + std::to_string(a) + "-" + std::to_string(b))).string() + "\n";
     note += "  roughgas merge " + job.dir + " " + (part / "replicas-*").string() + "\n";
     if (job.first != 0 || job.last != job.scene->run.replicas)
       note += "(merge needs shards covering all " + std::to_string(job.scene->run.replicas) +
@@ -462,9 +473,9 @@ DistributedRun Coordinator::run() {
       std::string items;
       for (const auto& it : rk.in_flight) items += " " + std::to_string(it.replica);
       std::fprintf(stderr,
-                   "roughgas: rank %d silent for %.0f s, taken as lost; its replicas%s %s\n", r,
-                   lost_s, items.empty() ? " (none)" : items.c_str(),
-                   stopping ? "are missing" : "are rerun on the other ranks");
+                   "roughgas: rank %d silent for %.0f s, taken as lost; in flight there:%s (%s)\n",
+                   r, lost_s, items.empty() ? " none" : items.c_str(),
+                   stopping ? "missing" : "rerun on the other ranks");
       std::lock_guard lock(mu_);
       if (!stopping)
         for (const auto& it : rk.in_flight) requeued_.push_back(it);
@@ -475,7 +486,8 @@ DistributedRun Coordinator::run() {
     if (!stopping && o_.interrupt && o_.interrupt->load()) {
       // Save first: when a rank dies, mpirun sends SIGTERM and SIGKILL shortly after.
       stopping = true;
-      reason_ = "interrupted by a signal; in flight: " + in_flight_text();
+      // mpirun forwards SIGINT/SIGTERM, and sends SIGTERM to all when one rank dies.
+      reason_ = "when interrupted by a signal; in flight: " + in_flight_text();
       save_partial();
       {
         std::lock_guard lock(mu_);
@@ -511,7 +523,7 @@ DistributedRun Coordinator::run() {
     if (!stopping && o_.checkpoint_every_s > 0 &&
         seconds_since(last_save) >= o_.checkpoint_every_s) {
       last_save = Clock::now();
-      reason_ = "saved while running; in flight: " + in_flight_text();
+      reason_ = "while running (a periodic save); in flight: " + in_flight_text();
       save_partial();
     }
     if (seconds_since(last_progress) >= o_.progress_interval_s) {
@@ -548,11 +560,13 @@ DistributedRun Coordinator::run() {
     for (const auto& job : jobs_)
       if (!job.dir.empty()) fs::remove_all(fs::path(job.dir) / "partial", ec);
   } else {
-    out.failure = "the distributed run stopped before every replica finished (" + reason_ +
-                  "); the finished replicas are saved as shards:";
+    out.failure = "the distributed run stopped before every replica finished (state saved " +
+                  reason_ +
+                  "); finished replicas are saved as shards in DIR/partial, and "
+                  "DIR/partial/MISSING.txt lists the missing ones with the commands that "
+                  "complete the result, for DIR =";
     for (const auto& job : jobs_)
-      if (!job.dir.empty()) out.failure += " " + job.dir + "/partial/MISSING.txt";
-    out.failure += " lists the missing replicas and the commands that complete the result";
+      if (!job.dir.empty()) out.failure += " " + job.dir;
   }
   return out;
 }
@@ -560,6 +574,12 @@ DistributedRun Coordinator::run() {
 }  // namespace
 
 Session::Session(int& argc, char**& argv) {
+  // Started without mpirun/srun: stay a plain process, like the default build (a singleton
+  // MPI_Init costs over half a second and takes signals before our handlers are in place).
+  bool launched = false;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    launched = launched || std::getenv(v) != nullptr;
+  if (!launched) return;
   int provided = 0;
   // Only each rank's main thread calls MPI; replicas run on other threads.
   if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) return;
@@ -588,7 +608,12 @@ int Session::finish(int exit_code) {
   std::fflush(stderr);
   // Finalize waits for every rank; after a failure outside the protocol or a lost rank, some
   // rank may never get there, so the job is ended instead.
-  if (g_lost || (exit_code != 0 && !g_clean)) MPI_Abort(MPI_COMM_WORLD, exit_code);
+  if (world_size() > 1 && !g_agreed) {
+    agree_to_start(exit_code == 0);
+    g_clean = true;
+  }
+  if (world_size() > 1 && (g_lost || (exit_code != 0 && !g_clean)))
+    MPI_Abort(MPI_COMM_WORLD, exit_code);
   // Wait at a non-blocking barrier with sleeps: a blocking one spins and would take CPU from
   // rank 0 while it analyzes and writes.
   MPI_Request req;
@@ -621,6 +646,12 @@ int default_threads() {
 DistributedRun run_distributed(const std::vector<Job>& jobs, const EnsembleOptions& options) {
   g_clean = false;
   DistributedRun out;
+  if (!agree_to_start(true)) {
+    g_clean = true;
+    if (world_rank() == 0)
+      throw std::runtime_error("another rank failed before the distributed run started");
+    return out;  // that rank has said why
+  }
   if (world_rank() == 0) {
     Coordinator c(jobs, options);
     out = c.run();

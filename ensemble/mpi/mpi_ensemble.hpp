@@ -42,6 +42,9 @@ struct Job {
   int first = 0, last = 0;
   std::string fingerprint;  // what replicas.bin records (scene_to_toml of scene)
   std::string dir;          // where rank 0 saves finished replicas if the run stops early
+  // `roughgas run ...` recreating this scene exactly (same fingerprint, name and source), to
+  // which the note about missing replicas appends --replicas A:B --out SHARD.
+  std::string rerun;
 };
 
 struct DistributedRun {
