@@ -270,8 +270,17 @@ int run_command(const CommandLine& cl) {
           "--resume continues a single-process run: run it without mpirun (an "
           "MPI run saves finished replicas as shards in DIR/partial instead)");
   }
+  const bool created = !fs::exists(dir);
   if (writer_rank()) prepare_output_dir(dir);
-  const auto out = run_scene_into(scene, dir, first, last, cl, resume_from);
+  EnsembleOutcome out;
+  try {
+    out = run_scene_into(scene, dir, first, last, cl, resume_from);
+  } catch (const InputError&) {
+    // Bad input leaves nothing behind, not even the folder this call made.
+    std::error_code ec;
+    if (created && writer_rank() && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+    throw;
+  }
   if (!writer_rank()) return kExitOk;
   if (out.interrupted) {
     std::fprintf(stderr,

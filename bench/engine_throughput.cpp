@@ -64,10 +64,15 @@ void run_case(const char* name, const Model& m, double warm_per_particle, double
   const auto c1 = s.counters();
   const auto e1 = s.stats();
   const double n = static_cast<double>(c1.collisions - c0.collisions);
-  std::printf("%-14s %8d %10.3f %10.3f %8.1f %8.3f %8.3f %8.3f %8.1f\n", name, m.N, n / cpu / 1e6,
-              n / wall / 1e6, 1e9 * cpu / n, (e1.events - e0.events) / n,
+  const double ev = static_cast<double>(e1.events - e0.events);
+  // Memory once the sampling spans vx()/vy() have been asked for (they are filled on demand).
+  (void)s.vx();
+  (void)s.vy();
+  const double sampled_bytes = static_cast<double>(s.stats().state_bytes) / m.N;
+  std::printf("%-14s %8d %10.3f %10.3f %8.1f %8.1f %8.3f %8.3f %8.3f %8.1f %8.1f\n", name, m.N,
+              n / cpu / 1e6, n / wall / 1e6, 1e9 * cpu / n, 1e9 * cpu / ev, ev / n,
               (c1.cell_crossings - c0.cell_crossings) / n, (e1.stale_events - e0.stale_events) / n,
-              static_cast<double>(e1.state_bytes) / m.N);
+              static_cast<double>(e1.state_bytes) / m.N, sampled_bytes);
   std::fflush(stdout);
 }
 
@@ -75,10 +80,10 @@ void run_case(const char* name, const Model& m, double warm_per_particle, double
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
-  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s\n", "case", "N", "Mcoll/s", "Mcoll/s",
-              "ns/coll", "events/", "cross/", "stale/", "bytes/");
-  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s\n", "", "", "(cpu)", "(wall)", "(cpu)",
-              "coll", "coll", "coll", "particle");
+  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "case", "N", "Mcoll/s",
+              "Mcoll/s", "ns/coll", "ns/event", "events/", "cross/", "stale/", "bytes/", "bytes/");
+  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "", "", "(cpu)", "(wall)",
+              "(cpu)", "(cpu)", "coll", "coll", "coll", "particle", "+spans");
   const double mc = quick ? 1e6 : 4e6;
   run_case("rough-driven", rough_driven(11025), 20, 2 * mc);
   run_case("smooth-elastic", smooth_elastic(11025), 20, 2 * mc);

@@ -557,7 +557,7 @@ struct Simulation::Impl {
     check_overlap(i);
     check_overlap(j);
 #endif
-    prefetch_neighbourhood(j);  // overlaps j's cell misses with predict(i)
+    prefetch_neighbourhood(j);  // overlaps j's cell-list misses with predict(i)
     predict(i);
     predict(j);
   }

@@ -59,6 +59,9 @@ class Simulation {
   const Model& model() const;
 
   // Velocities and spins do not change in free flight, so these are exact at time().
+  // vx()/vy() copy out of the engine's particle records on each call (O(N), meant for
+  // sampling instants; not safe to call concurrently on one Simulation); each span stays valid
+  // until the next call of the same accessor or the next advance().
   std::span<const double> vx() const;
   std::span<const double> vy() const;
   std::span<const double> omega() const;  // empty when the model has no rotation

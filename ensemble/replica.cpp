@@ -154,7 +154,10 @@ void ReplicaRun::plan_sampling() {
       dt = std::round(dt / P) * P;
       t0 = first + 0.5 * P;
     } else {
-      const double m = std::ceil(P / dt);
+      // Cover at least 4 whole kick periods (more if the span asks for it), or the samples
+      // would see only part of a kick cycle and the rates over the span would mean nothing.
+      const double periods = std::max(4.0, std::ceil(span / P));
+      const double m = std::max(1.0, std::floor((S - 1) / periods));
       dt = P / m;
       t0 = first + 0.5 * dt;
     }
@@ -221,7 +224,8 @@ void ReplicaRun::finish() {
     result_.injected = c.injected - start_.injected;
     result_.dissipated = c.dissipated - start_.dissipated;
   }
-  if (result_.index == 0 && scene_->observe.snapshot) sim_.snapshot(result_.final_state);
+  if (result_.index == 0 && scene_->observe.snapshot && result_.ok())
+    sim_.snapshot(result_.final_state);
   phase_ = Phase::done;
 }
 
@@ -239,7 +243,9 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
   const auto collapse = [&] {
     result_.status = "stopped by the inelastic-collapse guard at t = " +
                      std::to_string(sim_.time()) +
-                     " (turn on the TC model: collision.tc > 0)";
+                     " (turn on the TC model: collision.tc > 0); state saved as collapse-replica-" +
+                     std::to_string(result_.index) + ".xyz";
+    sim_.snapshot(result_.final_state);
     account();
     finish();
     return true;

@@ -119,9 +119,14 @@ void write_run_outputs(const std::string& dir, const Scene& scene, const json& s
   write_text_atomic(dir + "/replicas.csv", replicas_csv(scene, summary, results));
   write_text_atomic(dir + "/histograms.csv", histograms_csv(summary, results));
   write_text_atomic(dir + "/timeseries.csv", timeseries_csv(summary, results));
-  for (const auto& r : results)
-    if (r.index == 0 && !r.final_state.x.empty())
-      write_text_atomic(dir + "/snapshot.xyz", snapshot_xyz(r));
+  for (const auto& r : results) {
+    if (r.final_state.x.empty()) continue;
+    // A replica stopped by the collapse guard leaves its configuration for inspection.
+    const std::string name =
+        r.ok() ? "snapshot.xyz" : "collapse-replica-" + std::to_string(r.index) + ".xyz";
+    if (r.ok() && r.index != 0) continue;
+    write_text_atomic(dir + "/" + name, snapshot_xyz(r));
+  }
   // summary.json last: its presence means the directory is complete.
   write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
 }

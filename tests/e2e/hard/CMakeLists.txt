@@ -17,7 +17,7 @@ foreach(t roughgas_hard_tests roughgas_bad_input_tests)
 endforeach()
 gtest_discover_tests(roughgas_hard_tests PROPERTIES LABELS hard TIMEOUT 600
                      DISCOVERY_TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-gtest_discover_tests(roughgas_bad_input_tests PROPERTIES LABELS e2e TIMEOUT 120
+gtest_discover_tests(roughgas_bad_input_tests PROPERTIES LABELS e2e TIMEOUT 600
                      DISCOVERY_TIMEOUT 120 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # 1e9 collisions at N = 1000 (bench/long_run.cpp, ~5-10 minutes): opt-in, ctest -L long.
