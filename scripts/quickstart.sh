@@ -26,7 +26,7 @@ case "$mode" in
     # Sanitizer configuration: engine tests and the hard-case suite under ASan + UBSan.
     cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DROUGHGAS_SANITIZE=ON \
       -DROUGHGAS_BENCH=OFF >/dev/null
-    cmake --build build-asan -j"$jobs"
+    cmake --build build-asan -j"$jobs" --target roughgas roughgas_engine_tests roughgas_hard_tests
     (cd build-asan && ctest --output-on-failure -j"$jobs" -L 'engine|hard')
     # Fuzzing the scene parser for a bounded time (clang's libFuzzer).
     CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DROUGHGAS_FUZZ=ON \
