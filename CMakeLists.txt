@@ -40,7 +40,7 @@ find_package(NLopt REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
-find_package(CLI11 QUIET)
+find_package(CLI11 REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 if(ROUGHGAS_MPI)
   # The C API only: keep the deprecated MPI-2 C++ bindings out of mpi.h.
@@ -55,6 +55,16 @@ execute_process(COMMAND git describe --always --dirty --tags
 if(NOT ROUGHGAS_GIT_DESCRIBE)
   set(ROUGHGAS_GIT_DESCRIBE "unknown")
 endif()
+
+# roughgas_module(NAME DEPS...): every .cpp of the calling folder (but main.cpp and fuzz_*.cpp)
+# becomes the static library roughgas_NAME, linked publicly to DEPS.
+function(roughgas_module name)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  list(FILTER _sources EXCLUDE REGEX ".*/(main|fuzz_[^/]*)\\.cpp$")
+  add_library(roughgas_${name} STATIC ${_sources})
+  target_include_directories(roughgas_${name} PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
+  target_link_libraries(roughgas_${name} PUBLIC ${ARGN})
+endfunction()
 
 # Modules: data flows engine -> ensemble -> fitting -> reports -> app.
 add_subdirectory(engine)

@@ -1,19 +1,5 @@
-# Module app: every .cpp in this folder except main.cpp goes into roughgas_app.
-file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER _sources EXCLUDE REGEX ".*/main\\.cpp$")
-list(FILTER _sources EXCLUDE REGEX ".*/fuzz_.*\\.cpp$")
-if(_sources)
-  add_library(roughgas_app STATIC ${_sources})
-  set(_kind PUBLIC)
-else()
-  add_library(roughgas_app INTERFACE)
-  set(_kind INTERFACE)
-endif()
-target_include_directories(roughgas_app ${_kind} ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(roughgas_app ${_kind} roughgas_reports tomlplusplus::tomlplusplus)
-if(CLI11_FOUND)
-  target_link_libraries(roughgas_app ${_kind} CLI11::CLI11)
-endif()
+# The roughgas command: scene parser, CLI, analysis, subcommands.
+roughgas_module(app roughgas_reports tomlplusplus::tomlplusplus CLI11::CLI11)
 # Replicas over MPI ranks: compiled only in the -DROUGHGAS_MPI=ON build (outside ensemble/'s glob).
 if(ROUGHGAS_MPI)
   target_sources(roughgas_app PRIVATE ${CMAKE_SOURCE_DIR}/ensemble/mpi/mpi_ensemble.cpp)

@@ -1,12 +1,2 @@
-# Module engine: every .cpp in this folder except main.cpp goes into roughgas_engine.
-file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER _sources EXCLUDE REGEX ".*/main\\.cpp$")
-if(_sources)
-  add_library(roughgas_engine STATIC ${_sources})
-  set(_kind PUBLIC)
-else()
-  add_library(roughgas_engine INTERFACE)
-  set(_kind INTERFACE)
-endif()
-target_include_directories(roughgas_engine ${_kind} ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(roughgas_engine ${_kind} Threads::Threads)
+# One replica: no threads, no files.
+roughgas_module(engine Threads::Threads)

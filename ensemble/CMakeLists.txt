@@ -1,12 +1,2 @@
-# Module ensemble: every .cpp in this folder except main.cpp goes into roughgas_ensemble.
-file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER _sources EXCLUDE REGEX ".*/main\\.cpp$")
-if(_sources)
-  add_library(roughgas_ensemble STATIC ${_sources})
-  set(_kind PUBLIC)
-else()
-  add_library(roughgas_ensemble INTERFACE)
-  set(_kind INTERFACE)
-endif()
-target_include_directories(roughgas_ensemble ${_kind} ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(roughgas_ensemble ${_kind} roughgas_engine Boost::boost Threads::Threads)
+# Replicas across threads, streaming statistics, checkpoints.
+roughgas_module(ensemble roughgas_engine Boost::boost Threads::Threads)

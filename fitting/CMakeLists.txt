@@ -1,12 +1,2 @@
-# Module fitting: every .cpp in this folder except main.cpp goes into roughgas_fitting.
-file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER _sources EXCLUDE REGEX ".*/main\\.cpp$")
-if(_sources)
-  add_library(roughgas_fitting STATIC ${_sources})
-  set(_kind PUBLIC)
-else()
-  add_library(roughgas_fitting INTERFACE)
-  set(_kind INTERFACE)
-endif()
-target_include_directories(roughgas_fitting ${_kind} ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(roughgas_fitting ${_kind} roughgas_ensemble NLopt::nlopt GSL::gsl Eigen3::Eigen)
+# Fits, bootstrap, mean-field theory, value(uncertainty) text.
+roughgas_module(fitting roughgas_ensemble NLopt::nlopt GSL::gsl Eigen3::Eigen)
