@@ -478,9 +478,7 @@ int sweep_command(const CommandLine& cl) {
     point["directory"] = "point-" + std::to_string(k);
     sweep["points"].push_back(point);
   }
-  write_text_atomic(dir + "/sweep.json", sweep.dump(2) + "\n");
-  write_text_atomic(dir + "/sweep.csv", reports::sweep_csv(sweep));
-  reports::write_report(dir);
+  reports::write_sweep_outputs(dir, sweep);
   if (!cl.quiet)
     std::cout << "sweep results in " << dir << "/ (sweep.json, sweep.csv, report.md)\n";
   return kExitOk;

@@ -87,7 +87,8 @@ void add_one(const char* name, bool omega, const std::vector<ReplicaResult>& all
              {"resamples_failed", b.n_failed},
              {"method", fit.method + "; error: SD of " + std::to_string(b.n_valid) +
                             " bootstrap resamples of " + std::to_string(ok_index.size()) +
-                            " replicas, times sqrt(n/(n-1))" + (b.note.empty() ? "" : " (" + b.note + ")")}};
+                            " replicas, times sqrt(n/(n-1))" +
+                            (b.note.empty() ? "" : " (" + b.note + ")")}};
   } else {
     entry = {{"value", fit.alpha},
              {"error", fit.alpha_error},

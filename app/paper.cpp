@@ -82,9 +82,7 @@ json run_sweep_into(const CommandLine& cl, const std::vector<std::string>& base,
     p["directory"] = "point-" + std::to_string(k);
     sweep["points"].push_back(p);
   }
-  write_text_atomic(dir + "/sweep.json", sweep.dump(2) + "\n");
-  write_text_atomic(dir + "/sweep.csv", reports::sweep_csv(sweep));
-  reports::write_report(dir);
+  reports::write_sweep_outputs(dir, sweep);
   return sweep;
 }
 

@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
   std::printf("N = %d, %.0f collisions per particle per replica\n", N,
               scene.run.equilibrate + sample);
   std::printf("bare engine            %8.3f M collisions/s\n", bare / 1e6);
-  std::printf("replica + statistics   %8.3f M collisions/s  (overhead %.1f %%)\n",
-              with_stats / 1e6, 100.0 * (1.0 - with_stats / bare));
+  std::printf("replica + statistics   %8.3f M collisions/s  (overhead %.1f %%)\n", with_stats / 1e6,
+              100.0 * (1.0 - with_stats / bare));
   std::printf("ensemble, 1 thread     %8.3f M collisions/s\n", ens[0] / 1e6);
   std::printf("ensemble, 2 threads    %8.3f M collisions/s  (ratio %.2f)\n", ens[1] / 1e6,
               ens[1] / ens[0]);

@@ -17,13 +17,14 @@ struct Driving {
 
 struct Model {
   int N = 0;
-  double area_fraction = 0.0;  // nu = N pi a^2 / L^2
-  double q = 0.4;              // I = q M a^2
-  double r = 1.0;              // normal restitution, 0..1
-  double r_t = -1.0;           // tangential restitution, -1 (smooth) .. +1 (perfectly rough)
-  double tc = 0.0;             // TC-model duration; 0 = off
-  std::optional<Driving> rotational;     // spin kicks: omega += xi, var(xi) = T_dr / q
-  std::optional<Driving> translational;  // velocity kicks: v += xi, var(xi_x) = T_dr (zero net momentum)
+  double area_fraction = 0.0;         // nu = N pi a^2 / L^2
+  double q = 0.4;                     // I = q M a^2
+  double r = 1.0;                     // normal restitution, 0..1
+  double r_t = -1.0;                  // tangential restitution, -1 (smooth) .. +1 (perfectly rough)
+  double tc = 0.0;                    // TC-model duration; 0 = off
+  std::optional<Driving> rotational;  // spin kicks: omega += xi, var(xi) = T_dr / q
+  std::optional<Driving>
+      translational;    // velocity kicks: v += xi, var(xi_x) = T_dr (zero net momentum)
   double T_tr0 = 1.0;   // initial translational temperature (Maxwellian)
   double T_rot0 = 1.0;  // initial rotational temperature (Gaussian spins)
 

@@ -62,7 +62,8 @@ void write_file_atomic(const std::string& path, std::span<const std::byte> data)
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+    out.write(reinterpret_cast<const char*>(data.data()),
+              static_cast<std::streamsize>(data.size()));
     out.flush();
     if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
   }

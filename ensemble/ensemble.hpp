@@ -24,7 +24,7 @@ struct EnsembleOptions {
   double checkpoint_every_s = 0;  // 0: only on interrupt
   std::string checkpoint_path;    // empty: never checkpoint
   std::string fingerprint;        // identifies scene + seed; a checkpoint must match it
-  const std::atomic<bool>* interrupt = nullptr;  // e.g. set by SIGINT/SIGTERM
+  const std::atomic<bool>* interrupt = nullptr;      // e.g. set by SIGINT/SIGTERM
   std::function<void(const Progress&)> on_progress;  // called from the calling thread
   double progress_interval_s = 1.0;
 };

@@ -24,7 +24,9 @@ double kick_period(const engine::Model& m) {
   return 0.0;
 }
 
-void write_moments(ByteWriter& w, const stats::Moments& m) { w.put(m.to_array()); }
+void write_moments(ByteWriter& w, const stats::Moments& m) {
+  w.put(m.to_array());
+}
 stats::Moments read_moments(ByteReader& r) {
   return stats::Moments::from_array(r.get<decltype(stats::Moments{}.to_array())>());
 }
@@ -241,10 +243,10 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
   };
   const auto account = [&] { result_.cpu_s = cpu_used_ + (thread_cpu_seconds() - cpu0); };
   const auto collapse = [&] {
-    result_.status = "stopped by the inelastic-collapse guard at t = " +
-                     std::to_string(sim_.time()) +
-                     " (turn on the TC model: collision.tc > 0); state saved as collapse-replica-" +
-                     std::to_string(result_.index) + ".xyz";
+    result_.status =
+        "stopped by the inelastic-collapse guard at t = " + std::to_string(sim_.time()) +
+        " (turn on the TC model: collision.tc > 0); state saved as collapse-replica-" +
+        std::to_string(result_.index) + ".xyz";
     sim_.snapshot(result_.final_state);
     account();
     finish();

@@ -33,8 +33,8 @@ struct ReplicaResult {
   // Over the sampled span:
   double t_begin = 0, t_end = 0, sample_interval = 0;
   std::uint64_t collisions = 0, tc_collisions = 0;
-  double injected = 0, dissipated = 0;  // energy (units of T0) over the span
-  stats::Moments T_tr, T_rot;           // over sampling instants
+  double injected = 0, dissipated = 0;    // energy (units of T0) over the span
+  stats::Moments T_tr, T_rot;             // over sampling instants
   stats::Moments omega_scaled, v_scaled;  // (x - <x>)/sigma of each snapshot, all particles
   std::optional<stats::Histogram> h_omega, h_v;
   std::vector<SeriesPoint> series;

@@ -21,9 +21,9 @@ struct ObserveParams {
   bool hist_omega = true;  // histogram of omega_z / sigma_omega
   bool hist_v = true;      // histogram of v_x, v_y / sigma_v (both components pooled)
   int bins = 200;
-  double range = 8.0;      // histograms span [-range, range] in units of the snapshot's sigma
-  bool snapshot = true;    // keep the final configuration of replica 0 (Fig. 1)
-  int bootstrap = 1999;    // resamples over replicas for the fitted exponents
+  double range = 8.0;    // histograms span [-range, range] in units of the snapshot's sigma
+  bool snapshot = true;  // keep the final configuration of replica 0 (Fig. 1)
+  int bootstrap = 1999;  // resamples over replicas for the fitted exponents
 };
 
 struct Scene {

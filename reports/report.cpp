@@ -522,4 +522,10 @@ void write_report(const std::string& dir) {
   throw std::runtime_error("no summary.json, sweep.json, cost.json or paper.json in " + dir);
 }
 
+void write_sweep_outputs(const std::string& dir, const json& sweep) {
+  write_text_atomic(dir + "/sweep.json", sweep.dump(2) + "\n");
+  write_text_atomic(dir + "/sweep.csv", sweep_csv(sweep));
+  write_report(dir);
+}
+
 }  // namespace roughgas::reports

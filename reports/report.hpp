@@ -12,4 +12,7 @@ void write_report(const std::string& dir);
 // One row per sweep point: the varied keys, then value and error of every observable.
 std::string sweep_csv(const nlohmann::json& sweep);
 
+// DIR/sweep.json, DIR/sweep.csv and the sweep report.
+void write_sweep_outputs(const std::string& dir, const nlohmann::json& sweep);
+
 }  // namespace roughgas::reports

@@ -45,15 +45,15 @@ std::string replicas_csv(const Scene& scene, const json& summary,
     std::string status = r.status;
     for (char& c : status)
       if (c == ',' || c == '"') c = ';';
-    o << r.index << "," << status << "," << num(r.T_tr.mean()) << "," << num(r.T_rot.mean())
-      << "," << num(r.T_rot.count() ? r.R() : 0.0) << "," << num(r.collision_rate(N)) << ","
+    o << r.index << "," << status << "," << num(r.T_tr.mean()) << "," << num(r.T_rot.mean()) << ","
+      << num(r.T_rot.count() ? r.R() : 0.0) << "," << num(r.collision_rate(N)) << ","
       << num(r.collisions ? double(r.tc_collisions) / double(r.collisions) : 0.0) << ","
       << num(r.omega_scaled.count() ? r.omega_scaled.kurtosis() : 0.0) << ","
       << num(r.v_scaled.count() ? r.v_scaled.kurtosis() : 0.0) << ","
       << num(span > 0 ? r.dissipated / (N * span) : 0.0) << ","
       << num(span > 0 ? r.injected / (N * span) : 0.0) << "," << r.collisions << ","
-      << r.collisions_total << "," << num(r.t_begin) << "," << num(r.t_end) << ","
-      << num(r.cpu_s) << "\n";
+      << r.collisions_total << "," << num(r.t_begin) << "," << num(r.t_end) << "," << num(r.cpu_s)
+      << "\n";
   }
   return o.str();
 }
@@ -109,8 +109,8 @@ std::string snapshot_xyz(const ReplicaResult& r0) {
     << " pbc=\"T T F\"\n";
   const bool spin = !s.omega.empty();
   for (std::size_t i = 0; i < s.x.size(); ++i)
-    o << "D " << num(s.x[i]) << " " << num(s.y[i]) << " 0 " << num(s.vx[i]) << " "
-      << num(s.vy[i]) << " 0 1 " << num(spin ? s.omega[i] : 0.0) << "\n";
+    o << "D " << num(s.x[i]) << " " << num(s.y[i]) << " 0 " << num(s.vx[i]) << " " << num(s.vy[i])
+      << " 0 1 " << num(spin ? s.omega[i] : 0.0) << "\n";
   return o.str();
 }
 

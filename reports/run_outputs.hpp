@@ -21,8 +21,10 @@ std::string csv_header(const nlohmann::json& summary);
 
 std::string replicas_csv(const Scene& scene, const nlohmann::json& summary,
                          const std::vector<ReplicaResult>& results);
-std::string histograms_csv(const nlohmann::json& summary, const std::vector<ReplicaResult>& results);
-std::string timeseries_csv(const nlohmann::json& summary, const std::vector<ReplicaResult>& results);
+std::string histograms_csv(const nlohmann::json& summary,
+                           const std::vector<ReplicaResult>& results);
+std::string timeseries_csv(const nlohmann::json& summary,
+                           const std::vector<ReplicaResult>& results);
 // Extended XYZ of replica 0's final configuration (OVITO reads it): disks to scale, spin.
 std::string snapshot_xyz(const ReplicaResult& replica0);
 

@@ -65,8 +65,8 @@ TEST(EnsembleCli, MergeRefusesGapsAndForeignShards) {
   const auto scene = scene_file(d);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 0:2 --out " + d / "s0").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 3:6 --out " + d / "s2").code, 0);
-  ASSERT_EQ(
-      run_cli("run " + scene + " --quiet --seed 8 --replicas 2:3 --out " + d / "other").code, 0);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --seed 8 --replicas 2:3 --out " + d / "other").code,
+            0);
   const auto gap = run_cli("merge " + d / "m1" + " " + d / "s0" + " " + d / "s2");
   EXPECT_EQ(gap.code, 2) << gap.output;
   EXPECT_NE(gap.output.find("gap"), std::string::npos) << gap.output;
@@ -89,8 +89,8 @@ TEST(EnsembleCli, InterruptedRunResumesToTheSameBits) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    execl(ROUGHGAS_EXE, ROUGHGAS_EXE, "run", scene.c_str(), "--quiet", "--threads", "2",
-          "--out", out.c_str(), static_cast<char*>(nullptr));
+    execl(ROUGHGAS_EXE, ROUGHGAS_EXE, "run", scene.c_str(), "--quiet", "--threads", "2", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(400));
@@ -157,8 +157,8 @@ TEST(EnsembleCli, SummaryHasTheContractKeys) {
   const auto r = run_cli("run " + scene_file(d) + " --quiet --out " + d / "o");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto s = nlohmann::json::parse(read_text(d / "o/summary.json"));
-  for (const char* k : {"version", "scene", "replicas", "seed", "cost", "steady_state",
-                        "observables", "theory"})
+  for (const char* k :
+       {"version", "scene", "replicas", "seed", "cost", "steady_state", "observables", "theory"})
     EXPECT_TRUE(s.contains(k)) << k;
   for (const char* k : {"wall_s", "cpu_s", "collisions", "collisions_per_s"})
     EXPECT_TRUE(s["cost"].contains(k)) << k;
