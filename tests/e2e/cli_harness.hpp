@@ -20,16 +20,20 @@ struct Result {
   std::string output;
 };
 
-inline Result run_cli(const std::string& args) {
-  const std::string cmd = std::string(ROUGHGAS_EXE) + " " + args + " 2>&1";
+// Runs a shell command line; stdout and stderr together.
+inline Result run_shell(const std::string& cmd) {
   Result r;
-  FILE* p = popen(cmd.c_str(), "r");
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   if (!p) return r;
   char buf[4096];
   while (std::size_t n = fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
   const int st = pclose(p);
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+inline Result run_cli(const std::string& args) {
+  return run_shell(std::string(ROUGHGAS_EXE) + " " + args);
 }
 
 // A fresh empty folder under the system temp dir, removed at the end of the test.
@@ -61,6 +65,35 @@ inline std::string read_text(const std::string& path) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+// Small but real: 256 rough disks driven by spin kicks, 6 replicas (ensemble and MPI tests).
+inline const char* kSmallScene = R"(
+[system]
+N = 256
+area_fraction = 0.34
+[collision]
+r = 0.5
+r_t = 1.0
+[driving.rotational]
+f_dr = 20.0
+T_dr = 1.0
+[run]
+replicas = 6
+seed = 7
+equilibrate = 50
+sample = 200
+samples = 40
+[observe]
+bins = 60
+bootstrap = BOOTSTRAP
+)";
+
+// kSmallScene with the given bootstrap resamples, written to DIR/scene.toml.
+inline std::string small_scene_text(int bootstrap) {
+  std::string t = kSmallScene;
+  t.replace(t.find("BOOTSTRAP"), 9, std::to_string(bootstrap));
+  return t;
 }
 
 // summary.json without the fields that measure time (they differ from run to run).

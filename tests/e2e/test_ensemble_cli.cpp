@@ -9,26 +9,7 @@ namespace roughgas::testing {
 namespace {
 
 // Small but real: 256 rough disks driven by spin kicks, 6 replicas.
-const char* kScene = R"(
-[system]
-N = 256
-area_fraction = 0.34
-[collision]
-r = 0.5
-r_t = 1.0
-[driving.rotational]
-f_dr = 20.0
-T_dr = 1.0
-[run]
-replicas = 6
-seed = 7
-equilibrate = 50
-sample = 200
-samples = 40
-[observe]
-bins = 60
-bootstrap = 50
-)";
+const std::string kScene = small_scene_text(50);
 
 std::string scene_file(const ScratchDir& d, const std::string& text = kScene) {
   write_text(d / "scene.toml", text);

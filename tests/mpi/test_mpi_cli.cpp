@@ -10,26 +10,7 @@
 namespace roughgas::testing {
 namespace {
 
-const char* kScene = R"(
-[system]
-N = 256
-area_fraction = 0.34
-[collision]
-r = 0.5
-r_t = 1.0
-[driving.rotational]
-f_dr = 20.0
-T_dr = 1.0
-[run]
-replicas = 6
-seed = 7
-equilibrate = 50
-sample = 200
-samples = 40
-[observe]
-bins = 60
-bootstrap = 20
-)";
+const std::string kScene = small_scene_text(20);
 
 // What CI needs to start ranks as root in a container, on fewer cores than ranks.
 class MpiEnv : public ::testing::Environment {
@@ -46,17 +27,6 @@ const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new MpiEnv);
 std::string mpirun(int ranks) {
   return std::string(ROUGHGAS_MPIEXEC) + " --oversubscribe -np " + std::to_string(ranks) + " " +
          ROUGHGAS_EXE;
-}
-
-Result run_shell(const std::string& cmd) {
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
 }
 
 // summary.json minus its timing, as text: byte for byte, not only equal as JSON values.
