@@ -1,8 +1,9 @@
 // Engine throughput on one core: collisions per second, events per collision, memory.
 // Plain main printing a table (each case is one long run; Google Benchmark's repetition
-// machinery adds nothing here). Usage: engine_throughput [quick]
+// machinery adds nothing here). Usage: engine_throughput [quick] | engine_throughput N [N ...]
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <numbers>
@@ -80,11 +81,21 @@ void run_case(const char* name, const Model& m, double warm_per_particle, double
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
+  const bool only = argc > 1 && !quick;
   std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "case", "N", "Mcoll/s",
               "Mcoll/s", "ns/coll", "ns/event", "events/", "cross/", "stale/", "bytes/", "bytes/");
   std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "", "", "(cpu)", "(wall)",
               "(cpu)", "(cpu)", "coll", "coll", "coll", "particle", "+spans");
   const double mc = quick ? 1e6 : 4e6;
+  if (only) {  // just the given sizes, rough driven then smooth elastic
+    for (int k = 1; k < argc; ++k) {
+      const int N = std::atoi(argv[k]);
+      if (N < 2) return 2;
+      run_case("rough-driven", rough_driven(N), N >= 100000 ? 3 : 20, mc);
+      run_case("smooth-elastic", smooth_elastic(N), N >= 100000 ? 3 : 20, mc);
+    }
+    return 0;
+  }
   run_case("rough-driven", rough_driven(11025), 20, 2 * mc);
   run_case("smooth-elastic", smooth_elastic(11025), 20, 2 * mc);
   for (int N : {1000, 10000, 100000, 1000000}) {

@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
     // The clock: between the k-th and (k+1)-th kick.
     const double f = m.rotational->f_dr, k = static_cast<double>(c.kicks);
     const double t = s.time();
-    const double clock = t < k / f ? (k / f - t) * f : (t >= (k + 1) / f ? (t - (k + 1) / f) * f : 0);
+    const double clock =
+        t < k / f ? (k / f - t) * f : (t >= (k + 1) / f ? (t - (k + 1) / f) * f : 0);
     worst_E = std::max(worst_E, rel_E);
     worst_inj = std::max(worst_inj, rel_inj);
     worst_clock = std::max(worst_clock, clock);
@@ -80,15 +81,17 @@ int main(int argc, char** argv) {
   const double wall = wall_seconds() - w0;
   const auto es = s.stats();
   const double gap = s.min_gap();
-  std::printf("\nresult: %llu collisions in %.1f s (%.3g collisions/s), simulated time %.6f, "
-              "%llu kicks, %llu clock re-basings\n",
-              static_cast<unsigned long long>(s.counters().collisions), wall,
-              static_cast<double>(s.counters().collisions) / wall, s.time(),
-              static_cast<unsigned long long>(s.counters().kicks),
-              static_cast<unsigned long long>(es.rebases));
-  std::printf("worst relative energy error: %.3e of E, %.3e of E(0) + injected "
-              "(injected %.6g, dissipated %.6g)\n",
-              worst_E, worst_inj, s.counters().injected, s.counters().dissipated);
+  std::printf(
+      "\nresult: %llu collisions in %.1f s (%.3g collisions/s), simulated time %.6f, "
+      "%llu kicks, %llu clock re-basings\n",
+      static_cast<unsigned long long>(s.counters().collisions), wall,
+      static_cast<double>(s.counters().collisions) / wall, s.time(),
+      static_cast<unsigned long long>(s.counters().kicks),
+      static_cast<unsigned long long>(es.rebases));
+  std::printf(
+      "worst relative energy error: %.3e of E, %.3e of E(0) + injected "
+      "(injected %.6g, dissipated %.6g)\n",
+      worst_E, worst_inj, s.counters().injected, s.counters().dissipated);
   std::printf("kick clock off by %.3g kick periods; min gap %.3g\n", worst_clock, gap);
   const bool ok = worst_E <= 1e-9 && worst_clock == 0 && gap > -1e-9;
   std::printf("%s\n", ok ? "PASS" : "FAIL");

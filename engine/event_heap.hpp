@@ -44,6 +44,23 @@ class EventHeap {
     }
   }
   const HeapNode& top() const { return node(0); }
+  // The probable next event once the top and `partner` (the top's collision partner, whose
+  // mirrored event is also due now) are re-keyed: the earliest of the top's children other
+  // than the partner and of the partner's children. A prefetching hint, nothing more.
+  const HeapNode& next_hint(int partner) const {
+    if (size_ < 1 + D * (D + 1)) return node(0);
+    const int skip = partner >= 0 ? pos_[static_cast<std::size_t>(partner)] : -1;
+    const HeapNode* best = nullptr;
+    for (int c = 1; c <= D; ++c) {
+      if (c == skip) {
+        for (int g = D * c + 1; g <= D * c + D; ++g)
+          if (!best || node(g).t < best->t) best = &node(g);
+      } else if (!best || node(c).t < best->t) {
+        best = &node(c);
+      }
+    }
+    return *best;
+  }
   bool empty() const { return size_ == 0; }
   double time_of(int id) const { return node(pos_[static_cast<std::size_t>(id)]).t; }
 
@@ -57,6 +74,10 @@ class EventHeap {
     }
   }
   void prefetch_slot(int id) const { __builtin_prefetch(&pos_[static_cast<std::size_t>(id)]); }
+  // The node itself (call once pos[id] is likely cached).
+  void prefetch_node(int id) const {
+    __builtin_prefetch(&node(pos_[static_cast<std::size_t>(id)]));
+  }
   // Moves the whole time axis (clock re-basing).
   void shift(double dt) {
     for (int k = 0; k < size_; ++k) node(k).t -= dt;

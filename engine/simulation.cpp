@@ -177,6 +177,7 @@ struct Simulation::Impl {
   double guard_t0 = 0, guard_eps = 0;
 
   AdvanceStatus (*run)(Impl&, double, std::uint64_t) = nullptr;
+  std::int32_t pf_i = 0, pf_j = -1;  // the probable next event (prefetch hint only)
 
   // ---------------------------------------------------------------- set-up
   void setup_geometry() {
@@ -441,6 +442,7 @@ struct Simulation::Impl {
   // images alias) and stale candidates take the full prediction.
   void cross(int i, std::int32_t what) {
     const auto k = static_cast<std::size_t>(i);
+    prefetch_next(-1);
     advance_particle(i);
     Particle& q = p[k];
     const std::uint32_t c = q.cell;
@@ -460,6 +462,7 @@ struct Simulation::Impl {
         break;
     }
     remove_cell(lin(c), i);
+    prefetch_next_cells();
     const std::uint32_t nc_ =
         static_cast<std::uint32_t>(cx) | (static_cast<std::uint32_t>(cy) << 16);
     q.cell = nc_;
@@ -497,6 +500,49 @@ struct Simulation::Impl {
     earliest(i, n, dt, who);
     if (now + dt < q.col_t) set_candidate(q, dt, who);
     schedule(i, dt_cross, code);
+    prefetch_next_neighbours();
+  }
+
+  // Latency hiding at large N, where each step of record -> cell lists -> neighbours'
+  // records is a DRAM miss: while one collision is processed, the probable next event's
+  // data is fetched in three stages (records, then cell lists, then neighbours' records).
+  void prefetch_next(int partner) {
+    const HeapNode& h = heap.next_hint(partner);
+    pf_i = h.id;
+    pf_j = h.what;
+    __builtin_prefetch(&p[static_cast<std::size_t>(pf_i)]);
+    heap.prefetch_slot(pf_i);
+    if (pf_j >= 0) {
+      __builtin_prefetch(&p[static_cast<std::size_t>(pf_j)]);
+      heap.prefetch_slot(pf_j);
+      if (rot) {
+        __builtin_prefetch(&omega[static_cast<std::size_t>(pf_i)]);
+        __builtin_prefetch(&omega[static_cast<std::size_t>(pf_j)]);
+      }
+    }
+  }
+  void prefetch_next_cells() const {
+    prefetch_neighbourhood(pf_i);
+    if (pf_j >= 0) {
+      prefetch_neighbourhood(pf_j);
+      heap.prefetch_node(pf_j);
+    }
+  }
+  void prefetch_next_neighbours() const {
+    if (nc < 4 || K != 4) return;
+    const std::uint32_t c = p[static_cast<std::size_t>(pf_i)].cell;
+    const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+    for (int d = -1; d <= 1; ++d) {
+      int b = cy + d;
+      wrap(b);
+      for (int e = -1; e <= 1; ++e) {
+        int a = cx + e;
+        wrap(a);
+        const std::size_t cc = static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a);
+        for (int m = 0; m < occ[cc]; ++m)
+          __builtin_prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
+      }
+    }
   }
 
   // Starts loading the cell lists of i's 3x3 cells and i's heap slot (large N: misses).
@@ -558,8 +604,11 @@ struct Simulation::Impl {
     check_overlap(j);
 #endif
     prefetch_neighbourhood(j);  // overlaps j's cell-list misses with predict(i)
+    prefetch_next(j);
     predict(i);
+    prefetch_next_cells();
     predict(j);
+    prefetch_next_neighbours();
   }
 
   // Minimum gap of particle i to every other particle near it, at `now`.
