@@ -20,11 +20,6 @@ double cpu_seconds() {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
-double wall_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 // Rough driven scene of the paper: r = 0.1, r_t = 1, spin kicks at f_dr = 1 (the collision
 // rate per particle is ~0.85 there) with T_dr from mean-field theory so that T_rot ~ 1.
@@ -46,6 +41,18 @@ Model rough_driven(int N) {
   return m;
 }
 
+// scenes/paper-fig2.toml itself: TC on, spin kicks at f_dr = 10 with T_dr = 10.
+Model paper_fig2() {
+  Model m;
+  m.N = 11025;
+  m.area_fraction = 0.34;
+  m.r = 0.1;
+  m.r_t = 1.0;
+  m.tc = 1e-5;
+  m.rotational = Driving{10.0, 10.0};
+  return m;
+}
+
 Model smooth_elastic(int N) {
   Model m;
   m.N = N;
@@ -53,15 +60,23 @@ Model smooth_elastic(int N) {
   return m;
 }
 
+// One long run after a warm-up, timed in 5 equal chunks: the whole run's rate and the best
+// chunk's (the machine is shared; the best chunk is the least disturbed).
 void run_case(const char* name, const Model& m, double warm_per_particle, double min_coll) {
   Simulation s(m, 1, 0);
   s.advance(1e300, static_cast<std::uint64_t>(warm_per_particle * m.N));
   const auto c0 = s.counters();
   const auto e0 = s.stats();
-  const double t0 = cpu_seconds(), w0 = wall_seconds();
-  const auto target = c0.collisions + static_cast<std::uint64_t>(std::max(min_coll, 5.0 * m.N));
-  s.advance(1e300, target);
-  const double cpu = cpu_seconds() - t0, wall = wall_seconds() - w0;
+  const auto total = static_cast<std::uint64_t>(std::max(min_coll, 5.0 * m.N));
+  const double t0 = cpu_seconds();
+  double best = 0;
+  for (int chunk = 1; chunk <= 5; ++chunk) {
+    const double tc = cpu_seconds();
+    const auto before = s.counters().collisions;
+    s.advance(1e300, c0.collisions + total * chunk / 5);
+    best = std::max(best, (s.counters().collisions - before) / (cpu_seconds() - tc));
+  }
+  const double cpu = cpu_seconds() - t0;
   const auto c1 = s.counters();
   const auto e1 = s.stats();
   const double n = static_cast<double>(c1.collisions - c0.collisions);
@@ -71,7 +86,7 @@ void run_case(const char* name, const Model& m, double warm_per_particle, double
   (void)s.vy();
   const double sampled_bytes = static_cast<double>(s.stats().state_bytes) / m.N;
   std::printf("%-14s %8d %10.3f %10.3f %8.1f %8.1f %8.3f %8.3f %8.3f %8.1f %8.1f\n", name, m.N,
-              n / cpu / 1e6, n / wall / 1e6, 1e9 * cpu / n, 1e9 * cpu / ev, ev / n,
+              n / cpu / 1e6, best / 1e6, 1e9 * cpu / n, 1e9 * cpu / ev, ev / n,
               (c1.cell_crossings - c0.cell_crossings) / n, (e1.stale_events - e0.stale_events) / n,
               static_cast<double>(e1.state_bytes) / m.N, sampled_bytes);
   std::fflush(stdout);
@@ -84,7 +99,7 @@ int main(int argc, char** argv) {
   const bool only = argc > 1 && !quick;
   std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "case", "N", "Mcoll/s",
               "Mcoll/s", "ns/coll", "ns/event", "events/", "cross/", "stale/", "bytes/", "bytes/");
-  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "", "", "(cpu)", "(wall)",
+  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "", "", "(cpu)", "(best 1/5)",
               "(cpu)", "(cpu)", "coll", "coll", "coll", "particle", "+spans");
   const double mc = quick ? 1e6 : 4e6;
   if (only) {  // just the given sizes, rough driven then smooth elastic
@@ -97,6 +112,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   run_case("rough-driven", rough_driven(11025), 20, 2 * mc);
+  run_case("paper-fig2", paper_fig2(), 50, 2 * mc);
   run_case("smooth-elastic", smooth_elastic(11025), 20, 2 * mc);
   for (int N : {1000, 10000, 100000, 1000000}) {
     if (quick && N > 100000) break;

@@ -1,2 +1,2 @@
 # One replica: no threads, no files.
-roughgas_module(engine Threads::Threads)
+roughgas_module(engine GSL::gsl)

@@ -5,7 +5,8 @@
 
 #include <Random123/philox.h>
 #include <emmintrin.h>
-#include <Random123/boxmuller.hpp>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
 #include <Random123/uniform.hpp>
 
 #include <algorithm>
@@ -57,23 +58,49 @@ struct alignas(64) Particle {
 };
 static_assert(sizeof(Particle) == 64, "one cache line, no padding (checkpointed raw)");
 
-struct Normals {
+// Gaussian deviates: GSL's ziggurat (one 32-bit word per deviate almost always, no log or
+// sincos) fed by a Philox stream. Spin kicks draw N deviates per kick, which made Box-Muller
+// the largest single cost of strongly driven scenes. The gsl_rng is a view on this object
+// (no allocation); the stream is fixed by (seed, stream, purpose, index).
+struct PhiloxWords {
   Philox::key_type key;
   std::uint64_t purpose, index;
   std::uint64_t block = 0;
-  std::array<double, 4> buf{};
+  std::array<std::uint32_t, 8> buf{};
   int left = 0;
-  double next() {
+  std::uint32_t next() {
     if (left == 0) {
       const Philox::ctr_type c = {{block++, index, purpose, 0}};
       const auto r = Philox()(c, key);
-      const auto a = r123::boxmuller(r[0], r[1]);
-      const auto b = r123::boxmuller(r[2], r[3]);
-      buf = {a.x, a.y, b.x, b.y};
-      left = 4;
+      for (std::size_t k = 0; k < 4; ++k) {
+        buf[2 * k] = static_cast<std::uint32_t>(r[k]);
+        buf[2 * k + 1] = static_cast<std::uint32_t>(r[k] >> 32);
+      }
+      left = 8;
     }
-    return buf[static_cast<std::size_t>(4 - left--)];
+    return buf[static_cast<std::size_t>(8 - left--)];
   }
+};
+
+unsigned long philox_get(void* state) {
+  return static_cast<PhiloxWords*>(state)->next();
+}
+double philox_get_double(void* state) {
+  return static_cast<PhiloxWords*>(state)->next() * 0x1p-32;  // [0, 1)
+}
+void philox_set(void*, unsigned long) {}  // keyed at construction, never reseeded
+const gsl_rng_type kPhiloxRng = {"roughgas-philox4x64-32", 0xffffffffUL, 0,
+                                 sizeof(PhiloxWords),      &philox_set,  &philox_get,
+                                 &philox_get_double};
+
+struct Normals {
+  PhiloxWords words;
+  gsl_rng rng;
+  Normals(Philox::key_type key, std::uint64_t purpose, std::uint64_t index)
+      : words{key, purpose, index}, rng{&kPhiloxRng, &words} {}
+  Normals(const Normals&) = delete;  // rng points into this object
+  Normals& operator=(const Normals&) = delete;
+  double next() { return gsl_ran_gaussian_ziggurat(&rng, 1.0); }
 };
 
 struct Uniforms {

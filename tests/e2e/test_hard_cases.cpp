@@ -32,9 +32,9 @@ SceneRun run_hard(const ScratchDir& d, const std::string& name, std::vector<std:
                   const std::string& tag = "", double timeout_s = 240) {
   SceneRun r;
   r.dir = d / (name + tag);
-  std::vector<std::string> args = {"run",       kHard + name + ".toml", "--quiet", "--threads",
-                                   "2",         "--out",                r.dir,     "--set",
-                                   "observe.bootstrap=20"};
+  std::vector<std::string> args = {
+      "run",   kHard + name + ".toml", "--quiet", "--threads", "2", "--out", r.dir,
+      "--set", "observe.bootstrap=20"};
   for (const auto& e : extra) args.push_back(e);
   ExeOptions o;
   o.timeout_s = timeout_s;
@@ -85,9 +85,13 @@ double err(const SceneRun& r, const char* key) {
   return o[key]["error"].get<double>();
 }
 
-bool reached(const SceneRun& r) { return r.summary["steady_state"]["reached"].get<bool>(); }
+bool reached(const SceneRun& r) {
+  return r.summary["steady_state"]["reached"].get<bool>();
+}
 
-double theory(const SceneRun& r, const char* key) { return r.summary["theory"][key].get<double>(); }
+double theory(const SceneRun& r, const char* key) {
+  return r.summary["theory"][key].get<double>();
+}
 
 // ---------------------------------------------------------------------------------------
 // r = 1e-4
@@ -127,20 +131,22 @@ TEST(HardCases, NearlyInelasticWithoutTcFinishesOrIsStoppedByTheGuard) {
 }
 
 // A numerical failure stays inside its replica: at r = 0.5 nearly smooth disks (r_t = -0.99)
-// collapse without the TC model. With this seed and span replica 2 hits the collapse guard
-// (t ~ 16) while replicas 0, 1, 3 finish; the run reports it and still analyses the other three.
+// collapse without the TC model. With this seed and span replica 0 hits the collapse guard
+// while replicas 1, 2, 3 finish; the run reports it and still analyses the other three. (The
+// trajectory decides which replica collapses: a change of the random streams may need a new
+// seed here.)
 TEST(HardCases, CollapseGuardStopsOnlyItsReplica) {
   ScratchDir d("hard-iso");
-  const auto r = run_hard(d, "almost-smooth",
-                          sets({"system.N=256", "collision.r=0.5", "run.equilibrate=5",
-                                "run.sample=10"}),
-                          "", 120);
+  const auto r = run_hard(
+      d, "almost-smooth",
+      sets({"system.N=256", "collision.r=0.5", "run.equilibrate=5", "run.sample=10", "run.seed=3"}),
+      "", 120);
   ASSERT_FALSE(r.exe.timed_out) << describe(r);
   ASSERT_EQ(r.exe.code, 3) << describe(r);
   ASSERT_TRUE(r.summary.is_object()) << describe(r);
   const auto& fails = r.summary["replica_failures"];
   ASSERT_EQ(fails.size(), 1u) << describe(r);
-  EXPECT_EQ(fails[0]["replica"].get<int>(), 2);
+  EXPECT_EQ(fails[0]["replica"].get<int>(), 0);
   EXPECT_NE(fails[0]["status"].get<std::string>().find("inelastic-collapse guard"),
             std::string::npos)
       << fails[0].dump();
@@ -274,12 +280,20 @@ TEST(HardCases, DrivingFarSlowerThanCollisions) {
 
 // Length dimension of each observable in units of T (velocity² ∝ λ: T ∝ λ, a rate ∝ √λ,
 // dT/dt and energy rates ∝ λ^(3/2), shapes ∝ 1).
-const std::map<std::string, double> kScaling = {
-    {"T_tr", 1.0},           {"T_rot", 1.0},           {"R", 0.0},
-    {"collision_rate", 0.5}, {"dT_tr_dt", 1.5},        {"dT_rot_dt", 1.5},
-    {"dissipation_rate", 1.5}, {"injection_rate", 1.5}, {"alpha_omega", 0.0},
-    {"alpha_v", 0.0},        {"alpha_omega_paper_fit", 0.0}, {"alpha_v_paper_fit", 0.0},
-    {"kurtosis_omega", 0.0}, {"kurtosis_v", 0.0}};
+const std::map<std::string, double> kScaling = {{"T_tr", 1.0},
+                                                {"T_rot", 1.0},
+                                                {"R", 0.0},
+                                                {"collision_rate", 0.5},
+                                                {"dT_tr_dt", 1.5},
+                                                {"dT_rot_dt", 1.5},
+                                                {"dissipation_rate", 1.5},
+                                                {"injection_rate", 1.5},
+                                                {"alpha_omega", 0.0},
+                                                {"alpha_v", 0.0},
+                                                {"alpha_omega_paper_fit", 0.0},
+                                                {"alpha_v_paper_fit", 0.0},
+                                                {"kurtosis_omega", 0.0},
+                                                {"kurtosis_v", 0.0}};
 
 // T_dr = 1e12 and 1e-12 (f_dr scaled by √λ, see the scenes): T ∝ H_dr^(2/3) = λ, R unchanged,
 // against a T_dr = 1, f_dr = 10 run of the same seed. Not bit-identical (λ is not a power of
@@ -292,9 +306,8 @@ TEST(HardCases, HugeAndTinyDrivingScale) {
     for (const auto& s : sets(kv)) v.push_back(s);
     return v;
   };
-  const auto one =
-      run_hard(d, "huge-T_dr", with({"driving.rotational.T_dr=1", "driving.rotational.f_dr=10"}),
-               "-unit");
+  const auto one = run_hard(
+      d, "huge-T_dr", with({"driving.rotational.T_dr=1", "driving.rotational.f_dr=10"}), "-unit");
   const auto huge = run_hard(d, "huge-T_dr", common);
   const auto tiny = run_hard(d, "tiny-T_dr", common);
   for (const auto* r : {&one, &huge, &tiny}) expect_clean(*r);
@@ -304,7 +317,7 @@ TEST(HardCases, HugeAndTinyDrivingScale) {
     SCOPED_TRACE("lambda = " + std::to_string(lambda));
     // H_dr ratio λ^(3/2); T ∝ H_dr^(2/3) = λ.
     const double H1 = 10.0, H = r->summary["scene"]["driving"]["rotational"]["f_dr"].get<double>() *
-                                    r->summary["scene"]["driving"]["rotational"]["T_dr"].get<double>();
+                                r->summary["scene"]["driving"]["rotational"]["T_dr"].get<double>();
     EXPECT_NEAR(std::pow(H / H1, 2.0 / 3.0) / lambda, 1.0, 1e-9);
     for (const char* k : {"T_tr", "T_rot", "R", "collision_rate", "alpha_v"}) {
       const double p = kScaling.at(k);
@@ -353,7 +366,8 @@ TEST(HardCases, PowerOfTwoScalingIsExact) {
     for (const auto& [key, p] : kScaling) {
       if (!base.contains(key)) continue;
       ASSERT_TRUE(obs.contains(key)) << key;
-      const double expect = std::ldexp(base[key]["value"].get<double>(), static_cast<int>(2 * k * p));
+      const double expect =
+          std::ldexp(base[key]["value"].get<double>(), static_cast<int>(2 * k * p));
       const double got = obs[key]["value"].get<double>();
       EXPECT_NEAR(got, expect, 1e-12 * std::abs(expect)) << key << " at k = " << k;
     }
