@@ -366,8 +366,22 @@ struct Simulation::Impl {
     return n;
   }
 
+  // Interior cells (no image shift): only the ids are gathered; earliest<false> then takes
+  // i's own position for every candidate.
+  int gather_ids(int n, std::size_t c) {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cand.data() + n),
+                     _mm_loadu_si128(reinterpret_cast<const __m128i*>(&slots[c * 4])));
+    return n + occ[c];
+  }
+  // True when the 3x3 cells around (cx, cy) need no wrapping and hold K = 4 slots each.
+  bool interior(int cx, int cy) const {
+    return K == 4 && cx >= 1 && cy >= 1 && cx + 1 < nc && cy + 1 < nc;
+  }
+
   // Earliest collision time from `now` of particle i (at `now`) with candidates [0, n),
   // evaluated two at a time branch-free; who = -1 and best = inf when there is none.
+  // Shifted = false: no candidate is a periodic image (cand_x/cand_y are not read).
+  template <bool Shifted = true>
   void earliest(int i, int n, double& best_out, std::int32_t& who) {
     const Particle& q = p[static_cast<std::size_t>(i)];
     std::int32_t* __restrict cj = cand.data();
@@ -375,8 +389,11 @@ struct Simulation::Impl {
     double* __restrict cyo = cand_y.data();
     // Pad to an even count with i itself (b = 0: never a collision).
     cj[n] = i;
-    cxo[n] = q.x;
-    cyo[n] = q.y;
+    if constexpr (Shifted) {
+      cxo[n] = q.x;
+      cyo[n] = q.y;
+    }
+    const __m128d vxi = _mm_set1_pd(q.x), vyi = _mm_set1_pd(q.y);
     const Particle* __restrict pp = p.data();
     const __m128d vnow = _mm_set1_pd(now), vxi2 = _mm_set1_pd(q.vx), vyi2 = _mm_set1_pd(q.vy);
     const __m128d four = _mm_set1_pd(4.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(kInf);
@@ -393,8 +410,8 @@ struct Simulation::Impl {
       const __m128d vxj = _mm_unpacklo_pd(va, vb), vyj = _mm_unpackhi_pd(va, vb);
       const __m128d xj = _mm_add_pd(_mm_unpacklo_pd(pa, pb), _mm_mul_pd(vxj, dtj));
       const __m128d yj = _mm_add_pd(_mm_unpackhi_pd(pa, pb), _mm_mul_pd(vyj, dtj));
-      const __m128d rx = _mm_sub_pd(_mm_loadu_pd(cxo + m), xj);
-      const __m128d ry = _mm_sub_pd(_mm_loadu_pd(cyo + m), yj);
+      const __m128d rx = _mm_sub_pd(Shifted ? _mm_loadu_pd(cxo + m) : vxi, xj);
+      const __m128d ry = _mm_sub_pd(Shifted ? _mm_loadu_pd(cyo + m) : vyi, yj);
       const __m128d gx = _mm_sub_pd(vxi2, vxj), gy = _mm_sub_pd(vyi2, vyj);
       const __m128d b = _mm_add_pd(_mm_mul_pd(rx, gx), _mm_mul_pd(ry, gy));
       const __m128d cc = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(rx, rx), _mm_mul_pd(ry, ry)), four);
@@ -442,22 +459,31 @@ struct Simulation::Impl {
     std::int32_t code;
     crossing(q, dt_cross, code);
     const int cx = static_cast<int>(q.cell & 0xffffu), cy = static_cast<int>(q.cell >> 16);
-    int cols[3];
-    double sx[3];
-    for (int d = 0; d < 3; ++d) {
-      cols[d] = cx + d - 1;
-      sx[d] = wrap(cols[d]);
-    }
-    int n = 0;
-    for (int d = 0; d < 3; ++d) {
-      int b = cy + d - 1;
-      const double yo = q.y - wrap(b);
-      const std::size_t rowbase = static_cast<std::size_t>(b) * nc;
-      for (int e = 0; e < 3; ++e) n = gather(n, rowbase + cols[e], q.x - sx[e], yo);
-    }
     double dt;
     std::int32_t who;
-    earliest(i, n, dt, who);
+    int n = 0;
+    if (interior(cx, cy)) {
+      const std::size_t c0 = static_cast<std::size_t>(cy - 1) * nc + static_cast<std::size_t>(cx);
+      for (int d = 0; d < 3; ++d) {
+        const std::size_t c = c0 + static_cast<std::size_t>(d) * nc;
+        n = gather_ids(gather_ids(gather_ids(n, c - 1), c), c + 1);
+      }
+      earliest<false>(i, n, dt, who);
+    } else {
+      int cols[3];
+      double sx[3];
+      for (int d = 0; d < 3; ++d) {
+        cols[d] = cx + d - 1;
+        sx[d] = wrap(cols[d]);
+      }
+      for (int d = 0; d < 3; ++d) {
+        int b = cy + d - 1;
+        const double yo = q.y - wrap(b);
+        const std::size_t rowbase = static_cast<std::size_t>(b) * nc;
+        for (int e = 0; e < 3; ++e) n = gather(n, rowbase + cols[e], q.x - sx[e], yo);
+      }
+      earliest(i, n, dt, who);
+    }
     set_candidate(q, dt, who);
     schedule(i, dt_cross, code);
   }
@@ -505,7 +531,18 @@ struct Simulation::Impl {
     std::int32_t code;
     crossing(q, dt_cross, code);
     int n = 0;
-    if (what == kCrossXp || what == kCrossXm) {
+    double dt;
+    std::int32_t who;
+    const bool along_x = what == kCrossXp || what == kCrossXm;
+    if (interior(cx, cy)) {
+      // The row or column just ahead: three cells, no image shift.
+      const int step = what == kCrossXp || what == kCrossYp ? 1 : -1;
+      const int a = along_x ? cx + step : cx, b = along_x ? cy : cy + step;
+      const std::size_t mid = static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a);
+      const std::size_t side = along_x ? static_cast<std::size_t>(nc) : 1;
+      n = gather_ids(gather_ids(gather_ids(n, mid - side), mid), mid + side);
+      earliest<false>(i, n, dt, who);
+    } else if (along_x) {
       int a = cx + (what == kCrossXp ? 1 : -1);
       const double xo = q.x - wrap(a);
       for (int d = -1; d <= 1; ++d) {
@@ -513,6 +550,7 @@ struct Simulation::Impl {
         const double yo = q.y - wrap(b);
         n = gather(n, static_cast<std::size_t>(b) * nc + a, xo, yo);
       }
+      earliest(i, n, dt, who);
     } else {
       int b = cy + (what == kCrossYp ? 1 : -1);
       const double yo = q.y - wrap(b);
@@ -521,10 +559,8 @@ struct Simulation::Impl {
         const double xo = q.x - wrap(a);
         n = gather(n, static_cast<std::size_t>(b) * nc + a, xo, yo);
       }
+      earliest(i, n, dt, who);
     }
-    double dt;
-    std::int32_t who;
-    earliest(i, n, dt, who);
     if (now + dt < q.col_t) set_candidate(q, dt, who);
     schedule(i, dt_cross, code);
     prefetch_next_neighbours();
