@@ -584,8 +584,45 @@ struct Simulation::Impl {
       }
     }
   }
+  // The cells the next event will scan, as f(cell): a collision scans the 3x3 cells around
+  // its first particle; a crossing scans the three cells beyond the one it enters.
+  template <class F>
+  void for_next_cells(F&& f) const {
+    const std::uint32_t c = p[static_cast<std::size_t>(pf_i)].cell;
+    int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+    int ex = -1, ey = -1, nx = 3, ny = 3;
+    switch (pf_j) {
+      case kCrossXp:
+        cx += 2, ex = 0, nx = 1;
+        break;
+      case kCrossXm:
+        cx -= 2, ex = 0, nx = 1;
+        break;
+      case kCrossYp:
+        cy += 2, ey = 0, ny = 1;
+        break;
+      case kCrossYm:
+        cy -= 2, ey = 0, ny = 1;
+        break;
+      default:
+        break;
+    }
+    for (int d = 0; d < ny; ++d) {
+      int b = cy + ey + d;
+      wrap(b);
+      for (int e = 0; e < nx; ++e) {
+        int a = cx + ex + e;
+        wrap(a);
+        f(static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a));
+      }
+    }
+  }
   void prefetch_next_cells() const {
-    prefetch_neighbourhood(pf_i);
+    if (nc < 4 || K != 4) return;
+    for_next_cells([&](std::size_t cc) {
+      __builtin_prefetch(&slots[cc * 4]);
+      __builtin_prefetch(&occ[cc]);
+    });
     if (pf_j >= 0) {
       prefetch_neighbourhood(pf_j);
       heap.prefetch_node(pf_j);
@@ -593,19 +630,10 @@ struct Simulation::Impl {
   }
   void prefetch_next_neighbours() const {
     if (nc < 4 || K != 4) return;
-    const std::uint32_t c = p[static_cast<std::size_t>(pf_i)].cell;
-    const int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
-    for (int d = -1; d <= 1; ++d) {
-      int b = cy + d;
-      wrap(b);
-      for (int e = -1; e <= 1; ++e) {
-        int a = cx + e;
-        wrap(a);
-        const std::size_t cc = static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a);
-        for (int m = 0; m < occ[cc]; ++m)
-          __builtin_prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
-      }
-    }
+    for_next_cells([&](std::size_t cc) {
+      for (int m = 0; m < occ[cc]; ++m)
+        __builtin_prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
+    });
   }
 
   // Starts loading the cell lists of i's 3x3 cells and i's heap slot (large N: misses).
