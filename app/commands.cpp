@@ -146,7 +146,8 @@ namespace {
 
 // Summary and every result file of finished replicas [first, last) of scene, into dir.
 EnsembleOutcome write_scene_outputs(const Scene& scene, const std::string& dir, int first, int last,
-                                    const CommandLine& cl, EnsembleRun run) {
+                                    const CommandLine& cl, const SceneRunOptions& opts,
+                                    EnsembleRun run) {
   EnsembleOutcome out;
   if (run.interrupted) {
     out.interrupted = true;
@@ -155,12 +156,14 @@ EnsembleOutcome write_scene_outputs(const Scene& scene, const std::string& dir, 
   Cost cost;
   cost.wall_s = run.wall_s;
   for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
-  AnalysisOptions ao;
+  AnalysisOptions ao = opts.analysis ? *opts.analysis : AnalysisOptions{};
   ao.threads = thread_count(cl);
   ao.bootstrap_resamples = scene.observe.bootstrap;
   json resolved = scene_to_json(scene);
   out.summary = summarize(scene, resolved, run.results, first, last, cost, ao);
   out.summary["initial"] = initial_json(scene);
+  if (opts.analysis)
+    out.summary["analysis"] = {{"bootstrap_resamples", ao.bootstrap_resamples}, {"toys", ao.toys}};
   write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
   save_results(dir + "/replicas.bin", scene_to_toml(scene), first, last, run.results);
   reports::write_run_outputs(dir, scene, out.summary, run.results);
@@ -198,19 +201,24 @@ std::string rerun_command(const CommandLine& cl, const std::vector<std::string>&
 
 // Runs replicas [first, last) of scene into dir and writes every result file there.
 EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int first, int last,
-                               const CommandLine& cl, const std::string& resume_from) {
+                               const CommandLine& cl, const SceneRunOptions& opts) {
+  const std::string& resume_from = opts.resume_from;
   EnsembleOptions o;
   o.first = first;
   o.last = last;
   o.threads = thread_count(cl);
-  o.checkpoint_every_s = cl.checkpoint_every;
-  o.checkpoint_path = dir + "/checkpoint.bin";
+  if (opts.checkpoint) {
+    o.checkpoint_every_s = cl.checkpoint_every;
+    o.checkpoint_path = dir + "/checkpoint.bin";
+  }
   o.fingerprint = scene_to_toml(scene);
   o.interrupt = &g_interrupt;
   o.progress_interval_s = isatty(2) ? 0.5 : 1.0;
-  const auto per_replica =
-      static_cast<std::uint64_t>((scene.run.equilibrate + scene.run.sample) * scene.model.N / 2.0);
-  o.on_progress = ProgressPrinter(cl.quiet, per_replica * (last - first));
+  if (opts.progress) {
+    const auto per_replica = static_cast<std::uint64_t>((scene.run.equilibrate + scene.run.sample) *
+                                                        scene.model.N / 2.0);
+    o.on_progress = ProgressPrinter(cl.quiet, per_replica * (last - first));
+  }
 
   EnsembleRun run;
 #ifdef ROUGHGAS_MPI
@@ -219,7 +227,7 @@ EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int f
         mpi::run_distributed({{&scene, first, last, o.fingerprint, dir, rerun_command(cl, {})}}, o);
     if (!d.writer) return {};
     if (!d.complete) throw std::runtime_error(d.failure);
-    return write_scene_outputs(scene, dir, first, last, cl, std::move(d.runs[0]));
+    return write_scene_outputs(scene, dir, first, last, cl, opts, std::move(d.runs[0]));
   }
 #endif
   try {
@@ -229,7 +237,7 @@ EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int f
       throw InputError("cannot resume from " + resume_from + ": " + e.what());
     throw;
   }
-  return write_scene_outputs(scene, dir, first, last, cl, std::move(run));
+  return write_scene_outputs(scene, dir, first, last, cl, opts, std::move(run));
 }
 
 void print_summary_line(const json& s, const std::string& dir) {
@@ -274,7 +282,9 @@ int run_command(const CommandLine& cl) {
   if (writer_rank()) prepare_output_dir(dir);
   EnsembleOutcome out;
   try {
-    out = run_scene_into(scene, dir, first, last, cl, resume_from);
+    SceneRunOptions opts;
+    opts.resume_from = resume_from;
+    out = run_scene_into(scene, dir, first, last, cl, opts);
   } catch (const InputError&) {
     // Bad input leaves nothing behind, not even the folder this call made.
     std::error_code ec;
@@ -460,8 +470,8 @@ int sweep_command(const CommandLine& cl) {
       std::fprintf(stderr, "point %zu/%zu: %s\n", k + 1, points.size(), label.c_str());
     }
     auto out = distributed_runs.empty()
-                   ? run_scene_into(scenes[k], pdir, 0, scenes[k].run.replicas, cl, "")
-                   : write_scene_outputs(scenes[k], pdir, 0, scenes[k].run.replicas, cl,
+                   ? run_scene_into(scenes[k], pdir, 0, scenes[k].run.replicas, cl)
+                   : write_scene_outputs(scenes[k], pdir, 0, scenes[k].run.replicas, cl, {},
                                          std::move(distributed_runs[k]));
     if (out.interrupted) {
       std::fprintf(stderr, "roughgas: interrupted during point %zu; finished points are in %s\n", k,

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "app/analysis.hpp"
 #include "app/cli.hpp"
 #include "ensemble/replica.hpp"
 #include "ensemble/scene.hpp"
@@ -35,10 +36,21 @@ struct EnsembleOutcome {
   std::vector<ReplicaResult> results;
   bool interrupted = false;
 };
-// Runs replicas [first, last) of scene into dir (progress on stderr unless cl.quiet) and writes
-// every result file there (summary.json, CSVs, replicas.bin, report). resume_from: a checkpoint.
+// How run_scene_into runs and analyses a scene; the defaults are what `roughgas run` does.
+struct SceneRunOptions {
+  std::string resume_from;  // a checkpoint to continue from
+  // Null: AnalysisOptions' defaults. Given: its toys, and summary.json records the analysis
+  // under "analysis". Either way the resamples are the scene's observe.bootstrap (so scene.toml
+  // and summary.json say what was done) and the threads thread_count(cl).
+  const AnalysisOptions* analysis = nullptr;
+  bool progress = true;    // per-replica progress on stderr (never with cl.quiet)
+  bool checkpoint = true;  // DIR/checkpoint.bin on interrupt and every cl.checkpoint_every s
+};
+// Runs replicas [first, last) of scene into dir (which must exist) and writes every result file
+// there (scene.toml, summary.json, CSVs, replicas.bin, report). Interrupted (SIGINT/SIGTERM):
+// returns with interrupted set and no result files.
 EnsembleOutcome run_scene_into(const Scene& scene, const std::string& dir, int first, int last,
-                               const CommandLine& cl, const std::string& resume_from = {});
+                               const CommandLine& cl, const SceneRunOptions& opts = {});
 // Prints the headline numbers and where the results are.
 void print_summary_line(const nlohmann::json& summary, const std::string& dir);
 

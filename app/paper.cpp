@@ -12,7 +12,6 @@
 #include "app/input_error.hpp"
 #include "app/scene_parser.hpp"
 #include "ensemble/bytes.hpp"
-#include "ensemble/ensemble.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
 
@@ -22,30 +21,15 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 json run_point_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
-                    const AnalysisOptions& ao_in) {
+                    const AnalysisOptions& ao) {
   prepare_output_dir(dir);
-  EnsembleOptions o;
-  o.first = 0;
-  o.last = scene.run.replicas;
-  o.threads = thread_count(cl);
-  o.fingerprint = scene_to_toml(scene);
-  const auto run = run_ensemble(scene, o);
-  if (run.interrupted) throw std::runtime_error("interrupted");
-  Cost cost;
-  cost.wall_s = run.wall_s;
-  for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
-  AnalysisOptions ao = ao_in;
-  ao.threads = o.threads;
-  // The scene's observe.bootstrap decides, so scene.toml and summary.json say what was done.
-  ao.bootstrap_resamples = scene.observe.bootstrap;
-  json s = summarize(scene, scene_to_json(scene), run.results, 0, scene.run.replicas, cost, ao);
-  s["initial"] = {{"T_tr", scene.model.T_tr0}, {"T_rot", scene.model.T_rot0}};
-  s["analysis"] = {{"bootstrap_resamples", ao.bootstrap_resamples}, {"toys", ao.toys}};
-  write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
-  save_results(dir + "/replicas.bin", o.fingerprint, 0, scene.run.replicas, run.results);
-  reports::write_run_outputs(dir, scene, s, run.results);
-  reports::write_report(dir);
-  return s;
+  SceneRunOptions opts;
+  opts.analysis = &ao;
+  opts.progress = false;    // paper and cost print a line per point instead
+  opts.checkpoint = false;  // nothing resumes a part of paper or cost
+  auto out = run_scene_into(scene, dir, 0, scene.run.replicas, cl, opts);
+  if (out.interrupted) throw std::runtime_error("interrupted");
+  return std::move(out.summary);
 }
 
 json run_sweep_into(const CommandLine& cl, const std::vector<std::string>& base,
