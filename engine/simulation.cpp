@@ -533,31 +533,20 @@ struct Simulation::Impl {
     int n = 0;
     double dt;
     std::int32_t who;
+    // The row or column of three cells just ahead of the one entered.
     const bool along_x = what == kCrossXp || what == kCrossXm;
-    if (interior(cx, cy)) {
-      // The row or column just ahead: three cells, no image shift.
-      const int step = what == kCrossXp || what == kCrossYp ? 1 : -1;
+    const int step = what == kCrossXp || what == kCrossYp ? 1 : -1;
+    if (interior(cx, cy)) {  // no image shift
       const int a = along_x ? cx + step : cx, b = along_x ? cy : cy + step;
       const std::size_t mid = static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a);
       const std::size_t side = along_x ? static_cast<std::size_t>(nc) : 1;
       n = gather_ids(gather_ids(gather_ids(n, mid - side), mid), mid + side);
       earliest<false>(i, n, dt, who);
-    } else if (along_x) {
-      int a = cx + (what == kCrossXp ? 1 : -1);
-      const double xo = q.x - wrap(a);
-      for (int d = -1; d <= 1; ++d) {
-        int b = cy + d;
-        const double yo = q.y - wrap(b);
-        n = gather(n, static_cast<std::size_t>(b) * nc + a, xo, yo);
-      }
-      earliest(i, n, dt, who);
     } else {
-      int b = cy + (what == kCrossYp ? 1 : -1);
-      const double yo = q.y - wrap(b);
       for (int d = -1; d <= 1; ++d) {
-        int a = cx + d;
-        const double xo = q.x - wrap(a);
-        n = gather(n, static_cast<std::size_t>(b) * nc + a, xo, yo);
+        int a = along_x ? cx + step : cx + d, b = along_x ? cy + d : cy + step;
+        const double xo = q.x - wrap(a), yo = q.y - wrap(b);
+        n = gather(n, static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a), xo, yo);
       }
       earliest(i, n, dt, who);
     }

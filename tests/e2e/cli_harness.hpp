@@ -60,6 +60,12 @@ inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
+// Writes a scene as d/scene.toml and returns its path.
+inline std::string scene_file(const ScratchDir& d, const std::string& text) {
+  write_text(d / "scene.toml", text);
+  return d / "scene.toml";
+}
+
 inline std::string read_text(const std::string& path) {
   std::ifstream f(path);
   std::stringstream s;

@@ -11,14 +11,9 @@ namespace {
 // Small but real: 256 rough disks driven by spin kicks, 6 replicas.
 const std::string kScene = small_scene_text(50);
 
-std::string scene_file(const ScratchDir& d, const std::string& text = kScene) {
-  write_text(d / "scene.toml", text);
-  return d / "scene.toml";
-}
-
 TEST(EnsembleCli, SameBitsForOneAndTwoThreads) {
   ScratchDir d("threads");
-  const auto scene = scene_file(d);
+  const auto scene = scene_file(d, kScene);
   const auto a = run_cli("run " + scene + " --quiet --threads 1 --out " + d / "t1");
   const auto b = run_cli("run " + scene + " --quiet --threads 2 --out " + d / "t2");
   ASSERT_EQ(a.code, 0) << a.output;
@@ -30,7 +25,7 @@ TEST(EnsembleCli, SameBitsForOneAndTwoThreads) {
 
 TEST(EnsembleCli, ShardsMergeToTheUnshardedResult) {
   ScratchDir d("shards");
-  const auto scene = scene_file(d);
+  const auto scene = scene_file(d, kScene);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --threads 2 --out " + d / "all").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 0:2 --out " + d / "s0").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 2:6 --out " + d / "s1").code, 0);
@@ -43,7 +38,7 @@ TEST(EnsembleCli, ShardsMergeToTheUnshardedResult) {
 
 TEST(EnsembleCli, MergeRefusesGapsAndForeignShards) {
   ScratchDir d("badmerge");
-  const auto scene = scene_file(d);
+  const auto scene = scene_file(d, kScene);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 0:2 --out " + d / "s0").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 3:6 --out " + d / "s2").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --seed 8 --replicas 2:3 --out " + d / "other").code,
@@ -91,7 +86,7 @@ TEST(EnsembleCli, InterruptedRunResumesToTheSameBits) {
 
 TEST(EnsembleCli, PeriodicCheckpointsDoNotChangeTheResult) {
   ScratchDir d("periodic");
-  const auto scene = scene_file(d);
+  const auto scene = scene_file(d, kScene);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "a").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --checkpoint-every 0.05 --out " + d / "b").code, 0);
   EXPECT_EQ(summary_without_timing(d / "a"), summary_without_timing(d / "b"));
@@ -99,7 +94,7 @@ TEST(EnsembleCli, PeriodicCheckpointsDoNotChangeTheResult) {
 
 TEST(EnsembleCli, CorruptOrForeignCheckpointIsRefused) {
   ScratchDir d("corrupt");
-  const auto scene = scene_file(d);
+  const auto scene = scene_file(d, kScene);
   std::filesystem::create_directories(d / "c");
   write_text(d / "c/checkpoint.bin", "definitely not a checkpoint");
   const auto r = run_cli("run " + scene + " --quiet --resume " + d / "c");
@@ -135,7 +130,7 @@ TEST(EnsembleCli, NoSteadyStateIsReportedAsNotReached) {
 
 TEST(EnsembleCli, SummaryHasTheContractKeys) {
   ScratchDir d("contract");
-  const auto r = run_cli("run " + scene_file(d) + " --quiet --out " + d / "o");
+  const auto r = run_cli("run " + scene_file(d, kScene) + " --quiet --out " + d / "o");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto s = nlohmann::json::parse(read_text(d / "o/summary.json"));
   for (const char* k :

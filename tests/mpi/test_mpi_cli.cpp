@@ -34,14 +34,9 @@ std::string summary_text(const std::string& dir) {
   return summary_without_timing(dir).dump(1);
 }
 
-std::string scene_file(const ScratchDir& d, const std::string& text = kScene) {
-  write_text(d / "scene.toml", text);
-  return d / "scene.toml";
-}
-
 TEST(MpiCli, OneTwoFourRanksGiveTheSingleProcessBits) {
   ScratchDir d("mpi-ranks");
-  const auto scene = scene_file(d);
+  const auto scene = scene_file(d, kScene);
   const auto ref = run_cli("run " + scene + " --quiet --threads 2 --out " + d / "ref");
   ASSERT_EQ(ref.code, 0) << ref.output;
   for (const int ranks : {1, 2, 4}) {
@@ -61,7 +56,7 @@ TEST(MpiCli, OneTwoFourRanksGiveTheSingleProcessBits) {
 
 TEST(MpiCli, SweepOverTwoRanksGivesTheSingleProcessBits) {
   ScratchDir d("mpi-sweep");
-  const auto scene = scene_file(d);
+  const auto scene = scene_file(d, kScene);
   const std::string vary = " --vary collision.r=0.5,0.7 --quiet --threads 1 --out ";
   const auto ref = run_cli("sweep " + scene + vary + d / "ref");
   ASSERT_EQ(ref.code, 0) << ref.output;
