@@ -85,9 +85,10 @@ void run_case(const char* name, const Model& m, double warm_per_particle, double
   (void)s.vx();
   (void)s.vy();
   const double sampled_bytes = static_cast<double>(s.stats().state_bytes) / m.N;
-  std::printf("%-14s %8d %10.3f %10.3f %8.1f %8.1f %8.3f %8.3f %8.3f %8.1f %8.1f\n", name, m.N,
-              n / cpu / 1e6, best / 1e6, 1e9 * cpu / n, 1e9 * cpu / ev, ev / n,
+  std::printf("%-14s %8d %10.3f %10.3f %8.1f %8.1f %8.3f %8.3f %8.3f %8.3f %8.1f %8.1f\n", name,
+              m.N, n / cpu / 1e6, best / 1e6, 1e9 * cpu / n, 1e9 * cpu / ev, ev / n,
               (c1.cell_crossings - c0.cell_crossings) / n, (e1.stale_events - e0.stale_events) / n,
+              (e1.superseded_entries - e0.superseded_entries) / n,
               static_cast<double>(e1.state_bytes) / m.N, sampled_bytes);
   std::fflush(stdout);
 }
@@ -97,10 +98,11 @@ void run_case(const char* name, const Model& m, double warm_per_particle, double
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
   const bool only = argc > 1 && !quick;
-  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "case", "N", "Mcoll/s",
-              "Mcoll/s", "ns/coll", "ns/event", "events/", "cross/", "stale/", "bytes/", "bytes/");
-  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s\n", "", "", "(cpu)", "(best 1/5)",
-              "(cpu)", "(cpu)", "coll", "coll", "coll", "particle", "+spans");
+  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s %8s\n", "case", "N", "Mcoll/s",
+              "Mcoll/s", "ns/coll", "ns/event", "events/", "cross/", "stale/", "skipped/", "bytes/",
+              "bytes/");
+  std::printf("%-14s %8s %10s %10s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "", "(cpu)",
+              "(best 1/5)", "(cpu)", "(cpu)", "coll", "coll", "coll", "coll", "particle", "+spans");
   const double mc = quick ? 1e6 : 4e6;
   if (only) {  // just the given sizes, rough driven then smooth elastic
     for (int k = 1; k < argc; ++k) {

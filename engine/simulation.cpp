@@ -1,5 +1,5 @@
-// Event-driven engine: cell grid with crossing events, one scheduled event per particle in an
-// indexed d-ary heap, lazily advanced particles, clock re-basing, and an event loop
+// Event-driven engine: cell grid with crossing events, one current event per particle in a
+// calendar queue, lazily advanced particles, clock re-basing, and an event loop
 // instantiated once per combination of effects.
 #include "engine/simulation.hpp"
 
@@ -18,11 +18,8 @@
 #include <string>
 
 #include "engine/collision_rule.hpp"
-#include "engine/event_heap.hpp"
+#include "engine/event_calendar.hpp"
 
-#ifndef ROUGHGAS_HEAP_ARITY
-#define ROUGHGAS_HEAP_ARITY 4
-#endif
 // Renumber particles by cell at each re-basing from this N on (measured: see the bench).
 #ifndef ROUGHGAS_RENUMBER_MIN_N
 #define ROUGHGAS_RENUMBER_MIN_N 20000
@@ -36,8 +33,17 @@ constexpr double kNever = -1e300;             // "last collision" of a particle 
 constexpr std::uint64_t kGuardWindow = 1000;  // collisions per collapse-guard window
 constexpr double kGuardFraction = 1e-9;       // of the mean free time
 
-// Event codes stored in the heap nodes (>= 0: collision partner).
+// Event codes (>= 0: collision partner).
 constexpr std::int32_t kCrossXp = -1, kCrossXm = -2, kCrossYp = -3, kCrossYm = -4, kNone = -5;
+
+// Calendar tag: the particle's collision count (low 29 bits; entries never outlive 2^28
+// events, see rebase_every) and the kind: 0 a collision (the partner is in the particle's
+// record), 1..4 the crossing codes negated.
+constexpr unsigned kKindBits = 3;
+constexpr std::uint32_t kKindMask = (1u << kKindBits) - 1, kCountMask = (1u << 29) - 1;
+constexpr std::uint32_t tag_of(std::uint32_t count, std::int32_t code) {
+  return (count & kCountMask) << kKindBits | (code >= 0 ? 0u : static_cast<std::uint32_t>(-code));
+}
 
 // Random streams: counter = {index, sub-index, purpose, 0}, key = {seed, stream}.
 enum Purpose : std::uint64_t { kPosition = 1, kVelocity = 2, kSpin = 3, kRotKick = 4, kTrKick = 5 };
@@ -153,8 +159,6 @@ void validate(const Model& m) {
 }  // namespace
 
 struct Simulation::Impl {
-  using Heap = EventHeap<ROUGHGAS_HEAP_ARITY>;
-
   Model model;
   std::uint64_t seed = 0, stream = 0;
 
@@ -182,8 +186,8 @@ struct Simulation::Impl {
   std::vector<double> cand_x, cand_y;  // and i's position minus the image shift
   std::vector<double> kick_x, kick_y;  // scratch for translational kicks
 
-  // One event per particle; its kind (partner or crossing code) is in the heap node.
-  Heap heap;
+  // One current event per particle (superseded entries are skipped by their count).
+  EventCalendar cal;
 
   // Clocks: absolute time = off_hi + off_lo + now (double-double offset, kept exactly).
   double now = 0, off_hi = 0, off_lo = 0;
@@ -197,14 +201,13 @@ struct Simulation::Impl {
 
   Counters counters;
   double diss_comp = 0, inj_comp = 0;
-  std::uint64_t events = 0, stale = 0, rebases = 0, renumbers = 0;
+  std::uint64_t events = 0, stale = 0, superseded = 0, rebases = 0, renumbers = 0;
 
   // Collapse guard.
   std::uint64_t guard_n = 0;
   double guard_t0 = 0, guard_eps = 0;
 
   AdvanceStatus (*run)(Impl&, double, std::uint64_t) = nullptr;
-  std::int32_t pf_i = 0, pf_j = -1;  // the probable next event (prefetch hint only)
 
   // ---------------------------------------------------------------- set-up
   void setup_geometry() {
@@ -226,8 +229,10 @@ struct Simulation::Impl {
     tr_drive = model.translational.has_value();
     coeff = CollisionCoeffs::make(model.r, model.r_t, model.q);
     coeff_tc = coeff.elastic_normal();
-    rebase_every = 32ull * static_cast<std::uint64_t>(N) + 4096;
+    rebase_every =
+        std::min<std::uint64_t>(32ull * static_cast<std::uint64_t>(N) + 4096, 1ull << 28);
     renumber = N >= ROUGHGAS_RENUMBER_MIN_N;
+    cal.reset(static_cast<std::size_t>(N));
     choose_loop();
   }
 
@@ -289,10 +294,31 @@ struct Simulation::Impl {
   bool place_lattice();
   bool place_random(std::uint64_t budget);
   void init_velocities();
-  void renumber_by_cell();
+  void renumber_by_cell(std::vector<Event>& events);
+  // Fresh events for everyone (start, translational kicks).
   void predict_all() {
-    heap.reset(N, kInf);
+    cal.clear();
     for (int i = 0; i < N; ++i) predict(i);
+    std::vector<Event> ev = current_events();
+    cal.rebuild(ev);
+  }
+  bool is_current(const Event& e) const {
+    return (e.tag >> kKindBits) == (p[static_cast<std::size_t>(e.id)].count & kCountMask);
+  }
+  // A current entry's event: the collision partner (>= 0) or the crossing code.
+  std::int32_t what_of(const Event& e) const {
+    const auto kind = static_cast<std::int32_t>(e.tag & kKindMask);
+    return kind == 0 ? p[static_cast<std::size_t>(e.id)].col_partner : -kind;
+  }
+  // The calendar's current entries (one per particle that has a finite event), by id.
+  std::vector<Event> current_events() const {
+    std::vector<Event> ev;
+    ev.reserve(static_cast<std::size_t>(N));
+    cal.for_each([&](const Event& e) {
+      if (is_current(e)) ev.push_back(e);
+    });
+    std::sort(ev.begin(), ev.end(), [](const Event& a, const Event& b) { return a.id < b.id; });
+    return ev;
   }
 
   // ---------------------------------------------------------------- hot path
@@ -434,14 +460,15 @@ struct Simulation::Impl {
     who = what;
   }
 
-  // Keys i's event: its stored collision candidate or its crossing (ties: the crossing).
+  // Schedules i's event: its stored collision candidate or its crossing (ties: the
+  // crossing); nothing when neither will ever happen.
   void schedule(int i, double dt_cross, std::int32_t code) {
     const Particle& q = p[static_cast<std::size_t>(i)];
     const double tc = now + dt_cross;
     if (q.col_t < tc) {
-      heap.update(i, q.col_t, q.col_partner);
-    } else {
-      heap.update(i, tc, code);
+      cal.push(Event{q.col_t, i, tag_of(q.count, 0)});
+    } else if (tc < kInf) {
+      cal.push(Event{tc, i, tag_of(q.count, code)});
     }
   }
 
@@ -495,7 +522,7 @@ struct Simulation::Impl {
   // images alias) and stale candidates take the full prediction.
   void cross(int i, std::int32_t what) {
     const auto k = static_cast<std::size_t>(i);
-    prefetch_next(-1);
+    prefetch_ahead(-1);
     advance_particle(i);
     Particle& q = p[k];
     const std::uint32_t c = q.cell;
@@ -515,7 +542,6 @@ struct Simulation::Impl {
         break;
     }
     remove_cell(lin(c), i);
-    prefetch_next_cells();
     const std::uint32_t nc_ =
         static_cast<std::uint32_t>(cx) | (static_cast<std::uint32_t>(cy) << 16);
     q.cell = nc_;
@@ -552,35 +578,61 @@ struct Simulation::Impl {
     }
     if (now + dt < q.col_t) set_candidate(q, dt, who);
     schedule(i, dt_cross, code);
-    prefetch_next_neighbours();
   }
 
   // Latency hiding at large N, where each step of record -> cell lists -> neighbours'
-  // records is a DRAM miss: while one collision is processed, the probable next event's
-  // data is fetched in three stages (records, then cell lists, then neighbours' records).
-  void prefetch_next(int partner) {
-    const HeapNode& h = heap.next_hint(partner);
-    pf_i = h.id;
-    pf_j = h.what;
-    __builtin_prefetch(&p[static_cast<std::size_t>(pf_i)]);
-    heap.prefetch_slot(pf_i);
-    if (pf_j >= 0) {
-      __builtin_prefetch(&p[static_cast<std::size_t>(pf_j)]);
-      heap.prefetch_slot(pf_j);
+  // records is a DRAM miss that needs the previous one: a software pipeline over the next
+  // entries in calendar order. The records of the next six entries come first (they also
+  // tell which entries are superseded, about one in three); of the entries that still
+  // count, the next event's neighbours' records and the following one's cell lists. So
+  // every stage has at least one event's time to arrive.
+  void prefetch_ahead(std::int32_t skip) const {
+    if (nc < 4 || K != 4) return;
+    const std::span<const Event> ahead = cal.ahead(6);
+    for (const Event& e : ahead) __builtin_prefetch(&p[static_cast<std::size_t>(e.id)]);
+    const Event* next[2];
+    int n = 0;
+    // Only the first four: their records were asked for at an earlier event.
+    for (const Event& e : ahead.first(std::min<std::size_t>(4, ahead.size()))) {
+      if (e.id == skip || !is_current(e)) continue;
+      next[n++] = &e;
+      if (n == 2) break;
+    }
+    if (n > 0) fetch_neighbours(*next[0]);
+    if (n > 1) fetch_cells(*next[1]);
+  }
+  // The cell lists an event scans, and its partner's record.
+  void fetch_cells(const Event& e) const {
+    const std::int32_t what = what_of(e);
+    for_scan_cells(e.id, what, [&](std::size_t cc) {
+      __builtin_prefetch(&slots[cc * 4]);
+      __builtin_prefetch(&occ[cc]);
+    });
+    if (what >= 0) {
+      __builtin_prefetch(&p[static_cast<std::size_t>(what)]);
       if (rot) {
-        __builtin_prefetch(&omega[static_cast<std::size_t>(pf_i)]);
-        __builtin_prefetch(&omega[static_cast<std::size_t>(pf_j)]);
+        __builtin_prefetch(&omega[static_cast<std::size_t>(e.id)]);
+        __builtin_prefetch(&omega[static_cast<std::size_t>(what)]);
       }
     }
   }
-  // The cells the next event will scan, as f(cell): a collision scans the 3x3 cells around
-  // its first particle; a crossing scans the three cells beyond the one it enters.
+  // The records of the particles in those cells, and the partner's cell lists.
+  void fetch_neighbours(const Event& e) const {
+    const std::int32_t what = what_of(e);
+    for_scan_cells(e.id, what, [&](std::size_t cc) {
+      for (int m = 0; m < occ[cc]; ++m)
+        __builtin_prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
+    });
+    if (what >= 0) prefetch_neighbourhood(what);
+  }
+  // The cells an event of particle i scans, as f(cell): a collision (code >= 0) the 3x3
+  // cells around i; a crossing the three cells beyond the one i enters.
   template <class F>
-  void for_next_cells(F&& f) const {
-    const std::uint32_t c = p[static_cast<std::size_t>(pf_i)].cell;
+  void for_scan_cells(std::int32_t i, std::int32_t code, F&& f) const {
+    const std::uint32_t c = p[static_cast<std::size_t>(i)].cell;
     int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
     int ex = -1, ey = -1, nx = 3, ny = 3;
-    switch (pf_j) {
+    switch (code) {
       case kCrossXp:
         cx += 2, ex = 0, nx = 1;
         break;
@@ -606,26 +658,8 @@ struct Simulation::Impl {
       }
     }
   }
-  void prefetch_next_cells() const {
-    if (nc < 4 || K != 4) return;
-    for_next_cells([&](std::size_t cc) {
-      __builtin_prefetch(&slots[cc * 4]);
-      __builtin_prefetch(&occ[cc]);
-    });
-    if (pf_j >= 0) {
-      prefetch_neighbourhood(pf_j);
-      heap.prefetch_node(pf_j);
-    }
-  }
-  void prefetch_next_neighbours() const {
-    if (nc < 4 || K != 4) return;
-    for_next_cells([&](std::size_t cc) {
-      for (int m = 0; m < occ[cc]; ++m)
-        __builtin_prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
-    });
-  }
 
-  // Starts loading the cell lists of i's 3x3 cells and i's heap slot (large N: misses).
+  // Starts loading the cell lists of i's 3x3 cells (large N: misses).
   void prefetch_neighbourhood(int i) const {
     if (nc < 4) return;
     const std::uint32_t c = p[static_cast<std::size_t>(i)].cell;
@@ -641,7 +675,6 @@ struct Simulation::Impl {
       __builtin_prefetch(&slots[(first + 2) * static_cast<std::size_t>(K)]);
       __builtin_prefetch(&occ[first]);
     }
-    heap.prefetch_slot(i);
   }
 
   template <bool Rough, bool TC>
@@ -683,12 +716,10 @@ struct Simulation::Impl {
     check_overlap(i);
     check_overlap(j);
 #endif
-    prefetch_neighbourhood(j);  // overlaps j's cell-list misses with predict(i)
-    prefetch_next(j);
+    prefetch_neighbourhood(j);  // in case this event came too late for the pipeline
+    prefetch_ahead(j);
     predict(i);
-    prefetch_next_cells();
     predict(j);
-    prefetch_next_neighbours();
   }
 
   // Minimum gap of particle i to every other particle near it, at `now`.
@@ -775,7 +806,7 @@ struct Simulation::Impl {
     ++tr_kicks;
     ++counters.kicks;
     next_tr = kick_time(tr_kicks + 1, model.translational->f_dr);
-    for (int i = 0; i < N; ++i) predict(i);
+    predict_all();
     refresh_guard();
   }
 
@@ -799,10 +830,11 @@ struct Simulation::Impl {
     const double d = now;
     for (Particle& q : p) {
       q.t = 0.0;
-      q.col_t -= d;  // same rounding as the heap keys below
+      q.col_t -= d;  // same rounding as the event times below
     }
     for (auto& v : tlast) v -= d;
-    heap.shift(d);
+    std::vector<Event> ev = current_events();
+    for (Event& e : ev) e.t -= d;
     // off += d exactly, as a double-double (two-sum).
     const double s = off_hi + d;
     const double bp = s - off_hi;
@@ -818,13 +850,14 @@ struct Simulation::Impl {
     refresh_guard();
     events_since_rebase = 0;
     ++rebases;
-    if (renumber) renumber_by_cell();
+    if (renumber) renumber_by_cell(ev);
+    cal.rebuild(ev);
   }
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(p) + b(omega) + b(tlast) + b(vx_out) + b(vy_out) + b(slots) + b(occ) + b(cand) +
-           b(cand_x) + b(cand_y) + b(kick_x) + b(kick_y) + heap.bytes() + sizeof(*this);
+           b(cand_x) + b(cand_y) + b(kick_x) + b(kick_y) + cal.bytes() + sizeof(*this);
   }
 };
 
@@ -834,10 +867,11 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end_abs, std::uint64_t limi
   constexpr bool kDriven = RotDrive || TrDrive;
   double t_end = s.rel(t_end_abs);
   for (;;) {
-    const HeapNode top = s.heap.top();
+    const Event* next = s.cal.top();
+    const double t_next = next ? next->t : kInf;
     if constexpr (kDriven) {
       const double tk = std::min(s.next_rot, s.next_tr);
-      if (tk <= top.t) {
+      if (tk <= t_next) {
         if (!(tk < t_end)) break;
         s.now = tk;
         if (RotDrive && s.next_rot == tk) s.rot_kick();
@@ -845,14 +879,21 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end_abs, std::uint64_t limi
         continue;
       }
     }
-    if (!(top.t < t_end)) break;
+    if (!(t_next < t_end)) break;
+    const Event top = *next;
+    s.cal.pop();
+    if (!s.is_current(top)) {  // superseded by a later prediction of the same particle
+      ++s.superseded;
+      continue;
+    }
     s.now = top.t;
     ++s.events;
     const int i = top.id;
-    const std::int32_t what = top.what;
+    const std::int32_t what = s.what_of(top);
     if (what >= 0) {
       if (s.p[static_cast<std::size_t>(what)].count != s.p[static_cast<std::size_t>(i)].col_stamp) {
         ++s.stale;
+        s.prefetch_ahead(-1);
         s.advance_particle(i);
         s.predict(i);
       } else {
@@ -870,10 +911,8 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end_abs, std::uint64_t limi
         if (s.counters.collisions >= limit) return AdvanceStatus::collision_limit;
         continue;
       }
-    } else if (what != kNone) {
-      s.cross(i, what);
     } else {
-      break;  // nothing will ever happen (heap top is "never")
+      s.cross(i, what);
     }
     if (++s.events_since_rebase >= s.rebase_every) {
       s.rebase();
@@ -1010,8 +1049,8 @@ void Simulation::Impl::init_velocities() {
 }
 
 // Sorts particles by cell (row-major) so neighbours are close in memory. Call with all
-// particles synchronised; events, heap and counters follow their particles.
-void Simulation::Impl::renumber_by_cell() {
+// particles synchronised; `events` (the current ones) and counters follow their particles.
+void Simulation::Impl::renumber_by_cell(std::vector<Event>& events) {
   const std::size_t nn = static_cast<std::size_t>(N);
   const std::size_t ncell = ncells();
   std::vector<std::int32_t> start(ncell + 1, 0);
@@ -1029,7 +1068,7 @@ void Simulation::Impl::renumber_by_cell() {
   permute(p);
   permute(omega);
   permute(tlast);
-  heap.rename(new_of);
+  for (Event& e : events) e.id = new_of[static_cast<std::size_t>(e.id)];
   rebuild_cells();
   ++renumbers;
 }
@@ -1038,7 +1077,7 @@ void Simulation::Impl::renumber_by_cell() {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'G', 'A', 'S', 'E', 'N', 'G', '1'};
-constexpr std::uint32_t kVersion = 2;  // 2: particle records, event kind in the heap
+constexpr std::uint32_t kVersion = 3;  // 3: current events only (calendar queue)
 
 std::uint64_t fnv1a(const std::byte* p, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -1087,6 +1126,13 @@ struct Reader {
     return v;
   }
   template <class T>
+  void vec_upto(std::vector<T>& v, std::size_t most) {
+    const auto n = pod<std::uint64_t>();
+    if (n > most) throw std::runtime_error("checkpoint: array size mismatch");
+    v.resize(n);
+    raw(v.data(), n * sizeof(T));
+  }
+  template <class T>
   void vec(std::vector<T>& v, std::size_t expect) {
     const auto n = pod<std::uint64_t>();
     if (n != expect) throw std::runtime_error("checkpoint: array size mismatch");
@@ -1128,7 +1174,8 @@ Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t str
   s.place_random_or_lattice(ok);
   if (!ok) throw std::invalid_argument("engine: cannot place the disks at this area fraction");
   s.init_velocities();
-  s.renumber_by_cell();
+  std::vector<Event> none;
+  s.renumber_by_cell(none);
   s.renumbers = 0;
   s.predict_all();
   s.schedule_kicks();
@@ -1230,6 +1277,7 @@ EngineStats Simulation::stats() const {
   EngineStats e;
   e.events = s.events;
   e.stale_events = s.stale;
+  e.superseded_entries = s.superseded;
   e.rebases = s.rebases;
   e.renumbers = s.renumbers;
   e.state_bytes = s.bytes();
@@ -1260,8 +1308,7 @@ void Simulation::save(std::vector<std::byte>& out) const {
   w.vec(s.tlast);
   w.vec(s.slots);
   w.vec(s.occ);
-  w.span(s.heap.nodes());
-  w.vec(s.heap.pos());
+  w.vec(s.current_events());
   for (double v : {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp,
                    s.inj_comp, s.guard_t0, s.guard_eps})
     w.pod(v);
@@ -1322,12 +1369,8 @@ Simulation Simulation::load(std::span<const std::byte> in) {
   r.vec(s.tlast, s.tc_on ? n : 0);
   r.vec(s.slots, s.ncells() * static_cast<std::size_t>(s.K));
   r.vec(s.occ, s.ncells());
-  {
-    std::vector<HeapNode> nodes;
-    r.vec(nodes, n);
-    s.heap.set_nodes(nodes);
-  }
-  r.vec(s.heap.pos(), n);
+  std::vector<Event> events;
+  r.vec_upto(events, n);
   for (double* v : {&s.now, &s.off_hi, &s.off_lo, &s.time_abs, &s.next_rot, &s.next_tr,
                     &s.diss_comp, &s.inj_comp, &s.guard_t0, &s.guard_eps})
     *v = r.pod<double>();
@@ -1341,8 +1384,16 @@ Simulation Simulation::load(std::span<const std::byte> in) {
   auto fail = [](const char* what) {
     throw std::runtime_error(std::string("checkpoint: ") + what);
   };
-  if (!s.heap.valid()) fail("bad event heap");
   const auto nn = static_cast<std::int32_t>(n);
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const Event& e = events[k];
+    if (e.id < 0 || e.id >= nn || (k > 0 && events[k - 1].id >= e.id)) fail("bad event list");
+    if ((e.tag & kKindMask) > 4 || !s.is_current(e) || !(e.t >= s.now) || !(e.t < kInf))
+      fail("bad event");
+    const Particle& q = s.p[static_cast<std::size_t>(e.id)];
+    if ((e.tag & kKindMask) == 0 && (q.col_partner < 0 || q.col_partner == e.id || e.t != q.col_t))
+      fail("bad event");
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t c = s.p[k].cell;
     if (static_cast<int>(c & 0xffffu) >= s.nc || static_cast<int>(c >> 16) >= s.nc)
@@ -1367,6 +1418,7 @@ Simulation Simulation::load(std::span<const std::byte> in) {
     }
   }
   if (listed != n) fail("bad cell list");
+  s.cal.rebuild(events);
   return Simulation(std::move(impl));
 }
 

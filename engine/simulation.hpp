@@ -35,12 +35,14 @@ struct Snapshot {
 
 // Engine internals for benchmarks and tests (added; not needed by ordinary users).
 struct EngineStats {
-  std::uint64_t events = 0;        // calendar events popped (collisions, crossings, stale)
-  std::uint64_t stale_events = 0;  // events invalidated by the partner's collision counter
-  std::uint64_t rebases = 0;       // clock re-basings
-  std::uint64_t renumbers = 0;     // particle renumberings by cell (particle order changes!)
-  std::uint64_t cells = 0;         // cells in the grid
-  std::size_t state_bytes = 0;     // memory of all engine arrays (capacity) + the Impl object
+  std::uint64_t events = 0;              // events processed (collisions, crossings, stale)
+  std::uint64_t stale_events = 0;        // events invalidated by the partner's collision counter
+  std::uint64_t superseded_entries = 0;  // calendar entries skipped (re-predicted since;
+                                         // diagnostic, not kept in checkpoints)
+  std::uint64_t rebases = 0;             // clock re-basings
+  std::uint64_t renumbers = 0;           // particle renumberings by cell (particle order changes!)
+  std::uint64_t cells = 0;               // cells in the grid
+  std::size_t state_bytes = 0;           // memory of all engine arrays (capacity) + the Impl object
 };
 
 class Simulation {

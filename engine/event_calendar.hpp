@@ -1,0 +1,291 @@
+#pragma once
+// Calendar queue of scheduled events (R. Brown, Comm. ACM 31, 1988): a window of nb
+// time buckets of width w ahead of the current one and an unsorted list for events beyond
+// it. Scheduling an event writes to the tail of one bucket, which stays in cache; only the
+// current bucket is ever sorted (once, when it is reached; entries scheduled into it after
+// that go to a small heap beside it).
+// At N = 10^6 the indexed heap this replaces spent most of its time on DRAM misses along
+// sift paths (measured: README, Performance).
+//
+// Pop order is the strict total order (t, id), so it does not depend on the bucket width,
+// on when buckets were re-tuned, or on entries that no longer count: a checkpoint that
+// stores only the current events resumes bit-identically.
+//
+// Entries are not removed when a particle is re-predicted; the caller recognises superseded
+// ones by their tag (the engine: the particle's collision count when it was scheduled).
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace roughgas::engine {
+
+struct Event {
+  double t;
+  std::int32_t id;
+  std::uint32_t tag;  // the caller's: the engine keeps id's collision count and the kind
+};
+static_assert(sizeof(Event) == 16);
+
+// Pop order: time, then id.
+struct EventEarlier {
+  bool operator()(const Event& a, const Event& b) const {
+    return a.t < b.t || (a.t == b.t && a.id < b.id);
+  }
+};
+// The reverse, which makes the std heap functions a min-heap.
+struct EventLater {
+  bool operator()(const Event& a, const Event& b) const { return EventEarlier{}(b, a); }
+};
+
+class EventCalendar {
+ public:
+  // Empties the calendar and sizes the window for about n particles.
+  void reset(std::size_t n) {
+    nb_ = std::clamp<std::size_t>(std::bit_floor(std::max<std::size_t>(n / 32, 1)), 16, 1024);
+    clear();
+  }
+  // Also returns the memory (a clear is rare: rebuilds and re-tunes).
+  void clear() {
+    head_.assign(nb_, Head{-1, 0});
+    slabs_.clear();
+    next_ = std::vector<std::int32_t>();
+    free_ = -1;
+    chunks_ = 0;
+    cur_ = std::vector<Event>();  // (`= {}` would keep the capacity)
+    late_ = std::vector<Event>();
+    far_ = std::deque<Event>();
+    pos_ = 0;
+    size_ = in_buckets_ = 0;
+    t0_ = 0, w_ = 1, inv_w_ = 1;
+    k_ = 0;
+    scan_at_ = static_cast<std::int64_t>(nb_ / 2);
+  }
+
+  // Replaces the content by `events` and tunes the bucket width to them.
+  void rebuild(std::span<const Event> events) {
+    clear();
+    tune(events);
+    for (const Event& e : events) push(e);
+    // The first bucket went to the late heap: sort it instead, so ahead() sees it.
+    cur_.swap(late_);
+    std::sort(cur_.begin(), cur_.end(), EventEarlier{});
+  }
+
+  // e.t must be finite (the engine never schedules what will not happen).
+  void push(const Event& e) {
+    assert(std::isfinite(e.t));
+    ++size_;
+    const double x = (e.t - t0_) * inv_w_;
+    if (x < static_cast<double>(k_ + 1)) {
+      late_.push_back(e);
+      std::push_heap(late_.begin(), late_.end(), EventLater{});
+    } else if (x < static_cast<double>(k_ + static_cast<std::int64_t>(nb_))) {
+      append(static_cast<std::size_t>(static_cast<std::int64_t>(x)) & (nb_ - 1), e);
+      ++in_buckets_;
+    } else {
+      far_.push_back(e);
+    }
+  }
+
+  // The earliest entry, or nullptr when there is none. May move to the next bucket.
+  const Event* top() {
+    while (pos_ == cur_.size() && late_.empty()) {
+      if (size_ == 0) return nullptr;
+      advance();
+    }
+    return top_is_late() ? &late_.front() : &cur_[pos_];
+  }
+  // Removes the entry top() returned.
+  void pop() {
+    if (top_is_late()) {
+      std::pop_heap(late_.begin(), late_.end(), EventLater{});
+      late_.pop_back();
+    } else {
+      ++pos_;
+    }
+    --size_;
+  }
+
+  // The next (up to) k entries of the current bucket in pop order, current or superseded,
+  // for prefetching; entries scheduled into the bucket after it was sorted are not seen.
+  std::span<const Event> ahead(std::size_t k) const {
+    return {cur_.data() + pos_, std::min(k, cur_.size() - pos_)};
+  }
+
+  // Every entry, current or superseded, in no particular order.
+  template <class F>
+  void for_each(F&& f) const {
+    for (std::size_t k = pos_; k < cur_.size(); ++k) f(cur_[k]);
+    for (const Event& e : late_) f(e);
+    for (const Event& e : far_) f(e);
+    for (const Head& h : head_) {
+      int n = h.fill;
+      for (std::int32_t c = h.chunk; c >= 0;
+           c = next_[static_cast<std::size_t>(c)], n = kChunkEvents)
+        for (int m = 0; m < n; ++m) f(chunk(c).e[m]);
+    }
+  }
+
+  std::size_t size() const { return size_; }
+  std::size_t bytes() const {
+    return slabs_.size() * kSlab * sizeof(Chunk) + head_.capacity() * sizeof(Head) +
+           next_.capacity() * sizeof(std::int32_t) +
+           (cur_.capacity() + late_.capacity() + far_.size() + 64) * sizeof(Event);
+  }
+  double bucket_width() const { return w_; }
+  std::uint64_t retunes() const { return retunes_; }
+  std::size_t buckets() const { return nb_; }
+
+ private:
+  static constexpr int kChunkEvents = 16;   // 256 bytes: four cache lines
+  static constexpr std::size_t kSlab = 64;  // chunks per allocation (16 KB)
+  struct alignas(64) Chunk {
+    Event e[kChunkEvents];
+  };
+  // A bucket: its newest chunk and how full that one is (older ones are full). Kept apart
+  // from the chunks so that scheduling reads only this small, cached array.
+  struct Head {
+    std::int32_t chunk;
+    std::int32_t fill;
+  };
+  static_assert(sizeof(Chunk) == 256);
+  static constexpr double kSpan = 4.0;  // window = kSpan x median time to the events
+
+  Chunk& chunk(std::int32_t c) {
+    return slabs_[static_cast<std::size_t>(c) / kSlab][static_cast<std::size_t>(c) % kSlab];
+  }
+  const Chunk& chunk(std::int32_t c) const {
+    return slabs_[static_cast<std::size_t>(c) / kSlab][static_cast<std::size_t>(c) % kSlab];
+  }
+  std::int32_t new_chunk() {
+    std::int32_t c = free_;
+    if (c >= 0) {
+      free_ = next_[static_cast<std::size_t>(c)];
+    } else {
+      if (chunks_ == slabs_.size() * kSlab) {
+        slabs_.push_back(std::make_unique<Chunk[]>(kSlab));
+        next_.resize(slabs_.size() * kSlab);
+      }
+      c = static_cast<std::int32_t>(chunks_++);
+    }
+    return c;
+  }
+  void append(std::size_t slot, const Event& e) {
+    Head& h = head_[slot];
+    if (h.chunk < 0 || h.fill == kChunkEvents) {
+      const std::int32_t fresh = new_chunk();
+      next_[static_cast<std::size_t>(fresh)] = h.chunk;
+      h = Head{fresh, 0};
+    }
+    chunk(h.chunk).e[h.fill++] = e;
+  }
+  bool top_is_late() const {
+    return !late_.empty() && (pos_ == cur_.size() || EventEarlier{}(late_.front(), cur_[pos_]));
+  }
+  // Makes bucket `slot` the current one (the old one is used up), sorted; frees its chunks.
+  void drain(std::size_t slot) {
+    cur_.clear();
+    pos_ = 0;
+    std::int32_t c = head_[slot].chunk;
+    int n = head_[slot].fill;
+    head_[slot] = Head{-1, 0};
+    for (; c >= 0; n = kChunkEvents) {
+      Chunk& h = chunk(c);
+      const std::int32_t next = next_[static_cast<std::size_t>(c)];
+      if (next >= 0) __builtin_prefetch(&chunk(next));
+      cur_.insert(cur_.end(), h.e, h.e + n);
+      in_buckets_ -= static_cast<std::size_t>(n);
+      next_[static_cast<std::size_t>(c)] = free_;
+      free_ = c;
+      c = next;
+    }
+    std::sort(cur_.begin(), cur_.end(), EventEarlier{});
+  }
+
+  // Steps to the next bucket (the heap is empty and entries remain).
+  void advance() {
+    if (in_buckets_ == 0) {
+      // Window exhausted, everything is beyond it: restart the window at the earliest.
+      retune();
+      return;
+    }
+    ++k_;
+    if (k_ >= scan_at_) {
+      scan_far();
+      if (far_.size() > size_ / 2) {  // the window has become too short: widen it
+        retune();
+        return;
+      }
+    }
+    drain(static_cast<std::size_t>(k_) & (nb_ - 1));
+  }
+
+  // Moves the far entries that the window now reaches into their buckets.
+  void scan_far() {
+    scan_at_ = k_ + static_cast<std::int64_t>(nb_ / 2);
+    const double end = static_cast<double>(k_ + static_cast<std::int64_t>(nb_));
+    std::size_t kept = 0;
+    for (std::size_t m = 0; m < far_.size(); ++m) {
+      const Event e = far_[m];
+      if ((e.t - t0_) * inv_w_ < end) {
+        --size_;
+        push(e);
+      } else {
+        far_[kept++] = e;
+      }
+    }
+    far_.resize(kept);
+  }
+
+  // Re-tunes the width to the current entries and re-inserts them.
+  void retune() {
+    ++retunes_;
+    std::vector<Event> all;  // transient: a retune is rare, and memory per particle counts
+    all.reserve(size_);
+    for_each([&](const Event& e) { all.push_back(e); });
+    rebuild(all);
+  }
+
+  // Origin at the earliest entry; the window spans kSpan median times to the entries.
+  void tune(std::span<const Event> events) {
+    if (events.empty()) return;
+    double t_min = events[0].t;
+    for (const Event& e : events) t_min = std::min(t_min, e.t);
+    std::vector<double> dt(events.size());
+    for (std::size_t m = 0; m < events.size(); ++m) dt[m] = events[m].t - t_min;
+    const auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
+    std::nth_element(dt.begin(), mid, dt.end());
+    double span = kSpan * *mid;
+    if (!(span > 0)) span = *std::max_element(dt.begin(), dt.end());
+    if (!(span > 0) || !std::isfinite(span)) span = 1.0;
+    t0_ = t_min;
+    w_ = std::max(span / static_cast<double>(nb_), 1e-300);
+    inv_w_ = 1.0 / w_;
+    k_ = 0;
+    scan_at_ = static_cast<std::int64_t>(nb_ / 2);
+  }
+
+  std::size_t nb_ = 16;
+  std::vector<Head> head_;
+  std::vector<std::unique_ptr<Chunk[]>> slabs_;  // chunk storage, never moved
+  std::vector<std::int32_t> next_;  // per chunk: the bucket's previous (full) chunk, or -1
+  std::size_t chunks_ = 0;
+  std::int32_t free_ = -1;
+  std::vector<Event> cur_;  // the current bucket, sorted; entries before pos_ are gone
+  std::size_t pos_ = 0;
+  std::vector<Event> late_;  // scheduled into the current bucket after it was sorted: a heap
+  std::deque<Event> far_;    // beyond the window (a deque: no doubling slack)
+  std::size_t size_ = 0, in_buckets_ = 0;
+  double t0_ = 0, w_ = 1, inv_w_ = 1;
+  std::int64_t k_ = 0, scan_at_ = 8;  // current absolute bucket; next far scan
+  std::uint64_t retunes_ = 0;
+};
+
+}  // namespace roughgas::engine
