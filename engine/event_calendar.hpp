@@ -48,7 +48,7 @@ class EventCalendar {
  public:
   // Empties the calendar and sizes the window for about n particles.
   void reset(std::size_t n) {
-    nb_ = std::clamp<std::size_t>(std::bit_floor(std::max<std::size_t>(n / 32, 1)), 16, 1024);
+    nb_ = std::clamp<std::size_t>(std::bit_floor(std::max<std::size_t>(n / 64, 1)), 16, 1024);
     clear();
   }
   // Also returns the memory (a clear is rare: rebuilds and re-tunes).
@@ -145,7 +145,7 @@ class EventCalendar {
 
  private:
   static constexpr int kChunkEvents = 16;   // 256 bytes: four cache lines
-  static constexpr std::size_t kSlab = 64;  // chunks per allocation (16 KB)
+  static constexpr std::size_t kSlab = 16;  // chunks per allocation (4 KB)
   struct alignas(64) Chunk {
     Event e[kChunkEvents];
   };
