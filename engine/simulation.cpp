@@ -32,6 +32,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNever = -1e300;             // "last collision" of a particle that never collided
 constexpr std::uint64_t kGuardWindow = 1000;  // collisions per collapse-guard window
 constexpr double kGuardFraction = 1e-9;       // of the mean free time
+constexpr double kCellSide = 2.4;             // target cell side (see setup_geometry)
 
 // Event codes (>= 0: collision partner).
 constexpr std::int32_t kCrossXp = -1, kCrossXm = -2, kCrossYp = -3, kCrossYm = -4, kNone = -5;
@@ -213,7 +214,12 @@ struct Simulation::Impl {
   void setup_geometry() {
     N = model.N;
     L = model.box_length();
-    nc = static_cast<int>(std::floor(L / (2.0 * (1.0 + 1e-9))));
+    // Cells of side w <= 2.4 radii (w >= 2: contacts only between neighbouring cells;
+    // w < 2 sqrt 2: at most 4 centres per cell). Wider than the minimum w = 2 because at large
+    // N memory decides: 1.6 cells per particle at nu = 0.34 instead of 2.3, and 17 % fewer
+    // crossings (N = 10^6: 1.3 times faster; N = 11025: 5 % more instructions).
+    nc = static_cast<int>(std::ceil(L / kCellSide));
+    if (L / nc < 2.0 * (1.0 + 1e-9)) nc = static_cast<int>(std::floor(L / (2.0 * (1.0 + 1e-9))));
     nc = std::clamp(nc, 1, 65535);
     w = L / nc;
     // nc >= 3 gives 2 <= w < 2.67: at most 4 centres per cell. Tiny boxes: everything.

@@ -131,22 +131,22 @@ TEST(HardCases, NearlyInelasticWithoutTcFinishesOrIsStoppedByTheGuard) {
 }
 
 // A numerical failure stays inside its replica: at r = 0.5 nearly smooth disks (r_t = -0.99)
-// collapse without the TC model. With this seed and span replica 0 hits the collapse guard
-// while replicas 1, 2, 3 finish; the run reports it and still analyses the other three. (The
-// trajectory decides which replica collapses: a change of the random streams may need a new
-// seed here.)
+// collapse without the TC model. With this seed and span replica 1 hits the collapse guard
+// while replicas 0, 2, 3 finish; the run reports it and still analyses the other three. (The
+// trajectory decides which replica collapses: a change of the random streams or of the cell
+// grid may need a new seed here; most seeds collapse two or more of the four.)
 TEST(HardCases, CollapseGuardStopsOnlyItsReplica) {
   ScratchDir d("hard-iso");
-  const auto r = run_hard(
-      d, "almost-smooth",
-      sets({"system.N=256", "collision.r=0.5", "run.equilibrate=5", "run.sample=10", "run.seed=3"}),
-      "", 120);
+  const auto r = run_hard(d, "almost-smooth",
+                          sets({"system.N=256", "collision.r=0.5", "run.equilibrate=5",
+                                "run.sample=10", "run.seed=28"}),
+                          "", 120);
   ASSERT_FALSE(r.exe.timed_out) << describe(r);
   ASSERT_EQ(r.exe.code, 3) << describe(r);
   ASSERT_TRUE(r.summary.is_object()) << describe(r);
   const auto& fails = r.summary["replica_failures"];
   ASSERT_EQ(fails.size(), 1u) << describe(r);
-  EXPECT_EQ(fails[0]["replica"].get<int>(), 0);
+  EXPECT_EQ(fails[0]["replica"].get<int>(), 1);
   EXPECT_NE(fails[0]["status"].get<std::string>().find("inelastic-collapse guard"),
             std::string::npos)
       << fails[0].dump();
