@@ -46,12 +46,14 @@ struct EventLater {
 
 class EventCalendar {
  public:
-  // Empties the calendar and sizes the window for about n particles.
+  // Empties the calendar and picks the bucket count for about n particles.
   void reset(std::size_t n) {
     nb_ = std::clamp<std::size_t>(std::bit_floor(std::max<std::size_t>(n / 64, 1)), 16, 1024);
     clear();
   }
-  // Also returns the memory (a clear is rare: rebuilds and re-tunes).
+  // Also returns the memory (a clear is rare: rebuilds and re-tunes). Until the next rebuild
+  // the calendar is untuned: pushes collect beyond the window, and the first top() tunes
+  // the buckets to them.
   void clear() {
     head_.assign(nb_, Head{-1, 0});
     slabs_.clear();
@@ -63,9 +65,9 @@ class EventCalendar {
     far_ = std::deque<Event>();
     pos_ = 0;
     size_ = in_buckets_ = 0;
-    t0_ = 0, w_ = 1, inv_w_ = 1;
-    k_ = 0;
-    scan_at_ = static_cast<std::int64_t>(nb_ / 2);
+    t0_ = 0, inv_w_ = 0;  // every x = 0, beyond the window [k_, k_ + nb)
+    k_ = -static_cast<std::int64_t>(nb_);
+    scan_at_ = 0;
   }
 
   // Replaces the content by `events` and tunes the bucket width to them.
@@ -139,9 +141,7 @@ class EventCalendar {
            next_.capacity() * sizeof(std::int32_t) +
            (cur_.capacity() + late_.capacity() + far_.size() + 64) * sizeof(Event);
   }
-  double bucket_width() const { return w_; }
   std::uint64_t retunes() const { return retunes_; }
-  std::size_t buckets() const { return nb_; }
 
  private:
   static constexpr int kChunkEvents = 16;   // 256 bytes: four cache lines
@@ -266,8 +266,7 @@ class EventCalendar {
     if (!(span > 0)) span = *std::max_element(dt.begin(), dt.end());
     if (!(span > 0) || !std::isfinite(span)) span = 1.0;
     t0_ = t_min;
-    w_ = std::max(span / static_cast<double>(nb_), 1e-300);
-    inv_w_ = 1.0 / w_;
+    inv_w_ = 1.0 / std::max(span / static_cast<double>(nb_), 1e-300);  // 1 / bucket width
     k_ = 0;
     scan_at_ = static_cast<std::int64_t>(nb_ / 2);
   }
@@ -283,7 +282,7 @@ class EventCalendar {
   std::vector<Event> late_;  // scheduled into the current bucket after it was sorted: a heap
   std::deque<Event> far_;    // beyond the window (a deque: no doubling slack)
   std::size_t size_ = 0, in_buckets_ = 0;
-  double t0_ = 0, w_ = 1, inv_w_ = 1;
+  double t0_ = 0, inv_w_ = 0;
   std::int64_t k_ = 0, scan_at_ = 8;  // current absolute bucket; next far scan
   std::uint64_t retunes_ = 0;
 };

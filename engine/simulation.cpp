@@ -301,12 +301,11 @@ struct Simulation::Impl {
   bool place_random(std::uint64_t budget);
   void init_velocities();
   void renumber_by_cell(std::vector<Event>& events);
-  // Fresh events for everyone (start, translational kicks).
+  // Fresh events for everyone (start, translational kicks); the calendar tunes itself to
+  // them at the next top().
   void predict_all() {
     cal.clear();
     for (int i = 0; i < N; ++i) predict(i);
-    std::vector<Event> ev = current_events();
-    cal.rebuild(ev);
   }
   bool is_current(const Event& e) const {
     return (e.tag >> kKindBits) == (p[static_cast<std::size_t>(e.id)].count & kCountMask);
@@ -722,7 +721,6 @@ struct Simulation::Impl {
     check_overlap(i);
     check_overlap(j);
 #endif
-    prefetch_neighbourhood(j);  // in case this event came too late for the pipeline
     prefetch_ahead(j);
     predict(i);
     predict(j);
