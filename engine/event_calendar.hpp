@@ -56,12 +56,16 @@ class EventCalendar {
   // the buckets to them.
   void clear() {
     head_.assign(nb_, Head{-1, 0});
+    tails_ = std::vector<Chunk>(nb_);
     slabs_.clear();
     next_ = std::vector<std::int32_t>();
     free_ = -1;
     chunks_ = 0;
     cur_ = std::vector<Event>();  // (`= {}` would keep the capacity)
     late_ = std::vector<Event>();
+    tmp_ = std::vector<Event>();
+    keys_ = std::vector<std::uint32_t>();
+    count_ = std::vector<std::uint32_t>();
     far_ = std::deque<Event>();
     pos_ = 0;
     size_ = in_buckets_ = 0;
@@ -127,19 +131,20 @@ class EventCalendar {
     for (std::size_t k = pos_; k < cur_.size(); ++k) f(cur_[k]);
     for (const Event& e : late_) f(e);
     for (const Event& e : far_) f(e);
-    for (const Head& h : head_) {
-      int n = h.fill;
-      for (std::int32_t c = h.chunk; c >= 0;
-           c = next_[static_cast<std::size_t>(c)], n = kChunkEvents)
-        for (int m = 0; m < n; ++m) f(chunk(c).e[m]);
+    for (std::size_t b = 0; b < nb_; ++b) {
+      for (int m = 0; m < head_[b].fill; ++m) f(tails_[b].e[m]);
+      for (std::int32_t c = head_[b].full; c >= 0; c = next_[static_cast<std::size_t>(c)])
+        for (const Event& e : chunk(c).e) f(e);
     }
   }
 
   std::size_t size() const { return size_; }
   std::size_t bytes() const {
-    return slabs_.size() * kSlab * sizeof(Chunk) + head_.capacity() * sizeof(Head) +
-           next_.capacity() * sizeof(std::int32_t) +
-           (cur_.capacity() + late_.capacity() + far_.size() + 64) * sizeof(Event);
+    return (slabs_.size() * kSlab + tails_.capacity()) * sizeof(Chunk) +
+           head_.capacity() * sizeof(Head) + next_.capacity() * sizeof(std::int32_t) +
+           (cur_.capacity() + tmp_.capacity() + late_.capacity() + far_.size() + 64) *
+               sizeof(Event) +
+           (keys_.capacity() + count_.capacity()) * sizeof(std::uint32_t);
   }
   std::uint64_t retunes() const { return retunes_; }
 
@@ -149,10 +154,10 @@ class EventCalendar {
   struct alignas(64) Chunk {
     Event e[kChunkEvents];
   };
-  // A bucket: its newest chunk and how full that one is (older ones are full). Kept apart
-  // from the chunks so that scheduling reads only this small, cached array.
+  // A bucket: its newest full chunk and how full its tail is. Kept apart from the chunks
+  // so that scheduling reads only this small, cached array.
   struct Head {
-    std::int32_t chunk;
+    std::int32_t full;
     std::int32_t fill;
   };
   static_assert(sizeof(Chunk) == 256);
@@ -177,36 +182,78 @@ class EventCalendar {
     }
     return c;
   }
+  // Scheduling writes to the bucket's tail, and the tails sit side by side (nb x 256 bytes),
+  // so they stay in cache and in the TLB at large N (a push was a TLB miss when each tail
+  // was a chunk somewhere in the slabs). A full tail is copied to a chunk.
   void append(std::size_t slot, const Event& e) {
     Head& h = head_[slot];
-    if (h.chunk < 0 || h.fill == kChunkEvents) {
+    if (h.fill == kChunkEvents) {
       const std::int32_t fresh = new_chunk();
-      next_[static_cast<std::size_t>(fresh)] = h.chunk;
+      chunk(fresh) = tails_[slot];
+      next_[static_cast<std::size_t>(fresh)] = h.full;
       h = Head{fresh, 0};
     }
-    chunk(h.chunk).e[h.fill++] = e;
+    tails_[slot].e[h.fill++] = e;
   }
   bool top_is_late() const {
     return !late_.empty() && (pos_ == cur_.size() || EventEarlier{}(late_.front(), cur_[pos_]));
   }
   // Makes bucket `slot` the current one (the old one is used up), sorted; frees its chunks.
   void drain(std::size_t slot) {
-    cur_.clear();
-    pos_ = 0;
-    std::int32_t c = head_[slot].chunk;
-    int n = head_[slot].fill;
+    tmp_.assign(tails_[slot].e, tails_[slot].e + head_[slot].fill);
+    std::int32_t c = head_[slot].full;
     head_[slot] = Head{-1, 0};
-    for (; c >= 0; n = kChunkEvents) {
-      Chunk& h = chunk(c);
+    while (c >= 0) {
       const std::int32_t next = next_[static_cast<std::size_t>(c)];
       if (next >= 0) __builtin_prefetch(&chunk(next));
-      cur_.insert(cur_.end(), h.e, h.e + n);
-      in_buckets_ -= static_cast<std::size_t>(n);
+      tmp_.insert(tmp_.end(), std::begin(chunk(c).e), std::end(chunk(c).e));
       next_[static_cast<std::size_t>(c)] = free_;
       free_ = c;
       c = next;
     }
-    std::sort(cur_.begin(), cur_.end(), EventEarlier{});
+    in_buckets_ -= tmp_.size();
+    sort_by_subbucket();
+    pos_ = 0;
+  }
+
+  // Sorts tmp_ (one bucket, floor(x) = k_ for all) into cur_: a counting sort on
+  // floor(frac(x) m) with m about n / 2, then each sub-bucket on its own. The key never
+  // decreases with t (every step of it rounds monotonically), so the order is exactly that
+  // of EventEarlier; O(n) instead of std::sort's n log n, which was a sixth of the time at
+  // N = 11025 (perf).
+  void sort_by_subbucket() {
+    const std::size_t n = tmp_.size();
+    const std::size_t m = std::max<std::size_t>(n / 2, 1);
+    const double scale = static_cast<double>(m), k = static_cast<double>(k_);
+    keys_.resize(n);
+    count_.assign(m + 1, 0);
+    for (std::size_t a = 0; a < n; ++a) {
+      const double f = ((tmp_[a].t - t0_) * inv_w_ - k) * scale;
+      const auto key = static_cast<std::uint32_t>(
+          std::clamp(f, 0.0, static_cast<double>(m - 1)));  // (clamp: rounding at the ends)
+      keys_[a] = key;
+      ++count_[key + 1];
+    }
+    for (std::size_t b = 0; b < m; ++b) count_[b + 1] += count_[b];
+    cur_.resize(n);
+    for (std::size_t a = 0; a < n; ++a) cur_[count_[keys_[a]]++] = tmp_[a];
+    // count_[b] is now the end of sub-bucket b.
+    std::size_t start = 0;
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t end = count_[b];
+      if (end - start > 16) {
+        std::sort(cur_.begin() + static_cast<std::ptrdiff_t>(start),
+                  cur_.begin() + static_cast<std::ptrdiff_t>(end), EventEarlier{});
+      } else {
+        for (std::size_t a = start + 1; a < end; ++a) {
+          const Event e = cur_[a];
+          std::size_t z = a;
+          for (; z > start && EventEarlier{}(e, cur_[z - 1]); --z) cur_[z] = cur_[z - 1];
+          cur_[z] = e;
+        }
+      }
+      start = end;
+    }
   }
 
   // Steps to the next bucket (the heap is empty and entries remain).
@@ -273,12 +320,15 @@ class EventCalendar {
 
   std::size_t nb_ = 16;
   std::vector<Head> head_;
+  std::vector<Chunk> tails_;                     // per bucket: the chunk being filled
   std::vector<std::unique_ptr<Chunk[]>> slabs_;  // chunk storage, never moved
   std::vector<std::int32_t> next_;  // per chunk: the bucket's previous (full) chunk, or -1
   std::size_t chunks_ = 0;
   std::int32_t free_ = -1;
   std::vector<Event> cur_;  // the current bucket, sorted; entries before pos_ are gone
   std::size_t pos_ = 0;
+  std::vector<Event> tmp_;  // drain's scratch: the bucket before sorting
+  std::vector<std::uint32_t> keys_, count_;
   std::vector<Event> late_;  // scheduled into the current bucket after it was sorted: a heap
   std::deque<Event> far_;    // beyond the window (a deque: no doubling slack)
   std::size_t size_ = 0, in_buckets_ = 0;

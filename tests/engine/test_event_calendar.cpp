@@ -110,6 +110,20 @@ TEST(EventCalendar, GrowingAndShrinkingTimeScalePopsInExactOrder) {
       4);
 }
 
+TEST(EventCalendar, ClustersInsideOneSubBucketPopInExactOrder) {
+  // Half the events within a few ulps to 1e-9 of "now": hundreds of entries share one
+  // sub-bucket of the bucket sort (its std::sort path) or differ only in the last bits.
+  run_against_reference(
+      4000, 60000,
+      [](std::mt19937_64& g, double now) {
+        const double u = std::uniform_real_distribution<double>(0, 1)(g);
+        if (u < 0.25) return std::nextafter(now, 1e300) - now + 1e-15 * std::floor(8 * u);
+        if (u < 0.5) return 1e-9 * std::floor(16 * u);
+        return std::exponential_distribution<double>(1.0)(g);
+      },
+      6);
+}
+
 TEST(EventCalendar, EmptiesAndRefills) {
   run_against_reference(
       1, 5000,
