@@ -24,6 +24,8 @@
 #include <span>
 #include <vector>
 
+#include "engine/prefetch.hpp"
+
 namespace roughgas::engine {
 
 struct Event {
@@ -205,7 +207,7 @@ class EventCalendar {
     head_[slot] = Head{-1, 0};
     while (c >= 0) {
       const std::int32_t next = next_[static_cast<std::size_t>(c)];
-      if (next >= 0) __builtin_prefetch(&chunk(next));
+      if (next >= 0) prefetch(&chunk(next));
       tmp_.insert(tmp_.end(), std::begin(chunk(c).e), std::end(chunk(c).e));
       next_[static_cast<std::size_t>(c)] = free_;
       free_ = c;

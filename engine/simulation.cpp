@@ -19,10 +19,17 @@
 
 #include "engine/collision_rule.hpp"
 #include "engine/event_calendar.hpp"
+#include "engine/prefetch.hpp"
 
 // Renumber particles by cell at each re-basing from this N on (measured: see the bench).
 #ifndef ROUGHGAS_RENUMBER_MIN_N
 #define ROUGHGAS_RENUMBER_MIN_N 20000
+#endif
+
+// Prefetch along the calendar from this N on (below it, everything is in cache and the
+// prefetching costs more than it saves; measured: README, Performance).
+#ifndef ROUGHGAS_PREFETCH_MIN_N
+#define ROUGHGAS_PREFETCH_MIN_N 65000
 #endif
 
 namespace roughgas::engine {
@@ -195,6 +202,7 @@ struct Simulation::Impl {
   double time_abs = 0;  // what time() reports
   std::uint64_t events_since_rebase = 0, rebase_every = 0;
   bool renumber = false;
+  bool pipelined = false;  // prefetch_pipeline() is on
 
   // Driving: next kick k/f_dr with k = kicks_done + 1.
   std::uint64_t rot_kicks = 0, tr_kicks = 0;
@@ -238,6 +246,7 @@ struct Simulation::Impl {
     rebase_every =
         std::min<std::uint64_t>(32ull * static_cast<std::uint64_t>(N) + 4096, 1ull << 28);
     renumber = N >= ROUGHGAS_RENUMBER_MIN_N;
+    pipelined = N >= ROUGHGAS_PREFETCH_MIN_N && nc >= 4 && K == 4;
     cal.reset(static_cast<std::size_t>(N));
     choose_loop();
   }
@@ -527,7 +536,6 @@ struct Simulation::Impl {
   // images alias) and stale candidates take the full prediction.
   void cross(int i, std::int32_t what) {
     const auto k = static_cast<std::size_t>(i);
-    prefetch_ahead(-1);
     advance_particle(i);
     Particle& q = p[k];
     const std::uint32_t c = q.cell;
@@ -586,38 +594,36 @@ struct Simulation::Impl {
   }
 
   // Latency hiding at large N, where each step of record -> cell lists -> neighbours'
-  // records is a DRAM miss that needs the previous one: a software pipeline over the next
-  // entries in calendar order. The records of the next six entries come first (they also
-  // tell which entries are superseded, about one in three); of the entries that still
-  // count, the next event's neighbours' records and the following one's cell lists. So
-  // every stage has at least one event's time to arrive.
-  void prefetch_ahead(std::int32_t skip) const {
-    if (nc < 4 || K != 4) return;
-    const std::span<const Event> ahead = cal.ahead(6);
-    for (const Event& e : ahead) __builtin_prefetch(&p[static_cast<std::size_t>(e.id)]);
-    const Event* next[2];
-    int n = 0;
-    // Only the first four: their records were asked for at an earlier event.
-    for (const Event& e : ahead.first(std::min<std::size_t>(4, ahead.size()))) {
-      if (e.id == skip || !is_current(e)) continue;
-      next[n++] = &e;
-      if (n == 2) break;
-    }
-    if (n > 0) fetch_neighbours(*next[0]);
-    if (n > 1) fetch_cells(*next[1]);
+  // records is a DRAM miss that needs the previous one: a software pipeline over the
+  // entries ahead in calendar order, advanced once per entry popped (superseded ones
+  // included), so every entry passes every stage once. Its record is fetched kAheadRecord
+  // entries ahead; its cell lists and its partner's record kAheadCells ahead; its
+  // neighbours' records and its partner's cell lists kAheadNeighbours ahead. Superseded
+  // entries (about one in three) stop after the first stage.
+  // (Measured at N = 10^6: 16/8/4 and 8/4/2 no better; a fourth stage for the partner's
+  // neighbours' records costs more than it saves.)
+  static constexpr std::size_t kAheadRecord = 12, kAheadCells = 6, kAheadNeighbours = 3;
+  void prefetch_pipeline() const {
+    if (!pipelined) return;
+    const std::span<const Event> ahead = cal.ahead(kAheadRecord + 1);
+    const std::size_t n = ahead.size();
+    if (n > kAheadRecord) prefetch(&p[static_cast<std::size_t>(ahead[kAheadRecord].id)]);
+    if (n > kAheadCells && is_current(ahead[kAheadCells])) fetch_cells(ahead[kAheadCells]);
+    if (n > kAheadNeighbours && is_current(ahead[kAheadNeighbours]))
+      fetch_neighbours(ahead[kAheadNeighbours]);
   }
   // The cell lists an event scans, and its partner's record.
   void fetch_cells(const Event& e) const {
     const std::int32_t what = what_of(e);
     for_scan_cells(e.id, what, [&](std::size_t cc) {
-      __builtin_prefetch(&slots[cc * 4]);
-      __builtin_prefetch(&occ[cc]);
+      prefetch(&slots[cc * 4]);
+      prefetch(&occ[cc]);
     });
     if (what >= 0) {
-      __builtin_prefetch(&p[static_cast<std::size_t>(what)]);
+      prefetch(&p[static_cast<std::size_t>(what)]);
       if (rot) {
-        __builtin_prefetch(&omega[static_cast<std::size_t>(e.id)]);
-        __builtin_prefetch(&omega[static_cast<std::size_t>(what)]);
+        prefetch(&omega[static_cast<std::size_t>(e.id)]);
+        prefetch(&omega[static_cast<std::size_t>(what)]);
       }
     }
   }
@@ -625,8 +631,7 @@ struct Simulation::Impl {
   void fetch_neighbours(const Event& e) const {
     const std::int32_t what = what_of(e);
     for_scan_cells(e.id, what, [&](std::size_t cc) {
-      for (int m = 0; m < occ[cc]; ++m)
-        __builtin_prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
+      for (int m = 0; m < occ[cc]; ++m) prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
     });
     if (what >= 0) prefetch_neighbourhood(what);
   }
@@ -676,9 +681,9 @@ struct Simulation::Impl {
       int b = cy + d;
       wrap(b);
       const std::size_t first = static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a);
-      __builtin_prefetch(&slots[first * static_cast<std::size_t>(K)]);
-      __builtin_prefetch(&slots[(first + 2) * static_cast<std::size_t>(K)]);
-      __builtin_prefetch(&occ[first]);
+      prefetch(&slots[first * static_cast<std::size_t>(K)]);
+      prefetch(&slots[(first + 2) * static_cast<std::size_t>(K)]);
+      prefetch(&occ[first]);
     }
   }
 
@@ -721,7 +726,6 @@ struct Simulation::Impl {
     check_overlap(i);
     check_overlap(j);
 #endif
-    prefetch_ahead(j);
     predict(i);
     predict(j);
   }
@@ -886,6 +890,7 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end_abs, std::uint64_t limi
     if (!(t_next < t_end)) break;
     const Event top = *next;
     s.cal.pop();
+    s.prefetch_pipeline();
     if (!s.is_current(top)) {  // superseded by a later prediction of the same particle
       ++s.superseded;
       continue;
@@ -897,7 +902,6 @@ AdvanceStatus run_loop(Simulation::Impl& s, double t_end_abs, std::uint64_t limi
     if (what >= 0) {
       if (s.p[static_cast<std::size_t>(what)].count != s.p[static_cast<std::size_t>(i)].col_stamp) {
         ++s.stale;
-        s.prefetch_ahead(-1);
         s.advance_particle(i);
         s.predict(i);
       } else {
