@@ -1,7 +1,8 @@
 #pragma once
-// A software prefetch that the compiler keeps. GCC 12 deletes __builtin_prefetch (and
-// _mm_prefetch) whose address depends on a load through a member, which is every prefetch
-// of the engine: objdump of the Release build showed one prefetch instruction left of 14.
+// A software prefetch that the compiler keeps. GCC 12.2 (-O2, -O3) deleted all ten
+// __builtin_prefetch calls of the engine, whose addresses it loads through members
+// (objdump: one prefetch instruction in the library, the calendar's), so the instruction is
+// written out. tests/engine/CMakeLists.txt counts them in the compiled library.
 
 namespace roughgas::engine {
 
