@@ -615,10 +615,7 @@ struct Simulation::Impl {
   // The cell lists an event scans, and its partner's record.
   void fetch_cells(const Event& e) const {
     const std::int32_t what = what_of(e);
-    for_scan_cells(e.id, what, [&](std::size_t cc) {
-      prefetch(&slots[cc * 4]);
-      prefetch(&occ[cc]);
-    });
+    fetch_lists(e.id, what);
     if (what >= 0) {
       prefetch(&p[static_cast<std::size_t>(what)]);
       if (rot) {
@@ -633,7 +630,14 @@ struct Simulation::Impl {
     for_scan_cells(e.id, what, [&](std::size_t cc) {
       for (int m = 0; m < occ[cc]; ++m) prefetch(&p[static_cast<std::size_t>(slots[cc * 4 + m])]);
     });
-    if (what >= 0) prefetch_neighbourhood(what);
+    if (what >= 0) fetch_lists(what, 0);  // the partner's 3x3 cells
+  }
+  // The cell lists of the cells an event of particle i with this code scans.
+  void fetch_lists(std::int32_t i, std::int32_t code) const {
+    for_scan_cells(i, code, [&](std::size_t cc) {
+      prefetch(&slots[cc * 4]);
+      prefetch(&occ[cc]);
+    });
   }
   // The cells an event of particle i scans, as f(cell): a collision (code >= 0) the 3x3
   // cells around i; a crossing the three cells beyond the one i enters.
@@ -666,24 +670,6 @@ struct Simulation::Impl {
         wrap(a);
         f(static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a));
       }
-    }
-  }
-
-  // Starts loading the cell lists of i's 3x3 cells (large N: misses).
-  void prefetch_neighbourhood(int i) const {
-    if (nc < 4) return;
-    const std::uint32_t c = p[static_cast<std::size_t>(i)].cell;
-    int a = static_cast<int>(c & 0xffffu) - 1;
-    wrap(a);
-    a = std::min(a, nc - 3);  // the three columns' lines, near enough at the wrap
-    const int cy = static_cast<int>(c >> 16);
-    for (int d = -1; d <= 1; ++d) {
-      int b = cy + d;
-      wrap(b);
-      const std::size_t first = static_cast<std::size_t>(b) * nc + static_cast<std::size_t>(a);
-      prefetch(&slots[first * static_cast<std::size_t>(K)]);
-      prefetch(&slots[(first + 2) * static_cast<std::size_t>(K)]);
-      prefetch(&occ[first]);
     }
   }
 
