@@ -66,12 +66,10 @@ function(roughgas_module name)
   target_link_libraries(roughgas_${name} PUBLIC ${ARGN})
 endfunction()
 
-# Modules: data flows engine -> ensemble -> fitting -> reports -> app.
-add_subdirectory(engine)
-add_subdirectory(ensemble)
-add_subdirectory(fitting)
-add_subdirectory(reports)
-add_subdirectory(app)
+# Modules, lowest first; data flows scene -> engine -> ensemble -> analysis -> reports -> app.
+foreach(_module serial engine stats format theory scene ensemble fitting analysis reports app)
+  add_subdirectory(${_module})
+endforeach()
 
 if(ROUGHGAS_TESTS)
   enable_testing()

@@ -1,4 +1,4 @@
-# The roughgas command: scene parser, CLI, analysis, subcommands.
+# The roughgas command: CLI, subcommands, runner, progress.
 roughgas_module(app roughgas_reports tomlplusplus::tomlplusplus CLI11::CLI11)
 # Replicas over MPI ranks: compiled only in the -DROUGHGAS_MPI=ON build (outside ensemble/'s glob).
 if(ROUGHGAS_MPI)
@@ -12,4 +12,3 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   # The contract: the executable is build/roughgas.
   set_target_properties(roughgas PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
-include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)

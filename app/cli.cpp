@@ -8,7 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/scene_parser.hpp"
+#include "scene/parser.hpp"
 
 namespace roughgas::app {
 namespace {

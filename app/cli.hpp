@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "app/input_error.hpp"
+#include "scene/input_error.hpp"
 
 namespace roughgas::app {
 

@@ -12,15 +12,15 @@
 #include <sstream>
 #include <thread>
 
-#include "app/analysis.hpp"
-#include "app/input_error.hpp"
-#include "app/scene_parser.hpp"
-#include "ensemble/bytes.hpp"
+#include "analysis/summarize.hpp"
+#include "scene/input_error.hpp"
+#include "scene/parser.hpp"
+#include "serial/bytes.hpp"
 #include "ensemble/ensemble.hpp"
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"
 #endif
-#include "fitting/mean_field.hpp"
+#include "theory/mean_field.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
 
@@ -58,7 +58,7 @@ void resolve_initial_state(Scene& scene) {
   if (scene.initial_given) return;
   auto& m = scene.model;
   const double H = m.rotational ? m.rotational->f_dr * m.rotational->T_dr : 0.0;
-  const auto p = fitting::predict(m.area_fraction, m.q, m.r, m.r_t, H);
+  const auto p = theory::predict(m.area_fraction, m.q, m.r, m.r_t, H);
   m.T_tr0 = 1.0;
   m.T_rot0 = 1.0;
   if (m.rotational && !m.translational && p.steady.exists) {

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "app/analysis.hpp"
+#include "analysis/summarize.hpp"
 #include "app/cli.hpp"
 #include "ensemble/replica.hpp"
-#include "ensemble/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace roughgas::app {
 

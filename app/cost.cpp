@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
+#include "scene/input_error.hpp"
 #include "app/paper.hpp"
-#include "ensemble/bytes.hpp"
-#include "fitting/format.hpp"
+#include "serial/bytes.hpp"
+#include "format/value_error.hpp"
 #include "reports/report.hpp"
 
 namespace roughgas::app {
@@ -85,7 +85,7 @@ std::string change_text(const json& base, const json& alt, const std::string& k,
   const double d = b->first - a->first, e = std::hypot(a->second, b->second);
   const double z = e > 0 ? d / e : 0;
   if (z_out) *z_out = z;
-  return fitting::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(z, 2) + ")";
+  return format::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(z, 2) + ")";
 }
 
 }  // namespace
@@ -155,7 +155,7 @@ int cost_command(const CommandLine& cl_in) {
     const Line line = fit_line(x, y);
     json s = {{"exponent", line.b}, {"log_prefactor", line.a}, {"points", line.n}};
     if (std::isfinite(line.b_error)) s["exponent_error"] = line.b_error;
-    s["exponent_text"] = fitting::pdg_text(line.b, line.b_error, 2);
+    s["exponent_text"] = format::pdg_text(line.b, line.b_error, 2);
     s["first_error_text"] = g(std::exp(y.front()));
     s["last_error_text"] = g(std::exp(y.back()));
     for (const auto& [tk, tv] : cl.targets) {
@@ -221,7 +221,7 @@ int cost_command(const CommandLine& cl_in) {
       const double d = p["value"].get<double>() - o["value"].get<double>();
       const double e = o.value("error", 0.0);
       row["changes"][k] =
-          fitting::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(e > 0 ? d / e : 0, 2) + ")";
+          format::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(e > 0 ? d / e : 0, 2) + ")";
       if (e > 0 && std::abs(d / e) >= 2)
         shifted.push_back("the fit method shifts " + k + " by " + g(d / e, 2) + " σ");
     }

@@ -7,7 +7,7 @@
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/cost.hpp"
-#include "app/input_error.hpp"
+#include "scene/input_error.hpp"
 #include "app/paper.hpp"
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"

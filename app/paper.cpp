@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "app/commands.hpp"
-#include "app/input_error.hpp"
-#include "app/scene_parser.hpp"
-#include "ensemble/bytes.hpp"
+#include "scene/input_error.hpp"
+#include "scene/parser.hpp"
+#include "serial/bytes.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
 

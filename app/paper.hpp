@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "app/analysis.hpp"
+#include "analysis/summarize.hpp"
 #include "app/cli.hpp"
-#include "ensemble/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace roughgas::app {
 

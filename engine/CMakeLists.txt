@@ -1,2 +1,2 @@
 # One replica: no threads, no files.
-roughgas_module(engine GSL::gsl)
+roughgas_module(engine roughgas_serial GSL::gsl)

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "ensemble/bytes.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "ensemble/bytes.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas {
 

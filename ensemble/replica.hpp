@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
-#include "ensemble/histogram.hpp"
-#include "ensemble/moments.hpp"
-#include "ensemble/scene.hpp"
+#include "stats/histogram.hpp"
+#include "stats/moments.hpp"
+#include "scene/scene.hpp"
 
 namespace roughgas {
 

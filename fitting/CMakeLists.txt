@@ -1,2 +1,2 @@
-# Fits, bootstrap, mean-field theory, value(uncertainty) text.
-roughgas_module(fitting roughgas_ensemble NLopt::nlopt GSL::gsl Eigen3::Eigen)
+# Distribution fits (NLopt) and the bootstrap.
+roughgas_module(fitting roughgas_stats NLopt::nlopt GSL::gsl Eigen3::Eigen)

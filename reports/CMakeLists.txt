@@ -1,6 +1,5 @@
 # Result files, report, figures, LaTeX, manifest.
-roughgas_module(reports roughgas_fitting nlohmann_json::nlohmann_json)
-target_compile_definitions(roughgas_reports PUBLIC ROUGHGAS_VERSION="${ROUGHGAS_GIT_DESCRIBE}")
+roughgas_module(reports roughgas_analysis nlohmann_json::nlohmann_json)
 # The manifest records the exact build: type and flags.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 get_directory_property(_opts DIRECTORY ${CMAKE_SOURCE_DIR} COMPILE_OPTIONS)

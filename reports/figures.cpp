@@ -6,8 +6,8 @@
 #include <map>
 #include <sstream>
 
-#include "ensemble/bytes.hpp"
-#include "fitting/mean_field.hpp"
+#include "serial/bytes.hpp"
+#include "theory/mean_field.hpp"
 #include "reports/report_parts.hpp"
 
 namespace roughgas::reports {
@@ -104,7 +104,7 @@ MfPoint mean_field(const json& scene, std::optional<double> r, std::optional<dou
   const auto T = scene_number(scene, "driving.rotational.T_dr");
   if (!nu || !q || !r0 || !rt0) return m;
   const double H = (f && T) ? *f * *T : 0.0;
-  const auto p = fitting::predict(*nu, *q, r.value_or(*r0), r_t.value_or(*rt0), H);
+  const auto p = theory::predict(*nu, *q, r.value_or(*r0), r_t.value_or(*rt0), H);
   if (!p.steady.exists) return m;
   m.exists = true;
   m.T_tr = p.steady.T_tr;

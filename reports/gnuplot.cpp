@@ -9,7 +9,7 @@
 #include <memory>
 #include <sstream>
 
-#include "ensemble/bytes.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 

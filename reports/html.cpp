@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "ensemble/bytes.hpp"
+#include "serial/bytes.hpp"
 #include "reports/report_parts.hpp"
 
 namespace roughgas::reports {

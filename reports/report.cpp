@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "ensemble/bytes.hpp"
-#include "fitting/format.hpp"
+#include "serial/bytes.hpp"
+#include "format/value_error.hpp"
 #include "reports/report_parts.hpp"
 
 namespace roughgas::reports {

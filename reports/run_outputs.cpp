@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "ensemble/bytes.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "ensemble/replica.hpp"
-#include "ensemble/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace roughgas::reports {
 

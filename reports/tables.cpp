@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "fitting/format.hpp"
+#include "format/value_error.hpp"
 #include "reports/report_parts.hpp"
 
 namespace roughgas::reports {
@@ -81,7 +81,7 @@ std::string markdown_table(const Table& t) {
 }
 
 std::string latex_cell(const std::string& text) {
-  // value(uncertainty) as written by fitting::pdg_text, optionally with an exponent.
+  // value(uncertainty) as written by format::pdg_text, optionally with an exponent.
   static const std::regex numeric(
       R"(^-?[0-9]+(\.[0-9]+)?(\([0-9]+(\.[0-9]+)?\))?([eE][-+]?[0-9]+)?$)");
   static const std::regex leading(R"(^(-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?) (.*)$)");
@@ -133,7 +133,7 @@ std::string theory_text(const json& s, const std::string& key) {
 }
 
 std::string derived_text(double value, double error, int replicas) {
-  return fitting::pdg_text(value, error, replicas < 10 ? 1 : 2);
+  return format::pdg_text(value, error, replicas < 10 ? 1 : 2);
 }
 
 }  // namespace roughgas::reports

@@ -19,7 +19,7 @@
 #include <string>
 #include <thread>
 
-#include "ensemble/bytes.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::mpi {
 

@@ -2,7 +2,7 @@
 # core; the full-size statistical studies are in a separate executable labelled "long".
 roughgas_add_tests(roughgas_fitting_tests fitting
   LIBS roughgas_fitting
-  SOURCES gsl_setup.cpp mean_field_test.cpp format_test.cpp bootstrap_test.cpp
+  SOURCES gsl_setup.cpp bootstrap_test.cpp
           gennorm_fit_test.cpp)
 roughgas_add_tests(roughgas_fitting_long_tests long
   LIBS roughgas_fitting

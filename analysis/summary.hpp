@@ -1,0 +1,141 @@
+#pragma once
+// The numbers of one ensemble, typed: what summarize() makes from replica results and what
+// reports/ renders. summary.json is this struct written out by reports/summary_json.cpp, the
+// only file that spells its keys (docs/summary-json.md).
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scene/scene.hpp"
+#include "theory/mean_field.hpp"
+
+namespace roughgas::analysis {
+
+// summary.json's schema version: raised when a key changes meaning or disappears.
+inline constexpr int kSchemaVersion = 2;
+
+struct Interval {
+  double lo = 0, hi = 0;
+};
+
+// Bootstrap over replicas of a fitted quantity.
+struct BootstrapRecord {
+  Interval interval_68, interval_95;  // BCa, or percentile where BCa is degenerate
+  std::string interval_68_kind;       // "BCa" or "percentile (BCa degenerate)"
+  Interval percentile_68, basic_68;
+  double bias = 0;
+  int resamples = 0, resamples_failed = 0;
+};
+
+// One number a user sees: value, one standard error, PDG text, and how both were obtained.
+struct Observable {
+  double value = 0;
+  std::optional<double> error;  // absent where none can be given (e.g. one replica)
+  std::string text;
+  std::string method;
+  std::optional<BootstrapRecord> bootstrap;   // fitted exponents
+  std::optional<double> systematic_fit_range;  // fitted exponents: spread over fit ranges
+  std::optional<double> alpha_from_kurtosis;   // kurtoses: the alpha of that kurtosis
+};
+
+// The default (likelihood) fit of one distribution.
+struct FitRecord {
+  std::string method, message;
+  double alpha = 0, alpha_hessian_error = 0, sigma = 0, A = 0, B = 0;
+  double chi2_lambda = 0, events = 0;
+  int ndf = 0;
+  bool converged = false;
+  Interval range;
+  std::optional<double> p_value_toys;  // toy Monte Carlo goodness of fit
+  std::optional<int> toys;
+};
+
+struct RangePoint {
+  double x_max = 0, alpha = 0, alpha_error = 0;
+  bool converged = false;
+};
+
+// The paper's least-squares fit, kept for comparison.
+struct PaperFitRecord {
+  double A = 0, B = 0, alpha = 0, chi2 = 0;
+  int ndf = 0;
+  bool converged = false;
+  std::string method;
+};
+
+struct DistributionFits {
+  FitRecord fit;
+  std::vector<RangePoint> alpha_vs_range;  // empty when the default fit did not converge
+  std::optional<PaperFitRecord> paper;     // absent when the default fit did not converge
+};
+
+struct SteadyStateVerdict {
+  bool reached = false;
+  std::string detail;
+};
+
+struct ReplicaFailure {
+  int replica = 0;
+  std::string status;
+};
+
+struct Cost {
+  double wall_s = 0, cpu_s = 0;
+  std::uint64_t collisions = 0;
+};
+
+struct InitialState {
+  double T_tr = 1, T_rot = 1;
+  std::string from;
+};
+
+// Mean-field theory for one scene (theory_for): the `roughgas theory` output.
+struct Theory {
+  theory::TheoryPrediction prediction;
+  bool driven = false;  // summary.json's `theory` is the steady state if driven, else cooling
+  std::string note;     // e.g. what the theory leaves out for this scene
+};
+
+struct AnalysisRecord {
+  int bootstrap_resamples = 0, toys = 0;
+};
+
+struct Summary {
+  std::string version;
+  Scene scene;  // resolved: every default filled in
+  int replicas = 0;
+  std::optional<std::pair<int, int>> replica_range;  // a shard: replicas [first, last)
+  std::uint64_t seed = 0;
+  Cost cost;
+  SteadyStateVerdict steady_state;
+  std::map<std::string, Observable> observables;  // only what the scene asked for
+  std::map<std::string, DistributionFits> fits;   // "omega", "v"
+  Theory theory;
+  std::vector<ReplicaFailure> replica_failures;
+  std::optional<InitialState> initial;
+  std::optional<AnalysisRecord> analysis;  // recorded when the caller chose the options
+
+  const Observable* find(const std::string& key) const {
+    const auto it = observables.find(key);
+    return it == observables.end() ? nullptr : &it->second;
+  }
+};
+
+// A sweep: one summary per point, in the order run.
+struct SweepPoint {
+  std::vector<std::pair<std::string, std::string>> values;  // varied key -> value as given
+  std::string directory;                                     // relative to the sweep folder
+  Summary summary;
+};
+
+struct Sweep {
+  std::string version;
+  std::string scene_path;                      // the scene file the sweep started from
+  std::vector<std::vector<std::string>> vary;  // axes; keys of one axis vary together
+  std::vector<SweepPoint> points;
+};
+
+}  // namespace roughgas::analysis

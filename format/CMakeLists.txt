@@ -1,0 +1,2 @@
+# value(uncertainty) text by the PDG rounding rule.
+roughgas_module(format)

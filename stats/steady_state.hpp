@@ -1,0 +1,79 @@
+#pragma once
+// Steady-state checks on time series sampled at equal time intervals over the sampled span
+// (i.e. after the equilibration cut).
+//
+// Two tests, both must pass:
+//  - halves: drift = mean(second half) − mean(first half) against its error;
+//  - trend: least-squares slope × span (the change over the span) against its error.
+// The trend test is the more powerful one for a slow linear drift; the halves test does not
+// assume a shape. Threshold: "3σ", i.e. the two-sided Gaussian tail probability
+// p = 0.27 % per test. Errors estimated from few blocks (or few replicas) are themselves
+// uncertain, so the threshold is the Student-t quantile with the same p for their degrees
+// of freedom (3.0 for many, ≈ 3.6 for 15, ≈ 5.5 for 5); false alarms then stay near p
+// instead of growing as the error estimate gets noisier.
+//
+// Per-replica tests at 3σ over many replicas fail somewhere by chance; the ensemble verdict
+// should come from pooled_steady_state(), which compares the replica-averaged halves with an
+// error from the spread between replicas (the independent units).
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "stats/blocking.hpp"
+
+namespace roughgas::stats {
+
+struct SteadyStateOptions {
+  double sigma = 3.0;      // threshold in Gaussian σ; converted to p and then to Student t
+  bool trend_test = true;  // also require the linear-trend test to pass
+  BlockingOptions blocking{};
+};
+
+struct SteadyStateCheck {
+  bool reached = false;
+  double mean = 0.0;         // mean over the whole span (per-replica mean for pooled checks)
+  double drift = 0.0;        // m2 − m1
+  double drift_error = 0.0;  // sqrt(τσ²/n1 + τσ²/n2), or the replica spread for pooled checks
+  double drift_threshold = 0.0;  // |drift| < drift_threshold · drift_error passes
+  double trend = 0.0;            // fitted slope × span (span = number of samples)
+  double trend_error = 0.0;
+  double trend_threshold = 0.0;
+  double dof = 0.0;  // degrees of freedom of the error estimate (sets the thresholds)
+  bool halves_ok = false;
+  bool trend_ok = false;  // true when the trend test is disabled
+  std::string detail;     // e.g. "T_rot drift between halves -0.3(1.1)% of mean: within 3σ"
+};
+
+// Single series: both tests take the noise level τσ² from blocking the second half (an uncut
+// transient in the first half would otherwise inflate its own error and hide itself); the
+// Student-t degrees of freedom are that level's blocks − 1.
+SteadyStateCheck check_steady_state(std::span<const double> series, std::string_view name,
+                                    const SteadyStateOptions& opts = {});
+
+// Per-replica numbers the pooled check needs; cheap to compute inside a replica and to send.
+struct HalvesSummary {
+  std::size_t n = 0;
+  double mean = 0.0;
+  double first_mean = 0.0;   // samples [0, n/2)
+  double second_mean = 0.0;  // samples [n/2, n)
+  double trend = 0.0;        // least-squares slope × n
+};
+HalvesSummary summarize_halves(std::span<const double> series);
+
+// Ensemble verdict: drift = ⟨m2 − m1⟩ over replicas, error = SD(m2 − m1)/√R (the paired
+// difference keeps the within-replica correlation of the halves); same for the trend.
+// Threshold: Student t with R − 1 degrees of freedom. Needs R >= 2 (else reached = false and
+// the detail says why); replicas are combined in the order given.
+SteadyStateCheck pooled_steady_state(std::span<const HalvesSummary> replicas, std::string_view name,
+                                     const SteadyStateOptions& opts = {});
+// Convenience: summarises each series; with a single replica falls back to
+// check_steady_state() on it (blocking errors).
+SteadyStateCheck pooled_steady_state(std::span<const std::vector<double>> replica_series,
+                                     std::string_view name, const SteadyStateOptions& opts = {});
+
+// "v(e)" with the error to two significant digits, e.g. -0.3(1.1), 0.123(12), 12.3(1.5).
+std::string value_error_text(double value, double error);
+
+}  // namespace roughgas::stats
