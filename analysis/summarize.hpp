@@ -1,15 +1,16 @@
 #pragma once
 // From replica results to the numbers a user sees: ensemble means with errors (replica spread
-// and within-replica blocking, the larger one used), steady-state verdict, distribution fits
-// with bootstrap over replicas, and the mean-field reference. Produces summary.json's content.
-#include <cstdint>
-#include <nlohmann/json.hpp>
-#include <vector>
+// and within-replica blocking, the larger one used), the steady-state verdict, distribution
+// fits with bootstrap over replicas, and the mean-field reference for the scene.
+#include <optional>
+#include <span>
 
+#include "analysis/summary.hpp"
 #include "ensemble/replica.hpp"
 #include "scene/scene.hpp"
+#include "stats/histogram.hpp"
 
-namespace roughgas::app {
+namespace roughgas::analysis {
 
 struct AnalysisOptions {
   int bootstrap_resamples = 1999;
@@ -17,22 +18,17 @@ struct AnalysisOptions {
   int toys = 100;  // toy Monte Carlo sets for the goodness-of-fit p-value
 };
 
-struct Cost {
-  double wall_s = 0, cpu_s = 0;
-  std::uint64_t collisions = 0;
-};
+// The mean-field theory of a scene: the only place that turns a scene into theory.
+Theory theory_for(const Scene& scene);
 
-// Mean-field prediction as the `roughgas theory` JSON (coefficients, steady_state, cooling).
-nlohmann::json theory_json(const Scene& scene);
+// The Summary of replicas `results` (in replica order; a shard holds a contiguous range) of
+// `scene`. Cost is left for the caller, who measured it.
+Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
+                  const AnalysisOptions& options);
 
-// summary.json (DESIGN.md contract plus extras). `first`/`last` give the replica range.
-nlohmann::json summarize(const Scene& scene, const nlohmann::json& resolved_scene,
-                         const std::vector<ReplicaResult>& results, int first, int last,
-                         const Cost& cost, const AnalysisOptions& options);
-
-// Merged histogram of one quantity ("omega" or "v") over replicas with the given
-// multiplicities (empty = each once), in replica order.
-std::optional<stats::Histogram> merged_histogram(const std::vector<ReplicaResult>& results,
+// Merged histogram of one quantity ("omega" or "v") over the successful replicas, each taken
+// `weights[i]` times (empty: once), in replica order.
+std::optional<stats::Histogram> merged_histogram(std::span<const ReplicaResult> results,
                                                  bool omega, std::span<const int> weights = {});
 
-}  // namespace roughgas::app
+}  // namespace roughgas::analysis

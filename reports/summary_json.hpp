@@ -1,0 +1,22 @@
+#pragma once
+// The one file that spells the keys of summary.json, sweep.json and the `roughgas theory`
+// output (docs/contracts.md). Readers throw std::runtime_error naming the first missing or
+// malformed key.
+#include <nlohmann/json.hpp>
+
+#include "analysis/summary.hpp"
+
+namespace roughgas::reports {
+
+nlohmann::json to_json(const analysis::Summary& summary);
+analysis::Summary summary_from_json(const nlohmann::json& j);
+
+nlohmann::json to_json(const analysis::Sweep& sweep);
+analysis::Sweep sweep_from_json(const nlohmann::json& j);
+
+// `roughgas theory`: coefficients, steady_state, cooling (and a note where one applies).
+nlohmann::json theory_json(const analysis::Theory& theory);
+// summary.json's `theory`: the steady state of a driven scene, the cooling state otherwise.
+nlohmann::json theory_summary_json(const analysis::Theory& theory);
+
+}  // namespace roughgas::reports
