@@ -67,6 +67,10 @@ Scene parse_scene_string(std::string_view toml, const std::vector<std::string>& 
 // The resolved scene, defaults filled in, same nesting as the TOML; absent optional tables
 // ([driving.*], [initial]) are absent. Adds "name" (and "source" when known).
 nlohmann::json scene_to_json(const Scene& scene);
+// The inverse of scene_to_json (e.g. the "scene" of a summary.json): validated like a scene
+// file, so a bad or missing value throws InputError naming the key. "name" and "source"
+// become Scene::name and Scene::source_path; observe.skipped_histograms is derived and ignored.
+Scene scene_from_json(const nlohmann::json& resolved);
 // A complete scene file with every key; parse_scene_string(scene_to_toml(s)) reproduces s.
 std::string scene_to_toml(const Scene& scene);
 // The key table as Markdown (key, type, default, allowed, meaning) for the README.
