@@ -1,5 +1,5 @@
 #pragma once
-// The binary collision rule of rough inelastic disks (physics.md), M = a = 1.
+// The binary collision rule of rough inelastic disks (docs/physics.md), M = a = 1.
 // Header-only so the event loop inlines it and tests can call it directly.
 #include "engine/model.hpp"
 

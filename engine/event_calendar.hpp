@@ -5,7 +5,7 @@
 // current bucket is ever sorted (once, when it is reached; entries scheduled into it after
 // that go to a small heap beside it).
 // At N = 10^6 the indexed heap this replaces spent most of its time on DRAM misses along
-// sift paths (measured: README, Performance).
+// sift paths (measured: docs/performance.md).
 //
 // Pop order is the strict total order (t, id), so it does not depend on the bucket width,
 // on when buckets were re-tuned, or on entries that no longer count: a checkpoint that

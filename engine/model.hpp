@@ -1,6 +1,7 @@
 #pragma once
 // The physical model of one replica: what is simulated, in reduced units (M = a = omega0 = 1).
-// Plain data; validated by the scene parser before it reaches the engine.
+// Plain data; validated by the scene parser before it reaches the engine. Also the physics
+// of hard disks that more than the engine needs.
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -9,6 +10,12 @@ namespace roughgas::engine {
 
 // Densest packing of equal disks, pi / (2 sqrt 3).
 inline constexpr double kClosePacking = std::numbers::pi / (2.0 * std::numbers::sqrt3);
+
+// Henderson's pair correlation of hard disks at contact, g(nu) = (1 - 7 nu/16) / (1 - nu)^2
+// (the Enskog collision rate is 4/sqrt(pi) nu g(nu) sqrt(T_tr) per particle); 0 <= nu < 1.
+inline double henderson_g(double nu) {
+  return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+}
 
 struct Driving {
   double f_dr = 100.0;  // kicks per unit time

@@ -17,6 +17,14 @@ std::uint32_t crc32(std::span<const std::byte> b) {
 }
 }  // namespace
 
+// resize + memcpy rather than insert: g++ 12 warns falsely (stringop-overflow) on insert.
+void ByteWriter::append(const void* p, std::size_t n) {
+  if (n == 0) return;
+  const std::size_t at = buf_.size();
+  buf_.resize(at + n);
+  std::memcpy(buf_.data() + at, p, n);
+}
+
 std::vector<std::byte> frame(std::string_view magic, std::uint32_t version,
                              std::span<const std::byte> payload) {
   ByteWriter w;

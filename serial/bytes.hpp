@@ -38,13 +38,9 @@ class ByteWriter {
   std::vector<std::byte>& bytes() { return buf_; }
 
  private:
-  // resize + memcpy rather than insert: g++ 12 warns falsely (stringop-overflow) on insert.
-  void append(const void* p, std::size_t n) {
-    if (n == 0) return;
-    const std::size_t at = buf_.size();
-    buf_.resize(at + n);
-    std::memcpy(buf_.data() + at, p, n);
-  }
+  // Out of line: inlined into a run of put()s, g++ 12 warns falsely (array-bounds,
+  // stringop-overflow) about the copy.
+  void append(const void* p, std::size_t n);
   std::vector<std::byte> buf_;
 };
 
@@ -65,6 +61,7 @@ class ByteReader {
     const auto n = get<std::uint64_t>();
     if (n > (in_.size() - pos_) / sizeof(T)) throw std::runtime_error("truncated data");
     std::vector<T> v(n);
+    if (n == 0) return v;  // memcpy must not see an empty vector's null data()
     std::memcpy(v.data(), in_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return v;

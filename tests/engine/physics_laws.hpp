@@ -1,5 +1,5 @@
 #pragma once
-// Reference laws from physics.md, computed independently of the engine.
+// Reference laws from docs/physics.md, computed independently of the engine.
 #include <cmath>
 #include <numbers>
 

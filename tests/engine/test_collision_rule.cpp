@@ -1,4 +1,4 @@
-// The binary collision rule against its defining laws (physics.md).
+// The binary collision rule against its defining laws (docs/physics.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

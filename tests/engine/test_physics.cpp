@@ -1,4 +1,4 @@
-// The engine against physical laws (physics.md): Enskog rate, Maxwellian, energy balance,
+// The engine against physical laws (docs/physics.md): Enskog rate, Maxwellian, energy balance,
 // Haff's law, decoupled spin heating, hard inelastic cases.
 #include <gtest/gtest.h>
 

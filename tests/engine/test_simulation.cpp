@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 #include "engine/simulation.hpp"
+#include "serial/bytes.hpp"
 
 using namespace roughgas::engine;
 
@@ -115,6 +117,34 @@ TEST(Simulation, CorruptOrTruncatedCheckpointThrows) {
   auto longer = buf;
   longer.push_back(std::byte{0});
   EXPECT_THROW(Simulation::load(longer), std::runtime_error);
+}
+
+// A checkpoint of another format version is refused by name: the old engine's own format
+// (8-byte tag "RGASENG1", version 3, FNV-1a) and a serial/ frame of a newer version.
+TEST(Simulation, CheckpointOfAnotherVersionIsRefused) {
+  Simulation s(rough_driven(50), 1, 1);
+  std::vector<std::byte> buf;
+  s.save(buf);
+  auto expect_unknown_version = [](std::span<const std::byte> bytes) {
+    try {
+      Simulation::load(bytes);
+      ADD_FAILURE() << "loaded";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("unknown version"), std::string::npos) << e.what();
+    }
+  };
+  std::vector<std::byte> old(buf.size() + 12, std::byte{0});
+  const char tag[8] = {'R', 'G', 'A', 'S', 'E', 'N', 'G', '1'};
+  const std::uint32_t v3 = 3;
+  std::memcpy(old.data(), tag, 8);
+  std::memcpy(old.data() + 8, &v3, 4);
+  expect_unknown_version(old);
+  // The same payload framed as version 5.
+  const auto payload = roughgas::unframe("roughgas-engine", 4, buf);
+  expect_unknown_version(roughgas::frame("roughgas-engine", 5, payload));
+  // And a foreign file is not an engine checkpoint at all.
+  EXPECT_THROW(Simulation::load(roughgas::frame("roughgas-replicas", 4, payload)),
+               std::runtime_error);
 }
 
 TEST(Simulation, NoRotationKeepsOmegaEmpty) {

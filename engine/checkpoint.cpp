@@ -1,0 +1,190 @@
+#include "engine/checkpoint.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "engine/initial_state.hpp"
+#include "serial/bytes.hpp"
+
+namespace roughgas::engine {
+namespace {
+
+constexpr std::string_view kMagic = "roughgas-engine";
+// 3: current events only (calendar queue), own framing with FNV-1a.
+// 4: serial/ framing (CRC-32), same payload.
+constexpr std::uint32_t kVersion = 4;
+// Versions up to 3 began with these 8 bytes and a 32-bit version.
+constexpr char kOldMagic[8] = {'R', 'G', 'A', 'S', 'E', 'N', 'G', '1'};
+
+[[noreturn]] void fail(const std::string& what) {
+  throw std::runtime_error(what);
+}
+
+void put_driving(ByteWriter& w, const std::optional<Driving>& d) {
+  w.put(static_cast<std::uint8_t>(d.has_value()));
+  w.put(d ? d->f_dr : 0.0);
+  w.put(d ? d->T_dr : 0.0);
+}
+std::optional<Driving> get_driving(ByteReader& r) {
+  const auto has = r.get<std::uint8_t>();
+  Driving d;
+  d.f_dr = r.get<double>();
+  d.T_dr = r.get<double>();
+  if (has > 1) fail("bad flag");
+  return has ? std::optional<Driving>(d) : std::nullopt;
+}
+
+// An array of exactly `expect` elements.
+template <class T>
+void get_array(ByteReader& r, std::vector<T>& v, std::size_t expect) {
+  v = r.get_vector<T>();
+  if (v.size() != expect) fail("array size mismatch");
+}
+
+// Refuses what is not a checkpoint of this version, naming the version it is.
+void check_version(std::span<const std::byte> in) {
+  if (in.size() >= sizeof kOldMagic + 4 &&
+      std::memcmp(in.data(), kOldMagic, sizeof kOldMagic) == 0) {
+    std::uint32_t v;
+    std::memcpy(&v, in.data() + sizeof kOldMagic, sizeof v);
+    fail("unknown version " + std::to_string(v) + " (this engine reads version " +
+         std::to_string(kVersion) + ")");
+  }
+  ByteReader r(in);
+  try {
+    if (r.get_string() != kMagic) return;  // unframe says what is wrong
+  } catch (const std::runtime_error&) {
+    return;
+  }
+  const auto v = r.get<std::uint32_t>();
+  if (v != kVersion)
+    fail("unknown version " + std::to_string(v) + " (this engine reads version " +
+         std::to_string(kVersion) + ")");
+}
+
+State read(std::span<const std::byte> payload) {
+  ByteReader r(payload);
+  Model m;
+  m.N = r.get<int>();
+  m.area_fraction = r.get<double>();
+  m.q = r.get<double>();
+  m.r = r.get<double>();
+  m.r_t = r.get<double>();
+  m.tc = r.get<double>();
+  m.rotational = get_driving(r);
+  m.translational = get_driving(r);
+  m.T_tr0 = r.get<double>();
+  m.T_rot0 = r.get<double>();
+  try {
+    validate(m);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  const auto seed = r.get<std::uint64_t>();
+  const auto stream = r.get<std::uint64_t>();
+  State s(m, seed, stream);
+  if (r.get<int>() != s.grid.nc) fail("geometry mismatch");
+  const auto n = static_cast<std::size_t>(s.N);
+  get_array(r, s.p, n);
+  get_array(r, s.omega, s.rot ? n : 0);
+  get_array(r, s.tlast, m.tc > 0.0 ? n : 0);
+  get_array(r, s.grid.slots, s.grid.ncells() * static_cast<std::size_t>(s.grid.K));
+  get_array(r, s.grid.occ, s.grid.ncells());
+  const std::vector<Event> events = r.get_vector<Event>();
+  if (events.size() > n) fail("array size mismatch");
+  for (double* v : {&s.now, &s.off_hi, &s.off_lo, &s.time_abs, &s.next_rot, &s.next_tr,
+                    &s.diss_comp, &s.inj_comp, &s.guard_t0, &s.guard_eps})
+    *v = r.get<double>();
+  for (std::uint64_t* v : {&s.events_since_rebase, &s.rot_kicks, &s.tr_kicks, &s.events, &s.stale,
+                           &s.rebases, &s.renumbers, &s.guard_n})
+    *v = r.get<std::uint64_t>();
+  s.counters = r.get<Counters>();
+  if (!r.done()) fail("trailing bytes");
+
+  // Structural validation so a corrupt-but-checksummed file cannot cause out-of-range access.
+  const auto nn = static_cast<std::int32_t>(n);
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const Event& e = events[k];
+    if (e.id < 0 || e.id >= nn || (k > 0 && events[k - 1].id >= e.id)) fail("bad event list");
+    if ((e.tag & kKindMask) > 4 || !s.is_current(e) || !(e.t >= s.now) || !(e.t < kInf))
+      fail("bad event");
+    const Particle& q = s.p[static_cast<std::size_t>(e.id)];
+    if ((e.tag & kKindMask) == 0 && (q.col_partner < 0 || q.col_partner == e.id || e.t != q.col_t))
+      fail("bad event");
+  }
+  for (const Particle& q : s.p) {
+    if (CellGrid::cx_of(q.cell) >= s.grid.nc || CellGrid::cy_of(q.cell) >= s.grid.nc)
+      fail("bad cell");
+    if (q.col_partner < -1 || q.col_partner >= nn) fail("bad event");
+  }
+  const CellGrid& g = s.grid;
+  std::size_t listed = 0;
+  std::vector<std::uint8_t> seen(n, 0);
+  for (std::size_t c = 0; c < g.ncells(); ++c) {
+    if (g.occ[c] > g.K) fail("bad cell");
+    for (int m = 0; m < g.K; ++m) {
+      const std::int32_t j = g.slots[c * static_cast<std::size_t>(g.K) + m];
+      if (m >= g.occ[c]) {
+        if (j != -1) fail("bad cell");
+        continue;
+      }
+      if (j < 0 || j >= nn || seen[static_cast<std::size_t>(j)] ||
+          g.lin(s.p[static_cast<std::size_t>(j)].cell) != c)
+        fail("bad cell");
+      seen[static_cast<std::size_t>(j)] = 1;
+      ++listed;
+    }
+  }
+  if (listed != n) fail("bad cell list");
+  s.cal.rebuild(events);
+  return s;
+}
+
+}  // namespace
+
+void save_checkpoint(const State& s, std::vector<std::byte>& out) {
+  ByteWriter w;
+  const Model& m = s.model;
+  w.put(m.N);
+  w.put(m.area_fraction);
+  w.put(m.q);
+  w.put(m.r);
+  w.put(m.r_t);
+  w.put(m.tc);
+  put_driving(w, m.rotational);
+  put_driving(w, m.translational);
+  w.put(m.T_tr0);
+  w.put(m.T_rot0);
+  w.put(s.seed);
+  w.put(s.stream);
+  w.put(s.grid.nc);
+  w.put_vector(s.p);
+  w.put_vector(s.omega);
+  w.put_vector(s.tlast);
+  w.put_vector(s.grid.slots);
+  w.put_vector(s.grid.occ);
+  w.put_vector(s.current_events());
+  for (double v : {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp,
+                   s.inj_comp, s.guard_t0, s.guard_eps})
+    w.put(v);
+  for (std::uint64_t v : {s.events_since_rebase, s.rot_kicks, s.tr_kicks, s.events, s.stale,
+                          s.rebases, s.renumbers, s.guard_n})
+    w.put(v);
+  w.put(s.counters);
+  out = frame(kMagic, kVersion, w.bytes());
+}
+
+State load_checkpoint(std::span<const std::byte> in) {
+  try {
+    check_version(in);
+    return read(unframe(kMagic, kVersion, in));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("checkpoint: ") + e.what());
+  }
+}
+
+}  // namespace roughgas::engine

@@ -1,0 +1,20 @@
+#pragma once
+// The initial state: disks placed without overlap (uniformly at random at low density, else
+// on a near-hexagonal lattice that melts in the first collisions per disk, else at random
+// with a larger budget), Maxwellian velocities with zero momentum and Gaussian spins, both
+// rescaled to T_tr0 and T_rot0 exactly. The calendar stays empty: the event loop predicts.
+#include <cstdint>
+
+#include "engine/model.hpp"
+#include "engine/state.hpp"
+
+namespace roughgas::engine {
+
+// Throws std::invalid_argument ("engine: ...") for a model outside its physical range.
+void validate(const Model& m);
+
+// The start of replica (seed, stream) of a valid model, particles listed in their cells.
+// Throws std::invalid_argument when the disks cannot be placed at this area fraction.
+State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream);
+
+}  // namespace roughgas::engine

@@ -1,0 +1,1 @@
+roughgas_add_tests(roughgas_serial_tests serial LIBS roughgas_serial SOURCES test_bytes.cpp)
