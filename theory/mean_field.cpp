@@ -9,6 +9,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "engine/model.hpp"
+
 namespace roughgas::theory {
 namespace {
 
@@ -39,11 +41,6 @@ int rhs(double /*t*/, const double y[], double dydt[], void* params) {
 
 }  // namespace
 
-double henderson_g(double nu) {
-  require(std::isfinite(nu) && nu >= 0.0 && nu < 1.0, "nu must lie in [0, 1)");
-  return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
-}
-
 Coefficients coefficients(double nu, double q, double r, double r_t) {
   require(std::isfinite(nu) && nu > 0.0 && nu < kMaxPacking, "nu must lie in (0, pi/(2 sqrt 3))");
   require(std::isfinite(q) && q > 0.0, "q must be positive");
@@ -54,7 +51,7 @@ Coefficients coefficients(double nu, double q, double r, double r_t) {
   c.A = (1.0 - r * r) / 4.0 + c.eta * (1.0 - c.eta) / 2.0;
   c.B = c.eta * c.eta / (2.0 * q);
   c.C = c.eta * (1.0 - c.eta / q) / (2.0 * q);
-  c.G = 8.0 * nu * henderson_g(nu) / std::sqrt(std::numbers::pi);
+  c.G = 8.0 * nu * engine::henderson_g(nu) / std::sqrt(std::numbers::pi);
   // Gamma needs A, B > 0; at r_t = -1 (B = 0) the steady state does not exist anyway.
   c.Gamma = (c.A > 0.0 && c.B > 0.0) ? 2.0 * std::sqrt(c.B / c.A) * (c.C - c.B * c.B / c.A) : 0.0;
   return c;
@@ -143,10 +140,6 @@ TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr,
   p.steady = steady_state(p.c, H_dr);
   p.cooling = cooling(p.c, T_tr0);
   return p;
-}
-
-TheoryPrediction predict(const ModelParameters& m, double T_tr0) {
-  return predict(m.nu, m.q, m.r, m.r_t, m.H_dr, T_tr0);
 }
 
 Trajectory integrate(const Coefficients& c, double H_dr, double T_tr0, double T_rot0,

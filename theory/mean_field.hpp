@@ -1,4 +1,4 @@
-// Mean-field (two-temperature) theory of the rotationally driven rough gas (physics.md).
+// Mean-field (two-temperature) theory of the rotationally driven rough gas (docs/physics.md).
 //
 // Reduced units throughout: M = a = omega0 = T0 = 1. Every result type is free of NaN and
 // infinity: a state that does not exist says so with exists = false and a reason, and its
@@ -12,17 +12,7 @@
 
 namespace roughgas::theory {
 
-// Model parameters as plain numbers. H_dr = f_dr * T_dr (0: undriven).
-struct ModelParameters {
-  double nu = 0.0;    // area fraction, 0 < nu < pi/(2 sqrt 3)
-  double q = 0.4;     // moment-of-inertia factor, I = q M a^2, q > 0
-  double r = 1.0;     // normal restitution, 0..1
-  double r_t = 1.0;   // tangential restitution, -1..1
-  double H_dr = 0.0;  // rotational energy injection rate, >= 0
-};
-
-// Henderson pair correlation at contact, g(nu) = (1 - 7 nu/16)/(1 - nu)^2.
-double henderson_g(double nu);
+// Henderson's pair correlation at contact is engine::henderson_g (engine/model.hpp).
 
 struct Coefficients {
   double eta = 0.0;
@@ -72,10 +62,10 @@ struct TheoryPrediction {
   Cooling cooling;
 };
 
-// All of the above at once. T_tr0 only sets the cooling time tau.
+// All of the above at once; H_dr = f_dr T_dr (0: undriven). T_tr0 only sets the cooling
+// time tau.
 TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr,
                          double T_tr0 = 1.0);
-TheoryPrediction predict(const ModelParameters& p, double T_tr0 = 1.0);
 
 // The ODE pair integrated with GSL odeiv2 (rk8pd, adaptive). `times` must be finite,
 // non-negative and non-decreasing; the state is reported at each of them (t = 0 is the start).

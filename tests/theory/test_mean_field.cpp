@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/model.hpp"
+
 namespace rf = roughgas::theory;
 
 namespace {
@@ -39,7 +41,7 @@ void expect_all_finite(const rf::TheoryPrediction& p) {
 }  // namespace
 
 TEST(MeanField, HendersonAndG) {
-  EXPECT_NEAR(rf::henderson_g(kNu), 1.954201, 5e-7);
+  EXPECT_NEAR(roughgas::engine::henderson_g(kNu), 1.954201, 5e-7);  // the one definition
   const auto c = rf::coefficients(kNu, kQ, 0.1, 1.0);
   EXPECT_NEAR(c.G, 2.9989, 5e-5);
   // omega_E = 1.4995 sqrt(T_tr) = G sqrt(T_tr)/2.
