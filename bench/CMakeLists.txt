@@ -1,5 +1,7 @@
 find_package(benchmark QUIET)
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# engine_ab.cpp needs the engine of another revision: bench/engine_ab.sh builds it.
+list(FILTER _benches EXCLUDE REGEX ".*/engine_ab\\.cpp$")
 foreach(src ${_benches})
   get_filename_component(n ${src} NAME_WE)
   add_executable(${n} ${src})
