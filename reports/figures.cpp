@@ -6,9 +6,8 @@
 #include <map>
 #include <sstream>
 
-#include "serial/bytes.hpp"
-#include "theory/mean_field.hpp"
 #include "reports/report_parts.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 
@@ -17,9 +16,7 @@ using nlohmann::json;
 namespace {
 
 std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
+  return g_text(x, 10);
 }
 
 // Empty cell (gnuplot: missing) for values a log axis cannot show or that do not exist.
@@ -28,40 +25,31 @@ std::string cell(std::optional<double> x, bool positive_only = false) {
   return num(*x);
 }
 
-std::optional<double> obs_value(const json& s, const std::string& k) {
-  if (!s.contains("observables") || !s["observables"].contains(k)) return {};
-  const auto& o = s["observables"][k];
-  if (!o.contains("value") || !o["value"].is_number()) return {};
-  return o["value"].get<double>();
-}
-std::optional<double> obs_error(const json& s, const std::string& k) {
-  if (!s.contains("observables") || !s["observables"].contains(k)) return {};
-  const auto& o = s["observables"][k];
-  if (!o.contains("error") || !o["error"].is_number()) return {};
-  return o["error"].get<double>();
-}
-std::optional<double> theory_value(const json& s, const std::string& k) {
-  if (!s.contains("theory") || !s["theory"].value("exists", false) || !s["theory"].contains(k))
-    return {};
-  return s["theory"][k].get<double>();
+std::optional<double> theory_value(const analysis::Summary& s, const std::string& k) {
+  return theory_number(s.theory, k);
 }
 
-std::optional<double> point_number(const json& p, const std::string& key) {
-  if (!p.contains("point") || !p["point"].contains(key)) return {};
-  const auto& v = p["point"][key];
+const std::string* point_value(const analysis::SweepPoint& p, const std::string& key) {
+  for (const auto& [k, v] : p.values)
+    if (k == key) return &v;
+  return nullptr;
+}
+
+std::optional<double> point_number(const analysis::SweepPoint& p, const std::string& key) {
+  const auto* v = point_value(p, key);
+  if (!v) return {};
   try {
-    if (v.is_number()) return v.get<double>();
-    return std::stod(v.get<std::string>());
+    return std::stod(*v);
   } catch (const std::exception&) {
     return {};
   }
 }
 
 // Points of a one-axis sweep sorted by the numeric value of key.
-std::vector<std::pair<double, const json*>> sorted_points(const json& sweep,
-                                                          const std::string& key) {
-  std::vector<std::pair<double, const json*>> out;
-  for (const auto& p : sweep["points"])
+std::vector<std::pair<double, const analysis::SweepPoint*>> sorted_points(
+    const analysis::Sweep& sweep, const std::string& key) {
+  std::vector<std::pair<double, const analysis::SweepPoint*>> out;
+  for (const auto& p : sweep.points)
     if (const auto x = point_number(p, key)) out.push_back({*x, &p});
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   return out;
@@ -82,37 +70,6 @@ const char* kStyle =
     "set offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06\n";
 
 }  // namespace
-
-std::optional<double> scene_number(const json& scene, const std::string& dotted) {
-  const json* j = &scene;
-  std::stringstream ks(dotted);
-  for (std::string part; std::getline(ks, part, '.');) {
-    if (!j->is_object() || !j->contains(part)) return {};
-    j = &(*j)[part];
-  }
-  if (!j->is_number()) return {};
-  return j->get<double>();
-}
-
-MfPoint mean_field(const json& scene, std::optional<double> r, std::optional<double> r_t) {
-  MfPoint m;
-  const auto nu = scene_number(scene, "system.area_fraction");
-  const auto q = scene_number(scene, "system.q");
-  const auto r0 = scene_number(scene, "collision.r");
-  const auto rt0 = scene_number(scene, "collision.r_t");
-  const auto f = scene_number(scene, "driving.rotational.f_dr");
-  const auto T = scene_number(scene, "driving.rotational.T_dr");
-  if (!nu || !q || !r0 || !rt0) return m;
-  const double H = (f && T) ? *f * *T : 0.0;
-  const auto p = theory::predict(*nu, *q, r.value_or(*r0), r_t.value_or(*rt0), H);
-  if (!p.steady.exists) return m;
-  m.exists = true;
-  m.T_tr = p.steady.T_tr;
-  m.T_rot = p.steady.T_rot;
-  m.R = p.steady.R;
-  m.collision_rate = p.steady.collision_rate;
-  return m;
-}
 
 std::string figure_markdown(const Figure& f, const std::string& prefix) {
   std::ostringstream o;
@@ -170,7 +127,7 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
   return render_figure(dir, name, caption, data, gp.str(), 760, 700);
 }
 
-std::optional<Figure> distributions_figure(const std::string& dir, const json& summary,
+std::optional<Figure> distributions_figure(const std::string& dir, const analysis::Summary& summary,
                                            const std::string& histograms_csv,
                                            const std::string& name, const std::string& caption) {
   std::ifstream in(histograms_csv);
@@ -200,11 +157,10 @@ std::optional<Figure> distributions_figure(const std::string& dir, const json& s
   }
   if (h.empty()) return {};
   const auto fit = [&](const std::string& q, double x) -> std::optional<double> {
-    if (!summary.contains("fits") || !summary["fits"].contains(q)) return {};
-    const auto& f = summary["fits"][q]["default"];
-    if (!f.value("converged", false)) return {};
-    return f["A"].get<double>() *
-           std::exp(-f["B"].get<double>() * std::pow(std::abs(x), f["alpha"].get<double>()));
+    const auto it = summary.fits.find(q);
+    if (it == summary.fits.end() || !it->second.fit.converged) return {};
+    const auto& f = it->second.fit;
+    return f.A * std::exp(-f.B * std::pow(std::abs(x), f.alpha));
   };
   const std::vector<std::string> qs = {"omega", "v"};
   std::size_t nb = 0;
@@ -252,10 +208,10 @@ std::optional<Figure> distributions_figure(const std::string& dir, const json& s
   return render_figure(dir, name, caption, data, gp.str(), 1100, 500);
 }
 
-std::optional<Figure> sweep_figure(const std::string& dir, const json& sweep,
+std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep& sweep,
                                    const std::string& name) {
-  if (!sweep.contains("vary") || sweep["vary"].size() != 1) return {};
-  const std::string key = sweep["vary"][0][0].get<std::string>();
+  if (sweep.vary.size() != 1 || sweep.vary[0].empty()) return {};
+  const std::string key = sweep.vary[0][0];
   const auto pts = sorted_points(sweep, key);
   if (pts.size() < 2) return {};
   std::ostringstream csv;
@@ -265,8 +221,8 @@ std::optional<Figure> sweep_figure(const std::string& dir, const json& sweep,
     xs.push_back(x);
     csv << num(x);
     for (const char* k : {"T_tr", "T_rot", "R"})
-      csv << "," << cell(obs_value(*p, k)) << "," << cell(obs_error(*p, k));
-    for (const char* k : {"T_tr", "T_rot", "R"}) csv << "," << cell(theory_value(*p, k));
+      csv << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k));
+    for (const char* k : {"T_tr", "T_rot", "R"}) csv << "," << cell(theory_value(p->summary, k));
     csv << "\n";
   }
   const std::string data = name + ".csv";
@@ -288,22 +244,22 @@ std::optional<Figure> sweep_figure(const std::string& dir, const json& sweep,
                        data, gp.str(), 1100, 480);
 }
 
-FdrCheck fdr_check(const json& sweep) {
+FdrCheck fdr_check(const analysis::Sweep& sweep) {
   FdrCheck c;
-  if (!sweep.contains("vary")) return c;
-  for (const auto& axis : sweep["vary"])
+  for (const auto& axis : sweep.vary)
     for (const auto& k : axis)
-      if (k.get<std::string>().find("f_dr") != std::string::npos && c.key.empty())
-        c.key = k.get<std::string>();
+      if (k.find("f_dr") != std::string::npos && c.key.empty()) c.key = k;
   if (c.key.empty()) return c;
   const auto pts = sorted_points(sweep, c.key);
   if (pts.size() < 2) {
     c.conclusion = "Fewer than two driving frequencies: nothing to compare.";
     return c;
   }
-  const json& ref = *pts.back().second;
-  const auto text = [](const json& p, const std::string& k) {
-    return p["point"][k].is_string() ? p["point"][k].get<std::string>() : p["point"][k].dump();
+  const auto& ref_point = *pts.back().second;
+  const auto& ref = ref_point.summary;
+  const auto text = [](const analysis::SweepPoint& p, const std::string& k) {
+    const auto* v = point_value(p, k);
+    return v ? *v : std::string();
   };
   // Agreement: every one of T_tr, T_rot, R within 2 combined standard errors of the
   // highest-frequency point (where kicks are densest, closest to continuous driving).
@@ -311,7 +267,8 @@ FdrCheck fdr_check(const json& sweep) {
   std::vector<std::string> worst_key(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     for (const char* k : {"T_tr", "T_rot", "R"}) {
-      const auto a = obs_value(*pts[i].second, k), ea = obs_error(*pts[i].second, k);
+      const auto& si = pts[i].second->summary;
+      const auto a = obs_value(si, k), ea = obs_error(si, k);
       const auto b = obs_value(ref, k), eb = obs_error(ref, k);
       if (!a || !b || !ea || !eb) continue;
       const double s = std::hypot(*ea, *eb);
@@ -322,33 +279,35 @@ FdrCheck fdr_check(const json& sweep) {
   std::size_t first_ok = pts.size() - 1;
   while (first_ok > 0 && worst[first_ok - 1] < 2.0) --first_ok;
   c.f_agree = pts[first_ok].first;
-  const json& agree = *pts[first_ok].second;
+  const auto& agree_point = *pts[first_ok].second;
+  const auto& agree = agree_point.summary;
   std::ostringstream o;
-  o << "Reference: the highest frequency, " << c.key << " = " << text(ref, c.key)
+  o << "Reference: the highest frequency, " << c.key << " = " << text(ref_point, c.key)
     << " (collision rate there " << obs_text(ref, "collision_rate") << "). ";
   if (first_ok == 0) {
-    o << "All " << pts.size() << " frequencies, down to " << c.key << " = " << text(agree, c.key)
-      << " (collision rate " << obs_text(agree, "collision_rate")
+    o << "All " << pts.size() << " frequencies, down to " << c.key << " = "
+      << text(agree_point, c.key) << " (collision rate " << obs_text(agree, "collision_rate")
       << "), give T_tr, T_rot and R within 2 combined standard errors of the reference: "
          "within these errors the steady state does not depend on f_dr over this range.";
   } else {
-    const json& below = *pts[first_ok - 1].second;
+    const auto& below_point = *pts[first_ok - 1].second;
+    const auto& below = below_point.summary;
     const auto rate = obs_value(agree, "collision_rate");
-    o << "From " << c.key << " = " << text(agree, c.key) << " on (collision rate "
+    o << "From " << c.key << " = " << text(agree_point, c.key) << " on (collision rate "
       << obs_text(agree, "collision_rate");
     if (rate && *rate > 0) o << ", f_dr / collision rate = " << fmt(pts[first_ok].first / *rate, 2);
     o << ") T_tr, T_rot and R agree with the reference within 2 combined standard errors; at "
-      << c.key << " = " << text(below, c.key) << " " << worst_key[first_ok - 1] << " = "
+      << c.key << " = " << text(below_point, c.key) << " " << worst_key[first_ok - 1] << " = "
       << obs_text(below, worst_key[first_ok - 1]) << " differs from the reference "
       << obs_text(ref, worst_key[first_ok - 1]) << " by " << fmt(worst[first_ok - 1], 2)
-      << " standard errors: below " << text(agree, c.key)
+      << " standard errors: below " << text(agree_point, c.key)
       << " the steady state depends on the driving frequency.";
   }
   c.conclusion = o.str();
   return c;
 }
 
-std::optional<Figure> fdr_figure(const std::string& dir, const json& sweep,
+std::optional<Figure> fdr_figure(const std::string& dir, const analysis::Sweep& sweep,
                                  const std::string& name) {
   const auto c = fdr_check(sweep);
   if (c.key.empty()) return {};
@@ -360,9 +319,9 @@ std::optional<Figure> fdr_figure(const std::string& dir, const json& sweep,
   for (const auto& [x, p] : pts) {
     csv << num(x);
     for (const char* k : {"T_rot", "T_tr", "R"})
-      csv << "," << cell(obs_value(*p, k)) << "," << cell(obs_error(*p, k));
-    for (const char* k : {"T_rot", "T_tr", "R"}) csv << "," << cell(theory_value(*p, k));
-    csv << "," << cell(obs_value(*p, "collision_rate")) << "\n";
+      csv << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k));
+    for (const char* k : {"T_rot", "T_tr", "R"}) csv << "," << cell(theory_value(p->summary, k));
+    csv << "," << cell(obs_value(p->summary, "collision_rate")) << "\n";
   }
   const std::string data = name + ".csv";
   write_text_atomic(dir + "/" + data, csv.str());
@@ -389,30 +348,30 @@ std::optional<Figure> fdr_figure(const std::string& dir, const json& sweep,
       data, gp.str(), 1300, 450);
 }
 
-std::optional<Figure> paper_fig2(const std::string& dir, const json& sweep,
+std::optional<Figure> paper_fig2(const std::string& dir, const analysis::Sweep& sweep,
                                  const std::string& name) {
   const auto pts = sorted_points(sweep, "collision.r");
   if (pts.empty()) return {};
-  const json& scene = (*pts.front().second)["scene"];
-  const auto mf0 = mean_field(scene, 0.0);
-  if (!mf0.exists) return {};
+  const Scene& scene = pts.front().second->summary.scene;
+  const auto mf0 = mean_field_steady(scene, 0.0);
+  if (!mf0) return {};
   // One table: simulation rows and a dense log-spaced theory line, sorted by r.
   std::vector<std::pair<double, std::string>> rows;
   for (const auto& [x, p] : pts) {
-    const auto mf = mean_field((*p)["scene"]);
-    const auto T = obs_value(*p, "T_rot"), eT = obs_error(*p, "T_rot");
+    const auto mf = mean_field_steady(p->summary.scene);
+    const auto T = obs_value(p->summary, "T_rot"), eT = obs_error(p->summary, "T_rot");
     std::ostringstream r;
-    r << num(x) << "," << cell(T ? std::optional<double>(*T / mf0.T_rot) : std::nullopt) << ","
-      << cell(eT ? std::optional<double>(*eT / mf0.T_rot) : std::nullopt) << ","
-      << cell(obs_value(*p, "R")) << "," << cell(obs_error(*p, "R")) << ","
-      << (mf.exists ? num(mf.T_rot / mf0.T_rot) : "") << "," << (mf.exists ? num(mf.R) : "");
+    r << num(x) << "," << cell(T ? std::optional<double>(*T / mf0->T_rot) : std::nullopt) << ","
+      << cell(eT ? std::optional<double>(*eT / mf0->T_rot) : std::nullopt) << ","
+      << cell(obs_value(p->summary, "R")) << "," << cell(obs_error(p->summary, "R")) << ","
+      << (mf ? num(mf->T_rot / mf0->T_rot) : "") << "," << (mf ? num(mf->R) : "");
     rows.push_back({x, r.str()});
   }
   for (int i = 0; i <= 80; ++i) {
     const double x = std::pow(10.0, -4.0 + 4.0 * i / 80.0) * 0.999;
-    const auto mf = mean_field(scene, x);
-    if (!mf.exists) continue;
-    rows.push_back({x, num(x) + ",,,,," + num(mf.T_rot / mf0.T_rot) + "," + num(mf.R)});
+    const auto mf = mean_field_steady(scene, x);
+    if (!mf) continue;
+    rows.push_back({x, num(x) + ",,,,," + num(mf->T_rot / mf0->T_rot) + "," + num(mf->R)});
   }
   std::stable_sort(rows.begin(), rows.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -440,21 +399,21 @@ std::optional<Figure> paper_fig2(const std::string& dir, const json& sweep,
                        data, gp.str(), 800, 800);
 }
 
-std::optional<Figure> paper_fig4(const std::string& dir, const json& sweep,
+std::optional<Figure> paper_fig4(const std::string& dir, const analysis::Sweep& sweep,
                                  const std::string& name) {
   const auto pts = sorted_points(sweep, "collision.r_t");
   if (pts.empty()) return {};
-  const json& scene = (*pts.front().second)["scene"];
+  const Scene& scene = pts.front().second->summary.scene;
   std::vector<std::pair<double, std::string>> rows;
   for (const auto& [x, p] : pts) {
-    const auto mf = mean_field((*p)["scene"]);
-    rows.push_back({x, num(x) + "," + cell(obs_value(*p, "R")) + "," + cell(obs_error(*p, "R")) +
-                           "," + (mf.exists ? num(mf.R) : "")});
+    const auto mf = mean_field_steady(p->summary.scene);
+    rows.push_back({x, num(x) + "," + cell(obs_value(p->summary, "R")) + "," +
+                           cell(obs_error(p->summary, "R")) + "," + (mf ? num(mf->R) : "")});
   }
   for (int i = 0; i <= 80; ++i) {
     const double x = std::min(1.0, -0.96 + 1.96 * i / 80.0);
-    const auto mf = mean_field(scene, std::nullopt, x);
-    if (mf.exists) rows.push_back({x, num(x) + ",,," + num(mf.R)});
+    const auto mf = mean_field_steady(scene, std::nullopt, x);
+    if (mf) rows.push_back({x, num(x) + ",,," + num(mf->R)});
   }
   std::stable_sort(rows.begin(), rows.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -478,16 +437,20 @@ std::optional<Figure> paper_fig4(const std::string& dir, const json& sweep,
 }
 
 std::optional<Figure> cost_figure(const std::string& dir, const json& cost,
+                                  std::span<const analysis::Summary> levels,
                                   const std::string& name) {
-  if (!cost.contains("levels") || cost["levels"].size() < 2) return {};
+  if (!cost.contains("levels") || cost["levels"].size() < 2 ||
+      levels.size() != cost["levels"].size())
+    return {};
   const std::vector<std::string> keys = {"T_rot", "R", "alpha_omega", "alpha_v"};
   std::ostringstream csv;
   csv << "cpu_s";
   for (const auto& k : keys) csv << "," << k << "_error";
   csv << ",replicas,sample\n";
-  for (const auto& l : cost["levels"]) {
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const auto& l = cost["levels"][i];
     csv << num(l["cpu_s"].get<double>());
-    for (const auto& k : keys) csv << "," << cell(obs_error(l, k), true);
+    for (const auto& k : keys) csv << "," << cell(obs_error(levels[i], k), true);
     csv << "," << l["replicas"].dump() << "," << l["sample"].dump() << "\n";
   }
   const std::string data = name + ".csv";

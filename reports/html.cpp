@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "serial/bytes.hpp"
 #include "reports/report_parts.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 

@@ -97,11 +97,10 @@ json libraries() {
 
 }  // namespace
 
-json build_manifest(const std::vector<json>& summaries, const std::string& scene_label,
+json build_manifest(std::span<const analysis::Summary> summaries, const std::string& scene_label,
                     const json& extra) {
   json m;
-  m["version"] = summaries.empty() ? std::string(ROUGHGAS_VERSION)
-                                   : summaries[0].value("version", std::string(ROUGHGAS_VERSION));
+  m["version"] = summaries.empty() ? std::string(ROUGHGAS_VERSION) : summaries[0].version;
   m["report_written_by"] = ROUGHGAS_VERSION;
   m["compiler"] = compiler();
   m["flags"] = flags();
@@ -116,17 +115,14 @@ json build_manifest(const std::vector<json>& summaries, const std::string& scene
   std::uint64_t collisions = 0;
   json methods = json::object();
   for (const auto& s : summaries) {
-    if (s.contains("seed")) seeds.insert(s["seed"].get<std::uint64_t>());
-    if (s.contains("replicas")) replicas.push_back(s["replicas"]);
-    if (s.contains("cost")) {
-      wall += s["cost"].value("wall_s", 0.0);
-      cpu += s["cost"].value("cpu_s", 0.0);
-      collisions += s["cost"].value("collisions", std::uint64_t{0});
-    }
-    if (!s.contains("observables")) continue;
-    for (const auto& [k, v] : s["observables"].items()) {
-      if (v.contains("resamples")) resamples.insert(v["resamples"].get<int>());
-      if (!methods.contains(k) && v.contains("method")) methods[k] = v["method"];
+    seeds.insert(s.seed);
+    replicas.push_back(s.replicas);
+    wall += s.cost.wall_s;
+    cpu += s.cost.cpu_s;
+    collisions += s.cost.collisions;
+    for (const auto& [k, o] : s.observables) {
+      if (o.bootstrap) resamples.insert(o.bootstrap->resamples);
+      if (!methods.contains(k)) methods[k] = o.method;
     }
   }
   m["seeds"] = seeds;

@@ -7,9 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "serial/bytes.hpp"
 #include "format/value_error.hpp"
 #include "reports/report_parts.hpp"
+#include "reports/summary_json.hpp"
+#include "scene/json.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 
@@ -22,8 +24,9 @@ std::string dump_value(const json& j) {
   return j.is_string() ? j.get<std::string>() : j.dump();
 }
 
-// "N = 1024, ν = 0.34, ..." from the resolved scene, numbers as stored.
-std::string scene_line(const json& sc) {
+// "N = 1024, ν = 0.34, ..." from the resolved scene, numbers as summary.json stores them.
+std::string scene_line(const Scene& scene) {
+  const json sc = scene_to_json(scene);
   std::ostringstream o;
   const auto put = [&](const char* label, const char* a, const char* b, const char* c = nullptr) {
     if (!sc.contains(a) || !sc[a].contains(b)) return;
@@ -51,29 +54,34 @@ std::string scene_line(const json& sc) {
   return o.str();
 }
 
-std::vector<std::string> observable_order(const json& s) {
+std::vector<std::string> observable_order(const analysis::Summary& s) {
   std::vector<std::string> keys;
   for (const auto& k : headline_observables())
-    if (s["observables"].contains(k)) keys.push_back(k);
-  for (const auto& [k, v] : s["observables"].items())
+    if (s.find(k)) keys.push_back(k);
+  for (const auto& [k, v] : s.observables)
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   return keys;
 }
 
-Table observables_table(const json& s) {
+Table observables_table(const analysis::Summary& s) {
   Table t{{"observable", "value", "mean field", "how obtained"}, {}};
-  if (!s.contains("observables")) return t;
   for (const auto& k : observable_order(s))
-    t.rows.push_back(
-        {k, obs_text(s, k), theory_text(s, k), s["observables"][k].value("method", "")});
+    t.rows.push_back({k, obs_text(s, k), theory_text(s, k), s.observables.at(k).method});
   return t;
 }
 
-std::string steady_sentence(const json& s) {
-  if (!s.contains("steady_state")) return "Steady state: not assessed.";
-  return std::string("Steady state: ") +
-         (s["steady_state"].value("reached", false) ? "reached" : "**not reached**") + " — " +
-         s["steady_state"].value("detail", "");
+std::string steady_sentence(const analysis::Summary& s) {
+  return std::string("Steady state: ") + (s.steady_state.reached ? "reached" : "**not reached**") +
+         " — " + s.steady_state.detail;
+}
+
+std::string steady_cell(const analysis::Summary& s) {
+  return s.steady_state.reached ? "reached" : "not reached";
+}
+
+// The status of the first failed replica, for a point without an estimate.
+std::string first_failure(const analysis::Summary& s) {
+  return "no estimate: " + s.replica_failures[0].status;
 }
 
 std::string files_note(const std::string& tex, const std::string& manifest) {
@@ -86,17 +94,22 @@ void finish(const std::string& dir, const std::string& md, const std::string& ti
   write_html(dir, title);
 }
 
+std::string source_label(const Scene& scene, const std::string& name) {
+  return scene.source_path.empty() ? name : scene.source_path;
+}
+
+}  // namespace
+
 // ---- one run --------------------------------------------------------------------------------
-void run_report(const std::string& dir) {
-  const json s = read_json(dir + "/summary.json");
-  const std::string name = s["scene"].value("name", dir);
+void write_run_report(const std::string& dir, const analysis::Summary& s) {
+  const std::string name = s.scene.name.empty() ? dir : s.scene.name;
   std::ostringstream md;
   md << "# roughgas report: " << name << "\n\n"
-     << "Scene `" << s["scene"].value("source", name) << "`: " << scene_line(s["scene"])
-     << ". Replicas: " << s["replicas"].dump() << ", seed " << s["seed"].dump() << ".\n\n"
+     << "Scene `" << source_label(s.scene, name) << "`: " << scene_line(s.scene)
+     << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
      << steady_sentence(s) << "\n\n";
-  if (s.contains("replica_failures") && !s["replica_failures"].empty())
-    md << "Failed replicas: " << s["replica_failures"].dump() << "\n\n";
+  if (!s.replica_failures.empty())
+    md << "Failed replicas: " << replica_failures_json(s.replica_failures).dump() << "\n\n";
   md << "## Results\n\nValues are ensemble means with one standard error in the last digits "
         "(PDG rounding); the mean-field column is the theory of the paper for this scene.\n\n";
   const Table t = observables_table(s);
@@ -120,49 +133,47 @@ void run_report(const std::string& dir) {
        << ", α_v = " << obs_text(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
   }
   md << "## Files\n\n" << files_note("results.tex", "manifest.json");
-  const json m = build_manifest({s}, s["scene"].value("source", name));
+  const json m = build_manifest(std::span(&s, 1), source_label(s.scene, name));
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
   md << "## Manifest\n\n" << manifest_markdown(m);
   finish(dir, md.str(), "roughgas: " + name);
 }
 
+namespace {
+
 // ---- a sweep --------------------------------------------------------------------------------
-Table sweep_table(const json& sw) {
+Table sweep_table(const analysis::Sweep& sw) {
   Table t{{"point"}, {}};
   for (const auto& k : headline_observables()) t.header.push_back(k);
   t.header.insert(t.header.end(), {"R (mean field)", "steady state", "directory"});
-  for (const auto& p : sw["points"]) {
+  for (const auto& p : sw.points) {
     std::string label;
-    for (const auto& [k, v] : p["point"].items())
-      label += (label.empty() ? "" : ", ") + k + " = " + dump_value(v);
+    for (const auto& [k, v] : point_values(p)) label += (label.empty() ? "" : ", ") + k + " = " + v;
     std::vector<std::string> row{label};
-    for (const auto& k : headline_observables()) row.push_back(obs_text(p, k));
-    row.push_back(theory_text(p, "R"));
-    row.push_back(p["steady_state"].value("reached", false) ? "reached" : "not reached");
-    row.push_back(p.value("directory", ""));
+    for (const auto& k : headline_observables()) row.push_back(obs_text(p.summary, k));
+    row.push_back(theory_text(p.summary, "R"));
+    row.push_back(steady_cell(p.summary));
+    row.push_back(p.directory);
     t.rows.push_back(row);
   }
   return t;
 }
 
-std::vector<json> sweep_summaries(const json& sw) {
-  std::vector<json> v;
-  for (const auto& p : sw["points"]) v.push_back(p);
-  return v;
+// The summaries of a sweep's points, appended to `out`.
+void add_summaries(const analysis::Sweep& sw, std::vector<analysis::Summary>& out) {
+  for (const auto& p : sw.points) out.push_back(p.summary);
 }
 
-void sweep_report(const std::string& dir) {
-  const json sw = read_json(dir + "/sweep.json");
+void sweep_report(const std::string& dir, const analysis::Sweep& sw) {
   std::ostringstream md;
-  md << "# roughgas sweep report: " << sw.value("scene", "") << "\n\n";
+  md << "# roughgas sweep report: " << sw.scene_path << "\n\n";
   md << "Varied: ";
-  for (const auto& a : sw["vary"]) md << "`" << a.dump() << "` ";
-  md << "(" << sw["points"].size() << " points; each point's own report is in its directory)."
+  for (const auto& a : sw.vary) md << "`" << json(a).dump() << "` ";
+  md << "(" << sw.points.size() << " points; each point's own report is in its directory)."
      << "\n\n## Results\n\n";
   const Table t = sweep_table(sw);
   md << markdown_table(t) << "\n";
-  write_text_atomic(dir + "/sweep.tex",
-                    latex_table(t, "roughgas sweep of " + sw.value("scene", std::string())));
+  write_text_atomic(dir + "/sweep.tex", latex_table(t, "roughgas sweep of " + sw.scene_path));
   if (const auto f = sweep_figure(dir, sw, "fig_sweep")) md << figure_markdown(*f);
   const auto c = fdr_check(sw);
   if (!c.key.empty()) {
@@ -173,14 +184,17 @@ void sweep_report(const std::string& dir) {
   md << "## Files\n\n"
      << "One row per point: [sweep.csv](sweep.csv), [sweep.json](sweep.json). "
      << files_note("sweep.tex", "manifest.json");
-  const json m = build_manifest(sweep_summaries(sw), sw.value("scene", std::string()));
+  std::vector<analysis::Summary> summaries;
+  add_summaries(sw, summaries);
+  const json m = build_manifest(summaries, sw.scene_path);
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
   md << "## Manifest\n\n" << manifest_markdown(m);
-  finish(dir, md.str(), "roughgas sweep: " + sw.value("scene", std::string()));
+  finish(dir, md.str(), "roughgas sweep: " + sw.scene_path);
 }
 
 // ---- accuracy against cost ------------------------------------------------------------------
-std::string cost_section(const std::string& dir, const json& c, const std::string& prefix) {
+std::string cost_section(const std::string& dir, const json& c,
+                         const std::vector<analysis::Summary>& levels, const std::string& prefix) {
   std::ostringstream md;
   const std::vector<std::string> keys = {"T_rot", "R", "alpha_omega", "alpha_v"};
   md << "### Statistical error against budget\n\nEach level doubles the replicas or the sampled "
@@ -188,11 +202,12 @@ std::string cost_section(const std::string& dir, const json& c, const std::strin
         "replicas.\n\n";
   Table t{{"level", "replicas", "sample", "CPU s", "wall s"}, {}};
   for (const auto& k : keys) t.header.push_back(k);
-  for (const auto& l : c["levels"]) {
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const auto& l = c["levels"][i];
     std::vector<std::string> row{l["level"].dump(), l["replicas"].dump(), l["sample"].dump(),
                                  l["cpu_s_text"].get<std::string>(),
                                  l["wall_s_text"].get<std::string>()};
-    for (const auto& k : keys) row.push_back(obs_text(l, k));
+    for (const auto& k : keys) row.push_back(obs_text(levels[i], k));
     t.rows.push_back(row);
   }
   md << markdown_table(t) << "\n";
@@ -206,7 +221,7 @@ std::string cost_section(const std::string& dir, const json& c, const std::strin
                       s.value("exponent_text", "—"), s.value("target_text", "—")});
   }
   md << markdown_table(e) << "\n";
-  if (const auto f = cost_figure(dir, c, prefix + "fig_cost")) md << figure_markdown(*f);
+  if (const auto f = cost_figure(dir, c, levels, prefix + "fig_cost")) md << figure_markdown(*f);
   if (c.contains("knobs") && !c["knobs"].empty()) {
     md << "### Systematic knobs: change of the estimate and its cost\n\n"
        << c.value("knob_note", "") << "\n\n";
@@ -229,14 +244,16 @@ std::string cost_section(const std::string& dir, const json& c, const std::strin
 
 void cost_report(const std::string& dir) {
   const json c = read_json(dir + "/cost.json");
+  // Each level carries the numbers of its summary (not its scene).
+  std::vector<analysis::Summary> levels;
+  for (const auto& l : c.at("levels")) levels.push_back(summary_numbers_from_json(l));
   std::ostringstream md;
   md << "# roughgas cost report: " << c.value("scene", "") << "\n\n"
      << c.value("description", "") << "\n\n"
-     << cost_section(dir, c, "") << "## Files\n\n[cost.json](cost.json), [cost.csv](cost.csv); "
+     << cost_section(dir, c, levels, "")
+     << "## Files\n\n[cost.json](cost.json), [cost.csv](cost.csv); "
      << files_note("cost.tex", "manifest.json");
-  std::vector<json> runs;
-  for (const auto& l : c["levels"]) runs.push_back(l);
-  const json m = build_manifest(runs, c.value("scene", std::string()),
+  const json m = build_manifest(levels, c.value("scene", std::string()),
                                 {{"analysis", c.value("analysis", std::string())}});
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
   md << "## Manifest\n\n" << manifest_markdown(m);
@@ -249,14 +266,16 @@ struct Deviation {
   double z = 0;      // in standard errors
   double rel = 0;    // relative deviation
 };
-std::optional<Deviation> deviation(const json& s, const std::string& key, double theory) {
-  if (!s["observables"].contains(key) || !s["observables"][key].contains("error")) return {};
-  const double v = s["observables"][key]["value"].get<double>();
-  const double e = s["observables"][key]["error"].get<double>();
+std::optional<Deviation> deviation(const analysis::Summary& s, const std::string& key,
+                                   double theory) {
+  const auto* o = s.find(key);
+  if (!o || !o->error) return {};
+  const double v = o->value;
+  const double e = *o->error;
   Deviation d;
   d.rel = v / theory - 1;
   d.z = e > 0 ? (v - theory) / e : 0;
-  d.text = derived_text(100 * d.rel, 100 * e / theory, s["replicas"].get<int>()) + " %";
+  d.text = derived_text(100 * d.rel, 100 * e / theory, s.replicas) + " %";
   return d;
 }
 
@@ -286,8 +305,18 @@ std::string verdict(const std::optional<Deviation>& d, bool paper_agrees) {
                             : ", as the paper (strong deviations)");
 }
 
-std::string point_text(const json& p, const std::string& key) {
-  return p["point"].contains(key) ? dump_value(p["point"][key]) : "?";
+std::string point_text(const analysis::SweepPoint& p, const std::string& key) {
+  const auto values = point_values(p);
+  const auto it = values.find(key);
+  return it == values.end() ? "?" : it->second;
+}
+
+// DIR/summary.json or DIR/sweep.json, typed.
+analysis::Summary read_summary(const std::string& dir) {
+  return summary_from_json(read_json(dir + "/summary.json"));
+}
+analysis::Sweep read_sweep(const std::string& dir) {
+  return sweep_from_json(read_json(dir + "/sweep.json"));
 }
 
 void paper_report(const std::string& dir) {
@@ -295,7 +324,7 @@ void paper_report(const std::string& dir) {
   const auto part = [&](const std::string& k) -> std::string {
     return pj["parts"].contains(k) ? dir + "/" + pj["parts"][k].get<std::string>() : "";
   };
-  std::vector<json> summaries;
+  std::vector<analysis::Summary> summaries;
   std::ostringstream md, differs;
   md << "# roughgas: rotationally driven rough spheres, the paper reproduced ("
      << pj.value("mode", "") << " mode)\n\n"
@@ -303,12 +332,12 @@ void paper_report(const std::string& dir) {
   std::string tex;
 
   // Figs. 1 and 3 share one run (N, ν = 0.34, r = 0.1, r_t = 1).
-  json s13;
+  std::optional<analysis::Summary> s13;
   if (const auto d = part("fig1_fig3"); !d.empty() && fs::exists(d + "/summary.json")) {
-    s13 = read_json(d + "/summary.json");
-    summaries.push_back(s13);
+    s13 = read_summary(d);
+    summaries.push_back(*s13);
     md << "## Fig. 1: snapshot\n\n"
-       << scene_line(s13["scene"]) << ". " << steady_sentence(s13) << "\n\n";
+       << scene_line(s13->scene) << ". " << steady_sentence(*s13) << "\n\n";
     if (const auto f = snapshot_figure(dir, d + "/snapshot.xyz", "fig1",
                                        "Fig. 1: steady-state configuration (replica 0), disks to "
                                        "scale, coloured by spin ω_z"))
@@ -320,39 +349,36 @@ void paper_report(const std::string& dir) {
   }
 
   // Fig. 2: against r.
-  json sw2;
   Table t2{{"r", "T_rot", "T_rot/T_rot^MF(0)", "MF", "T_rot − MF", "R", "R (MF)", "R − MF",
             "tc_fraction", "verdict"},
            {}};
   if (const auto d = part("fig2"); !d.empty() && fs::exists(d + "/sweep.json")) {
-    sw2 = read_json(d + "/sweep.json");
-    for (const auto& p : sw2["points"]) summaries.push_back(p);
+    const auto sw2 = read_sweep(d);
+    add_summaries(sw2, summaries);
     md << "## Fig. 2: T_rot and R against r (r_t = 1)\n\n";
     if (const auto f = paper_fig2(dir, sw2, "fig2")) md << figure_markdown(*f);
-    const auto mf0 = sw2["points"].empty() ? MfPoint{} : mean_field(sw2["points"][0]["scene"], 0.0);
-    for (const auto& p : sw2["points"]) {
-      const auto mf = mean_field(p["scene"]);
+    const auto mf0 =
+        sw2.points.empty() ? std::nullopt : mean_field_steady(sw2.points[0].summary.scene, 0.0);
+    for (const auto& point : sw2.points) {
+      const auto& p = point.summary;
+      const auto mf = mean_field_steady(p.scene);
       std::string ratio = "—";
-      if (mf0.exists && p["observables"].contains("T_rot") &&
-          p["observables"]["T_rot"].contains("error"))
-        ratio = derived_text(p["observables"]["T_rot"]["value"].get<double>() / mf0.T_rot,
-                             p["observables"]["T_rot"]["error"].get<double>() / mf0.T_rot,
-                             p["replicas"].get<int>());
-      const auto dR = mf.exists ? deviation(p, "R", mf.R) : std::nullopt;
-      const auto dT = mf.exists ? deviation(p, "T_rot", mf.T_rot) : std::nullopt;
+      if (const auto* T = p.find("T_rot"); mf0 && T && T->error)
+        ratio = derived_text(T->value / mf0->T_rot, *T->error / mf0->T_rot, p.replicas);
+      const auto dR = mf ? deviation(p, "R", mf->R) : std::nullopt;
+      const auto dT = mf ? deviation(p, "T_rot", mf->T_rot) : std::nullopt;
       // The worse of the two sets the verdict.
       const bool t_worse = dT && (!dR || std::abs(dT->z) > std::abs(dR->z));
       std::string v = verdict(t_worse ? dT : dR, true);
       if (t_worse) v = "T_rot " + v;
-      if (!dR && !dT && !p["replica_failures"].empty())
-        v = "no estimate: " + p["replica_failures"][0].value("status", std::string("failed"));
-      if (!p["steady_state"].value("reached", false)) v += "; steady state not reached";
-      t2.rows.push_back({point_text(p, "collision.r"), obs_text(p, "T_rot"), ratio,
-                         mf.exists && mf0.exists ? fmt(mf.T_rot / mf0.T_rot) : "—",
-                         dT ? dT->text : "—", obs_text(p, "R"), mf.exists ? fmt(mf.R) : "—",
-                         dR ? dR->text : "—", obs_text(p, "tc_fraction"), v});
+      if (!dR && !dT && !p.replica_failures.empty()) v = first_failure(p);
+      if (!p.steady_state.reached) v += "; steady state not reached";
+      t2.rows.push_back({point_text(point, "collision.r"), obs_text(p, "T_rot"), ratio,
+                         mf && mf0 ? fmt(mf->T_rot / mf0->T_rot) : "—", dT ? dT->text : "—",
+                         obs_text(p, "R"), mf ? fmt(mf->R) : "—", dR ? dR->text : "—",
+                         obs_text(p, "tc_fraction"), v});
       if (v.find("differs") != std::string::npos || v.find("larger than") != std::string::npos)
-        differs << "- Fig. 2, r = " << point_text(p, "collision.r") << ": " << v << ".\n";
+        differs << "- Fig. 2, r = " << point_text(point, "collision.r") << ": " << v << ".\n";
     }
     md << "The paper: \"the agreement with the MF prediction is very good, even for the lowest "
           "value r = 10^−4 … the deviation from MF theory is of the order of only 10 %\".\n\n"
@@ -363,11 +389,11 @@ void paper_report(const std::string& dir) {
 
   // Fig. 3: distributions and alpha.
   Table t3{{"quantity", "simulation", "paper", "difference (σ)", "verdict"}, {}};
-  if (!s13.is_null()) {
+  if (s13) {
     md << "## Fig. 3: distributions of ω and v (r = 0.1, r_t = 1)\n\n";
     const std::string d = part("fig1_fig3");
     if (const auto f = distributions_figure(
-            dir, s13, d + "/histograms.csv", "fig3",
+            dir, *s13, d + "/histograms.csv", "fig3",
             "Fig. 3: distributions of ω (a) and v (b) on a log scale with the fitted generalized "
             "normal (dashed) and the Gaussian/Maxwellian"))
       md << figure_markdown(*f);
@@ -377,23 +403,22 @@ void paper_report(const std::string& dir) {
         {"alpha_v", "1.41(6)", 1.41},
         {"alpha_v_paper_fit", "1.41(6)", 1.41}};
     for (const auto& [k, paper, pv] : rows) {
-      if (!s13["observables"].contains(k)) continue;
-      const auto& o = s13["observables"][k];
+      const auto* o = s13->find(k);
+      if (!o) continue;
       std::string diff = "—", v = "no error";
-      if (o.contains("error")) {
-        const double z =
-            (o["value"].get<double>() - pv) / std::hypot(o["error"].get<double>(), 0.06);
+      if (o->error) {
+        const double z = (o->value - pv) / std::hypot(*o->error, 0.06);
         diff = fmt(z, 2);
         v = std::abs(z) < 2 ? "agrees with the paper within errors" : "**differs from the paper**";
         if (std::abs(z) >= 2)
-          differs << "- Fig. 3, " << k << " = " << o["text"].get<std::string>()
-                  << " against the paper's " << paper << " (" << diff << " σ combined).\n";
+          differs << "- Fig. 3, " << k << " = " << o->text << " against the paper's " << paper
+                  << " (" << diff << " σ combined).\n";
       }
-      t3.rows.push_back({k, o["text"].get<std::string>(), paper, diff, v});
+      t3.rows.push_back({k, o->text, paper, diff, v});
     }
     for (const char* k : {"kurtosis_omega", "kurtosis_v"})
-      if (s13["observables"].contains(k))
-        t3.rows.push_back({k, obs_text(s13, k),
+      if (s13->find(k))
+        t3.rows.push_back({k, obs_text(*s13, k),
                            std::string(k) == "kurtosis_omega" ? "3.085" : "3.990", "—",
                            "kurtosis the paper's α implies (Gaussian: 3)"});
     md << "alpha_* is the Poisson-likelihood fit (error: bootstrap over replicas); "
@@ -406,26 +431,25 @@ void paper_report(const std::string& dir) {
   // Fig. 4: against r_t.
   Table t4{{"r_t", "R", "R (MF)", "R − MF", "tc_fraction", "verdict"}, {}};
   if (const auto d = part("fig4"); !d.empty() && fs::exists(d + "/sweep.json")) {
-    const json sw4 = read_json(d + "/sweep.json");
-    for (const auto& p : sw4["points"]) summaries.push_back(p);
+    const auto sw4 = read_sweep(d);
+    add_summaries(sw4, summaries);
     md << "## Fig. 4: R against r_t (r = 0.1)\n\n";
     if (const auto f = paper_fig4(dir, sw4, "fig4")) md << figure_markdown(*f);
     for (const auto& ns : pj.value("not_simulated", json::array()))
       t4.rows.push_back({dump_value(ns["r_t"]), "not simulated", "∞ (none)", "—", "—",
                          ns["reason"].get<std::string>()});
-    for (const auto& p : sw4["points"]) {
-      const auto mf = mean_field(p["scene"]);
-      const double rt = p["scene"]["collision"]["r_t"].get<double>();
-      const auto dR = mf.exists ? deviation(p, "R", mf.R) : std::nullopt;
-      std::string v = verdict(dR, rt > 0);
-      if (!dR && !p["replica_failures"].empty())
-        v = "no estimate: " + p["replica_failures"][0].value("status", std::string("failed"));
-      if (!p["steady_state"].value("reached", false)) v += "; steady state not reached";
-      t4.rows.push_back({point_text(p, "collision.r_t"), obs_text(p, "R"),
-                         mf.exists ? fmt(mf.R) : "—", dR ? dR->text : "—",
-                         obs_text(p, "tc_fraction"), v});
+    for (const auto& point : sw4.points) {
+      const auto& p = point.summary;
+      const auto mf = mean_field_steady(p.scene);
+      const auto dR = mf ? deviation(p, "R", mf->R) : std::nullopt;
+      std::string v = verdict(dR, p.scene.model.r_t > 0);
+      if (!dR && !p.replica_failures.empty()) v = first_failure(p);
+      if (!p.steady_state.reached) v += "; steady state not reached";
+      t4.rows.push_back({point_text(point, "collision.r_t"), obs_text(p, "R"),
+                         mf ? fmt(mf->R) : "—", dR ? dR->text : "—", obs_text(p, "tc_fraction"),
+                         v});
       if (v.find("differs") != std::string::npos)
-        differs << "- Fig. 4, r_t = " << point_text(p, "collision.r_t") << ": " << v << ".\n";
+        differs << "- Fig. 4, r_t = " << point_text(point, "collision.r_t") << ": " << v << ".\n";
     }
     md << "The paper: \"for positive r_t there is still good agreement with MF theory, strong "
           "deviations appear as r_t → −1\".\n\n"
@@ -435,20 +459,20 @@ void paper_report(const std::string& dir) {
 
   // Driving frequency.
   if (const auto d = part("fdr"); !d.empty() && fs::exists(d + "/sweep.json")) {
-    const json sw = read_json(d + "/sweep.json");
-    for (const auto& p : sw["points"]) summaries.push_back(p);
+    const auto sw = read_sweep(d);
+    add_summaries(sw, summaries);
     md << "## Driving-frequency check (H_dr = f_dr T_dr fixed)\n\n";
     if (const auto f = fdr_figure(dir, sw, "fig5_fdr")) md << figure_markdown(*f);
     Table tf{{"f_dr", "T_dr", "collision_rate", "T_tr", "T_rot", "R", "steady state"}, {}};
-    for (const auto& p : sw["points"]) {
+    for (const auto& point : sw.points) {
       std::string fk, tk;
-      for (const auto& [k, v] : p["point"].items()) {
-        if (k.find("f_dr") != std::string::npos) fk = dump_value(v);
-        if (k.find("T_dr") != std::string::npos) tk = dump_value(v);
+      for (const auto& [k, v] : point_values(point)) {
+        if (k.find("f_dr") != std::string::npos) fk = v;
+        if (k.find("T_dr") != std::string::npos) tk = v;
       }
+      const auto& p = point.summary;
       tf.rows.push_back({fk, tk, obs_text(p, "collision_rate"), obs_text(p, "T_tr"),
-                         obs_text(p, "T_rot"), obs_text(p, "R"),
-                         p["steady_state"].value("reached", false) ? "reached" : "not reached"});
+                         obs_text(p, "T_rot"), obs_text(p, "R"), steady_cell(p)});
     }
     md << markdown_table(tf) << "\n"
        << fdr_check(sw).conclusion << "\n\n"
@@ -481,34 +505,35 @@ void paper_report(const std::string& dir) {
 
 }  // namespace
 
-std::string sweep_csv(const json& sweep) {
+std::string sweep_csv(const analysis::Sweep& sweep) {
   std::ostringstream o;
-  o << "# roughgas " << sweep.value("version", "") << "; sweep of " << sweep.value("scene", "")
-    << "\n";
+  o << "# roughgas " << sweep.version << "; sweep of " << sweep.scene_path << "\n";
   std::vector<std::string> keys;
   std::set<std::string> obs;
-  for (const auto& p : sweep["points"]) {
-    for (const auto& [k, v] : p["point"].items())
+  for (const auto& p : sweep.points) {
+    for (const auto& [k, v] : point_values(p))
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
-    for (const auto& [k, v] : p["observables"].items()) obs.insert(k);
+    for (const auto& [k, v] : p.summary.observables) obs.insert(k);
   }
   for (const auto& k : keys) o << k << ",";
   for (const auto& k : obs) o << k << "," << k << "_error,";
   o << "steady_state\n";
-  for (const auto& p : sweep["points"]) {
-    for (const auto& k : keys)
-      o << (p["point"].contains(k) ? dump_value(p["point"][k]) : "") << ",";
+  for (const auto& p : sweep.points) {
+    const auto values = point_values(p);
+    for (const auto& k : keys) {
+      const auto it = values.find(k);
+      o << (it == values.end() ? "" : it->second) << ",";
+    }
     for (const auto& k : obs) {
-      if (p["observables"].contains(k)) {
-        const auto& v = p["observables"][k];
-        o << v.value("value", 0.0) << ",";
-        if (v.contains("error")) o << v["error"].get<double>();
+      if (const auto* v = p.summary.find(k)) {
+        o << v->value << ",";
+        if (v->error) o << *v->error;
         o << ",";
       } else {
         o << ",,";
       }
     }
-    o << (p["steady_state"].value("reached", false) ? "reached" : "not reached") << "\n";
+    o << steady_cell(p.summary) << "\n";
   }
   return o.str();
 }
@@ -516,16 +541,16 @@ std::string sweep_csv(const json& sweep) {
 void write_report(const std::string& dir) {
   // The most specific result in DIR decides the kind of report.
   if (fs::exists(dir + "/paper.json")) return paper_report(dir);
-  if (fs::exists(dir + "/sweep.json")) return sweep_report(dir);
+  if (fs::exists(dir + "/sweep.json")) return sweep_report(dir, read_sweep(dir));
   if (fs::exists(dir + "/cost.json")) return cost_report(dir);
-  if (fs::exists(dir + "/summary.json")) return run_report(dir);
+  if (fs::exists(dir + "/summary.json")) return write_run_report(dir, read_summary(dir));
   throw std::runtime_error("no summary.json, sweep.json, cost.json or paper.json in " + dir);
 }
 
-void write_sweep_outputs(const std::string& dir, const json& sweep) {
-  write_text_atomic(dir + "/sweep.json", sweep.dump(2) + "\n");
+void write_sweep_outputs(const std::string& dir, const analysis::Sweep& sweep) {
+  write_text_atomic(dir + "/sweep.json", to_json(sweep).dump(2) + "\n");
   write_text_atomic(dir + "/sweep.csv", sweep_csv(sweep));
-  write_report(dir);
+  sweep_report(dir, sweep);
 }
 
 }  // namespace roughgas::reports

@@ -1,13 +1,16 @@
 #pragma once
-// Pieces of the report shared by report.cpp, figures.cpp, latex.cpp and manifest.cpp.
-// Rule for every writer here: a number shown in report.md is the "text" field of summary.json
-// / sweep.json (PDG-rounded there), a JSON number dumped verbatim, or a labelled derived
-// quantity (theory, ratios) computed from those files.
+// Pieces of the report shared by report.cpp, figures.cpp, tables.cpp, manifest.cpp and
+// run_outputs.cpp. Rule for every writer here: a number shown in report.md is the text of an
+// observable (PDG-rounded by the analysis), a number of the summary or scene printed as
+// summary.json stores it, or a labelled derived quantity (theory, ratios) computed from those.
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "analysis/summary.hpp"
 #include "reports/gnuplot.hpp"
 
 namespace roughgas::reports {
@@ -28,53 +31,62 @@ std::string latex_cell(const std::string& text);
 // The observables shown first, in this order; others follow alphabetically.
 const std::vector<std::string>& headline_observables();
 // Text of observable `key` of a summary, or "—" when absent.
-std::string obs_text(const nlohmann::json& summary, const std::string& key);
+std::string obs_text(const analysis::Summary& summary, const std::string& key);
+// Value / error of observable `key`; nullopt when absent or not finite.
+std::optional<double> obs_value(const analysis::Summary& summary, const std::string& key);
+std::optional<double> obs_error(const analysis::Summary& summary, const std::string& key);
+// A number of the summary's mean-field state (summary.json's `theory`): T_tr, T_rot, R,
+// collision_rate of the steady state of a driven scene, R, tau, T_tr0 of the cooling state of
+// an undriven one; nullopt when that state does not exist or has no such number.
+std::optional<double> theory_number(const analysis::Theory& theory, const std::string& key);
 // %.4g of a theory number; "—" when absent.
-std::string theory_text(const nlohmann::json& summary, const std::string& key);
-// Short numeric formatting for derived, labelled quantities.
+std::string theory_text(const analysis::Summary& summary, const std::string& key);
+// The mean-field steady state of `scene` with r and/or r_t changed (analysis::theory_for);
+// nullopt where none exists.
+std::optional<theory::SteadyState> mean_field_steady(Scene scene, std::optional<double> r = {},
+                                                     std::optional<double> r_t = {});
+// A sweep point's varied keys and their values as given, ordered by key (as sweep.json
+// stores them).
+std::map<std::string, std::string> point_values(const analysis::SweepPoint& point);
+// printf's %.*g (no substitute for non-finite x): 10 digits in figure data, 17 (reads back to
+// the same double) in the run's CSV files.
+std::string g_text(double x, int significant);
+// Short numeric formatting for derived, labelled quantities ("n/a" when not finite).
 std::string fmt(double x, int significant = 4);
 // A PDG-rounded value(error) for a derived quantity (one error digit below 10 replicas).
 std::string derived_text(double value, double error, int replicas);
 
 // Manifest: provenance of the numbers in a report.
-nlohmann::json build_manifest(const std::vector<nlohmann::json>& summaries,
+nlohmann::json build_manifest(std::span<const analysis::Summary> summaries,
                               const std::string& scene_label, const nlohmann::json& extra = {});
 std::string manifest_markdown(const nlohmann::json& manifest);
 
 // Figures (each writes its CSV + script into dir and renders them).
 std::optional<Figure> snapshot_figure(const std::string& dir, const std::string& xyz,
                                       const std::string& name, const std::string& caption);
-std::optional<Figure> distributions_figure(const std::string& dir, const nlohmann::json& summary,
+std::optional<Figure> distributions_figure(const std::string& dir, const analysis::Summary& summary,
                                            const std::string& histograms_csv,
                                            const std::string& name, const std::string& caption);
-std::optional<Figure> sweep_figure(const std::string& dir, const nlohmann::json& sweep,
+std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep& sweep,
                                    const std::string& name);
 struct FdrCheck {
   std::string key;                // the varied frequency key
   std::string conclusion;         // the sentence for the report
   std::optional<double> f_agree;  // lowest f_dr from which on all agree with the highest
 };
-FdrCheck fdr_check(const nlohmann::json& sweep);
-std::optional<Figure> fdr_figure(const std::string& dir, const nlohmann::json& sweep,
+FdrCheck fdr_check(const analysis::Sweep& sweep);
+std::optional<Figure> fdr_figure(const std::string& dir, const analysis::Sweep& sweep,
                                  const std::string& name);
-std::optional<Figure> paper_fig2(const std::string& dir, const nlohmann::json& sweep,
+std::optional<Figure> paper_fig2(const std::string& dir, const analysis::Sweep& sweep,
                                  const std::string& name);
-std::optional<Figure> paper_fig4(const std::string& dir, const nlohmann::json& sweep,
+std::optional<Figure> paper_fig4(const std::string& dir, const analysis::Sweep& sweep,
                                  const std::string& name);
+// `cost` is cost.json, `levels` the numbers of its levels (summary_numbers_from_json).
 std::optional<Figure> cost_figure(const std::string& dir, const nlohmann::json& cost,
+                                  std::span<const analysis::Summary> levels,
                                   const std::string& name);
 // "![caption](name.png)" plus links to SVG, CSV and script, or the reason there is no image.
 std::string figure_markdown(const Figure& f, const std::string& prefix = "");
-
-// Mean-field numbers for a resolved scene JSON (summary["scene"]) with some keys changed.
-struct MfPoint {
-  bool exists = false;
-  double T_tr = 0, T_rot = 0, R = 0, collision_rate = 0;
-};
-MfPoint mean_field(const nlohmann::json& scene, std::optional<double> r = {},
-                   std::optional<double> r_t = {});
-// A numeric scene value by dotted key ("collision.r"), if present.
-std::optional<double> scene_number(const nlohmann::json& scene, const std::string& dotted);
 
 // report.md -> report.html in dir (pandoc, else a plain built-in converter).
 std::string write_html(const std::string& dir, const std::string& title);

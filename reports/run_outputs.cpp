@@ -3,38 +3,33 @@
 #include <cstdio>
 #include <sstream>
 
+#include "analysis/summarize.hpp"
+#include "reports/report_parts.hpp"
+#include "reports/summary_json.hpp"
+#include "scene/json.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 
-using nlohmann::json;
-
 namespace {
-// Shortest text that reads back to the same double.
+// Text that reads back to the same double.
 std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
+  return g_text(x, 17);
 }
 }  // namespace
 
-std::string csv_header(const json& summary) {
+std::string csv_header(const analysis::Summary& summary) {
   std::ostringstream o;
-  const auto& sc = summary.at("scene");
-  int a = 0, b = summary.at("replicas").get<int>();
-  if (summary.contains("replica_range")) {
-    a = summary["replica_range"][0].get<int>();
-    b = summary["replica_range"][1].get<int>();
-  }
-  o << "# roughgas " << summary.at("version").get<std::string>() << "; scene "
-    << (sc.contains("name") ? sc["name"].get<std::string>() : std::string("?")) << "; seed "
-    << summary.at("seed").get<std::uint64_t>() << "; replicas " << a << ":" << b << "\n";
-  o << "# scene: " << sc.dump() << "\n";
+  const auto& name = summary.scene.name;
+  const auto [a, b] = summary.replica_range.value_or(std::pair{0, summary.replicas});
+  o << "# roughgas " << summary.version << "; scene " << (name.empty() ? "?" : name) << "; seed "
+    << summary.seed << "; replicas " << a << ":" << b << "\n";
+  o << "# scene: " << scene_to_json(summary.scene).dump() << "\n";
   return o.str();
 }
 
-std::string replicas_csv(const Scene& scene, const json& summary,
-                         const std::vector<ReplicaResult>& results) {
+std::string replicas_csv(const analysis::Summary& summary, std::span<const ReplicaResult> results) {
+  const Scene& scene = summary.scene;
   std::ostringstream o;
   o << csv_header(summary);
   o << "replica,status,T_tr,T_rot,R,collision_rate,tc_fraction,kurtosis_omega,kurtosis_v,"
@@ -58,22 +53,14 @@ std::string replicas_csv(const Scene& scene, const json& summary,
   return o.str();
 }
 
-std::string histograms_csv(const json& summary, const std::vector<ReplicaResult>& results) {
+std::string histograms_csv(const analysis::Summary& summary,
+                           std::span<const ReplicaResult> results) {
   std::ostringstream o;
   o << csv_header(summary);
   o << "# x is (value - snapshot mean) / snapshot sigma; density = count / (total * width)\n";
   o << "quantity,bin_lo,bin_hi,count,density\n";
   for (const bool omega : {true, false}) {
-    std::optional<stats::Histogram> h;
-    for (const auto& r : results) {
-      const auto& hr = omega ? r.h_omega : r.h_v;
-      if (!hr || !r.ok()) continue;
-      if (h) {
-        h->merge(*hr);
-      } else {
-        h = *hr;
-      }
-    }
+    const auto h = analysis::merged_histogram(results, omega);
     if (!h) continue;
     const double total = static_cast<double>(h->total());
     for (std::size_t i = 0; i < h->bins(); ++i) {
@@ -87,7 +74,8 @@ std::string histograms_csv(const json& summary, const std::vector<ReplicaResult>
   return o.str();
 }
 
-std::string timeseries_csv(const json& summary, const std::vector<ReplicaResult>& results) {
+std::string timeseries_csv(const analysis::Summary& summary,
+                           std::span<const ReplicaResult> results) {
   std::ostringstream o;
   o << csv_header(summary);
   o << "# energies in units of T0, cumulative since t = 0 (whole system)\n";
@@ -114,9 +102,9 @@ std::string snapshot_xyz(const ReplicaResult& r0) {
   return o.str();
 }
 
-void write_run_outputs(const std::string& dir, const Scene& scene, const json& summary,
-                       const std::vector<ReplicaResult>& results) {
-  write_text_atomic(dir + "/replicas.csv", replicas_csv(scene, summary, results));
+void write_run_outputs(const std::string& dir, const analysis::Summary& summary,
+                       std::span<const ReplicaResult> results) {
+  write_text_atomic(dir + "/replicas.csv", replicas_csv(summary, results));
   write_text_atomic(dir + "/histograms.csv", histograms_csv(summary, results));
   write_text_atomic(dir + "/timeseries.csv", timeseries_csv(summary, results));
   for (const auto& r : results) {
@@ -128,7 +116,7 @@ void write_run_outputs(const std::string& dir, const Scene& scene, const json& s
     write_text_atomic(dir + "/" + name, snapshot_xyz(r));
   }
   // summary.json last: its presence means the directory is complete.
-  write_text_atomic(dir + "/summary.json", summary.dump(2) + "\n");
+  write_text_atomic(dir + "/summary.json", to_json(summary).dump(2) + "\n");
 }
 
 }  // namespace roughgas::reports

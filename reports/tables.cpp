@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/summarize.hpp"
 #include "format/value_error.hpp"
 #include "reports/report_parts.hpp"
 
@@ -113,23 +114,67 @@ const std::vector<std::string>& headline_observables() {
   return k;
 }
 
-std::string obs_text(const json& s, const std::string& key) {
-  if (!s.contains("observables") || !s["observables"].contains(key)) return "—";
-  return s["observables"][key].value("text", "—");
+std::string obs_text(const analysis::Summary& s, const std::string& key) {
+  const auto* o = s.find(key);
+  return o ? o->text : "—";
 }
 
-std::string fmt(double x, int significant) {
-  if (!std::isfinite(x)) return "n/a";
+std::optional<double> obs_value(const analysis::Summary& s, const std::string& key) {
+  const auto* o = s.find(key);
+  if (!o || !std::isfinite(o->value)) return {};
+  return o->value;
+}
+
+std::optional<double> obs_error(const analysis::Summary& s, const std::string& key) {
+  const auto* o = s.find(key);
+  if (!o || !o->error || !std::isfinite(*o->error)) return {};
+  return *o->error;
+}
+
+std::optional<double> theory_number(const analysis::Theory& t, const std::string& key) {
+  if (t.driven) {
+    const auto& st = t.prediction.steady;
+    if (!st.exists) return {};
+    if (key == "T_tr") return st.T_tr;
+    if (key == "T_rot") return st.T_rot;
+    if (key == "R") return st.R;
+    if (key == "collision_rate") return st.collision_rate;
+    return {};
+  }
+  const auto& c = t.prediction.cooling;
+  if (!c.exists) return {};
+  if (key == "R") return c.R;
+  if (key == "tau") return c.tau;
+  if (key == "T_tr0") return c.T_tr0;
+  return {};
+}
+
+std::string theory_text(const analysis::Summary& s, const std::string& key) {
+  const auto x = theory_number(s.theory, key);
+  return x ? fmt(*x) : "—";
+}
+
+std::optional<theory::SteadyState> mean_field_steady(Scene scene, std::optional<double> r,
+                                                     std::optional<double> r_t) {
+  if (r) scene.model.r = *r;
+  if (r_t) scene.model.r_t = *r_t;
+  auto steady = analysis::theory_for(scene).prediction.steady;
+  if (!steady.exists) return {};
+  return steady;
+}
+
+std::map<std::string, std::string> point_values(const analysis::SweepPoint& point) {
+  return {point.values.begin(), point.values.end()};
+}
+
+std::string g_text(double x, int significant) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*g", significant, x);
   return buf;
 }
 
-std::string theory_text(const json& s, const std::string& key) {
-  if (!s.contains("theory") || !s["theory"].value("exists", false) || !s["theory"].contains(key) ||
-      !s["theory"][key].is_number())
-    return "—";
-  return fmt(s["theory"][key].get<double>());
+std::string fmt(double x, int significant) {
+  return std::isfinite(x) ? g_text(x, significant) : "n/a";
 }
 
 std::string derived_text(double value, double error, int replicas) {

@@ -31,13 +31,19 @@ TEST(LatexTable, HasOneRowPerRow) {
 }
 
 TEST(MeanField, PaperReferenceValues) {
-  // physics.md: R(r = 0.1, r_t = 1) = 3.4255; T_rot ratio at r = 0.9 is 1.2853.
-  const nlohmann::json scene = {{"system", {{"area_fraction", 0.34}, {"q", 0.4}}},
-                                {"collision", {{"r", 0.1}, {"r_t", 1.0}}},
-                                {"driving", {{"rotational", {{"f_dr", 10.0}, {"T_dr", 10.0}}}}}};
-  const auto m = mean_field(scene);
-  ASSERT_TRUE(m.exists);
-  EXPECT_NEAR(m.R, 3.4255, 1e-4);
-  EXPECT_NEAR(mean_field(scene, 0.9).T_rot / mean_field(scene, 0.0).T_rot, 1.2853, 1e-4);
-  EXPECT_FALSE(mean_field(scene, std::nullopt, -1.0).exists);
+  // docs/physics.md: R(r = 0.1, r_t = 1) = 3.4255; T_rot ratio at r = 0.9 is 1.2853.
+  roughgas::Scene scene;
+  scene.model.area_fraction = 0.34;
+  scene.model.q = 0.4;
+  scene.model.r = 0.1;
+  scene.model.r_t = 1.0;
+  scene.model.rotational = roughgas::engine::Driving{};
+  scene.model.rotational->f_dr = 10.0;
+  scene.model.rotational->T_dr = 10.0;
+  const auto m = mean_field_steady(scene);
+  ASSERT_TRUE(m);
+  EXPECT_NEAR(m->R, 3.4255, 1e-4);
+  EXPECT_NEAR(mean_field_steady(scene, 0.9)->T_rot / mean_field_steady(scene, 0.0)->T_rot, 1.2853,
+              1e-4);
+  EXPECT_FALSE(mean_field_steady(scene, std::nullopt, -1.0));
 }

@@ -1,0 +1,209 @@
+// summary.json / sweep.json round trips through the typed Summary / Sweep, and the reports
+// rendered from the typed values are the bytes the JSON-based reports wrote (fixtures in
+// tests/reports/data: a `run` of scenes/demo.toml and a two-point sweep over collision.r,
+// with report files from the code before the typed redesign).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "analysis/summarize.hpp"
+#include "reports/report.hpp"
+#include "reports/report_parts.hpp"
+#include "reports/summary_json.hpp"
+#include "scene/parse.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace roughgas;
+using namespace roughgas::reports;
+
+namespace {
+
+const fs::path kData = fs::path(ROUGHGAS_SOURCE_DIR) / "tests/reports/data";
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  EXPECT_TRUE(f) << "cannot read " << p;
+  std::ostringstream o;
+  o << f.rdbuf();
+  return o.str();
+}
+
+json read_json_file(const fs::path& p) {
+  return json::parse(read_file(p));
+}
+
+// A fresh folder under the build tree for one test.
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("roughgas-reports-" + name + "-" +
+                      std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The text before `marker` (all of it when absent).
+std::string before(const std::string& text, const std::string& marker) {
+  return text.substr(0, text.find(marker));
+}
+
+}  // namespace
+
+TEST(SummaryJson, RunRoundTripsByteForByte) {
+  const json j = read_json_file(kData / "run/summary.json");
+  json expected = j;
+  expected["schema_version"] = analysis::kSchemaVersion;
+  const json back = to_json(summary_from_json(j));
+  EXPECT_EQ(back.dump(2), expected.dump(2));
+  // Reading a version-2 file again changes nothing.
+  EXPECT_EQ(to_json(summary_from_json(back)).dump(2), expected.dump(2));
+}
+
+TEST(SummaryJson, SweepRoundTripsByteForByte) {
+  const json j = read_json_file(kData / "sweep/sweep.json");
+  json expected = j;
+  for (auto& p : expected["points"]) p["schema_version"] = analysis::kSchemaVersion;
+  const auto sweep = sweep_from_json(j);
+  ASSERT_EQ(sweep.points.size(), 2u);
+  EXPECT_EQ(sweep.points[1].values,
+            (std::vector<std::pair<std::string, std::string>>{{"collision.r", "0.5"}}));
+  EXPECT_EQ(sweep.points[1].directory, "point-1");
+  EXPECT_EQ(to_json(sweep).dump(2), expected.dump(2));
+}
+
+TEST(SummaryJson, TypedValuesAreTheFilesNumbers) {
+  const auto s = summary_from_json(read_json_file(kData / "run/summary.json"));
+  EXPECT_EQ(s.scene.name, "demo");
+  EXPECT_EQ(s.scene.source_path, "scenes/demo.toml");
+  EXPECT_EQ(s.replicas, 16);
+  EXPECT_FALSE(s.replica_range);
+  ASSERT_NE(s.find("alpha_omega"), nullptr);
+  ASSERT_TRUE(s.find("alpha_omega")->bootstrap);
+  EXPECT_EQ(s.find("alpha_omega")->bootstrap->resamples, 1999);
+  EXPECT_EQ(s.find("alpha_omega")->text, "1.6996(19)");
+  EXPECT_TRUE(s.find("kurtosis_v")->alpha_from_kurtosis);
+  EXPECT_FALSE(s.find("T_tr")->bootstrap);
+  ASSERT_EQ(s.fits.count("v"), 1u);
+  EXPECT_EQ(s.fits.at("v").alpha_vs_range.size(), 4u);
+  EXPECT_TRUE(s.fits.at("v").paper);
+  EXPECT_EQ(s.fits.at("v").fit.toys, 100);
+  ASSERT_TRUE(s.initial);
+  // The resolved start is the scene's (theory's cooling time refers to it).
+  EXPECT_EQ(s.scene.model.T_tr0, s.initial->T_tr);
+  EXPECT_TRUE(s.theory.driven);
+  EXPECT_NEAR(s.theory.prediction.steady.R, 3.4255, 1e-4);
+}
+
+TEST(SummaryJson, ShardAndAnalysisRecordRoundTrip) {
+  json j = read_json_file(kData / "run/summary.json");
+  j["replica_range"] = {4, 8};
+  j["replicas"] = 4;
+  j["analysis"] = {{"bootstrap_resamples", 200}, {"toys", 0}};
+  j["replica_failures"] = {{{"replica", 5}, {"status", "collapse guard"}}};
+  j["observables"]["T_tr"].erase("error");
+  json expected = j;
+  expected["schema_version"] = analysis::kSchemaVersion;
+  const auto s = summary_from_json(j);
+  EXPECT_EQ(s.replica_range, (std::pair{4, 8}));
+  EXPECT_FALSE(s.find("T_tr")->error);
+  EXPECT_EQ(to_json(s).dump(2), expected.dump(2));
+}
+
+TEST(SummaryJson, MalformedFilesNameTheKey) {
+  const json good = read_json_file(kData / "run/summary.json");
+  const auto message = [](const json& j) -> std::string {
+    try {
+      summary_from_json(j);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  json j = good;
+  j["observables"]["R"].erase("text");
+  EXPECT_NE(message(j).find("observables.R.text"), std::string::npos) << message(j);
+  j = good;
+  j["seed"] = "one";
+  EXPECT_NE(message(j).find("seed"), std::string::npos) << message(j);
+  j = good;
+  j["fits"]["v"]["default"]["range"] = {1.0};
+  EXPECT_NE(message(j).find("fits.v.default.range"), std::string::npos) << message(j);
+  j = good;
+  j["scene"]["collision"]["r"] = 7.0;
+  EXPECT_NE(message(j).find("collision.r"), std::string::npos) << message(j);
+  j = good;
+  j["schema_version"] = analysis::kSchemaVersion + 1;
+  EXPECT_NE(message(j).find("schema_version"), std::string::npos) << message(j);
+}
+
+TEST(TheoryJson, KeysOfTheTheoryOutput) {
+  const Scene demo = parse_scene_file(std::string(ROUGHGAS_SOURCE_DIR) + "/scenes/demo.toml");
+  const json t = theory_json(analysis::theory_for(demo));
+  for (const char* k : {"eta", "A", "B", "C", "G", "Gamma"})
+    EXPECT_TRUE(t["coefficients"].contains(k));
+  EXPECT_TRUE(t["steady_state"]["exists"].get<bool>());
+  EXPECT_NEAR(t["steady_state"]["R"].get<double>(), 3.4255, 1e-4);
+  EXPECT_TRUE(t["cooling"].contains("tau"));
+  EXPECT_FALSE(t.contains("note"));
+  EXPECT_EQ(theory_summary_json(analysis::theory_for(demo)), t["steady_state"]);
+
+  // Undriven and r_t = -1: cooling exists without a finite ratio; no steady state.
+  Scene cold = demo;
+  cold.model.rotational.reset();
+  cold.model.r_t = -1;
+  const auto th = analysis::theory_for(cold);
+  const json c = theory_summary_json(th);
+  EXPECT_TRUE(c["exists"].get<bool>());
+  EXPECT_FALSE(c.contains("R"));
+  EXPECT_TRUE(c.contains("note"));
+  EXPECT_FALSE(theory_json(th)["steady_state"]["exists"].get<bool>());
+  EXPECT_TRUE(theory_json(th)["steady_state"].contains("reason"));
+}
+
+TEST(Reports, RunReportFromTypedSummaryIsUnchanged) {
+  const fs::path dir = scratch("run");
+  fs::copy_file(kData / "run/summary.json", dir / "summary.json");
+  fs::copy_file(kData / "run/histograms.csv", dir / "histograms.csv");
+  write_report(dir.string());
+  for (const char* f : {"results.tex", "fig3.gp", "fig3_distributions.csv"})
+    EXPECT_EQ(read_file(dir / f), read_file(kData / "run" / f)) << f;
+  const std::string md = read_file(dir / "report.md"), ref = read_file(kData / "run/report.md");
+  // Up to the figures (no snapshot.xyz here, so no Fig. 1), and the exponents line.
+  EXPECT_EQ(before(md, "## Figures"), before(ref, "## Figures"));
+  const auto line = ref.substr(ref.find("Fitted exponents"));
+  EXPECT_NE(md.find(line.substr(0, line.find('\n'))), std::string::npos);
+  const json m = read_json_file(dir / "manifest.json");
+  EXPECT_EQ(m["version"], "d0a191b");
+  EXPECT_EQ(m["seeds"], json::array({1}));
+  EXPECT_EQ(m["bootstrap_resamples"], json::array({1999}));
+  EXPECT_EQ(m["collisions"], 9929208);
+  fs::remove_all(dir);
+}
+
+TEST(Reports, SweepReportFromTypedSweepIsUnchanged) {
+  const fs::path dir = scratch("sweep");
+  const auto sweep = sweep_from_json(read_json_file(kData / "sweep/sweep.json"));
+  EXPECT_EQ(sweep_csv(sweep), read_file(kData / "sweep/sweep.csv"));
+  write_sweep_outputs(dir.string(), sweep);
+  for (const char* f : {"sweep.csv", "sweep.tex", "fig_sweep.csv", "fig_sweep.gp"})
+    EXPECT_EQ(read_file(dir / f), read_file(kData / "sweep" / f)) << f;
+  const std::string md = read_file(dir / "report.md"), ref = read_file(kData / "sweep/report.md");
+  EXPECT_EQ(before(md, "!["), before(ref, "!["));
+  // sweep.json is the typed sweep written out: the fixture plus schema_version per point.
+  EXPECT_EQ(to_json(sweep_from_json(read_json_file(dir / "sweep.json"))).dump(),
+            to_json(sweep).dump());
+  fs::remove_all(dir);
+}
+
+TEST(Reports, SweepValuesAreShownInKeyOrder) {
+  // A sweep made in memory keeps the --vary order; the files list the keys sorted, as before.
+  auto sweep = sweep_from_json(read_json_file(kData / "sweep/sweep.json"));
+  for (auto& p : sweep.points) p.values.insert(p.values.begin(), {"run.samples", "200"});
+  const std::string csv = sweep_csv(sweep);
+  EXPECT_NE(csv.find("\ncollision.r,run.samples,"), std::string::npos) << csv;
+  EXPECT_EQ(point_values(sweep.points[0]).begin()->first, "collision.r");
+}
