@@ -55,6 +55,18 @@ std::vector<std::pair<double, const analysis::SweepPoint*>> sorted_points(
   return out;
 }
 
+// DIR/DATA: the header line, then the rows (x, CSV line) in order of x, ties as given
+// (simulation points before the theory line's).
+void write_rows_by_x(const std::string& dir, const std::string& data, const std::string& header,
+                     std::vector<std::pair<double, std::string>> rows) {
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::ostringstream csv;
+  csv << header << "\n";
+  for (const auto& r : rows) csv << r.second << "\n";
+  write_text_atomic(dir + "/" + data, csv.str());
+}
+
 bool wants_log(const std::vector<double>& xs) {
   if (xs.empty()) return false;
   const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
@@ -373,14 +385,11 @@ std::optional<Figure> paper_fig2(const std::string& dir, const analysis::Sweep& 
     if (!mf) continue;
     rows.push_back({x, num(x) + ",,,,," + num(mf->T_rot / mf0->T_rot) + "," + num(mf->R)});
   }
-  std::stable_sort(rows.begin(), rows.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::ostringstream csv;
-  csv << "r,T_rot_over_T_rot_mf_r0,T_rot_over_T_rot_mf_r0_error,R,R_error,T_rot_over_T_rot_mf_"
-         "r0_theory,R_theory\n";
-  for (const auto& r : rows) csv << r.second << "\n";
   const std::string data = name + "_temperature_vs_r.csv";
-  write_text_atomic(dir + "/" + data, csv.str());
+  write_rows_by_x(dir, data,
+                  "r,T_rot_over_T_rot_mf_r0,T_rot_over_T_rot_mf_r0_error,R,R_error,T_rot_over_T_"
+                  "rot_mf_r0_theory,R_theory",
+                  std::move(rows));
   std::ostringstream gp;
   gp << kStyle
      << "set offsets 0, 0, graph 0.06, graph 0.06\nset logscale x\nset format x '10^{%L}'\n"
@@ -415,13 +424,8 @@ std::optional<Figure> paper_fig4(const std::string& dir, const analysis::Sweep& 
     const auto mf = mean_field_steady(scene, std::nullopt, x);
     if (mf) rows.push_back({x, num(x) + ",,," + num(mf->R)});
   }
-  std::stable_sort(rows.begin(), rows.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::ostringstream csv;
-  csv << "r_t,R,R_error,R_theory\n";
-  for (const auto& r : rows) csv << r.second << "\n";
   const std::string data = name + "_R_vs_rt.csv";
-  write_text_atomic(dir + "/" + data, csv.str());
+  write_rows_by_x(dir, data, "r_t,R,R_error,R_theory", std::move(rows));
   std::ostringstream gp;
   gp << kStyle << "set offsets 0, 0, graph 0.06, graph 0.06\nset logscale y\nset format y '%g'\n"
      << "set xrange [-1.02:1.02]\nset xlabel 'r_t'\n"

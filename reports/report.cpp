@@ -79,9 +79,13 @@ std::string steady_cell(const analysis::Summary& s) {
   return s.steady_state.reached ? "reached" : "not reached";
 }
 
-// The status of the first failed replica, for a point without an estimate.
-std::string first_failure(const analysis::Summary& s) {
-  return "no estimate: " + s.replica_failures[0].status;
+// A paper point's verdict, completed: the first failed replica's status where there is no
+// estimate, and a note where the steady state was not reached.
+std::string point_verdict(std::string verdict, bool estimated, const analysis::Summary& s) {
+  if (!estimated && !s.replica_failures.empty())
+    verdict = "no estimate: " + s.replica_failures[0].status;
+  if (!s.steady_state.reached) verdict += "; steady state not reached";
+  return verdict;
 }
 
 std::string files_note(const std::string& tex, const std::string& manifest) {
@@ -371,8 +375,7 @@ void paper_report(const std::string& dir) {
       const bool t_worse = dT && (!dR || std::abs(dT->z) > std::abs(dR->z));
       std::string v = verdict(t_worse ? dT : dR, true);
       if (t_worse) v = "T_rot " + v;
-      if (!dR && !dT && !p.replica_failures.empty()) v = first_failure(p);
-      if (!p.steady_state.reached) v += "; steady state not reached";
+      v = point_verdict(v, dR || dT, p);
       t2.rows.push_back({point_text(point, "collision.r"), obs_text(p, "T_rot"), ratio,
                          mf && mf0 ? fmt(mf->T_rot / mf0->T_rot) : "—", dT ? dT->text : "—",
                          obs_text(p, "R"), mf ? fmt(mf->R) : "—", dR ? dR->text : "—",
@@ -442,9 +445,7 @@ void paper_report(const std::string& dir) {
       const auto& p = point.summary;
       const auto mf = mean_field_steady(p.scene);
       const auto dR = mf ? deviation(p, "R", mf->R) : std::nullopt;
-      std::string v = verdict(dR, p.scene.model.r_t > 0);
-      if (!dR && !p.replica_failures.empty()) v = first_failure(p);
-      if (!p.steady_state.reached) v += "; steady state not reached";
+      const std::string v = point_verdict(verdict(dR, p.scene.model.r_t > 0), dR.has_value(), p);
       t4.rows.push_back({point_text(point, "collision.r_t"), obs_text(p, "R"),
                          mf ? fmt(mf->R) : "—", dR ? dR->text : "—", obs_text(p, "tc_fraction"),
                          v});
