@@ -9,8 +9,10 @@ if(ROUGHGAS_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ROUGHGAS_FUZZ=ON needs clang++ (libFuzzer): configure with CXX=clang++")
   endif()
-  add_executable(roughgas_fuzz_scene ${CMAKE_CURRENT_LIST_DIR}/fuzz_scene.cpp
-                                     ${CMAKE_CURRENT_LIST_DIR}/parser.cpp)
+  # The scene sources themselves (not libroughgas_scene), so they are instrumented too.
+  file(GLOB _scene_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp)
+  list(FILTER _scene_sources EXCLUDE REGEX ".*/fuzz_[^/]*\\.cpp$")
+  add_executable(roughgas_fuzz_scene ${CMAKE_CURRENT_LIST_DIR}/fuzz_scene.cpp ${_scene_sources})
   target_include_directories(roughgas_fuzz_scene PRIVATE ${CMAKE_CURRENT_LIST_DIR}/..)
   # toml++ is compiled in (header-only mode) instead of the system .so, so the sanitizers
   # and the coverage instrumentation see the TOML parser too.

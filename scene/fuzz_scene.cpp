@@ -1,10 +1,10 @@
-// libFuzzer target for the scene parser (built by app/fuzz.cmake with -DROUGHGAS_FUZZ=ON).
+// libFuzzer target for the scene parser (built by scene/fuzz.cmake with -DROUGHGAS_FUZZ=ON).
 // Contract checked: any bytes either give a Scene or an InputError with a one-line message;
 // any other exception, crash or sanitizer report is a bug. A parsed scene must also survive
-// scene_to_toml -> parse unchanged, and scene_to_json must not throw.
+// scene_to_toml -> parse and scene_to_json -> scene_from_json unchanged.
 // Lines "#set KEY=VALUE" (TOML comments, so the document is unchanged) become --set
 // overrides, so the override path is fuzzed too.
-#if defined(ROUGHGAS_FUZZ_TARGET)  // empty in roughgas_app, which globs app/*.cpp
+#if defined(ROUGHGAS_FUZZ_TARGET)  // compiled only into roughgas_fuzz_scene
 
 #include <cstdint>
 #include <cstdio>
@@ -40,7 +40,7 @@ std::vector<std::string> overrides_in(std::string_view text) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace roughgas::app;
+  using namespace roughgas;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   roughgas::Scene scene;
   try {
@@ -56,7 +56,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     again = scene_to_toml(scene);
     const roughgas::Scene back = parse_scene_string(again, {}, scene.name);
     if (!same_scene(scene, back)) bug("round trip changed the scene", again);
-    (void)scene_to_json(scene).dump();
+    const nlohmann::json resolved = scene_to_json(scene);
+    (void)resolved.dump();
+    if (!same_scene(scene, scene_from_json(resolved)))
+      bug("JSON round trip changed the scene", again);
   } catch (const std::exception& e) {
     bug("writer or round trip threw", std::string(e.what()) + " for\n" + again);
   }

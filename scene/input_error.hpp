@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace roughgas::app {
+namespace roughgas {
 
 class InputError : public std::runtime_error {
  public:
@@ -37,4 +37,9 @@ class InputError : public std::runtime_error {
   }
 };
 
-}  // namespace roughgas::app
+// The scene API used to live in roughgas::app; the old qualified name keeps working.
+namespace app {
+using roughgas::InputError;
+}  // namespace app
+
+}  // namespace roughgas

@@ -1,6 +1,7 @@
 #pragma once
 // A validated scene: the physical model plus how to run and what to observe.
-// Produced by app/scene_parser from a TOML file; consumed by the ensemble runner.
+// Produced by parse_scene_file (scene/parse.hpp) from a TOML file or by scene_from_json
+// (scene/json.hpp); consumed by the ensemble runner. Its keys: scene/keys.hpp.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,5 +37,13 @@ struct Scene {
   // mean-field steady state (or T = 1 where none exists).
   bool initial_given = false;
 };
+
+// Same model, run and observe settings (name and source_path are not compared): every key of
+// the key table has the same value and every table the same presence.
+bool same_scene(const Scene& a, const Scene& b);
+
+namespace app {
+using roughgas::same_scene;
+}  // namespace app
 
 }  // namespace roughgas

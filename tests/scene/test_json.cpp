@@ -8,7 +8,7 @@
 
 #include "scene/parser.hpp"
 
-namespace roughgas::app {
+namespace roughgas {
 namespace {
 
 std::vector<std::filesystem::path> shipped_scenes() {
@@ -107,4 +107,4 @@ TEST(SceneFromJson, BadValuesNameTheKey) {
 }
 
 }  // namespace
-}  // namespace roughgas::app
+}  // namespace roughgas

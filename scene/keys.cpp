@@ -1,0 +1,320 @@
+#include "scene/keys.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <optional>
+
+namespace roughgas {
+namespace {
+
+constexpr double kIntMax = static_cast<double>(std::numeric_limits<int>::max());
+// Collisions per particle: bounded so N * c stays far inside uint64 for any int N.
+constexpr double kMaxPerParticle = 1e9;
+
+// Member <-> KeyValue: int keys travel as int64 (validated to fit the member's range).
+KeyValue to_value(int x) {
+  return std::int64_t{x};
+}
+KeyValue to_value(double x) {
+  return x;
+}
+KeyValue to_value(bool x) {
+  return x;
+}
+KeyValue to_value(std::uint64_t x) {
+  return x;
+}
+void from_value(const KeyValue& v, int& x) {
+  x = static_cast<int>(std::get<std::int64_t>(v));
+}
+void from_value(const KeyValue& v, double& x) {
+  x = std::get<double>(v);
+}
+void from_value(const KeyValue& v, bool& x) {
+  x = std::get<bool>(v);
+}
+void from_value(const KeyValue& v, std::uint64_t& x) {
+  x = std::get<std::uint64_t>(v);
+}
+
+// Scene::*Part .*Member, e.g. member<&Scene::model, &engine::Model::r>().
+template <auto Part, auto Member>
+constexpr FieldAccess member() {
+  return {[](const Scene& s) { return to_value((s.*Part).*Member); },
+          [](Scene& s, const KeyValue& v) { from_value(v, (s.*Part).*Member); }};
+}
+
+// A key of an optional driving table. Reading an absent table gives the defaults (for the
+// reference table); writing one is not done (the table is engaged first).
+template <auto Table, auto Member>
+constexpr FieldAccess driving() {
+  return {[](const Scene& s) {
+            const std::optional<engine::Driving>& d = s.model.*Table;
+            return to_value(d ? *d.*Member : engine::Driving{}.*Member);
+          },
+          [](Scene& s, const KeyValue& v) {
+            if (std::optional<engine::Driving>& d = s.model.*Table) from_value(v, *d.*Member);
+          }};
+}
+
+template <auto Table>
+constexpr TableAccess driving_table() {
+  return {[](const Scene& s) { return (s.model.*Table).has_value(); },
+          [](Scene& s) {
+            if (!(s.model.*Table)) (s.model.*Table).emplace();
+          }};
+}
+
+constexpr FieldAccess kHistogramField = {
+    [](const Scene& s) {
+      std::vector<std::string> h;
+      if (s.observe.hist_omega) h.emplace_back("omega");
+      if (s.observe.hist_v) h.emplace_back("v");
+      return KeyValue{std::move(h)};
+    },
+    [](Scene& s, const KeyValue& v) {
+      const auto& h = std::get<std::vector<std::string>>(v);
+      s.observe.hist_omega = std::find(h.begin(), h.end(), "omega") != h.end();
+      s.observe.hist_v = std::find(h.begin(), h.end(), "v") != h.end();
+    }};
+
+using enum KeyType;
+using engine::Model;
+
+// THE key table. Ranges here are the only place validation looks; defaults come from
+// Scene's default member values. Order = file order of scene_to_toml and the README.
+constexpr std::array kKeys = {
+    KeySpec{.key = "system", .type = table, .required = true, .meaning = "the gas of rough disks"},
+    KeySpec{.key = "system.N",
+            .type = integer,
+            .required = true,
+            .min = 2,
+            .max = kIntMax,
+            .show_max = false,
+            .field = member<&Scene::model, &Model::N>(),
+            .meaning = "number of disks",
+            .aliases = "n particles number count"},
+    KeySpec{.key = "system.area_fraction",
+            .type = real,
+            .required = true,
+            .min = 0,
+            .max = kMaxPreparableAreaFraction,
+            .min_open = true,
+            .packing_limits = true,
+            .field = member<&Scene::model, &Model::area_fraction>(),
+            .meaning = "ν = N π a² / L² (a = 1); ν ≥ π/(2√3) ≈ 0.9069 cannot exist, ν > 0.85 "
+                       "cannot be prepared by the lattice start",
+            .aliases = "nu phi density packing_fraction fraction"},
+    KeySpec{
+        .key = "system.q",
+        .type = real,
+        .min = 0,
+        .max = 1,
+        .min_open = true,
+        .field = member<&Scene::model, &Model::q>(),
+        .meaning = "moment of inertia I = q M a² (2/5 solid spheres, 1/2 disks, 2/3 hollow shells)",
+        .aliases = "inertia moment"},
+    KeySpec{.key = "collision", .type = table, .required = true, .meaning = "the collision rule"},
+    KeySpec{.key = "collision.r",
+            .type = real,
+            .required = true,
+            .min = 0,
+            .max = 1,
+            .field = member<&Scene::model, &Model::r>(),
+            .meaning = "normal restitution",
+            .aliases = "e e_n en restitution normal"},
+    KeySpec{.key = "collision.r_t",
+            .type = real,
+            .required = true,
+            .min = -1,
+            .max = 1,
+            .field = member<&Scene::model, &Model::r_t>(),
+            .meaning = "tangential restitution: −1 smooth … +1 perfectly rough",
+            .aliases = "rt beta e_t et tangential roughness"},
+    KeySpec{.key = "collision.tc",
+            .type = real,
+            .min = 0,
+            .max = 1e12,
+            .show_max = false,
+            .field = member<&Scene::model, &Model::tc>(),
+            .meaning = "TC-model duration against inelastic collapse; 0 turns the TC model off",
+            .aliases = "t_c tcmodel"},
+    KeySpec{.key = "driving",
+            .type = table,
+            .heading = false,
+            .presence = {[](const Scene& s) {
+              return s.model.rotational.has_value() || s.model.translational.has_value();
+            }},
+            .meaning =
+                "holds the driving tables below; a driving table that is absent is not simulated"},
+    KeySpec{.key = "driving.rotational",
+            .type = table,
+            .presence = driving_table<&Model::rotational>(),
+            .meaning = "spin kicks every 1/f_dr: ω += ξ, var ξ = T_dr/q (H_dr = f_dr T_dr)",
+            .aliases = "rotation spin"},
+    KeySpec{.key = "driving.rotational.f_dr",
+            .type = real,
+            .min = 1e-12,
+            .max = 1e12,
+            .field = driving<&Model::rotational, &engine::Driving::f_dr>(),
+            .meaning = "kicks per unit time",
+            .aliases = "f frequency rate"},
+    KeySpec{.key = "driving.rotational.T_dr",
+            .type = real,
+            .min = 1e-12,
+            .max = 1e12,
+            .field = driving<&Model::rotational, &engine::Driving::T_dr>(),
+            .meaning = "mean rise of T_rot per kick",
+            .aliases = "t temperature"},
+    KeySpec{.key = "driving.translational",
+            .type = table,
+            .presence = driving_table<&Model::translational>(),
+            .meaning = "velocity kicks every 1/f_dr: v += ξ, var ξ_x = T_dr (zero net momentum)",
+            .aliases = "translation velocity"},
+    KeySpec{.key = "driving.translational.f_dr",
+            .type = real,
+            .min = 1e-12,
+            .max = 1e12,
+            .field = driving<&Model::translational, &engine::Driving::f_dr>(),
+            .meaning = "kicks per unit time",
+            .aliases = "f frequency rate"},
+    KeySpec{.key = "driving.translational.T_dr",
+            .type = real,
+            .min = 1e-12,
+            .max = 1e12,
+            .field = driving<&Model::translational, &engine::Driving::T_dr>(),
+            .meaning = "mean rise of T_tr per kick",
+            .aliases = "t temperature"},
+    KeySpec{.key = "initial",
+            .type = table,
+            .presence = {[](const Scene& s) { return s.initial_given; },
+                         [](Scene& s) { s.initial_given = true; }},
+            .meaning = "initial temperatures; absent: start at the mean-field steady state (T = 1 "
+                       "where none exists); a key missing from a present table is 1",
+            .aliases = "init start"},
+    KeySpec{.key = "initial.T_tr",
+            .type = real,
+            .min = 1e-12,
+            .max = 1e12,
+            .field = member<&Scene::model, &Model::T_tr0>(),
+            .meaning = "initial translational temperature (Maxwellian velocities)",
+            .aliases = "ttr t_trans"},
+    KeySpec{.key = "initial.T_rot",
+            .type = real,
+            .min = 1e-12,
+            .max = 1e12,
+            .field = member<&Scene::model, &Model::T_rot0>(),
+            .meaning = "initial rotational temperature (Gaussian spins)",
+            .aliases = "trot t_spin"},
+    KeySpec{.key = "run", .type = table, .meaning = "how to run"},
+    KeySpec{.key = "run.replicas",
+            .type = integer,
+            .min = 1,
+            .max = kIntMax,
+            .show_max = false,
+            .field = member<&Scene::run, &RunParams::replicas>(),
+            .meaning = "independent replicas (the ensemble)",
+            .aliases = "replica copies ensemble"},
+    KeySpec{.key = "run.seed",
+            .type = seed,
+            .min = 0,
+            .max = kSeedMax,
+            .show_max = false,
+            .field = member<&Scene::run, &RunParams::seed>(),
+            .meaning =
+                "base seed, an integer or a decimal string up to 2^64−1; replica k gets stream k",
+            .aliases = "random rng"},
+    KeySpec{.key = "run.equilibrate",
+            .type = real,
+            .min = 0,
+            .max = kMaxPerParticle,
+            .show_max = false,
+            .field = member<&Scene::run, &RunParams::equilibrate>(),
+            .meaning = "collisions per particle discarded as transient",
+            .aliases = "transient warmup burnin"},
+    KeySpec{.key = "run.sample",
+            .type = real,
+            .min = 0,
+            .max = kMaxPerParticle,
+            .min_open = true,
+            .show_max = false,
+            .field = member<&Scene::run, &RunParams::sample>(),
+            .meaning = "collisions per particle sampled",
+            .aliases = "collisions span"},
+    KeySpec{.key = "run.samples",
+            .type = integer,
+            .min = 4,
+            .max = kIntMax,
+            .show_max = false,
+            .field = member<&Scene::run, &RunParams::samples>(),
+            .meaning = "sampling instants over the sampled span",
+            .aliases = "nsamples instants"},
+    KeySpec{.key = "observe", .type = table, .meaning = "what to measure"},
+    KeySpec{.key = "observe.histograms",
+            .type = histograms,
+            .field = kHistogramField,
+            .meaning = "histograms to accumulate: \"omega\" (ω_z/σ_ω), \"v\" (v_x and v_y over "
+                       "σ_v); \"omega\" is skipped when the scene has no rotation",
+            .aliases = "histogram hist"},
+    KeySpec{.key = "observe.bins",
+            .type = integer,
+            .min = 2,
+            .max = 100000,
+            .field = member<&Scene::observe, &ObserveParams::bins>(),
+            .meaning = "bins per histogram",
+            .aliases = "nbins"},
+    KeySpec{.key = "observe.range",
+            .type = real,
+            .min = 0,
+            .max = 1e6,
+            .min_open = true,
+            .show_max = false,
+            .field = member<&Scene::observe, &ObserveParams::range>(),
+            .meaning = "histograms span [−range, range] in units of each snapshot's σ",
+            .aliases = "span width"},
+    KeySpec{.key = "observe.snapshot",
+            .type = boolean,
+            .field = member<&Scene::observe, &ObserveParams::snapshot>(),
+            .meaning = "keep the final configuration of replica 0",
+            .aliases = "configuration final"},
+    KeySpec{
+        .key = "observe.bootstrap",
+        .type = integer,
+        .min = 0,
+        .max = 1000000,
+        .field = member<&Scene::observe, &ObserveParams::bootstrap>(),
+        .meaning =
+            "bootstrap resamples over replicas for the fitted exponents (0: Hessian error only)",
+        .aliases = "resamples nboot"},
+};
+
+// Every leaf reads and writes its member; tables have no member.
+constexpr bool table_is_complete() {
+  for (const auto& k : kKeys)
+    if (k.is_table() ? (k.field.get || k.field.set) : (!k.field.get || !k.field.set)) return false;
+  return true;
+}
+static_assert(table_is_complete());
+
+}  // namespace
+
+std::span<const KeySpec> scene_keys() {
+  return kKeys;
+}
+
+const KeySpec* find_scene_key(std::string_view dotted) {
+  for (const auto& k : kKeys)
+    if (k.key == dotted) return &k;
+  return nullptr;
+}
+
+bool key_present(const Scene& s, const KeySpec& k) {
+  const KeySpec* t = &k;
+  if (!k.is_table()) {
+    const auto dot = k.key.rfind('.');
+    t = dot == std::string_view::npos ? nullptr : find_scene_key(k.key.substr(0, dot));
+  }
+  return !t || !t->presence.present || t->presence.present(s);
+}
+
+}  // namespace roughgas

@@ -1,0 +1,85 @@
+#pragma once
+// THE key table of the scene format: every key, its type, its allowed range, its meaning and
+// the Scene member it reads and writes. The parser, --set, the validation messages and their
+// "did you mean" suggestions, scene_to_toml, scene_to_json, scene_from_json, same_scene and
+// the README's key reference all walk this one table; nothing else maps keys to members.
+// Defaults are not repeated here: they are the default member values of Scene and
+// engine::Model (scene/scene.hpp, engine/model.hpp).
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace roughgas {
+
+// Above this the lattice start plus melting is not supported (docs/physics.md, close packing).
+inline constexpr double kMaxPreparableAreaFraction = 0.85;
+
+// run.seed's upper bound, uint64 max (as a bound, not exact).
+inline constexpr double kSeedMax = 18446744073709551615.0;
+
+// The names observe.histograms accepts.
+inline constexpr std::array<std::string_view, 2> kHistogramNames = {"omega", "v"};
+
+enum class KeyType { table, integer, real, boolean, seed, histograms };
+
+// A key's value in the form the key table moves it around: integer keys as int64, real keys
+// as double, run.seed as uint64, observe.histograms as the list of names.
+using KeyValue = std::variant<std::int64_t, double, bool, std::uint64_t, std::vector<std::string>>;
+
+// How a leaf key reads and writes its Scene member.
+struct FieldAccess {
+  KeyValue (*get)(const Scene&) = nullptr;
+  void (*set)(Scene&, const KeyValue&) = nullptr;  // the value has the key's type and range
+};
+
+// How a table key is present in a Scene; both nullptr: always present (e.g. [run]).
+struct TableAccess {
+  bool (*present)(const Scene&) = nullptr;
+  void (*engage)(Scene&) = nullptr;  // make it present with defaults (nullptr: nothing to do)
+};
+
+struct KeySpec {
+  std::string_view key;  // full dotted key, e.g. "collision.r_t"
+  KeyType type = KeyType::real;
+  bool required = false;  // leaves: must be given; tables: always present in a Scene
+  double min = 0.0;       // numeric range (integer, real, seed)
+  double max = 0.0;
+  bool min_open = false;  // true: min itself is not allowed
+  bool max_open = false;
+  bool show_max = true;  // false: upper bound is only a sanity limit, not shown in docs
+  // system.area_fraction: at/above close packing and above max are refused with their own
+  // messages (impossible / cannot be prepared) instead of the plain range message.
+  bool packing_limits = false;
+  bool heading = true;         // tables: scene_to_toml writes "[key]" (false: holds only tables)
+  FieldAccess field{};         // leaves
+  TableAccess presence{};      // tables
+  std::string_view meaning;    // one line, units; goes into the README
+  std::string_view aliases{};  // space-separated names users type instead (for suggestions)
+
+  constexpr std::string_view leaf() const { return key.substr(key.rfind('.') + 1); }
+  constexpr bool is_table() const { return type == KeyType::table; }
+};
+
+// The key table, in file order (tables precede their keys).
+std::span<const KeySpec> scene_keys();
+// nullptr when `dotted` is not a key or table of the scene format.
+const KeySpec* find_scene_key(std::string_view dotted);
+
+// Whether table `k` (for a leaf: the table holding it) is present in `s`.
+bool key_present(const Scene& s, const KeySpec& k);
+
+namespace app {
+using roughgas::find_scene_key;
+using roughgas::KeySpec;
+using roughgas::KeyType;
+using roughgas::kMaxPreparableAreaFraction;
+using roughgas::scene_keys;
+}  // namespace app
+
+}  // namespace roughgas

@@ -1,0 +1,276 @@
+#include "scene/validate.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <system_error>
+
+#include "scene/describe.hpp"
+#include "scene/input_error.hpp"
+#include "scene/parse.hpp"
+
+namespace roughgas::scene_detail {
+namespace {
+
+using enum KeyType;
+
+std::string node_type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "nothing";
+  }
+}
+
+// The value as written, for "KEY = VALUE is ..." (short; tables and arrays by kind).
+std::string node_text(const toml::node& n) {
+  if (auto v = n.as_integer()) return std::to_string(v->get());
+  if (auto v = n.as_floating_point()) return format_double(v->get());
+  if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
+  if (auto v = n.as_string()) return quote_text(v->get());
+  if (n.is_array()) return "[...]";
+  if (n.is_table()) return "{...}";
+  std::ostringstream os;
+  n.visit([&](const auto& x) {
+    if constexpr (toml::is_date<decltype(x)> || toml::is_time<decltype(x)> ||
+                  toml::is_date_time<decltype(x)>)
+      os << x;
+  });
+  return os.str();
+}
+
+// " (at FILE:LINE)" or " (from --set K=V)": where the offending value came from.
+std::string where(const Context& ctx, std::string_view key, const toml::node* n) {
+  // The last override touching this key (or a table above it) is the one that counts.
+  for (std::size_t i = ctx.override_keys.size(); i-- > 0;) {
+    const std::string& ok = ctx.override_keys[i];
+    if (key == ok || (key.starts_with(ok) && key.size() > ok.size() && key[ok.size()] == '.'))
+      return " (from --set " + ctx.override_texts[i] + ")";
+  }
+  if (n && n->source().begin.line > 0)
+    return " (at " + ctx.source + ":" + std::to_string(n->source().begin.line) + ")";
+  return "";
+}
+
+[[noreturn]] void fail_range(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  // The hidden sanity bound is shown only to a value that is above it.
+  const double x = n.is_integer()          ? static_cast<double>(n.as_integer()->get())
+                   : n.is_floating_point() ? n.as_floating_point()->get()
+                                           : k.max;
+  const bool full = !(x <= k.max);
+  throw InputError(std::string(k.key) + " = " + node_text(n) + " is out of range: allowed " +
+                   range_text(k, full) + where(ctx, k.key, &n));
+}
+
+[[noreturn]] void fail_type(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  throw InputError(std::string(k.key) + " = " + node_text(n) + " has the wrong type: expected " +
+                   expectation(k) + ", got " + node_type_name(n) + where(ctx, k.key, &n));
+}
+
+bool in_range(const KeySpec& k, double x) {
+  if (!(x == x)) return false;  // NaN
+  if (k.min_open ? !(x > k.min) : !(x >= k.min)) return false;
+  if (k.max_open ? !(x < k.max) : !(x <= k.max)) return false;
+  return true;
+}
+
+KeyValue convert_real(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  double x;
+  if (auto iv = n.as_integer())
+    x = static_cast<double>(iv->get());
+  else if (auto fv = n.as_floating_point())
+    x = fv->get();
+  else
+    fail_type(ctx, k, n);
+  if (k.packing_limits && x >= engine::kClosePacking) {
+    throw InputError(std::string(k.key) + " = " + node_text(n) +
+                     " is at/above close packing π/(2√3) ≈ 0.9069: no packing of disks is "
+                     "that dense (allowed " +
+                     range_text(k) + ")" + where(ctx, k.key, &n));
+  }
+  if (k.packing_limits && x > k.max) {
+    throw InputError(std::string(k.key) + " = " + node_text(n) +
+                     " cannot be prepared: the lattice start supports " + std::string(k.leaf()) +
+                     " <= " + format_double(k.max) + " (allowed " + range_text(k) + ")" +
+                     where(ctx, k.key, &n));
+  }
+  if (!in_range(k, x)) fail_range(ctx, k, n);
+  return x;
+}
+
+// Integers; an integer-valued float (N = 1e4) is accepted, N = 1.5 is not.
+KeyValue convert_integer(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  if (auto iv = n.as_integer()) {
+    const std::int64_t v = iv->get();
+    if (!in_range(k, static_cast<double>(v))) fail_range(ctx, k, n);
+    return v;
+  }
+  if (auto fv = n.as_floating_point()) {
+    const double x = fv->get();
+    if (!std::isfinite(x) || x != std::floor(x)) fail_type(ctx, k, n);
+    if (!in_range(k, x)) {
+      throw InputError(std::string(k.key) + " = " + node_text(n) +
+                       " is out of range: expected an integer " + range_text(k, true) +
+                       where(ctx, k.key, &n));
+    }
+    return static_cast<std::int64_t>(x);
+  }
+  fail_type(ctx, k, n);
+}
+
+KeyValue convert_seed(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  if (auto iv = n.as_integer()) {
+    if (iv->get() < 0) fail_range(ctx, k, n);
+    return static_cast<std::uint64_t>(iv->get());
+  }
+  if (auto fv = n.as_floating_point()) {
+    const double x = fv->get();
+    if (!std::isfinite(x) || x != std::floor(x)) fail_type(ctx, k, n);
+    // Beyond 2^53 a float no longer names one integer.
+    if (x < 0 || x > 9007199254740992.0) fail_range(ctx, k, n);
+    return static_cast<std::uint64_t>(x);
+  }
+  if (auto sv = n.as_string()) {
+    const std::string& s = sv->get();
+    std::uint64_t v = 0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || res.ec != std::errc{} || res.ptr != s.data() + s.size()) {
+      throw InputError(std::string(k.key) + " = " + quote_text(s) +
+                       " is not a seed: expected an integer 0 <= seed <= 18446744073709551615" +
+                       where(ctx, k.key, &n));
+    }
+    return v;
+  }
+  fail_type(ctx, k, n);
+}
+
+KeyValue convert_histograms(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  std::vector<std::string> names;
+  if (auto sv = n.as_string()) {
+    // One string "omega,v" (from --set observe.histograms=omega,v).
+    for (const auto& item : split_value_list(sv->get()))
+      if (!item.empty()) names.push_back(item);
+  } else if (auto arr = n.as_array()) {
+    for (const auto& el : *arr) {
+      auto s = el.as_string();
+      if (!s) {
+        throw InputError(std::string(k.key) + ": element " + node_text(el) +
+                         " has the wrong type: expected a string, \"omega\" or \"v\"" +
+                         where(ctx, k.key, &n));
+      }
+      names.push_back(s->get());
+    }
+  } else {
+    fail_type(ctx, k, n);
+  }
+  for (const auto& name : names) {
+    if (std::find(kHistogramNames.begin(), kHistogramNames.end(), name) == kHistogramNames.end()) {
+      std::string hint;
+      if (name.size() <= 80) {
+        for (auto h : kHistogramNames)
+          if (levenshtein(normalized(name), h) <= 2 || normalized(name).starts_with(h))
+            hint = " (did you mean \"" + std::string(h) + "\"?)";
+      }
+      throw InputError(std::string(k.key) + ": unknown histogram " + quote_text(name) +
+                       ": allowed \"omega\", \"v\"" + hint + where(ctx, k.key, &n));
+    }
+  }
+  return names;
+}
+
+KeyValue convert(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  switch (k.type) {
+    case real:
+      return convert_real(ctx, k, n);
+    case integer:
+      return convert_integer(ctx, k, n);
+    case seed:
+      return convert_seed(ctx, k, n);
+    case boolean:
+      if (auto b = n.as_boolean()) return b->get();
+      fail_type(ctx, k, n);
+    case histograms:
+      return convert_histograms(ctx, k, n);
+    case table:
+      break;
+  }
+  return false;
+}
+
+// Walks what the file contains: anything not in the key table is an error.
+void check_known(const Context& ctx, const toml::table& tbl, const std::string& prefix) {
+  for (auto&& [key, node] : tbl) {
+    const std::string full =
+        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    const KeySpec* spec = find_scene_key(full);
+    if (!spec) {
+      const bool is_table = node.is_table() || node.is_array_of_tables();
+      throw InputError("unknown " + std::string(is_table ? "table [" : "key ") +
+                       std::string(InputError::one_line(full).substr(0, 80)) +
+                       (is_table ? "]" : "") + suggestion(full, is_table) +
+                       where(ctx, full, &node));
+    }
+    if (spec->type == table) {
+      if (!node.is_table()) {
+        throw InputError(full + " must be a table ([" + full + "]), got " + node_type_name(node) +
+                         where(ctx, full, &node));
+      }
+      check_known(ctx, *node.as_table(), full);
+    }
+  }
+}
+
+const toml::node* lookup(const toml::table& root, std::string_view dotted) {
+  const toml::table* tbl = &root;
+  while (true) {
+    const auto dot = dotted.find('.');
+    const toml::node* n = tbl->get(dotted.substr(0, dot));
+    if (!n || dot == std::string_view::npos) return n;
+    tbl = n->as_table();
+    if (!tbl) return nullptr;
+    dotted = dotted.substr(dot + 1);
+  }
+}
+
+}  // namespace
+
+Scene build_scene(const Context& ctx, const toml::table& root) {
+  check_known(ctx, root, "");
+  Scene s;
+  for (const auto& k : scene_keys()) {
+    const toml::node* n = lookup(root, k.key);
+    if (k.type == table) {
+      if (n && k.presence.engage) k.presence.engage(s);
+      continue;
+    }
+    if (!n) {
+      if (k.required)
+        throw InputError("missing required key " + std::string(k.key) + " (" + expectation(k) +
+                         ")" + (ctx.is_file ? " in " + ctx.source : ""));
+      continue;
+    }
+    k.field.set(s, convert(ctx, k, *n));
+  }
+  return s;
+}
+
+}  // namespace roughgas::scene_detail
