@@ -36,7 +36,7 @@ struct Observable {
   std::optional<double> error;  // absent where none can be given (e.g. one replica)
   std::string text;
   std::string method;
-  std::optional<BootstrapRecord> bootstrap;   // fitted exponents
+  std::optional<BootstrapRecord> bootstrap;    // fitted exponents
   std::optional<double> systematic_fit_range;  // fitted exponents: spread over fit ranges
   std::optional<double> alpha_from_kurtosis;   // kurtoses: the alpha of that kurtosis
 };
@@ -127,7 +127,7 @@ struct Summary {
 // A sweep: one summary per point, in the order run.
 struct SweepPoint {
   std::vector<std::pair<std::string, std::string>> values;  // varied key -> value as given
-  std::string directory;                                     // relative to the sweep folder
+  std::string directory;                                    // relative to the sweep folder
   Summary summary;
 };
 

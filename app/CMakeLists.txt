@@ -1,5 +1,7 @@
 # The roughgas command: CLI, subcommands, runner, progress.
 roughgas_module(app roughgas_reports tomlplusplus::tomlplusplus CLI11::CLI11)
+# `paper` starts from the shipped scenes/paper-*.toml (ROUGHGAS_SCENES overrides at run time).
+target_compile_definitions(roughgas_app PRIVATE ROUGHGAS_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes")
 # Replicas over MPI ranks: compiled only in the -DROUGHGAS_MPI=ON build (outside ensemble/'s glob).
 if(ROUGHGAS_MPI)
   target_sources(roughgas_app PRIVATE ${CMAKE_SOURCE_DIR}/ensemble/mpi/mpi_ensemble.cpp)

@@ -7,11 +7,13 @@
 #include <sstream>
 
 #include "app/commands.hpp"
-#include "scene/input_error.hpp"
 #include "app/paper.hpp"
-#include "serial/bytes.hpp"
+#include "app/runner.hpp"
 #include "format/value_error.hpp"
 #include "reports/report.hpp"
+#include "reports/summary_json.hpp"
+#include "scene/input_error.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::app {
 
@@ -104,7 +106,7 @@ int cost_command(const CommandLine& cl_in) {
                        "alpha_v, collision_rate");
   const std::string dir = cl.out.empty() ? "runs/cost-" + scene0.name : cl.out;
   prepare_output_dir(dir);
-  AnalysisOptions ao;
+  analysis::AnalysisOptions ao;
   ao.bootstrap_resamples = scene0.observe.bootstrap;
   ao.toys = 0;  // the goodness-of-fit p-value is not priced here
 
@@ -138,7 +140,8 @@ int cost_command(const CommandLine& cl_in) {
                    i + 1, budgets.size(), reps, sample);
     const Scene sc =
         load_scene(cl, {"run.replicas=" + std::to_string(reps), "run.sample=" + g(sample, 17)});
-    summaries.push_back(run_point_into(sc, dir + "/level-" + std::to_string(i), cl, ao));
+    summaries.push_back(
+        reports::to_json(run_point_into(sc, dir + "/level-" + std::to_string(i), cl, ao)));
     cost["levels"].push_back(level_entry(summaries.back(), int(i), reps, sample));
   }
 
@@ -191,8 +194,8 @@ int cost_command(const CommandLine& cl_in) {
     if (!cl.quiet) std::fprintf(stderr, "cost: knob %s (%s)\n", name.c_str(), ov[0].c_str());
     std::vector<std::string> all = budget_ov;
     all.insert(all.end(), ov.begin(), ov.end());
-    const json alt =
-        run_point_into(load_scene(cl, all), dir + "/knob-" + std::to_string(i), cl, ao);
+    const json alt = reports::to_json(
+        run_point_into(load_scene(cl, all), dir + "/knob-" + std::to_string(i), cl, ao));
     const double cpu = alt["cost"]["cpu_s"].get<double>();
     json row = {{"knob", name},
                 {"setting", ov[0]},

@@ -7,8 +7,9 @@
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/cost.hpp"
-#include "scene/input_error.hpp"
 #include "app/paper.hpp"
+#include "app/runner.hpp"
+#include "scene/input_error.hpp"
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"
 #endif

@@ -5,69 +5,33 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/runner.hpp"
+#include "reports/report.hpp"
+#include "reports/run_outputs.hpp"
 #include "scene/input_error.hpp"
 #include "scene/parser.hpp"
 #include "serial/bytes.hpp"
-#include "reports/report.hpp"
-#include "reports/run_outputs.hpp"
 
 namespace roughgas::app {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-json run_point_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
-                    const AnalysisOptions& ao) {
+analysis::Summary run_point_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
+                                 const analysis::AnalysisOptions& ao) {
   prepare_output_dir(dir);
-  SceneRunOptions opts;
+  RunOptions opts;
   opts.analysis = &ao;
   opts.progress = false;    // paper and cost print a line per point instead
   opts.checkpoint = false;  // nothing resumes a part of paper or cost
-  auto out = run_scene_into(scene, dir, 0, scene.run.replicas, cl, opts);
+  auto out = run_into(scene, dir, 0, scene.run.replicas, cl, opts);
   if (out.interrupted) throw std::runtime_error("interrupted");
   return std::move(out.summary);
-}
-
-json run_sweep_into(const CommandLine& cl, const std::vector<std::string>& base,
-                    const std::vector<std::string>& keys,
-                    const std::vector<std::vector<std::string>>& values, const std::string& dir,
-                    const AnalysisOptions& ao) {
-  // Validate every point before running any (bad input: nothing written).
-  std::vector<Scene> scenes;
-  std::vector<std::vector<std::string>> sets;
-  for (const auto& tuple : values) {
-    std::vector<std::string> ov = base;
-    for (std::size_t i = 0; i < keys.size(); ++i) ov.push_back(keys[i] + "=" + tuple[i]);
-    // --set from the command line wins over the plan.
-    ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
-    scenes.push_back(load_scene(cl, ov));
-    sets.push_back(ov);
-  }
-  prepare_output_dir(dir);
-  json sweep = {{"version", ROUGHGAS_VERSION},
-                {"scene", cl.scene},
-                {"vary", json::array({keys})},
-                {"points", json::array()}};
-  for (std::size_t k = 0; k < scenes.size(); ++k) {
-    if (!cl.quiet) {
-      std::string label;
-      for (std::size_t i = 0; i < keys.size(); ++i) label += " " + keys[i] + "=" + values[k][i];
-      std::fprintf(stderr, "  %s point %zu/%zu:%s\n", dir.c_str(), k + 1, scenes.size(),
-                   label.c_str());
-    }
-    json p = run_point_into(scenes[k], dir + "/point-" + std::to_string(k), cl, ao);
-    json set = json::object();
-    for (std::size_t i = 0; i < keys.size(); ++i) set[keys[i]] = values[k][i];
-    p["point"] = set;
-    p["directory"] = "point-" + std::to_string(k);
-    sweep["points"].push_back(p);
-  }
-  reports::write_sweep_outputs(dir, sweep);
-  return sweep;
 }
 
 namespace {
@@ -108,19 +72,32 @@ Plan make_plan(bool quick, bool allow_tiny = true) {
   return p;
 }
 
-// Paper parameters: ν = 0.34, q = 0.4, r_t = 1; H_dr = f_dr T_dr = 100 with f_dr = 10,
-// comparable to the steady-state collision rate (≈ 6 per particle per unit time at r = 0.1).
-std::string base_scene_toml(const Plan& p, const std::string& what) {
-  std::ostringstream o;
-  o << "# roughgas paper (" << p.mode << "): " << what << "\n"
-    << "[system]\nN = " << p.N << "\narea_fraction = 0.34\nq = 0.4\n\n"
-    << "[collision]\nr = 0.1\nr_t = 1.0\ntc = 1e-5\n\n"
-    << "[driving.rotational]\nf_dr = 10.0\nT_dr = 10.0\n\n"
-    << "[run]\nreplicas = " << p.replicas << "\nseed = 1\nequilibrate = " << p.equilibrate
-    << "\nsample = " << p.sample << "\nsamples = " << p.samples << "\n\n"
-    << "[observe]\nhistograms = [\"omega\", \"v\"]\nbins = 200\nsnapshot = true\nbootstrap = "
-    << p.bootstrap << "\n";
-  return o.str();
+// The plan's size and statistics, applied to the shipped paper scenes (ν = 0.34, q = 0.4,
+// r = 0.1, r_t = 1, t_c = 1e-5, H_dr = f_dr T_dr = 100 with f_dr = 10, comparable to the
+// steady-state collision rate of ≈ 6 per particle per unit time at r = 0.1).
+std::vector<std::string> plan_overrides(const Plan& p) {
+  const auto g17 = [](double x) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return std::string(buf);
+  };
+  return {"system.N=" + std::to_string(p.N),
+          "run.replicas=" + std::to_string(p.replicas),
+          "run.equilibrate=" + g17(p.equilibrate),
+          "run.sample=" + g17(p.sample),
+          "run.samples=" + std::to_string(p.samples),
+          "observe.bootstrap=" + std::to_string(p.bootstrap)};
+}
+
+// A shipped scene: ROUGHGAS_SCENES (environment) or the build's scenes folder.
+std::string shipped_scene(const std::string& file) {
+  const char* env = std::getenv("ROUGHGAS_SCENES");
+  const std::string path =
+      (env && *env ? std::string(env) : std::string(ROUGHGAS_SCENES_DIR)) + "/" + file;
+  if (!fs::exists(path))
+    throw InputError("paper needs the shipped scene " + path +
+                     " (set ROUGHGAS_SCENES to the folder that holds paper-*.toml)");
+  return path;
 }
 
 // The TC model keeps inelastic collapse away from r <= 0.1 (and from r_t < 1 at r = 0.1);
@@ -141,17 +118,21 @@ int paper_command(const CommandLine& cl_in) {
   const std::string dir = cl_in.out;
   prepare_output_dir(dir);
   prepare_output_dir(dir + "/scenes");
-  AnalysisOptions ao;
+  analysis::AnalysisOptions ao;
   ao.bootstrap_resamples = plan.bootstrap;
   ao.toys = plan.toys;
 
   CommandLine cl = cl_in;
-  const auto scene_file = [&](const std::string& name, const std::string& what) {
-    const std::string path = dir + "/scenes/" + name + ".toml";
-    write_text_atomic(path, base_scene_toml(plan, what));
+  // Each part starts from its shipped scene, copied into DIR/scenes for the record.
+  const auto scene_file = [&](const std::string& name) {
+    const std::string path = dir + "/scenes/" + name;
+    std::ifstream in(shipped_scene(name));
+    std::ostringstream text;
+    text << in.rdbuf();
+    write_text_atomic(path, text.str());
     cl.scene = path;
-    return path;
   };
+  const auto overrides = plan_overrides(plan);
   json pj = {{"version", ROUGHGAS_VERSION}, {"mode", plan.mode}, {"parts", json::object()}};
   std::ostringstream desc;
   desc << "Mode " << plan.mode << ": N = " << plan.N << ", ν = 0.34, q = 0.4, " << plan.replicas
@@ -164,8 +145,21 @@ int paper_command(const CommandLine& cl_in) {
   pj["analysis"] = "bootstrap resamples " + std::to_string(plan.bootstrap) + ", toys " +
                    std::to_string(plan.toys);
   double sim_wall = 0;  // wall seconds of the ensembles themselves (the rest is analysis)
-  const auto add_sim = [&](const json& sweep) {
-    for (const auto& p : sweep["points"]) sim_wall += p["cost"]["wall_s"].get<double>();
+  const auto run_sweep = [&](const std::vector<std::string>& keys,
+                             const std::vector<std::vector<std::string>>& values,
+                             const std::string& part) {
+    SweepPlan sp;
+    sp.axes = {{keys, values}};
+    sp.base = overrides;
+    sp.command_line_wins = true;
+    sp.label = "  " + dir + "/" + part + " ";
+    RunOptions opts;
+    opts.analysis = &ao;
+    opts.progress = false;
+    opts.checkpoint = false;
+    const auto sweep = run_sweep_into(cl, sp, dir + "/" + part, opts);
+    if (!sweep) throw std::runtime_error("interrupted");
+    for (const auto& p : sweep->points) sim_wall += p.summary.cost.wall_s;
   };
   const auto say = [&](const std::string& s) {
     if (!cl.quiet) std::fprintf(stderr, "paper: %s\n", s.c_str());
@@ -173,20 +167,20 @@ int paper_command(const CommandLine& cl_in) {
 
   // Figs. 1 and 3: one run at r = 0.1, r_t = 1.
   say("Figs. 1 and 3 (r = 0.1, r_t = 1)");
-  scene_file("paper-fig1-fig3", "Figs. 1 and 3: snapshot and distributions at r = 0.1");
+  scene_file("paper-fig1.toml");
   {
-    std::vector<std::string> ov = cl.sets;
-    sim_wall += run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao)["cost"]["wall_s"]
-                    .get<double>();
+    std::vector<std::string> ov = overrides;
+    ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
+    sim_wall += run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao).cost.wall_s;
     pj["parts"]["fig1_fig3"] = "fig1-fig3";
   }
   // Fig. 2: r from 0.99 to 1e-4 at r_t = 1 (t_c varied with r).
   say("Fig. 2 (r sweep)");
-  scene_file("paper-fig2", "Fig. 2: T_rot and R against r at r_t = 1");
+  scene_file("paper-fig2.toml");
   {
     std::vector<std::vector<std::string>> v;
     for (const auto& r : plan.r) v.push_back({r, tc_for(r)});
-    add_sim(run_sweep_into(cl, {}, {"collision.r", "collision.tc"}, v, dir + "/fig2", ao));
+    run_sweep({"collision.r", "collision.tc"}, v, "fig2");
     pj["parts"]["fig2"] = "fig2";
     pj["fig2_note"] =
         "Points with r <= 0.1 (and Figs. 1, 3, 4) use the TC model with t_c = 1e-5 against "
@@ -195,11 +189,11 @@ int paper_command(const CommandLine& cl_in) {
   }
   // Fig. 4: r_t at r = 0.1; r_t = -1 has no steady state and is not run.
   say("Fig. 4 (r_t sweep)");
-  scene_file("paper-fig4", "Fig. 4: R against r_t at r = 0.1");
+  scene_file("paper-fig4.toml");
   {
     std::vector<std::vector<std::string>> v;
     for (const auto& rt : plan.r_t) v.push_back({rt});
-    add_sim(run_sweep_into(cl, {}, {"collision.r_t"}, v, dir + "/fig4", ao));
+    run_sweep({"collision.r_t"}, v, "fig4");
     pj["parts"]["fig4"] = "fig4";
     pj["not_simulated"] =
         json::array({{{"r_t", -1},
@@ -209,12 +203,11 @@ int paper_command(const CommandLine& cl_in) {
   }
   // Driving frequency at fixed H_dr = 100.
   say("driving-frequency check");
-  scene_file("paper-fdr", "driving-frequency check at H_dr = f_dr T_dr = 100");
+  scene_file("fdr-sensitivity.toml");
   {
     std::vector<std::vector<std::string>> v;
     for (const auto& [f, T] : plan.fdr) v.push_back({f, T});
-    add_sim(run_sweep_into(cl, {}, {"driving.rotational.f_dr", "driving.rotational.T_dr"}, v,
-                           dir + "/fdr", ao));
+    run_sweep({"driving.rotational.f_dr", "driving.rotational.T_dr"}, v, "fdr");
     pj["parts"]["fdr"] = "fdr";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -241,7 +234,7 @@ int paper_command(const CommandLine& cl_in) {
     pj["full_run_estimate"] = buf;
   }
   pj["caveats"] = std::string(
-      "Units and conventions follow physics.md: H_dr = f_dr T_dr with kicks of variance "
+      "Units and conventions follow docs/physics.md: H_dr = f_dr T_dr with kicks of variance "
       "T_dr/q (normalised figures do not depend on it). The paper quotes α from a "
       "least-squares fit (alpha_*_paper_fit here); roughgas' default is the unbiased Poisson "
       "likelihood fit (alpha_*). tc_fraction is the share of collisions the TC model made "

@@ -1,0 +1,56 @@
+#include "analysis/estimates.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "format/value_error.hpp"
+#include "stats/blocking.hpp"
+
+namespace roughgas::analysis {
+
+int error_digits(std::size_t replicas) {
+  return replicas < 10 ? 1 : 2;
+}
+
+Observable make_observable(double value, double error, std::size_t replicas, std::string method) {
+  Observable o;
+  o.value = value;
+  if (std::isfinite(error)) o.error = error;
+  o.text = format::pdg_text(value, error, error_digits(replicas));
+  o.method = std::move(method);
+  return o;
+}
+
+Estimate estimate(const std::vector<const ReplicaResult*>& ok, const SeriesFn& series) {
+  Estimate e;
+  e.replicas = ok.size();
+  double within2 = 0;
+  int unreliable = 0;
+  for (const auto* r : ok) {
+    const auto b = stats::blocking_analysis(series(*r));
+    e.per_replica.push_back(b.mean);
+    within2 += b.se * b.se;
+    unreliable += !b.reliable;
+  }
+  const auto between = stats::replica_mean_se(e.per_replica);
+  e.value = between.mean;
+  e.se_within = std::sqrt(within2) / static_cast<double>(ok.size());
+  e.se_between = between.available ? between.se : NAN;
+  e.error = between.available ? std::max(e.se_between, e.se_within) : e.se_within;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "mean of %zu replica means; error = larger of replica-spread SE (%.3g) and "
+                "within-replica blocking SE (%.3g)%s",
+                ok.size(), e.se_between, e.se_within,
+                unreliable ? "; blocking plateau not reached in some replicas" : "");
+  e.method = buf;
+  return e;
+}
+
+Observable replica_mean(const std::vector<double>& per_replica, std::string method) {
+  const auto se = stats::replica_mean_se(per_replica);
+  return make_observable(se.mean, se.available ? se.se : NAN, per_replica.size(),
+                         std::move(method));
+}
+
+}  // namespace roughgas::analysis

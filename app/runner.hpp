@@ -1,0 +1,73 @@
+#pragma once
+// The one runner: a scene or a sweep into a folder, with every output written there. run,
+// sweep, merge, paper and cost all go through it.
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "analysis/summarize.hpp"
+#include "app/cli.hpp"
+#include "ensemble/replica.hpp"
+#include "scene/scene.hpp"
+
+namespace roughgas::app {
+
+struct RunOptions {
+  std::string resume_from;  // a checkpoint to continue from
+  // Null: AnalysisOptions' defaults. Given: its toys, and summary.json records the analysis
+  // under "analysis". Either way the resamples are the scene's observe.bootstrap (so scene.toml
+  // and summary.json say what was done) and the threads thread_count(cl).
+  const analysis::AnalysisOptions* analysis = nullptr;
+  bool progress = true;    // per-replica progress on stderr (never with cl.quiet)
+  bool checkpoint = true;  // DIR/checkpoint.bin on interrupt and every cl.checkpoint_every s
+};
+
+struct RunOutcome {
+  analysis::Summary summary;
+  bool interrupted = false;  // a checkpoint (or nothing) was written instead of results
+};
+
+// The scene named on the command line with its --set/--replicas/--seed overrides and `extra`
+// overrides applied after them; initial temperatures resolved. Throws InputError.
+Scene load_scene(const CommandLine& cl, std::vector<std::string> extra = {});
+// Without [initial], start where the replica should end up, so little of the run is transient:
+// the mean-field steady state when driven, the homogeneous cooling ratio when cooling.
+void resolve_initial_state(Scene& scene);
+int thread_count(const CommandLine& cl);
+// Creates DIR and proves it is writable (InputError otherwise).
+void prepare_output_dir(const std::string& dir);
+
+// Runs replicas [first, last) of scene into dir (which must exist) and writes every result file
+// there. Interrupted (SIGINT/SIGTERM): returns with interrupted set and no result files.
+RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
+                    const CommandLine& cl, const RunOptions& opts = {});
+
+// The summary and every result file of finished replicas `results` of scene, into dir.
+analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
+                                std::span<const ReplicaResult> results, const analysis::Cost& cost,
+                                const CommandLine& cl, const RunOptions& opts = {});
+
+// One axis of a sweep: keys varied together, one tuple of values per point.
+struct SweepAxis {
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> values;
+};
+struct SweepPlan {
+  std::vector<SweepAxis> axes;     // a grid, first axis slowest
+  std::vector<std::string> base;   // overrides before each point's own
+  bool command_line_wins = false;  // --set applied after the point's values (paper's plans)
+  std::string label;               // progress label prefix
+};
+// Validates every point, then runs each into dir/point-k and writes sweep.json, sweep.csv and
+// the report. Returns nothing when interrupted (finished points stay).
+std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const SweepPlan& plan,
+                                              const std::string& dir, const RunOptions& opts = {});
+
+// Prints the headline numbers and where the results are.
+void print_summary_line(const analysis::Summary& summary, const std::string& dir);
+
+// Set by SIGINT/SIGTERM; a running ensemble checkpoints and stops.
+void install_signal_handlers();
+
+}  // namespace roughgas::app
