@@ -1,14 +1,12 @@
 #include "ensemble/ensemble.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
+#include "ensemble/scheduler.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas {
@@ -21,41 +19,53 @@ constexpr std::uint32_t kFormat = 1;
 
 using Clock = std::chrono::steady_clock;
 
-struct Shared {
-  std::mutex mu;
-  std::condition_variable cv;
-  std::map<int, ReplicaRun> parked;  // paused replicas, resumed first (lowest index first)
-  int next_new = 0;                  // next replica never started
-  int last = 0;
-  std::vector<std::optional<ReplicaResult>> results;  // by index - first
-  int first = 0;
-  int done = 0, active = 0;
-  std::atomic<bool> pause{false};
-  std::vector<std::unique_ptr<std::atomic<std::uint64_t>>> progress;  // per replica
-  std::exception_ptr error;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// The finished results by index - first, plus (in the scheduler) what is parked or queued.
+struct State {
+  std::vector<std::optional<ReplicaResult>> results;
+  int done = 0;
 };
 
-void write_checkpoint(const EnsembleOptions& o, Shared& s) {
+void store(const EnsembleOptions& o, State& st, std::vector<FinishedReplica> finished) {
+  for (auto& f : finished) {
+    st.results[f.result.index - o.first] = std::move(f.result);
+    ++st.done;
+  }
+}
+
+// Written while the scheduler is paused and nothing runs.
+void write_checkpoint(const EnsembleOptions& o, const State& st, const ReplicaScheduler& pool) {
+  const auto queued = pool.queued();
+  const auto parked = pool.parked();
   ByteWriter w;
   w.put_string(o.fingerprint);
   w.put<std::int32_t>(o.first);
   w.put<std::int32_t>(o.last);
-  w.put<std::int32_t>(s.next_new);
+  // Fresh replicas are queued in index order, so those never started are [next_new, last).
+  w.put<std::int32_t>(queued.empty() ? o.last : queued.front().index);
   std::int32_t finished = 0;
-  for (const auto& r : s.results) finished += r.has_value();
+  for (const auto& r : st.results) finished += r.has_value();
   w.put(finished);
-  for (const auto& r : s.results)
+  for (const auto& r : st.results)
     if (r) write_result(w, *r);
-  w.put<std::int32_t>(static_cast<std::int32_t>(s.parked.size()));
-  for (const auto& [idx, run] : s.parked) {
-    w.put<std::int32_t>(idx);
-    run.save(w);
+  w.put<std::int32_t>(static_cast<std::int32_t>(parked.size()));
+  for (const auto& [job, run] : parked) {
+    w.put<std::int32_t>(job.index);
+    run->save(w);
   }
   write_file_atomic(o.checkpoint_path, frame(kCheckpointMagic, kFormat, w.bytes()));
 }
 
-void read_checkpoint(const std::string& path, const Scene& scene, const EnsembleOptions& o,
-                     Shared& s) {
+struct Restored {
+  int next_new = 0;
+  std::map<int, ReplicaRun> parked;
+};
+
+Restored read_checkpoint(const std::string& path, const Scene& scene, const EnsembleOptions& o,
+                         State& st) {
   const auto file = read_file_bytes(path);
   ByteReader r(unframe(kCheckpointMagic, kFormat, file));
   if (r.get_string() != o.fingerprint)
@@ -64,71 +74,25 @@ void read_checkpoint(const std::string& path, const Scene& scene, const Ensemble
   if (first != o.first || last != o.last)
     throw std::runtime_error("checkpoint " + path + " covers replicas " + std::to_string(first) +
                              ":" + std::to_string(last) + ", not the requested range");
-  s.next_new = r.get<std::int32_t>();
+  Restored out;
+  out.next_new = r.get<std::int32_t>();
   const int finished = r.get<std::int32_t>();
   for (int i = 0; i < finished; ++i) {
     auto res = read_result(r);
     if (res.index < first || res.index >= last) throw std::runtime_error("bad replica index");
-    s.results[res.index - first] = std::move(res);
-    ++s.done;
+    st.results[res.index - first] = std::move(res);
+    ++st.done;
   }
   const int parked = r.get<std::int32_t>();
   for (int i = 0; i < parked; ++i) {
     const int idx = r.get<std::int32_t>();
     if (idx < first || idx >= last) throw std::runtime_error("bad replica index");
-    s.parked.emplace(idx, ReplicaRun::load(scene, r));
+    auto run = ReplicaRun::load(scene, r);
+    if (run.result().index != idx) throw std::runtime_error("bad replica index");
+    out.parked.emplace(idx, std::move(run));
   }
   if (!r.done()) throw std::runtime_error("trailing data in checkpoint");
-}
-
-void worker(const Scene& scene, Shared& s) {
-  for (;;) {
-    std::optional<ReplicaRun> run;
-    int idx = -1;
-    {
-      std::lock_guard lock(s.mu);
-      if (s.pause || s.error) return;
-      if (!s.parked.empty()) {
-        auto it = s.parked.begin();
-        idx = it->first;
-        run.emplace(std::move(it->second));
-        s.parked.erase(it);
-      } else if (s.next_new < s.last) {
-        idx = s.next_new++;
-      } else {
-        return;
-      }
-      ++s.active;
-    }
-    try {
-      if (!run) run.emplace(scene, idx);
-      const bool finished = run->run(&s.pause, s.progress[idx - s.first].get());
-      std::lock_guard lock(s.mu);
-      --s.active;
-      if (finished) {
-        s.results[idx - s.first] = std::move(run->result());
-        ++s.done;
-      } else {
-        s.parked.emplace(idx, std::move(*run));
-      }
-    } catch (...) {
-      // A replica that throws is recorded, not fatal for the others.
-      std::lock_guard lock(s.mu);
-      --s.active;
-      ReplicaResult failed;
-      failed.index = idx;
-      try {
-        throw;
-      } catch (const std::exception& e) {
-        failed.status = std::string("failed: ") + e.what();
-      } catch (...) {
-        failed.status = "failed: unknown exception";
-      }
-      s.results[idx - s.first] = std::move(failed);
-      ++s.done;
-    }
-    s.cv.notify_all();
-  }
+  return out;
 }
 
 }  // namespace
@@ -136,16 +100,17 @@ void worker(const Scene& scene, Shared& s) {
 EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& o,
                          const std::string& resume_from) {
   const auto t_start = Clock::now();
-  Shared s;
-  s.first = o.first;
-  s.last = o.last;
-  s.next_new = o.first;
-  s.results.resize(o.last - o.first);
-  for (int i = o.first; i < o.last; ++i)
-    s.progress.push_back(std::make_unique<std::atomic<std::uint64_t>>(0));
-  if (!resume_from.empty()) read_checkpoint(resume_from, scene, o, s);
-
   const int total = o.last - o.first;
+  State st;
+  st.results.resize(total);
+  Restored restored;
+  restored.next_new = o.first;
+  if (!resume_from.empty()) restored = read_checkpoint(resume_from, scene, o, st);
+
+  ReplicaScheduler pool(std::min(o.threads, total - st.done));
+  for (auto& [idx, run] : restored.parked) pool.submit({&scene, idx}, std::move(run));
+  for (int i = restored.next_new; i < o.last; ++i) pool.submit({&scene, i});
+
   EnsembleRun out;
   auto last_checkpoint = Clock::now();
   auto last_progress = Clock::now();
@@ -153,56 +118,46 @@ EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& o,
     if (!o.on_progress) return;
     Progress p;
     p.total = total;
-    p.done = s.done;
-    for (const auto& c : s.progress) p.collisions += c->load(std::memory_order_relaxed);
-    p.elapsed_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+    p.done = st.done;
+    p.collisions = pool.collisions();
+    p.elapsed_s = seconds_since(t_start);
     o.on_progress(p);
   };
 
-  while (s.done < total) {
-    s.pause = false;
-    std::vector<std::jthread> pool;
-    const int n = std::max(1, std::min(o.threads, total - s.done));
-    for (int i = 0; i < n; ++i) pool.emplace_back([&] { worker(scene, s); });
-    bool want_checkpoint = false;
-    {
-      std::unique_lock lock(s.mu);
-      for (;;) {
-        s.cv.wait_for(lock, std::chrono::milliseconds(100));
-        if (s.done == total) break;
-        const auto now = Clock::now();
-        if (o.interrupt && o.interrupt->load()) {
-          out.interrupted = true;
-          want_checkpoint = true;
-        } else if (o.checkpoint_every_s > 0 &&
-                   std::chrono::duration<double>(now - last_checkpoint).count() >=
-                       o.checkpoint_every_s) {
-          want_checkpoint = true;
-        }
-        if (want_checkpoint) {
-          s.pause = true;
-          break;
-        }
-        if (std::chrono::duration<double>(now - last_progress).count() >= o.progress_interval_s) {
-          last_progress = now;
-          lock.unlock();
-          report();
-          lock.lock();
-        }
+  while (st.done < total) {
+    store(o, st, pool.collect(std::chrono::milliseconds(100)));
+    if (st.done == total) break;
+    const bool interrupted = o.interrupt && o.interrupt->load();
+    if (interrupted ||
+        (o.checkpoint_every_s > 0 && seconds_since(last_checkpoint) >= o.checkpoint_every_s)) {
+      // Every running replica parks at its next check; the checkpoint holds them, the
+      // finished results and where the fresh ones start.
+      pool.pause();
+      pool.wait_stopped();
+      store(o, st, pool.collect(std::chrono::milliseconds(0)));
+      if (st.done == total) break;  // all finished while stopping: nothing to resume
+      if (!o.checkpoint_path.empty()) {
+        write_checkpoint(o, st, pool);
+        last_checkpoint = Clock::now();
       }
+      if (interrupted) {
+        out.interrupted = true;
+        break;
+      }
+      pool.resume();
+      continue;
     }
-    pool.clear();  // joins
-    if (want_checkpoint && s.done < total && !o.checkpoint_path.empty()) {
-      write_checkpoint(o, s);
-      last_checkpoint = Clock::now();
+    if (seconds_since(last_progress) >= o.progress_interval_s) {
+      last_progress = Clock::now();
+      report();
     }
-    if (out.interrupted) break;
   }
+  pool.cancel();
   report();
-  out.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  out.wall_s = seconds_since(t_start);
   if (!out.interrupted) {
     out.results.reserve(total);
-    for (auto& r : s.results) out.results.push_back(std::move(*r));
+    for (auto& r : st.results) out.results.push_back(std::move(*r));
   }
   return out;
 }

@@ -3,22 +3,19 @@
 #include <mpi.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <filesystem>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
+#include "ensemble/scheduler.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas::mpi {
@@ -73,27 +70,6 @@ struct Item {
   auto operator<=>(const Item&) const = default;
 };
 
-// One replica to its result; nullopt when *stop interrupted it. A replica that throws comes
-// back as a failed result, as in the thread runner, so one bad replica does not end the run.
-std::optional<ReplicaResult> run_item(const Scene& scene, int index, const std::atomic<bool>* stop,
-                                      std::atomic<std::uint64_t>* progress) {
-  try {
-    ReplicaRun run(scene, index);
-    if (!run.run(stop, progress)) return std::nullopt;
-    return std::move(run.result());
-  } catch (const std::exception& e) {
-    ReplicaResult failed;
-    failed.index = index;
-    failed.status = std::string("failed: ") + e.what();
-    return failed;
-  } catch (...) {
-    ReplicaResult failed;
-    failed.index = index;
-    failed.status = "failed: unknown exception";
-    return failed;
-  }
-}
-
 std::string range_text(int a, int b) {
   return std::to_string(a) + ":" + std::to_string(b);
 }
@@ -101,26 +77,23 @@ std::string range_text(int a, int b) {
 // ---- worker ranks ---------------------------------------------------------------------------
 
 void work(const std::vector<Job>& jobs, const EnsembleOptions& o) {
-  struct Done {
-    int job;
-    std::optional<ReplicaResult> result;
-  };
-  std::mutex mu;
-  std::condition_variable cv;
-  std::deque<Done> done;
-  std::atomic<bool> stop{false};
-  std::uint64_t finished_collisions = 0;
-  std::vector<std::unique_ptr<std::atomic<std::uint64_t>>> progress;
-  std::vector<std::jthread> threads;
-  int active = 0;
+  const int slots = std::max(1, o.threads);
+  ReplicaScheduler pool(slots);
   bool no_more = false, stopping = false, waiting = false;
   int assign[2] = {-1, -1};
   MPI_Request assign_req = MPI_REQUEST_NULL;
   auto last_beat = Clock::now() - std::chrono::hours(1);
-  const int slots = std::max(1, o.threads);
+  const auto send = [](const FinishedReplica& d) {
+    ByteWriter w;
+    w.put<std::int32_t>(d.job);
+    write_result(w, d.result);
+    check(MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, 0, kResult,
+                   MPI_COMM_WORLD),
+          "send");
+  };
 
   for (;;) {
-    if (!waiting && !no_more && !stopping && active < slots) {
+    if (!waiting && !no_more && !stopping && pool.pending() < slots) {
       const int want = 1;
       check(MPI_Send(&want, 1, MPI_INT, 0, kRequest, MPI_COMM_WORLD), "send");
       check(MPI_Irecv(assign, 2, MPI_INT, 0, kAssign, MPI_COMM_WORLD, &assign_req), "irecv");
@@ -135,36 +108,16 @@ void work(const std::vector<Job>& jobs, const EnsembleOptions& o) {
           no_more = true;
         } else if (!stopping) {
           const int job = assign[0], idx = assign[1];
-          progress.push_back(std::make_unique<std::atomic<std::uint64_t>>(0));
-          auto* counter = progress.back().get();
-          ++active;
-          threads.emplace_back([&, job, idx, counter] {
-            auto r = run_item(*jobs[job].scene, idx, &stop, counter);
-            std::lock_guard lock(mu);
-            done.push_back({job, std::move(r)});
-            cv.notify_all();
-          });
+          if (job >= static_cast<int>(jobs.size()) || idx < jobs[job].first ||
+              idx >= jobs[job].last)
+            throw std::runtime_error("malformed assignment from rank 0");
+          pool.submit({jobs[job].scene, idx, job});
           continue;  // ask for the next one at once while slots are free
         }
       }
     }
-    std::deque<Done> ready;
-    {
-      std::unique_lock lock(mu);
-      cv.wait_for(lock, std::chrono::milliseconds(2), [&] { return !done.empty(); });
-      ready.swap(done);
-    }
-    for (auto& d : ready) {
-      --active;
-      if (!d.result) continue;  // stopped unfinished: rank 0 lists it as missing
-      finished_collisions += d.result->collisions_total;
-      ByteWriter w;
-      w.put<std::int32_t>(d.job);
-      write_result(w, *d.result);
-      check(MPI_Send(w.bytes().data(), static_cast<int>(w.bytes().size()), MPI_BYTE, 0, kResult,
-                     MPI_COMM_WORLD),
-            "send");
-    }
+    // Stopped unfinished replicas never come back: rank 0 lists them as missing.
+    for (const auto& d : pool.collect(std::chrono::milliseconds(2))) send(d);
     int flag = 0;
     check(MPI_Iprobe(0, kStop, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE), "iprobe");
     if (flag) {
@@ -173,17 +126,17 @@ void work(const std::vector<Job>& jobs, const EnsembleOptions& o) {
     }
     if (!stopping && (flag || (o.interrupt && o.interrupt->load()))) {
       stopping = true;
-      stop = true;
+      pool.cancel();
     }
-    if ((no_more || stopping) && active == 0 && !waiting) break;
+    if ((no_more || stopping) && pool.pending() == 0 && !waiting) break;
     if (seconds_since(last_beat) >= 1.0) {
       last_beat = Clock::now();
-      std::uint64_t c = finished_collisions;
-      for (const auto& p : progress) c += p->load(std::memory_order_relaxed);
+      const std::uint64_t c = pool.collisions();
       check(MPI_Send(&c, 1, MPI_UINT64_T, 0, kHeartbeat, MPI_COMM_WORLD), "send");
     }
   }
-  threads.clear();
+  // Any that finished between the last collect and the check above.
+  for (const auto& d : pool.collect(std::chrono::milliseconds(0))) send(d);
   const int bye = 0;
   check(MPI_Send(&bye, 1, MPI_INT, 0, kBye, MPI_COMM_WORLD), "send");
 }
@@ -192,7 +145,8 @@ void work(const std::vector<Job>& jobs, const EnsembleOptions& o) {
 
 class Coordinator {
  public:
-  Coordinator(const std::vector<Job>& jobs, const EnsembleOptions& o) : jobs_(jobs), o_(o) {
+  Coordinator(const std::vector<Job>& jobs, const EnsembleOptions& o)
+      : jobs_(jobs), o_(o), pool_(std::max(1, o.threads)) {
     results_.resize(jobs.size());
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       results_[j].resize(std::max(0, jobs[j].last - jobs[j].first));
@@ -219,10 +173,10 @@ class Coordinator {
       if (cursor_.job < static_cast<int>(jobs_.size())) cursor_.replica = jobs_[cursor_.job].first;
     }
   }
-  bool has_item_locked() const {
-    return !requeued_.empty() || cursor_.job < static_cast<int>(jobs_.size());
+  bool has_item() const {
+    return !closed_ && (!requeued_.empty() || cursor_.job < static_cast<int>(jobs_.size()));
   }
-  std::optional<Item> take_locked() {
+  std::optional<Item> take() {
     if (closed_) return std::nullopt;
     if (!requeued_.empty()) {
       const Item it = requeued_.front();
@@ -235,71 +189,40 @@ class Coordinator {
     skip_empty_jobs();
     return it;
   }
-  void store_locked(const Item& it, ReplicaResult r) {
+  void store(const Item& it, ReplicaResult r) {
     auto& slot = results_[it.job][it.replica - jobs_[it.job].first];
     if (slot) return;  // a rank taken for lost delivered after all: same bits, keep the first
     slot = std::move(r);
     ++done_;
   }
-  void local_thread();
+  void store_local(std::vector<FinishedReplica> finished) {
+    for (auto& f : finished) store({f.job, f.result.index}, std::move(f.result));
+  }
   void handle(const MPI_Status& st);
   void send_assign(int rank, std::optional<Item> it);
   void save_partial();
   std::string in_flight_text();
 
+  // Only the main thread touches these; rank 0's own replicas run in pool_.
   const std::vector<Job>& jobs_;
   const EnsembleOptions& o_;
   std::vector<Rank> ranks_;
   std::vector<int> pending_;  // ranks waiting for an item while none was free
-
-  std::mutex mu_;
-  std::condition_variable cv_;
   std::vector<std::vector<std::optional<ReplicaResult>>> results_;
   Item cursor_;
   std::deque<Item> requeued_;  // in flight on a lost rank: handed out again first
   bool closed_ = false;        // nothing more will be handed out
-  int done_ = 0, total_ = 0, local_active_ = 0;
-  std::atomic<bool> stop_{false};
-  std::set<Item> local_in_flight_;
-  std::vector<std::pair<Item, std::atomic<std::uint64_t>*>> local_progress_;
-  std::uint64_t local_collisions_done_ = 0;
+  int done_ = 0, total_ = 0;
   std::string reason_;
+  ReplicaScheduler pool_;  // last: its threads stop before the rest goes
 };
-
-void Coordinator::local_thread() {
-  for (;;) {
-    Item it;
-    std::atomic<std::uint64_t> counter{0};
-    {
-      std::unique_lock lock(mu_);
-      cv_.wait(lock, [&] { return closed_ || stop_ || has_item_locked(); });
-      if (closed_ || stop_) return;
-      it = *take_locked();
-      ++local_active_;
-      local_in_flight_.insert(it);
-      local_progress_.emplace_back(it, &counter);
-    }
-    auto r = run_item(*jobs_[it.job].scene, it.replica, &stop_, &counter);
-    std::lock_guard lock(mu_);
-    --local_active_;
-    local_in_flight_.erase(it);
-    std::erase_if(local_progress_, [&](const auto& p) { return p.second == &counter; });
-    if (r) {
-      local_collisions_done_ += r->collisions_total;
-      store_locked(it, std::move(*r));
-    }
-    cv_.notify_all();
-  }
-}
 
 void Coordinator::send_assign(int rank, std::optional<Item> it) {
   const int msg[2] = {it ? it->job : -1, it ? it->replica : -1};
   if (MPI_Send(msg, 2, MPI_INT, rank, kAssign, MPI_COMM_WORLD) != MPI_SUCCESS) {
     ranks_[rank].lost = ranks_[rank].retired = true;
     g_lost = true;
-    std::lock_guard lock(mu_);
     if (it) requeued_.push_front(*it);
-    cv_.notify_all();
     return;
   }
   if (it) ranks_[rank].in_flight.insert(*it);
@@ -313,12 +236,9 @@ void Coordinator::handle(const MPI_Status& st) {
     case kRequest: {
       int want = 0;
       check(MPI_Recv(&want, 1, MPI_INT, src, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE), "recv");
-      std::unique_lock lock(mu_);
-      if (closed_ || stop_ || rk.lost) {
-        lock.unlock();
+      if (closed_ || rk.lost) {
         send_assign(src, std::nullopt);
-      } else if (auto it = take_locked()) {
-        lock.unlock();
+      } else if (auto it = take()) {
         send_assign(src, it);
       } else {
         pending_.push_back(src);  // answered when an item is requeued or the run closes
@@ -338,8 +258,7 @@ void Coordinator::handle(const MPI_Status& st) {
           res.index >= jobs_[job].last || !r.done())
         throw std::runtime_error("malformed result from rank " + std::to_string(src));
       rk.in_flight.erase({job, res.index});
-      std::lock_guard lock(mu_);
-      store_locked({job, res.index}, std::move(res));
+      store({job, res.index}, std::move(res));
       break;
     }
     case kHeartbeat:
@@ -367,10 +286,9 @@ std::string Coordinator::in_flight_text() {
       out += " " + (jobs_.size() > 1 ? "point " + std::to_string(it.job) + " " : std::string()) +
              "replica " + std::to_string(it.replica);
   };
-  {
-    std::lock_guard lock(mu_);
-    add(0, local_in_flight_);
-  }
+  std::set<Item> local;
+  for (const auto& j : pool_.unfinished()) local.insert({j.job, j.index});
+  add(0, local);
   for (std::size_t r = 1; r < ranks_.size(); ++r) add(static_cast<int>(r), ranks_[r].in_flight);
   return out.empty() ? "none" : out;
 }
@@ -379,7 +297,6 @@ std::string Coordinator::in_flight_text() {
 // DIR/partial/replicas-A-B/replicas.bin, next to the resolved scene and a note (MISSING.txt)
 // with the commands that complete the result.
 void Coordinator::save_partial() {
-  std::lock_guard lock(mu_);
   for (std::size_t j = 0; j < jobs_.size(); ++j) {
     const auto& job = jobs_[j];
     const auto& res = results_[j];
@@ -437,17 +354,13 @@ DistributedRun Coordinator::run() {
   const double lost_s = lost_after_s();
   bool stopping = false;
   auto last_save = Clock::now(), last_progress = Clock::now();
-  std::vector<std::jthread> pool;
-  for (int i = 0; i < std::max(1, o_.threads); ++i) pool.emplace_back([this] { local_thread(); });
 
   const auto report = [&] {
     if (!o_.on_progress) return;
     Progress p;
-    std::lock_guard lock(mu_);
     p.total = total_;
     p.done = done_;
-    p.collisions = local_collisions_done_;
-    for (const auto& [it, c] : local_progress_) p.collisions += c->load(std::memory_order_relaxed);
+    p.collisions = pool_.collisions();
     for (const auto& rk : ranks_) p.collisions += rk.collisions;
     p.elapsed_s = seconds_since(t_start);
     o_.on_progress(p);
@@ -463,6 +376,8 @@ DistributedRun Coordinator::run() {
       any = true;
       handle(st);
     }
+    // Rank 0's own replicas; with no message to handle, this is where the loop waits.
+    store_local(pool_.collect(std::chrono::milliseconds(any ? 0 : 1)));
     // A rank gone silent: what it had in flight is handed out again (same bits wherever it
     // runs), so the result still completes. Open MPI usually ends the whole job first.
     for (int r = 1; r < size; ++r) {
@@ -476,12 +391,10 @@ DistributedRun Coordinator::run() {
                    "roughgas: rank %d silent for %.0f s, taken as lost; in flight there:%s (%s)\n",
                    r, lost_s, items.empty() ? " none" : items.c_str(),
                    stopping ? "missing" : "rerun on the other ranks");
-      std::lock_guard lock(mu_);
       if (!stopping)
         for (const auto& it : rk.in_flight) requeued_.push_back(it);
       rk.in_flight.clear();
       std::erase(pending_, r);
-      cv_.notify_all();
     }
     if (!stopping && o_.interrupt && o_.interrupt->load()) {
       // Save first: when a rank dies, mpirun sends SIGTERM and SIGKILL shortly after.
@@ -489,36 +402,28 @@ DistributedRun Coordinator::run() {
       // mpirun forwards SIGINT/SIGTERM, and sends SIGTERM to all when one rank dies.
       reason_ = "when interrupted by a signal; in flight: " + in_flight_text();
       save_partial();
-      {
-        std::lock_guard lock(mu_);
-        stop_ = true;
-        closed_ = true;
-      }
-      cv_.notify_all();
+      pool_.cancel();
+      closed_ = true;
       for (int r = 1; r < size; ++r)
         if (!ranks_[r].retired) {
           const int s = 0;
           MPI_Send(&s, 1, MPI_INT, r, kStop, MPI_COMM_WORLD);
         }
     }
-    bool finished;
-    {
-      std::unique_lock lock(mu_);
-      if (done_ == total_ && !closed_) {
-        closed_ = true;
-        cv_.notify_all();
-      }
-      std::vector<std::pair<int, std::optional<Item>>> answers;
-      while (!pending_.empty() && (closed_ || has_item_locked())) {
-        answers.emplace_back(pending_.front(), take_locked());
-        pending_.erase(pending_.begin());
-      }
-      lock.unlock();
-      for (const auto& [r, it] : answers) send_assign(r, it);
-      lock.lock();
-      finished = closed_ && local_active_ == 0 &&
-                 std::all_of(ranks_.begin(), ranks_.end(), [](const Rank& r) { return r.retired; });
+    if (done_ == total_) closed_ = true;
+    // Waiting ranks first, then rank 0's own threads, each topped up to one item per thread.
+    while (!pending_.empty() && (closed_ || has_item())) {
+      const int r = pending_.front();
+      pending_.erase(pending_.begin());
+      send_assign(r, take());
     }
+    while (pool_.pending() < pool_.threads() && has_item()) {
+      const Item it = *take();
+      pool_.submit({jobs_[it.job].scene, it.replica, it.job});
+    }
+    const bool finished =
+        closed_ && pool_.pending() == 0 &&
+        std::all_of(ranks_.begin(), ranks_.end(), [](const Rank& r) { return r.retired; });
     if (finished) break;
     if (!stopping && o_.checkpoint_every_s > 0 &&
         seconds_since(last_save) >= o_.checkpoint_every_s) {
@@ -530,12 +435,9 @@ DistributedRun Coordinator::run() {
       last_progress = Clock::now();
       report();
     }
-    if (!any) {
-      std::unique_lock lock(mu_);
-      cv_.wait_for(lock, std::chrono::milliseconds(1));
-    }
   }
-  pool.clear();
+  // Those that finished between the last collect and the check above.
+  store_local(pool_.collect(std::chrono::milliseconds(0)));
   report();
 
   DistributedRun out;
