@@ -23,16 +23,6 @@ namespace roughgas::app {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-bool writer_rank() {
-#ifdef ROUGHGAS_MPI
-  return mpi::world_rank() == 0;
-#else
-  return true;
-#endif
-}
-}  // namespace
-
 int run_command(const CommandLine& cl) {
   const Scene scene = load_scene(cl);
   int first = 0, last = scene.run.replicas;

@@ -33,14 +33,6 @@ extern "C" void on_signal(int) {
   g_interrupt.store(true);
 }
 
-// Under mpirun every rank computes; only rank 0 writes files and prints.
-bool writer_rank() {
-#ifdef ROUGHGAS_MPI
-  return mpi::world_rank() == 0;
-#else
-  return true;
-#endif
-}
 #ifdef ROUGHGAS_MPI
 bool distributed() {
   return mpi::world_size() > 1;
@@ -147,6 +139,14 @@ void resolve_initial_state(Scene& scene) {
   } else if (!m.rotational && !m.translational && p.cooling.exists && p.cooling.R) {
     m.T_rot0 = *p.cooling.R;
   }
+}
+
+bool writer_rank() {
+#ifdef ROUGHGAS_MPI
+  return mpi::world_rank() == 0;
+#else
+  return true;
+#endif
 }
 
 Scene load_scene(const CommandLine& cl, std::vector<std::string> extra) {

@@ -31,6 +31,8 @@ struct RunOutcome {
 // The scene named on the command line with its --set/--replicas/--seed overrides and `extra`
 // overrides applied after them; initial temperatures resolved. Throws InputError.
 Scene load_scene(const CommandLine& cl, std::vector<std::string> extra = {});
+// Under mpirun every rank computes; only rank 0 writes files and prints.
+bool writer_rank();
 // Without [initial], start where the replica should end up, so little of the run is transient:
 // the mean-field steady state when driven, the homogeneous cooling ratio when cooling.
 void resolve_initial_state(Scene& scene);

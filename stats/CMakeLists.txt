@@ -1,2 +1,2 @@
 # Streaming moments, histograms, blocking analysis, steady-state tests.
-roughgas_module(stats Boost::boost)
+roughgas_module(stats roughgas_format Boost::boost)

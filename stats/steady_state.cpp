@@ -1,5 +1,7 @@
 #include "stats/steady_state.hpp"
 
+#include "format/value_error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -54,8 +56,8 @@ std::string sigma_text(double k, double sigma, double dof) {
 // "drift between halves -0.3(1.1)% of mean" (or absolute when the mean is ~0).
 std::string change_text(double x, double err, double mean) {
   if (std::isfinite(mean) && mean != 0.0 && std::abs(err) < std::abs(mean))
-    return value_error_text(100.0 * x / std::abs(mean), 100.0 * err / std::abs(mean)) + "% of mean";
-  return value_error_text(x, err);
+    return format::pdg_text(100.0 * x / std::abs(mean), 100.0 * err / std::abs(mean)) + "% of mean";
+  return format::pdg_text(x, err);
 }
 
 void finish(SteadyStateCheck& c, std::string_view name, const SteadyStateOptions& opts,
@@ -74,29 +76,6 @@ void finish(SteadyStateCheck& c, std::string_view name, const SteadyStateOptions
 }
 
 }  // namespace
-
-std::string value_error_text(double value, double error) {
-  if (!std::isfinite(value) || !std::isfinite(error)) return "undefined (non-finite)";
-  char buf[96];
-  error = std::abs(error);
-  if (error == 0.0) {
-    std::snprintf(buf, sizeof buf, "%.6g(0)", value);
-    return buf;
-  }
-  int dec = 1 - static_cast<int>(std::floor(std::log10(error)));
-  if (std::round(error * std::pow(10.0, dec)) >= 100.0) --dec;  // 0.0996 -> (10), not (100)
-  if (dec < 0) {  // error >= 100: round both to the error's second digit
-    const double q = std::pow(10.0, -dec);
-    std::snprintf(buf, sizeof buf, "%.0f(%.0f)", std::round(value / q) * q,
-                  std::round(error / q) * q);
-  } else if (error >= 1.0) {  // 1.1, 12: written with the decimal point, like the value
-    std::snprintf(buf, sizeof buf, "%.*f(%.*f)", dec, value, dec, error);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.*f(%.0f)", dec, value,
-                  std::round(error * std::pow(10.0, dec)));
-  }
-  return buf;
-}
 
 SteadyStateCheck check_steady_state(std::span<const double> series, std::string_view name,
                                     const SteadyStateOptions& opts) {

@@ -73,7 +73,4 @@ SteadyStateCheck pooled_steady_state(std::span<const HalvesSummary> replicas, st
 SteadyStateCheck pooled_steady_state(std::span<const std::vector<double>> replica_series,
                                      std::string_view name, const SteadyStateOptions& opts = {});
 
-// "v(e)" with the error to two significant digits, e.g. -0.3(1.1), 0.123(12), 12.3(1.5).
-std::string value_error_text(double value, double error);
-
 }  // namespace roughgas::stats

@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/stats/ar1.hpp"
 #include "stats/moments.hpp"
+#include "tests/stats/ar1.hpp"
 
 namespace roughgas::stats {
 namespace {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "format/value_error.hpp"
 #include "tests/stats/ar1.hpp"
 
 namespace roughgas::stats {
@@ -28,14 +29,15 @@ std::vector<double> with_ramp(std::vector<double> x, double total) {
   return x;
 }
 
-TEST(SteadyState, ValueErrorText) {
-  EXPECT_EQ(value_error_text(-0.3, 1.1), "-0.3(1.1)");
-  EXPECT_EQ(value_error_text(0.1234, 0.012), "0.123(12)");
-  EXPECT_EQ(value_error_text(12.34, 1.46), "12.3(1.5)");
-  EXPECT_EQ(value_error_text(0.5, 0.0996), "0.50(10)");
-  EXPECT_EQ(value_error_text(1234.0, 123.0), "1230(120)");
-  EXPECT_EQ(value_error_text(2.0, 0.0), "2(0)");
-  EXPECT_EQ(value_error_text(std::nan(""), 1.0), "undefined (non-finite)");
+// The detail quotes the drift by the one value(error) formatter (PDG rule).
+TEST(SteadyState, DetailQuotesTheDriftByThePdgRule) {
+  std::vector<double> x;
+  for (int i = 0; i < 512; ++i) x.push_back(10.0 + std::sin(0.7 * i) + 0.001 * i);
+  const auto c = check_steady_state(x, "T");
+  const std::string drift = format::pdg_text(100.0 * c.drift / std::abs(c.mean),
+                                             100.0 * c.drift_error / std::abs(c.mean)) +
+                            "% of mean";
+  EXPECT_NE(c.detail.find("T drift between halves " + drift), std::string::npos) << c.detail;
 }
 
 // 400 stationary series, τ = 19, 4096 samples (≈ 215 τ): the false-alarm rate of the
