@@ -25,16 +25,6 @@ std::string cell(std::optional<double> x, bool positive_only = false) {
   return num(*x);
 }
 
-std::optional<double> theory_value(const analysis::Summary& s, const std::string& k) {
-  return theory_number(s.theory, k);
-}
-
-const std::string* point_value(const analysis::SweepPoint& p, const std::string& key) {
-  for (const auto& [k, v] : p.values)
-    if (k == key) return &v;
-  return nullptr;
-}
-
 std::optional<double> point_number(const analysis::SweepPoint& p, const std::string& key) {
   const auto* v = point_value(p, key);
   if (!v) return {};
@@ -234,7 +224,8 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
     csv << num(x);
     for (const char* k : {"T_tr", "T_rot", "R"})
       csv << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k));
-    for (const char* k : {"T_tr", "T_rot", "R"}) csv << "," << cell(theory_value(p->summary, k));
+    for (const char* k : {"T_tr", "T_rot", "R"})
+      csv << "," << cell(theory_number(p->summary.theory, k));
     csv << "\n";
   }
   const std::string data = name + ".csv";
@@ -332,7 +323,8 @@ std::optional<Figure> fdr_figure(const std::string& dir, const analysis::Sweep& 
     csv << num(x);
     for (const char* k : {"T_rot", "T_tr", "R"})
       csv << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k));
-    for (const char* k : {"T_rot", "T_tr", "R"}) csv << "," << cell(theory_value(p->summary, k));
+    for (const char* k : {"T_rot", "T_tr", "R"})
+      csv << "," << cell(theory_number(p->summary.theory, k));
     csv << "," << cell(obs_value(p->summary, "collision_rate")) << "\n";
   }
   const std::string data = name + ".csv";

@@ -310,9 +310,8 @@ std::string verdict(const std::optional<Deviation>& d, bool paper_agrees) {
 }
 
 std::string point_text(const analysis::SweepPoint& p, const std::string& key) {
-  const auto values = point_values(p);
-  const auto it = values.find(key);
-  return it == values.end() ? "?" : it->second;
+  const auto* v = point_value(p, key);
+  return v ? *v : "?";
 }
 
 // DIR/summary.json or DIR/sweep.json, typed.
@@ -426,7 +425,7 @@ void paper_report(const std::string& dir) {
                            "kurtosis the paper's α implies (Gaussian: 3)"});
     md << "alpha_* is the Poisson-likelihood fit (error: bootstrap over replicas); "
           "alpha_*_paper_fit is the paper's least-squares fit with A, B, α free (biased, "
-          "statistics.md). The difference is (simulation − paper)/√(σ_sim² + 0.06²).\n\n"
+          "docs/statistics.md). The difference is (simulation − paper)/√(σ_sim² + 0.06²).\n\n"
        << markdown_table(t3) << "\n";
     tex += latex_table(t3, "Fig. 3: exponents") + "\n";
   }

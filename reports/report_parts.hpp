@@ -45,6 +45,8 @@ std::string theory_text(const analysis::Summary& summary, const std::string& key
 // nullopt where none exists.
 std::optional<theory::SteadyState> mean_field_steady(Scene scene, std::optional<double> r = {},
                                                      std::optional<double> r_t = {});
+// The value of varied key `key` at a sweep point, as given; nullptr when not varied there.
+const std::string* point_value(const analysis::SweepPoint& point, const std::string& key);
 // A sweep point's varied keys and their values as given, ordered by key (as sweep.json
 // stores them).
 std::map<std::string, std::string> point_values(const analysis::SweepPoint& point);

@@ -163,6 +163,12 @@ std::optional<theory::SteadyState> mean_field_steady(Scene scene, std::optional<
   return steady;
 }
 
+const std::string* point_value(const analysis::SweepPoint& point, const std::string& key) {
+  for (const auto& [k, v] : point.values)
+    if (k == key) return &v;
+  return nullptr;
+}
+
 std::map<std::string, std::string> point_values(const analysis::SweepPoint& point) {
   return {point.values.begin(), point.values.end()};
 }
