@@ -1,4 +1,4 @@
-// Bootstrap over replicas (statistics.md): replicas are the independent units, so replica
+// Bootstrap over replicas (docs/statistics.md): replicas are the independent units, so replica
 // indices are resampled with replacement, never samples.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Value(uncertainty) text by the PDG rounding rule (statistics.md).
+// Value(uncertainty) text by the PDG rounding rule (docs/statistics.md).
 #pragma once
 
 #include <string>

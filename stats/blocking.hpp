@@ -26,7 +26,7 @@ struct BlockingOptions {
   std::size_t min_blocks = 8;
   // Below this many blocks at the chosen level the note warns that se is imprecise.
   std::size_t warn_blocks = 100;
-  // A series shorter than this many τ_int cannot give a reliable τ (statistics.md).
+  // A series shorter than this many τ_int cannot give a reliable τ (docs/statistics.md).
   double min_length_in_tau = 50.0;
 };
 

@@ -105,7 +105,7 @@ TEST(HardCases, NearlyInelasticWithTcModel) {
   EXPECT_GT(f, 0.01);
   EXPECT_LT(f, 0.40);
   EXPECT_TRUE(reached(r)) << describe(r);
-  // Rough disks at r -> 0: R -> 3.45 (physics.md); the TC model moves it by ~5 %.
+  // Rough disks at r -> 0: R -> 3.45 (docs/physics.md); the TC model moves it by ~5 %.
   EXPECT_NEAR(val(r, "R"), 3.45, 0.15 * 3.45);
 }
 

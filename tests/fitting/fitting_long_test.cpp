@@ -35,7 +35,7 @@ TEST(FittingLong, BiasAtThePapersAlphas) {
 }
 
 TEST(FittingLong, StatisticsMdToyStudy1000Sets) {
-  // statistics.md: least squares +0.74 spread; Poisson likelihood +0.0015; unbinned +0.0018.
+  // docs/statistics.md: least squares +0.74 spread; Poisson likelihood +0.0015; unbinned +0.0018.
   const auto s = rt::bias_study(1.5, 1000, 20000, 60, 6.0, 4711, true);
   EXPECT_EQ(s.failed, 0);
   EXPECT_LT(std::abs(s.fit.mean), 0.1 * s.fit.sd);

@@ -15,7 +15,7 @@ namespace rf = roughgas::fitting;
 namespace rt = roughgas::fitting::test;
 
 TEST(Gennorm, PaperParametersTestVectors) {
-  // statistics.md: alpha -> (A sigma, B) for the normalised distribution with variance sigma^2.
+  // docs/statistics.md: alpha -> (A sigma, B) for the normalised distribution with variance sigma^2.
   struct Row {
     double alpha, A, B;
   };
@@ -193,7 +193,7 @@ TEST(Gennorm, ToyGoodnessOfFit) {
 #include "studies.hpp"
 
 TEST(GennormStudy, DefaultFitUnbiasedLeastSquaresBiased) {
-  // statistics.md toy study: alpha = 1.5, 60 bins over +-6 sigma, 2e4 samples, 200 sets.
+  // docs/statistics.md toy study: alpha = 1.5, 60 bins over +-6 sigma, 2e4 samples, 200 sets.
   const auto s = rt::bias_study(1.5, 200, 20000, 60, 6.0, 31337);
   EXPECT_EQ(s.failed, 0);
   EXPECT_LT(std::abs(s.fit.mean), 0.1 * s.fit.sd);

@@ -19,7 +19,7 @@ TEST(PdgFormat, StatisticsMdVectors) {
   EXPECT_EQ(pdg_text(0.827, 0.119), "0.83(12)");
   EXPECT_EQ(pdg_text(0.827, 0.367), "0.8(4)");
   EXPECT_EQ(pdg_text(12.34, 1.46), "12.3(1.5)");
-  // statistics.md lists 0.02 +- 0.35 -> 0.0(4), but 0.35 has leading digits 350, which its
+  // docs/statistics.md lists 0.02 +- 0.35 -> 0.0(4), but 0.35 has leading digits 350, which its
   // own rule (100-354 -> two digits) gives as 0.02(35). The rule wins here; the listed text
   // is what one-digit mode gives.
   EXPECT_EQ(pdg_text(0.02, 0.35), "0.02(35)");

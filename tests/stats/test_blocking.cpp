@@ -132,7 +132,7 @@ TEST(Blocking, EdgeCases) {
   EXPECT_EQ(f.level, 0);
 }
 
-// Independent replicas: the SD of replica means / √R is the right error (statistics.md).
+// Independent replicas: the SD of replica means / √R is the right error (docs/statistics.md).
 TEST(ReplicaMeanSe, Ar1Replicas) {
   const std::size_t len = 1024, reps = 256;  // se uncertain by 1/√510 ≈ 4.4 %
   const double exact = ar1_exact_se(len, kPhi) / std::sqrt(static_cast<double>(reps));

@@ -52,7 +52,7 @@ TEST(MeanField, HendersonAndG) {
 }
 
 TEST(MeanField, ReferenceTableRoughVsR) {
-  // physics.md: R = A/B and T_rot/T_rot(r = 0, r_t = 1) at fixed H_dr, r_t = 1.
+  // docs/physics.md: R = A/B and T_rot/T_rot(r = 0, r_t = 1) at fixed H_dr, r_t = 1.
   struct Row {
     double r, R, ratio;
   };
