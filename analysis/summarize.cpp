@@ -112,7 +112,7 @@ SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
   if (!theory.driven) {
     reached = false;
     reasons.push_back("undriven scene: free cooling has no steady state");
-  } else if (!theory.prediction.steady.exists && !m.translational) {
+  } else if (!theory.prediction.steady.exists) {
     reached = false;
     reasons.push_back("mean-field theory: " + theory.prediction.steady.reason);
   }
@@ -155,12 +155,14 @@ std::optional<stats::Histogram> merged_histogram(std::span<const ReplicaResult> 
 
 Theory theory_for(const Scene& scene) {
   const auto& m = scene.model;
-  const double H = m.rotational ? m.rotational->f_dr * m.rotational->T_dr : 0.0;
+  const double H_rot = m.rotational ? m.rotational->f_dr * m.rotational->T_dr : 0.0;
+  // A translational kick draws var(xi_x) = T_dr and removes the mean increment (zero net
+  // momentum), so T_tr rises by T_dr (N - 1)/N per kick on average.
+  const double H_tr =
+      m.translational ? m.translational->f_dr * m.translational->T_dr * (m.N - 1.0) / m.N : 0.0;
   Theory t;
-  t.prediction = theory::predict(m.area_fraction, m.q, m.r, m.r_t, H, m.T_tr0);
+  t.prediction = theory::predict(m.area_fraction, m.q, m.r, m.r_t, H_rot, m.T_tr0, H_tr);
   t.driven = m.rotational || m.translational;
-  if (m.translational)
-    t.note = "mean-field theory covers rotational driving only; translational driving ignored";
   return t;
 }
 

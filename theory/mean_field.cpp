@@ -25,7 +25,7 @@ bool all_finite(std::initializer_list<double> xs) {
 }
 
 struct OdeParams {
-  double A, B, C, G, H;
+  double A, B, C, G, H, H_tr;
 };
 
 int rhs(double /*t*/, const double y[], double dydt[], void* params) {
@@ -34,7 +34,7 @@ int rhs(double /*t*/, const double y[], double dydt[], void* params) {
   const double t_tr = std::max(y[0], 0.0);
   const double t_rot = std::max(y[1], 0.0);
   const double s = std::sqrt(t_tr);
-  dydt[0] = p.G * (-p.A * t_tr * s + p.B * s * t_rot);
+  dydt[0] = p.G * (-p.A * t_tr * s + p.B * s * t_rot) + p.H_tr;
   dydt[1] = 2.0 * p.G * (p.B * t_tr * s - p.C * s * t_rot) + p.H;
   return GSL_SUCCESS;
 }
@@ -57,8 +57,50 @@ Coefficients coefficients(double nu, double q, double r, double r_t) {
   return c;
 }
 
-SteadyState steady_state(const Coefficients& c, double H_dr) {
+namespace {
+
+// With translational driving H_tr > 0 (and spin driving H_dr >= 0): dT_rot/dt = 0 gives
+// T_rot = (B/C) T_tr + H_dr/(2 G C sqrt(T_tr)); with it dT_tr/dt = 0 gives
+// T_tr^{3/2} = (H_tr + B H_dr/(2C)) / (G (A - B^2/C)).
+SteadyState translational_steady_state(const Coefficients& c, double H_dr, double H_tr) {
+  SteadyState s;
+  if (c.C == 0.0) {  // r_t = -1: B = C = 0, rotation decouples
+    if (H_dr > 0.0) {
+      s.reason = "rotation decouples (r_t = -1): spin driving makes T_rot grow linearly";
+      return s;
+    }
+    if (!(c.A > 0.0)) {
+      s.reason = "no dissipation (r = 1, r_t = -1): T_tr grows as H_tr t; no steady state";
+      return s;
+    }
+    // T_rot keeps its initial value (rotation is decoupled and undriven): reported as 0.
+    s.T_tr = std::cbrt(std::pow(H_tr / (c.G * c.A), 2.0));
+  } else {
+    const double dissipation = c.A - c.B * c.B / c.C;
+    if (!(c.C > 0.0) || !(dissipation > 1e-12 * c.A)) {
+      s.reason = c.A == c.B && c.B == c.C
+                     ? "no dissipation (r = 1, r_t = 1): T_tr and T_rot grow; no steady state"
+                     : "A - B^2/C <= 0: the driven state has no steady solution";
+      return s;
+    }
+    s.T_tr = std::cbrt(std::pow((H_tr + c.B * H_dr / (2.0 * c.C)) / (c.G * dissipation), 2.0));
+    s.T_rot = c.B / c.C * s.T_tr + H_dr / (2.0 * c.G * c.C * std::sqrt(s.T_tr));
+    s.R = s.T_rot / s.T_tr;
+  }
+  s.collision_rate = c.G * std::sqrt(s.T_tr) / 2.0;
+  if (!all_finite({s.T_tr, s.T_rot, s.R, s.collision_rate}) || !(s.T_tr > 0.0)) {
+    return {false, "steady state numerically singular", 0, 0, 0, 0};
+  }
+  s.exists = true;
+  return s;
+}
+
+}  // namespace
+
+SteadyState steady_state(const Coefficients& c, double H_dr, double H_tr) {
   require(std::isfinite(H_dr) && H_dr >= 0.0, "H_dr must be finite and >= 0");
+  require(std::isfinite(H_tr) && H_tr >= 0.0, "H_tr must be finite and >= 0");
+  if (H_tr > 0.0) return translational_steady_state(c, H_dr, H_tr);
   SteadyState s;
   if (H_dr == 0.0) {
     s.reason = "undriven (H_dr = 0): no steady state; the gas cools (see cooling)";
@@ -134,17 +176,19 @@ Cooling cooling(const Coefficients& c, double T_tr0) {
   return k;
 }
 
-TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr, double T_tr0) {
+TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr, double T_tr0,
+                         double H_tr) {
   TheoryPrediction p;
   p.c = coefficients(nu, q, r, r_t);
-  p.steady = steady_state(p.c, H_dr);
+  p.steady = steady_state(p.c, H_dr, H_tr);
   p.cooling = cooling(p.c, T_tr0);
   return p;
 }
 
 Trajectory integrate(const Coefficients& c, double H_dr, double T_tr0, double T_rot0,
-                     std::span<const double> times, const OdeOptions& options) {
+                     std::span<const double> times, const OdeOptions& options, double H_tr) {
   require(std::isfinite(H_dr) && H_dr >= 0.0, "H_dr must be finite and >= 0");
+  require(std::isfinite(H_tr) && H_tr >= 0.0, "H_tr must be finite and >= 0");
   require(std::isfinite(T_tr0) && T_tr0 >= 0.0 && std::isfinite(T_rot0) && T_rot0 >= 0.0,
           "initial temperatures must be finite and >= 0");
   for (std::size_t i = 0; i < times.size(); ++i) {
@@ -152,17 +196,17 @@ Trajectory integrate(const Coefficients& c, double H_dr, double T_tr0, double T_
             "times must be finite, >= 0 and non-decreasing");
   }
   Trajectory out;
-  OdeParams params{c.A, c.B, c.C, c.G, H_dr};
+  OdeParams params{c.A, c.B, c.C, c.G, H_dr, H_tr};
   gsl_odeiv2_system sys{rhs, nullptr, 2, &params};
 
   double scale = std::max({T_tr0, T_rot0, 1e-300});
-  const SteadyState ss = steady_state(c, H_dr);
+  const SteadyState ss = steady_state(c, H_dr, H_tr);
   if (ss.exists) scale = std::max({scale, ss.T_tr, ss.T_rot});
   const double eps_abs = options.eps_abs > 0.0 ? options.eps_abs : 1e-14 * scale;
   double h0 = options.h_start;
   if (!(h0 > 0.0)) {
     // A fraction of the fastest initial relaxation time; the driver adapts from there.
-    const double rate = c.G * (c.A + c.B + c.C) * std::sqrt(scale) + H_dr / scale;
+    const double rate = c.G * (c.A + c.B + c.C) * std::sqrt(scale) + (H_dr + H_tr) / scale;
     h0 = std::clamp(1e-3 / std::max(rate, 1e-300), 1e-12, 1e-2);
   }
 

@@ -1,4 +1,5 @@
-// Mean-field (two-temperature) theory of the rotationally driven rough gas (docs/physics.md).
+// Mean-field (two-temperature) theory of the driven rough gas, spin and translational driving
+// (docs/physics.md).
 //
 // Reduced units throughout: M = a = omega0 = T0 = 1. Every result type is free of NaN and
 // infinity: a state that does not exist says so with exists = false and a reason, and its
@@ -35,7 +36,12 @@ struct SteadyState {
   double collision_rate = 0.0;  // omega_E per particle = G sqrt(T_tr)/2 (both partners count)
 };
 
-SteadyState steady_state(const Coefficients& c, double H_dr);
+// H_dr: spin driving (T_rot rises by H_dr per unit time), H_tr: translational driving (T_tr
+// rises by H_tr). With H_tr = 0: R = A/B, T_rot = (H_dr/(G Gamma))^{2/3}. With H_tr > 0:
+// T_tr^{3/2} = (H_tr + B H_dr/(2C)) / (G (A - B^2/C)), T_rot = (B/C) T_tr + H_dr/(2 G C
+// sqrt(T_tr)), so R = B/C under translational driving alone. At r_t = -1 under translational
+// driving alone T_tr = (H_tr/(G A))^{2/3} and T_rot (decoupled) is reported as 0.
+SteadyState steady_state(const Coefficients& c, double H_dr, double H_tr = 0.0);
 
 // Free cooling (homogeneous cooling state): T_tr(t) = T_tr0/(1 + t/tau)^2 with R = R_HCS.
 //
@@ -64,8 +70,8 @@ struct TheoryPrediction {
 
 // All of the above at once; H_dr = f_dr T_dr (0: undriven). T_tr0 only sets the cooling
 // time tau.
-TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr,
-                         double T_tr0 = 1.0);
+TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr, double T_tr0 = 1.0,
+                         double H_tr = 0.0);
 
 // The ODE pair integrated with GSL odeiv2 (rk8pd, adaptive). `times` must be finite,
 // non-negative and non-decreasing; the state is reported at each of them (t = 0 is the start).
@@ -87,6 +93,7 @@ struct OdeOptions {
 };
 
 Trajectory integrate(const Coefficients& c, double H_dr, double T_tr0, double T_rot0,
-                     std::span<const double> times, const OdeOptions& options = {});
+                     std::span<const double> times, const OdeOptions& options = {},
+                     double H_tr = 0.0);
 
 }  // namespace roughgas::theory

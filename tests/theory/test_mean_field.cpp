@@ -220,3 +220,72 @@ TEST(MeanField, OdeReportsGslFailureWithoutAborting) {
   EXPECT_FALSE(tr.message.empty());
   EXPECT_TRUE(tr.t.empty());
 }
+
+// The right-hand sides of the mean-field ODE pair, written out here independently.
+namespace {
+std::pair<double, double> rates(const rf::Coefficients& c, double H_rot, double H_tr, double T_tr,
+                                double T_rot) {
+  const double s = std::sqrt(T_tr);
+  return {c.G * (-c.A * T_tr * s + c.B * s * T_rot) + H_tr,
+          2.0 * c.G * (c.B * T_tr * s - c.C * s * T_rot) + H_rot};
+}
+}  // namespace
+
+TEST(MeanField, TranslationalDrivingAloneGivesRatioBOverC) {
+  // R = B/C: 1 at r_t = 1 for any r; 0.4 at r = 0.5, r_t = 0.4.
+  for (double r : {0.1, 0.5, 0.9}) {
+    const auto p = rf::predict(kNu, kQ, r, 1.0, 0.0, 1.0, 100.0);
+    ASSERT_TRUE(p.steady.exists) << p.steady.reason;
+    EXPECT_NEAR(p.steady.R, 1.0, 1e-12);
+  }
+  const auto p = rf::predict(kNu, kQ, 0.5, 0.4, 0.0, 1.0, 100.0);
+  ASSERT_TRUE(p.steady.exists);
+  EXPECT_NEAR(p.steady.R, 0.4, 1e-12);
+  // T_tr^{3/2} = H_tr / (G (A - B^2/C)), and the state is a fixed point of the ODE pair.
+  const auto& c = p.c;
+  EXPECT_NEAR(std::pow(p.steady.T_tr, 1.5), 100.0 / (c.G * (c.A - c.B * c.B / c.C)),
+              1e-10 * std::pow(p.steady.T_tr, 1.5));
+  const auto [dtr, drot] = rates(c, 0.0, 100.0, p.steady.T_tr, p.steady.T_rot);
+  EXPECT_NEAR(dtr, 0.0, 1e-9 * 100.0);
+  EXPECT_NEAR(drot, 0.0, 1e-9 * 100.0);
+  EXPECT_NEAR(p.steady.collision_rate, c.G * std::sqrt(p.steady.T_tr) / 2.0, 1e-12);
+}
+
+TEST(MeanField, BothDrivesSteadyStateIsTheFixedPointAndTheOdeLimit) {
+  for (const auto& [r, r_t] : {std::pair{0.1, 1.0}, {0.5, 0.4}, {0.9, -0.5}}) {
+    const double H_rot = 60.0, H_tr = 40.0;
+    const auto p = rf::predict(kNu, kQ, r, r_t, H_rot, 1.0, H_tr);
+    ASSERT_TRUE(p.steady.exists) << p.steady.reason;
+    const auto [dtr, drot] = rates(p.c, H_rot, H_tr, p.steady.T_tr, p.steady.T_rot);
+    EXPECT_NEAR(dtr, 0.0, 1e-9 * (H_rot + H_tr));
+    EXPECT_NEAR(drot, 0.0, 1e-9 * (H_rot + H_tr));
+    // The integrated ODE relaxes to it from far away.
+    const std::vector<double> times = {0.0, 200.0};
+    const auto tr = rf::integrate(p.c, H_rot, 0.5, 0.5, times, {}, H_tr);
+    ASSERT_TRUE(tr.ok) << tr.message;
+    EXPECT_NEAR(tr.T_tr.back(), p.steady.T_tr, 1e-6 * p.steady.T_tr);
+    EXPECT_NEAR(tr.T_rot.back(), p.steady.T_rot, 1e-6 * p.steady.T_rot);
+    expect_all_finite(p);
+  }
+  // Spin driving alone is unchanged by the translational branch.
+  const auto a = rf::predict(kNu, kQ, 0.1, 1.0, 100.0);
+  const auto b = rf::predict(kNu, kQ, 0.1, 1.0, 100.0, 1.0, 0.0);
+  EXPECT_EQ(a.steady.T_tr, b.steady.T_tr);
+  EXPECT_EQ(a.steady.R, 3.4254999999999995);
+}
+
+TEST(MeanField, TranslationalSingularLimits) {
+  // Elastic rough: nothing dissipates, no steady state.
+  auto p = rf::predict(kNu, kQ, 1.0, 1.0, 0.0, 1.0, 10.0);
+  EXPECT_FALSE(p.steady.exists);
+  expect_all_finite(p);
+  // Smooth inelastic disks driven translationally: Haff balance T_tr = (H_tr/(G A))^{2/3}.
+  p = rf::predict(kNu, kQ, 0.5, -1.0, 0.0, 1.0, 10.0);
+  ASSERT_TRUE(p.steady.exists) << p.steady.reason;
+  EXPECT_NEAR(p.steady.T_tr, std::cbrt(std::pow(10.0 / (p.c.G * (1 - 0.25) / 4.0), 2.0)), 1e-12);
+  expect_all_finite(p);
+  // Smooth with spin driving: rotation decouples and grows.
+  p = rf::predict(kNu, kQ, 0.5, -1.0, 5.0, 1.0, 10.0);
+  EXPECT_FALSE(p.steady.exists);
+  expect_all_finite(p);
+}
