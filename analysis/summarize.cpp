@@ -1,5 +1,6 @@
 #include "analysis/summarize.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -103,17 +104,18 @@ void add_means(const Scene& scene, const std::vector<const ReplicaResult*>& ok, 
   if (m.has_rotation()) growth("dT_rot_dt", pick_T_rot);
 }
 
-// Theory first (some scenes have none), then the drift test on the data.
+// Theory first (some scenes have none), then the drift tests on the data: a test that fails
+// makes it "not reached", one that cannot decide "inconclusive".
 SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
                                 const std::vector<const ReplicaResult*>& ok, std::size_t failures) {
-  const auto& m = scene.model;
   std::vector<std::string> reasons;
-  bool reached = true;
+  auto verdict = stats::Verdict::reached;
+  const auto worsen = [&](stats::Verdict v) { verdict = std::max(verdict, v); };
   if (!theory.driven) {
-    reached = false;
+    worsen(stats::Verdict::not_reached);
     reasons.push_back("undriven scene: free cooling has no steady state");
   } else if (!theory.prediction.steady.exists) {
-    reached = false;
+    worsen(stats::Verdict::not_reached);
     reasons.push_back("mean-field theory: " + theory.prediction.steady.reason);
   }
   const auto check = [&](PickFn pick, const char* name) {
@@ -121,14 +123,15 @@ SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
     for (const auto* r : ok) series.push_back(sampled(*r, pick));
     const auto c = stats::pooled_steady_state(std::span<const std::vector<double>>(series), name);
     reasons.push_back(c.detail);
-    reached = reached && c.reached;
+    worsen(stats::verdict_of(c));
   };
   check(pick_T_tr, "T_tr");
-  if (m.has_rotation()) check(pick_T_rot, "T_rot");
+  if (scene.model.has_rotation()) check(pick_T_rot, "T_rot");
   if (failures > 0)
     reasons.push_back(std::to_string(failures) + " replica(s) failed (see replica_failures)");
   SteadyStateVerdict v;
-  v.reached = reached;
+  v.reached = verdict == stats::Verdict::reached;
+  v.verdict = stats::verdict_text(verdict);
   for (const auto& r : reasons) v.detail += (v.detail.empty() ? "" : "; ") + r;
   return v;
 }
@@ -191,7 +194,7 @@ Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
   }
   s.theory = theory_for(scene);
   if (ok.empty()) {
-    s.steady_state = {false, "no replica finished its sampled span"};
+    s.steady_state = {false, "inconclusive", "no replica finished its sampled span"};
     return s;
   }
   add_means(scene, ok, s);

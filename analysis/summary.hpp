@@ -74,7 +74,8 @@ struct DistributionFits {
 
 struct SteadyStateVerdict {
   bool reached = false;
-  std::string detail;
+  std::string verdict = "not reached";  // "reached", "not reached" or "inconclusive"
+  std::string detail;                   // the reasons, test by test
 };
 
 struct ReplicaFailure {

@@ -199,7 +199,12 @@ analysis::Summary summary_from(const In& in) {
     s.replica_range = std::pair{r.at(0).integer(), r.at(1).integer()};
   }
   const In st = in.at("steady_state");
-  s.steady_state = {st.at("reached").boolean(), st.at("detail").string()};
+  s.steady_state.reached = st.at("reached").boolean();
+  // Before schema 2's verdict key a summary had two outcomes only.
+  s.steady_state.verdict = st.has("verdict")        ? st.at("verdict").string()
+                           : s.steady_state.reached ? "reached"
+                                                    : "not reached";
+  s.steady_state.detail = st.at("detail").string();
   if (in.has("fits")) {
     const In f = in.at("fits");
     if (!f.raw().is_object()) f.fail("expected an object, got " + type_name(f.raw()));
@@ -335,7 +340,9 @@ json to_json(const analysis::Summary& s) {
   j["theory"] = theory_summary_json(s.theory);
   j["observables"] = json::object();
   for (const auto& [k, o] : s.observables) j["observables"][k] = observable_json(o);
-  j["steady_state"] = {{"reached", s.steady_state.reached}, {"detail", s.steady_state.detail}};
+  j["steady_state"] = {{"reached", s.steady_state.reached},
+                       {"verdict", s.steady_state.verdict},
+                       {"detail", s.steady_state.detail}};
   for (const auto& [k, f] : s.fits) j["fits"][k] = fits_json(f);
   if (s.initial)
     j["initial"] = {

@@ -114,6 +114,12 @@ SteadyStateCheck check_steady_state(std::span<const double> series, std::string_
   std::string source = "errors from blocking the second half, " + std::to_string(n) + " samples";
   if (!b2.reliable) source += "; that blocking is unreliable (" + b2.note + ")";
   finish(c, name, opts, source);
+  c.conclusive = b2.blocks >= 8 && n2 >= 20.0 * b2.tau_int;
+  if (!c.conclusive) {
+    c.reached = false;
+    c.detail += ": too short to decide (" + std::to_string(b2.blocks) + " blocks, second half " +
+                std::to_string(static_cast<long>(n2 / b2.tau_int)) + " correlation times)";
+  }
   return c;
 }
 
@@ -159,16 +165,53 @@ SteadyStateCheck pooled_steady_state(std::span<const HalvesSummary> replicas, st
   c.trend_threshold = opts.trend_test ? threshold(opts.sigma, dof) : 0.0;
   if (!opts.trend_test) c.trend = c.trend_error = 0.0;
   finish(c, name, opts, "spread of " + std::to_string(r) + " replicas");
+  c.conclusive = true;
   return c;
 }
 
 SteadyStateCheck pooled_steady_state(std::span<const std::vector<double>> replica_series,
                                      std::string_view name, const SteadyStateOptions& opts) {
-  if (replica_series.size() == 1) return check_steady_state(replica_series[0], name, opts);
+  if (replica_series.size() < kMinPooledReplicas) {
+    std::vector<SteadyStateCheck> checks;
+    std::string details;
+    for (std::size_t k = 0; k < replica_series.size(); ++k) {
+      checks.push_back(check_steady_state(replica_series[k], name, opts));
+      details += (k ? "; replica " : "replica ") + std::to_string(k) + ": " + checks.back().detail;
+    }
+    if (checks.empty()) return {};
+    // A replica that fails decides; otherwise one that cannot decide; otherwise all passed.
+    const auto failed = std::find_if(checks.begin(), checks.end(),
+                                     [](const auto& c) { return c.conclusive && !c.reached; });
+    const auto open =
+        std::find_if(checks.begin(), checks.end(), [](const auto& c) { return !c.conclusive; });
+    SteadyStateCheck out = failed != checks.end() ? *failed
+                           : open != checks.end() ? *open
+                                                  : checks.front();
+    out.detail = details + " (fewer than " + std::to_string(kMinPooledReplicas) +
+                 " replicas: each tested on its own blocked series)";
+    return out;
+  }
   std::vector<HalvesSummary> s;
   s.reserve(replica_series.size());
   for (const auto& v : replica_series) s.push_back(summarize_halves(v));
   return pooled_steady_state(std::span<const HalvesSummary>(s), name, opts);
+}
+
+Verdict verdict_of(const SteadyStateCheck& c) {
+  if (!c.conclusive) return Verdict::inconclusive;
+  return c.reached ? Verdict::reached : Verdict::not_reached;
+}
+
+const char* verdict_text(Verdict v) {
+  switch (v) {
+    case Verdict::reached:
+      return "reached";
+    case Verdict::not_reached:
+      return "not reached";
+    case Verdict::inconclusive:
+      return "inconclusive";
+  }
+  return "inconclusive";
 }
 
 }  // namespace roughgas::stats

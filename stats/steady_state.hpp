@@ -43,8 +43,18 @@ struct SteadyStateCheck {
   double dof = 0.0;  // degrees of freedom of the error estimate (sets the thresholds)
   bool halves_ok = false;
   bool trend_ok = false;  // true when the trend test is disabled
-  std::string detail;     // e.g. "T_rot drift between halves -0.3(1.1)% of mean: within 3σ"
+  // False when the data cannot decide: a single series too short for its own error (fewer
+  // than 8 blocks at the chosen blocking level, or shorter than 20 correlation times), or too
+  // few samples at all. Then `reached` is false and the verdict is "inconclusive".
+  bool conclusive = false;
+  std::string detail;  // e.g. "T_rot drift between halves -0.3(1.1)% of mean: within 3σ"
 };
+
+// The ensemble verdict: reached, inconclusive (the data cannot decide) or not reached, in
+// increasing severity: several tests combine to the most severe.
+enum class Verdict { reached, inconclusive, not_reached };
+Verdict verdict_of(const SteadyStateCheck& c);
+const char* verdict_text(Verdict v);  // "reached", "not reached", "inconclusive"
 
 // Single series: both tests take the noise level τσ² from blocking the second half (an uncut
 // transient in the first half would otherwise inflate its own error and hide itself); the
@@ -68,8 +78,12 @@ HalvesSummary summarize_halves(std::span<const double> series);
 // the detail says why); replicas are combined in the order given.
 SteadyStateCheck pooled_steady_state(std::span<const HalvesSummary> replicas, std::string_view name,
                                      const SteadyStateOptions& opts = {});
-// Convenience: summarises each series; with a single replica falls back to
-// check_steady_state() on it (blocking errors).
+// The ensemble check of replica series. From kMinPooledReplicas replicas on: the pooled check
+// above. With fewer, the replica spread has too few degrees of freedom to fail (2 replicas:
+// a 3σ threshold of 235σ), so each replica's own blocked series is tested instead
+// (check_steady_state): one that fails makes the ensemble not reached, one that cannot decide
+// makes it inconclusive.
+inline constexpr std::size_t kMinPooledReplicas = 4;
 SteadyStateCheck pooled_steady_state(std::span<const std::vector<double>> replica_series,
                                      std::string_view name, const SteadyStateOptions& opts = {});
 

@@ -161,3 +161,47 @@ TEST(SteadyState, PooledFromSummariesMatchesSeries) {
 
 }  // namespace
 }  // namespace roughgas::stats
+
+namespace roughgas::stats {
+namespace {
+using testing::ar1;
+
+// With fewer than 4 replicas the replica spread cannot fail (2 replicas: a 3σ threshold of
+// 235σ); each replica's own series decides. Two replicas that start far below their steady
+// state (T = 0.5 against ~17, relaxing over the first ~3 % of the span) are not "reached".
+TEST(SteadyStateVerdict, TwoReplicasWithATransientAreNotReached) {
+  std::vector<std::vector<double>> series;
+  for (std::uint64_t seed : {11u, 12u}) {
+    auto x = ar1(200, 0.5, seed, 17.0);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] -= 16.5 * std::exp(-double(i) / 3.0);
+    series.push_back(x);
+  }
+  const auto c = pooled_steady_state(std::span<const std::vector<double>>(series), "T_tr");
+  EXPECT_EQ(verdict_of(c), Verdict::not_reached) << c.detail;
+  // The old pooled test on the same data could not fail.
+  std::vector<HalvesSummary> h;
+  for (const auto& x : series) h.push_back(summarize_halves(x));
+  EXPECT_TRUE(pooled_steady_state(std::span<const HalvesSummary>(h), "T_tr").reached);
+}
+
+TEST(SteadyStateVerdict, FewReplicasStationaryAreReachedAndShortOnesInconclusive) {
+  std::vector<std::vector<double>> series = {ar1(400, 0.5, 21, 17.0), ar1(400, 0.5, 22, 17.0)};
+  auto c = pooled_steady_state(std::span<const std::vector<double>>(series), "T_tr");
+  EXPECT_EQ(verdict_of(c), Verdict::reached) << c.detail;
+  series = {ar1(12, 0.5, 23, 17.0), ar1(12, 0.5, 24, 17.0)};
+  c = pooled_steady_state(std::span<const std::vector<double>>(series), "T_tr");
+  EXPECT_EQ(verdict_of(c), Verdict::inconclusive) << c.detail;
+  EXPECT_FALSE(c.reached);
+  EXPECT_STREQ(verdict_text(Verdict::inconclusive), "inconclusive");
+}
+
+TEST(SteadyStateVerdict, FourReplicasOrMoreArePooled) {
+  std::vector<std::vector<double>> series;
+  for (std::uint64_t seed = 31; seed < 35; ++seed) series.push_back(ar1(400, 0.5, seed, 17.0));
+  const auto c = pooled_steady_state(std::span<const std::vector<double>>(series), "T_tr");
+  EXPECT_TRUE(c.conclusive);
+  EXPECT_NE(c.detail.find("spread of 4 replicas"), std::string::npos) << c.detail;
+}
+
+}  // namespace
+}  // namespace roughgas::stats
