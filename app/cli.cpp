@@ -95,6 +95,10 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     sub->add_option("--threads", threads_text, "worker threads (default: all cores)")
         ->type_name("T");
   };
+  auto replace_flag = [&](CLI::App* sub) {
+    sub->add_flag("--replace", cl.replace,
+                  "the output folder may hold an earlier run: remove its files first");
+  };
   // The options run, sweep and cost share.
   auto run_options = [&](CLI::App* sub) {
     scene_arg(sub);
@@ -112,6 +116,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
         ->type_name("SECONDS");
     sub->add_option("--resume", cl.resume, "continue the run checkpointed in DIR")
         ->type_name("DIR");
+    replace_flag(sub);
   };
 
   CLI::App* run = app.add_subcommand("run", "simulate a scene and write DIR/summary.json");
@@ -139,6 +144,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   merge->add_option("SHARD", cl.shards, "shard output directories")->required();
   merge->add_flag("--quiet", cl.quiet, "print nothing on success");
   threads_option(merge);
+  replace_flag(merge);
 
   CLI::App* cost = app.add_subcommand("cost", "estimate the replicas and time a target needs");
   run_options(cost);
@@ -154,6 +160,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   threads_option(paper);
   set_option(paper);
   paper->add_flag("--quiet", cl.quiet, "no progress on stderr");
+  replace_flag(paper);
+
+  for (int i = 0; i < argc; ++i) cl.argv.emplace_back(argv[i]);
 
   try {
     app.parse(argc, argv);

@@ -3,12 +3,13 @@
 //
 //   roughgas run SCENE [--replicas N | --replicas A:B] [--threads T] [--seed S] [--out DIR]
 //                      [--set K=V]... [--quiet] [--checkpoint-every SECONDS] [--resume DIR]
+//                      [--replace]
 //   roughgas sweep SCENE --vary KEY=V1,V2,...  (repeatable: grid)  [same options as run]
 //   roughgas theory SCENE [--set K=V]...
 //   roughgas report DIR
-//   roughgas merge OUT SHARD...
+//   roughgas merge OUT SHARD... [--replace]
 //   roughgas cost SCENE [--target KEY=VALUE]... [same options as run]
-//   roughgas paper --out DIR [--quick] [--threads T]
+//   roughgas paper --out DIR [--quick] [--threads T] [--replace]
 //   roughgas --version | --help | COMMAND --help
 #include <cstdint>
 #include <optional>
@@ -46,6 +47,12 @@ struct CommandLine {
   std::vector<std::string> shards;                      // merge SHARD...
   std::vector<std::pair<std::string, double>> targets;  // cost --target KEY=VALUE
   bool quick = false;                                   // paper --quick
+  // --replace (run, sweep, cost, merge, paper): the output folder may hold an earlier run,
+  // whose files are removed first. Without it such a folder is refused.
+  bool replace = false;
+  // argv as given (argv[0] first): the holder named in the output folder's lock, the program
+  // in the resume hint.
+  std::vector<std::string> argv;
 };
 
 // argv[0] is the program name. Throws InputError (one line) on bad usage.

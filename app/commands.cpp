@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "app/output_dir.hpp"
 #include "app/runner.hpp"
 #include "ensemble/ensemble.hpp"
 #include "reports/report.hpp"
@@ -34,7 +35,7 @@ int run_command(const CommandLine& cl) {
                        " (run.replicas of the scene)");
   }
   std::string dir = cl.out;
-  if (dir.empty()) dir = !cl.resume.empty() ? cl.resume : "runs/" + scene.name;
+  if (dir.empty()) dir = !cl.resume.empty() ? cl.resume : "runs/" + safe_stem(scene.name);
   std::string resume_from;
   if (!cl.resume.empty()) {
     resume_from = cl.resume + "/checkpoint.bin";
@@ -47,8 +48,16 @@ int run_command(const CommandLine& cl) {
           "MPI run saves finished replicas as shards in DIR/partial instead)");
 #endif
   }
-  const bool created = !fs::exists(dir);
-  if (writer_rank()) prepare_output_dir(dir);
+  OutputFolder folder;
+  if (writer_rank()) {
+    ClaimOptions claim;
+    // (The checkpoint of --resume is consumed: replaced by this run's own checkpoints in its
+    // folder, or read from another folder than --out.)
+    claim.inputs = {cl.scene};
+    claim.resume = cl.resume;
+    claim.replace = cl.replace;
+    folder = claim_output_folder(dir, cl, claim);
+  }
   RunOutcome out;
   try {
     RunOptions opts;
@@ -56,21 +65,64 @@ int run_command(const CommandLine& cl) {
     out = run_into(scene, dir, first, last, cl, opts);
   } catch (const InputError&) {
     // Bad input leaves nothing behind, not even the folder this call made.
-    std::error_code ec;
-    if (created && writer_rank() && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+    folder.abandon();
     throw;
   }
   if (!writer_rank()) return kExitOk;
   if (out.interrupted) {
+    if (!out.checkpoint_error.empty()) {
+      std::fprintf(stderr,
+                   "roughgas: interrupted; the checkpoint could not be written (%s); nothing of "
+                   "this run is kept\n",
+                   InputError::one_line(out.checkpoint_error).c_str());
+      return kExitInterrupted;
+    }
     std::fprintf(stderr,
                  "roughgas: interrupted; checkpoint written to %s/checkpoint.bin; continue with: "
-                 "roughgas run %s --resume %s\n",
-                 dir.c_str(), cl.scene.c_str(), dir.c_str());
+                 "%s\n",
+                 dir.c_str(), resume_command(cl, dir).c_str());
     return kExitInterrupted;
   }
   if (!cl.quiet) print_summary_line(out.summary, dir);
   return out.summary.replica_failures.empty() ? kExitOk : kExitFailure;
 }
+
+namespace {
+
+// Reads replicas.bin and scene.toml of a run folder whose summary.json is missing (a full disk
+// stopped the run after its replicas were saved) and writes the rest of the folder.
+void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
+  SavedResults saved;
+  Scene scene;
+  try {
+    saved = load_results(dir + "/replicas.bin");
+  } catch (const std::exception& e) {
+    throw InputError("report " + dir + ": no summary.json, and " + dir +
+                     "/replicas.bin cannot be read: " + e.what());
+  }
+  try {
+    scene = parse_scene_file(dir + "/scene.toml", {});
+  } catch (const std::exception& e) {
+    throw InputError("report " + dir + ": no summary.json, and " + dir +
+                     "/scene.toml cannot be read: " + e.what());
+  }
+  if (scene_fingerprint(scene) != saved.fingerprint)
+    throw InputError("report " + dir + ": " + dir + "/scene.toml is not the scene of " + dir +
+                     "/replicas.bin");
+  // The recorded scene's name and source were the run's; scene.toml keeps the resolved scene.
+  scene = parse_scene_string(saved.fingerprint, {}, scene.name);
+  resolve_initial_state(scene);
+  analysis::Cost cost;
+  for (const auto& r : saved.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
+  analysis::AnalysisOptions ao;
+  ao.threads = thread_count(cl);
+  ao.bootstrap_resamples = scene.observe.bootstrap;
+  auto summary = analysis::summarize(scene, saved.results, ao);
+  summary.cost = cost;
+  write_run_files(dir, summary, saved.results);
+}
+
+}  // namespace
 
 int theory_command(const CommandLine& cl) {
   const Scene scene = load_scene(cl);
@@ -80,18 +132,18 @@ int theory_command(const CommandLine& cl) {
 
 int merge_command(const CommandLine& cl) {
   if (cl.shards.empty()) throw InputError("merge needs at least one shard directory");
-  std::vector<SavedResults> shards;
+  std::vector<std::pair<SavedResults, std::string>> shards;  // with its directory
   std::string fingerprint;
   analysis::Cost cost;
   std::optional<Scene> recorded;  // as the first shard recorded it (name and source included)
   for (const auto& d : cl.shards) {
     try {
-      shards.push_back(load_results(d + "/replicas.bin"));
+      shards.emplace_back(load_results(d + "/replicas.bin"), d);
     } catch (const std::exception& e) {
       throw InputError("shard " + d + ": " + e.what());
     }
-    if (fingerprint.empty()) fingerprint = shards.back().fingerprint;
-    if (shards.back().fingerprint != fingerprint)
+    if (fingerprint.empty()) fingerprint = shards.back().first.fingerprint;
+    if (shards.back().first.fingerprint != fingerprint)
       throw InputError("shard " + d + " was run with another scene or seed than " + cl.shards[0]);
     try {
       std::ifstream sf(d + "/summary.json");
@@ -104,14 +156,24 @@ int merge_command(const CommandLine& cl) {
     }
   }
   Scene scene = parse_scene_string(fingerprint, {}, "merged");
-  std::sort(shards.begin(), shards.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(shards.begin(), shards.end(),
+                   [](const auto& a, const auto& b) { return a.first.first < b.first.first; });
+  const auto range = [](const SavedResults& s) {
+    return std::to_string(s.first) + ":" + std::to_string(s.last);
+  };
   std::vector<ReplicaResult> all;
   int expect = 0;
-  for (auto& s : shards) {
-    if (s.first != expect)
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    auto& [s, d] = shards[i];
+    if (s.first < expect)
+      throw InputError("shards overlap: " + shards[i - 1].second + " has replicas " +
+                       range(shards[i - 1].first) + " and " + d + " has replicas " + range(s) +
+                       " (each replica must come from one shard)");
+    if (s.first > expect)
       throw InputError("shards do not cover replicas " + std::to_string(expect) + ":" +
-                       std::to_string(s.first) + " (overlap or gap)");
+                       std::to_string(s.first) + " (a gap before " + d + ", which has replicas " +
+                       range(s) + "); run them with --replicas " + std::to_string(expect) + ":" +
+                       std::to_string(s.first));
     for (auto& r : s.results) all.push_back(std::move(r));
     expect = s.last;
   }
@@ -121,7 +183,11 @@ int merge_command(const CommandLine& cl) {
                      "; run the missing ones with --replicas " + std::to_string(expect) + ":" +
                      std::to_string(scene.run.replicas));
   const std::string dir = cl.out;
-  prepare_output_dir(dir);
+  ClaimOptions claim;
+  for (const auto& d : cl.shards)
+    claim.inputs.insert(claim.inputs.end(), {d + "/replicas.bin", d + "/summary.json"});
+  claim.replace = cl.replace;
+  OutputFolder folder = claim_output_folder(dir, cl, claim);
   for (const auto& r : all) cost.collisions += r.collisions_total;
   resolve_initial_state(scene);
   if (recorded) {
@@ -135,11 +201,27 @@ int merge_command(const CommandLine& cl) {
 
 int report_command(const CommandLine& cl) {
   const std::string dir = cl.dir;
+  const bool rebuild = !fs::exists(dir + "/summary.json") && fs::exists(dir + "/replicas.bin") &&
+                       fs::exists(dir + "/scene.toml");
   if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json") &&
-      !fs::exists(dir + "/paper.json") && !fs::exists(dir + "/cost.json"))
+      !fs::exists(dir + "/paper.json") && !fs::exists(dir + "/cost.json") && !rebuild)
     throw InputError("report " + dir +
                      ": no summary.json, sweep.json, cost.json or paper.json there");
-  reports::write_report(dir);
+  ClaimOptions claim;
+  claim.check_previous = false;  // the folder's own run is what the report is made from
+  OutputFolder folder = claim_output_folder(dir, cl, claim);
+  if (rebuild && !fs::exists(dir + "/sweep.json") && !fs::exists(dir + "/paper.json") &&
+      !fs::exists(dir + "/cost.json")) {
+    rebuild_run_folder(dir, cl);
+    std::cout << "run folder completed from replicas.bin in " << dir << "/ (summary.json, "
+              << "report.md)\n";
+    return kExitOk;
+  }
+  try {
+    reports::write_report(dir);
+  } catch (const reports::MalformedResult& e) {
+    throw InputError("report " + dir + ": " + e.what());
+  }
   std::cout << "report rebuilt in " << dir << "/report.md\n";
   return kExitOk;
 }
@@ -166,13 +248,32 @@ int sweep_command(const CommandLine& cl) {
     plan.axes.push_back(std::move(a));
   }
   const std::string dir =
-      cl.out.empty() ? "runs/sweep-" + fs::path(cl.scene).stem().string() : cl.out;
-  const auto sweep = run_sweep_into(cl, plan, dir);
+      cl.out.empty() ? "runs/sweep-" + safe_stem(fs::path(cl.scene).stem().string()) : cl.out;
+  SweepPlan checked = plan;
+  ClaimOptions claim;
+  claim.inputs = {cl.scene};
+  claim.replace = cl.replace;
+  checked.claim = claim;
+  const auto sweep = run_sweep_into(cl, checked, dir);
   if (!sweep) return kExitInterrupted;
   if (!writer_rank()) return kExitOk;
   if (!cl.quiet)
     std::cout << "sweep results in " << dir << "/ (sweep.json, sweep.csv, report.md)\n";
-  return kExitOk;
+  // A point whose replicas failed is a failure of the sweep (exit 3), named on the console.
+  int failed_points = 0;
+  for (std::size_t k = 0; k < sweep->points.size(); ++k) {
+    const auto& p = sweep->points[k];
+    const auto& f = p.summary.replica_failures;
+    if (f.empty()) continue;
+    ++failed_points;
+    std::string values;
+    for (const auto& [key, v] : p.values) values += (values.empty() ? "" : " ") + key + "=" + v;
+    std::fprintf(stderr, "roughgas: point %zu (%s, %s/): %zu of %d replicas failed%s: %s\n", k,
+                 values.c_str(), (dir + "/" + p.directory).c_str(), f.size(), p.summary.replicas,
+                 int(f.size()) >= p.summary.replicas ? " (no estimate)" : "",
+                 InputError::one_line(f.front().status).c_str());
+  }
+  return failed_points ? kExitFailure : kExitOk;
 }
 
 }  // namespace roughgas::app

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/output_dir.hpp"
 #include "app/paper.hpp"
 #include "app/runner.hpp"
 #include "format/value_error.hpp"
@@ -104,8 +105,11 @@ int cost_command(const CommandLine& cl_in) {
       throw InputError("--target " + k +
                        ": expected one of T_tr, T_rot, R, alpha_omega, "
                        "alpha_v, collision_rate");
-  const std::string dir = cl.out.empty() ? "runs/cost-" + scene0.name : cl.out;
-  prepare_output_dir(dir);
+  const std::string dir = cl.out.empty() ? "runs/cost-" + safe_stem(scene0.name) : cl.out;
+  ClaimOptions claim;
+  claim.inputs = {cl.scene};
+  claim.replace = cl.replace;
+  OutputFolder folder = claim_output_folder(dir, cl, claim);
   analysis::AnalysisOptions ao;
   ao.bootstrap_resamples = scene0.observe.bootstrap;
   ao.toys = 0;  // the goodness-of-fit p-value is not priced here
@@ -275,8 +279,9 @@ int cost_command(const CommandLine& cl_in) {
     csv << "\n";
   }
   write_text_atomic(dir + "/cost.csv", csv.str());
+  reports::write_cost_report(dir, cost);
+  // The completion marker, after every other file of the folder.
   write_text_atomic(dir + "/cost.json", cost.dump(2) + "\n");
-  reports::write_report(dir);
   if (!cl.quiet) {
     for (const auto& k : kKeys)
       if (cost["scaling"].contains(k))

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/output_dir.hpp"
 #include "app/runner.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
@@ -116,7 +117,9 @@ int paper_command(const CommandLine& cl_in) {
   const auto t0 = std::chrono::steady_clock::now();
   const Plan plan = make_plan(cl_in.quick);
   const std::string dir = cl_in.out;
-  prepare_output_dir(dir);
+  ClaimOptions claim;
+  claim.replace = cl_in.replace;
+  OutputFolder folder = claim_output_folder(dir, cl_in, claim);
   prepare_output_dir(dir + "/scenes");
   analysis::AnalysisOptions ao;
   ao.bootstrap_resamples = plan.bootstrap;
@@ -240,8 +243,9 @@ int paper_command(const CommandLine& cl_in) {
       "likelihood fit (alpha_*). tc_fraction is the share of collisions the TC model made "
       "elastic in the normal direction; where it is large (r_t < 0 at r = 0.1, r <= 0.01) the "
       "results depend on t_c, which `roughgas cost` prices.");
+  reports::write_paper_report(dir, pj);
+  // The completion marker, after every other file of the folder.
   write_text_atomic(dir + "/paper.json", pj.dump(2) + "\n");
-  reports::write_report(dir);
   if (!cl.quiet)
     std::cout << "paper (" << plan.mode << ") done in " << static_cast<int>(wall) << " s: " << dir
               << "/report.md, " << dir << "/report.html\n";

@@ -171,12 +171,31 @@ void prepare_output_dir(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError("cannot create output directory " + dir + ": " + ec.message());
-  const std::string probe = dir + "/.roughgas-write-test";
-  {
-    std::ofstream f(probe);
-    if (!f) throw InputError("output directory " + dir + " is not writable");
+  try {
+    discard_temp_file(make_temp_file(dir + "/.roughgas-write-test"));
+  } catch (const std::exception&) {
+    throw InputError("output directory " + dir + " is not writable");
   }
-  fs::remove(probe, ec);
+}
+
+std::string resume_command(const CommandLine& cl, const std::string& dir) {
+  std::vector<std::string> w = {cl.argv.empty() ? std::string("roughgas") : cl.argv[0], "run",
+                                cl.scene};
+  for (const auto& s : cl.sets) w.insert(w.end(), {"--set", s});
+  if (cl.replica_range)
+    w.insert(w.end(), {"--replicas", std::to_string(cl.replica_range->first) + ":" +
+                                         std::to_string(cl.replica_range->second)});
+  if (cl.replicas) w.insert(w.end(), {"--replicas", std::to_string(*cl.replicas)});
+  if (cl.seed) w.insert(w.end(), {"--seed", std::to_string(*cl.seed)});
+  if (cl.threads) w.insert(w.end(), {"--threads", std::to_string(*cl.threads)});
+  if (cl.checkpoint_every > 0) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", cl.checkpoint_every);
+    w.insert(w.end(), {"--checkpoint-every", buf});
+  }
+  if (cl.quiet) w.push_back("--quiet");
+  w.insert(w.end(), {"--resume", dir});
+  return shell_words(w);
 }
 
 analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
@@ -188,16 +207,38 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   auto summary = analysis::summarize(scene, results, ao);
   summary.cost = cost;
   if (opts.analysis) summary.analysis = analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys};
+  // The replica results first: once replicas.bin and scene.toml are there, `roughgas report
+  // DIR` rebuilds everything else, so a full disk later loses no simulation.
   const std::string fingerprint = scene_fingerprint(scene);
-  write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
   const int first = results.empty() ? 0 : results.front().index;
-  save_results(dir + "/replicas.bin", fingerprint, first, first + int(results.size()),
-               std::vector<ReplicaResult>(results.begin(), results.end()));
-  reports::write_run_outputs(dir, summary, results);
-  reports::write_run_report(dir, summary);
   std::error_code ec;
+  const bool checkpoint = fs::exists(dir + "/checkpoint.bin", ec);
+  try {
+    write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
+    save_results(dir + "/replicas.bin", fingerprint, first, first + int(results.size()),
+                 std::vector<ReplicaResult>(results.begin(), results.end()));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + "; kept: " +
+                             (checkpoint ? dir + "/checkpoint.bin (resume from it)"
+                                         : std::string("nothing of this run")));
+  }
   fs::remove(dir + "/checkpoint.bin", ec);
+  write_run_files(dir, summary, results);
   return summary;
+}
+
+void write_run_files(const std::string& dir, const analysis::Summary& summary,
+                     std::span<const ReplicaResult> results) {
+  try {
+    reports::write_run_outputs(dir, summary, results);
+    reports::write_run_report(dir, summary);
+    // The completion marker, after every other file of the folder (docs/contracts.md).
+    reports::write_summary_json(dir, summary);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + "; kept: " + dir + "/replicas.bin and " + dir +
+                             "/scene.toml (`roughgas report " + dir +
+                             "` finishes the folder once there is space)");
+  }
 }
 
 RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
@@ -226,7 +267,17 @@ RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int l
   {
     try {
       run = run_ensemble(scene, o, opts.resume_from);
+    } catch (const InputError&) {
+      throw;
     } catch (const std::runtime_error& e) {
+      // Stopped by a signal, and the checkpoint could not be written (full disk): still an
+      // interruption, said as such.
+      if (g_interrupt.load() && !o.checkpoint_path.empty()) {
+        RunOutcome out;
+        out.interrupted = true;
+        out.checkpoint_error = e.what();
+        return out;
+      }
       if (!opts.resume_from.empty())
         throw InputError("cannot resume from " + opts.resume_from + ": " + e.what());
       throw;
@@ -253,7 +304,14 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
     if (plan.command_line_wins) ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
     scenes.push_back(load_scene(cl, ov));
   }
-  if (writer_rank()) prepare_output_dir(dir);
+  OutputFolder folder;
+  if (writer_rank()) {
+    if (plan.claim) {
+      folder = claim_output_folder(dir, cl, *plan.claim);
+    } else {
+      prepare_output_dir(dir);
+    }
+  }
   std::vector<EnsembleRun> distributed_runs;
 #ifdef ROUGHGAS_MPI
   // Under mpirun all points x replicas form one pool, so no rank idles between points.
@@ -311,6 +369,7 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
     point.directory = name;
     sweep.points.push_back(std::move(point));
   }
+  // sweep.csv and the report, then sweep.json: the sweep's completion marker.
   reports::write_sweep_outputs(dir, sweep);
   return sweep;
 }

@@ -8,6 +8,7 @@
 
 #include "analysis/summarize.hpp"
 #include "app/cli.hpp"
+#include "app/output_dir.hpp"
 #include "ensemble/replica.hpp"
 #include "scene/scene.hpp"
 
@@ -25,7 +26,8 @@ struct RunOptions {
 
 struct RunOutcome {
   analysis::Summary summary;
-  bool interrupted = false;  // a checkpoint (or nothing) was written instead of results
+  bool interrupted = false;      // a checkpoint (or nothing) was written instead of results
+  std::string checkpoint_error;  // interrupted, but the checkpoint could not be written
 };
 
 // The scene named on the command line with its --set/--replicas/--seed overrides and `extra`
@@ -37,18 +39,28 @@ bool writer_rank();
 // the mean-field steady state when driven, the homogeneous cooling ratio when cooling.
 void resolve_initial_state(Scene& scene);
 int thread_count(const CommandLine& cl);
-// Creates DIR and proves it is writable (InputError otherwise).
+// Creates DIR and proves it is writable (InputError otherwise). The top folder of a command
+// is claimed (locked and checked) with claim_output_folder (app/output_dir.hpp) instead.
 void prepare_output_dir(const std::string& dir);
+// The command that continues an interrupted `run` into dir: the program as invoked, the scene,
+// every --set, --replicas, --seed, --threads, --checkpoint-every, --quiet, shell-quoted.
+std::string resume_command(const CommandLine& cl, const std::string& dir);
 
 // Runs replicas [first, last) of scene into dir (which must exist) and writes every result file
 // there. Interrupted (SIGINT/SIGTERM): returns with interrupted set and no result files.
 RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
                     const CommandLine& cl, const RunOptions& opts = {});
 
-// The summary and every result file of finished replicas `results` of scene, into dir.
+// The summary and every result file of finished replicas `results` of scene, into dir:
+// scene.toml and replicas.bin first, then the CSVs, the report, and summary.json last.
 analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
                                 std::span<const ReplicaResult> results, const analysis::Cost& cost,
                                 const CommandLine& cl, const RunOptions& opts = {});
+
+// The CSVs, the report and summary.json (last) of a summarized run. A failure (a full disk)
+// says what is kept: replicas.bin and scene.toml, from which `roughgas report DIR` finishes.
+void write_run_files(const std::string& dir, const analysis::Summary& summary,
+                     std::span<const ReplicaResult> results);
 
 // One axis of a sweep: keys varied together, one tuple of values per point.
 struct SweepAxis {
@@ -60,6 +72,9 @@ struct SweepPlan {
   std::vector<std::string> base;   // overrides before each point's own
   bool command_line_wins = false;  // --set applied after the point's values (paper's plans)
   std::string label;               // progress label prefix
+  // Given: the sweep's folder is claimed (locked and checked, app/output_dir.hpp) for the
+  // sweep; absent: it is only created (a part of `paper`, whose folder paper claims).
+  std::optional<ClaimOptions> claim;
 };
 // Validates every point, then runs each into dir/point-k and writes sweep.json, sweep.csv and
 // the report. Returns nothing when interrupted (finished points stay).

@@ -78,12 +78,12 @@ std::string figure_markdown(const Figure& f, const std::string& prefix) {
   if (f.png) {
     o << "![" << f.caption << "](" << prefix << f.name << ".png)\n\n";
   } else {
-    o << "**" << f.caption << "** (no image: " << f.note << ")\n\n";
+    o << "**" << f.caption << "** (no image: " << md_text(f.note) << ")\n\n";
   }
   o << "Files: ";
   if (f.svg) o << "[" << f.name << ".svg](" << prefix << f.name << ".svg), ";
   o << "[data](" << prefix << f.csv << "), [gnuplot script](" << prefix << f.name << ".gp)";
-  if (!f.note.empty() && f.png) o << " (" << f.note << ")";
+  if (!f.note.empty() && f.png) o << " (" << md_text(f.note) << ")";
   o << ".\n\n";
   return o.str();
 }

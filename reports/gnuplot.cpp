@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "serial/bytes.hpp"
 
@@ -90,36 +91,72 @@ Figure render_figure(const std::string& dir, const std::string& name, const std:
   Figure f{name, caption, csv, false, false, ""};
   const bool have_gnuplot = !gnuplot_version().empty();
   const std::string png = have_gnuplot ? png_terminal() : "pngcairo";
-  std::ostringstream gp;
-  gp << "# " << caption << "\n# Data: " << csv << ". Rebuild: gnuplot " << name << ".gp\n"
-     << "set datafile separator ','\nset datafile commentschars '#'\n"
-     << "set terminal svg size " << width << "," << height
-     << " dynamic enhanced font 'Helvetica,14' background '#ffffff'\n"
-     << "set output '" << name << ".svg'\n"
-     << body << "\nunset multiplot\nset output\n"
-     << "set terminal " << png << " size " << width << "," << height
-     << " enhanced font 'Helvetica,11' background '#ffffff'\n"
-     << "set output '" << name << ".png'\n"
-     << body << "\nunset multiplot\nset output\n";
-  write_text_atomic(dir + "/" + name + ".gp", gp.str());
+  // The script as kept (it draws NAME.svg and NAME.png); the run draws into unique temporaries
+  // instead, renamed into place once gnuplot has succeeded.
+  const auto script = [&](const std::string& svg_out, const std::string& png_out) {
+    std::ostringstream gp;
+    gp << "# " << caption << "\n# Data: " << csv << ". Rebuild: gnuplot " << name << ".gp\n"
+       << "set datafile separator ','\nset datafile commentschars '#'\n"
+       << "set terminal svg size " << width << "," << height
+       << " dynamic enhanced font 'Helvetica,14' background '#ffffff'\n"
+       << "set output " << gp_quote(svg_out) << "\n"
+       << body << "\nunset multiplot\nset output\n"
+       << "set terminal " << png << " size " << width << "," << height
+       << " enhanced font 'Helvetica,11' background '#ffffff'\n"
+       << "set output " << gp_quote(png_out) << "\n"
+       << body << "\nunset multiplot\nset output\n";
+    return gp.str();
+  };
+  write_text_atomic(dir + "/" + name + ".gp", script(name + ".svg", name + ".png"));
   if (!have_gnuplot) {
     f.note = "gnuplot not found: run `gnuplot " + name + ".gp` in " + dir + " to draw it";
     return f;
   }
   const fs::path d(dir);
-  std::error_code ec;
-  fs::remove(d / (name + ".svg"), ec);
-  fs::remove(d / (name + ".png"), ec);
-  const int st = run_shell("cd " + shell_quote(dir) + " && gnuplot " + shell_quote(name + ".gp") +
-                           " > " + shell_quote(name + ".log") + " 2>&1");
-  f.svg = non_empty(d / (name + ".svg"));
-  f.png = non_empty(d / (name + ".png"));
-  if (st != 0) {
-    f.note = "gnuplot exited with status " + std::to_string(st) + " (see " + name + ".log)";
-  } else if (!f.svg || !f.png) {
-    f.note = "gnuplot wrote no image (see " + name + ".log)";
-  } else {
-    fs::remove(d / (name + ".log"), ec);
+  const auto leaf = [](const std::string& p) { return fs::path(p).filename().string(); };
+  const std::string svg = dir + "/" + name + ".svg", pngf = dir + "/" + name + ".png";
+  const std::string tsvg = make_temp_file(svg), tpng = make_temp_file(pngf);
+  const std::string tgp = make_temp_file(dir + "/" + name + ".gp");
+  const std::string tlog = make_temp_file(dir + "/" + name + ".log");
+  std::string error;
+  try {
+    {
+      std::ofstream out(tgp, std::ios::trunc);
+      out << script(leaf(tsvg), leaf(tpng));
+      if (!out.flush()) throw std::runtime_error("cannot write " + tgp);
+    }
+    const int st = run_shell("cd " + shell_quote(dir) + " && gnuplot " + shell_quote(leaf(tgp)) +
+                             " > " + shell_quote(leaf(tlog)) + " 2>&1");
+    f.svg = non_empty(tsvg);
+    f.png = non_empty(tpng);
+    if (st != 0) {
+      f.note = "gnuplot exited with status " + std::to_string(st) + " (see " + name + ".log)";
+    } else if (!f.svg || !f.png) {
+      f.note = "gnuplot wrote no image (see " + name + ".log)";
+    }
+    std::error_code ec;
+    if (f.svg) {
+      commit_temp_file(tsvg, svg);
+    } else {
+      discard_temp_file(tsvg);
+      fs::remove(d / (name + ".svg"), ec);
+    }
+    if (f.png) {
+      commit_temp_file(tpng, pngf);
+    } else {
+      discard_temp_file(tpng);
+      fs::remove(d / (name + ".png"), ec);
+    }
+    discard_temp_file(tgp);
+    if (f.note.empty()) {
+      discard_temp_file(tlog);
+      fs::remove(d / (name + ".log"), ec);
+    } else {
+      commit_temp_file(tlog, dir + "/" + name + ".log");
+    }
+  } catch (...) {
+    for (const auto* t : {&tsvg, &tpng, &tgp, &tlog}) discard_temp_file(*t);
+    throw;
   }
   return f;
 }

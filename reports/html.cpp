@@ -1,5 +1,6 @@
 // report.md -> report.html: pandoc with every image embedded; without pandoc a plain converter
 // (headings, pipe tables, images as data URIs, lists, paragraphs) so the HTML always exists.
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,15 +33,20 @@ std::string base64(const std::string& in) {
   return out;
 }
 
-std::string esc(const std::string& s) {
+// Markdown text (its backslash escapes undone) as HTML text or attribute value.
+std::string esc(const std::string& md) {
   std::string o;
-  for (char c : s) {
+  for (char c : md_unescape(md)) {
     if (c == '<') {
       o += "&lt;";
     } else if (c == '>') {
       o += "&gt;";
     } else if (c == '&') {
       o += "&amp;";
+    } else if (c == '"') {
+      o += "&quot;";
+    } else if (c == '\'') {
+      o += "&#39;";
     } else {
       o += c;
     }
@@ -71,8 +77,9 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
       o << "<tr>";
       std::string cellv;
       for (std::size_t i = 1; i < line.size(); ++i) {
-        if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '|') {
-          cellv += '|', ++i;
+        if (line[i] == '\\' && i + 1 < line.size() &&
+            std::ispunct(static_cast<unsigned char>(line[i + 1]))) {
+          cellv += line[i], cellv += line[i + 1], ++i;  // kept for esc() to undo
         } else if (line[i] == '|') {
           o << (header_row ? "<th>" : "<td>") << esc(cellv) << (header_row ? "</th>" : "</td>");
           cellv.clear();
@@ -86,6 +93,8 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
       const auto a = line.find("](");
       const auto b = line.find(')', a);
       const std::string cap = line.substr(2, a - 2), src = line.substr(a + 2, b - a - 2);
+      // Only the report's own figures (NAME.png beside it or in a part's folder) are embedded.
+      if (src.find("..") != std::string::npos || src.empty() || src[0] == '/') continue;
       std::ifstream f(dir + "/" + src, std::ios::binary);
       std::stringstream bytes;
       bytes << f.rdbuf();
@@ -108,18 +117,27 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
 
 std::string write_html(const std::string& dir, const std::string& title) {
   std::error_code ec;
-  fs::remove(fs::path(dir) / "report.html", ec);
+  const std::string html = dir + "/report.html";
   if (!pandoc_version().empty()) {
+    // pandoc writes a unique temporary beside report.html, renamed into place when it succeeds.
+    const std::string tmp = make_temp_file(html);
     const std::string base = "cd " + shell_quote(dir) +
                              " && pandoc report.md -f markdown -t html5 --standalone "
                              "--metadata pagetitle=" +
-                             shell_quote(title) + " -o report.html ";
+                             shell_quote(title) + " -o " +
+                             shell_quote(fs::path(tmp).filename().string()) + " ";
     // --embed-resources is pandoc >= 2.19; 2.17 (Debian 12) calls it --self-contained.
+    const std::string log = make_temp_file(dir + "/pandoc.log");
     if (run_shell(base + "--embed-resources 2>/dev/null") == 0 ||
-        run_shell(base + "--self-contained 2>pandoc.log") == 0) {
+        run_shell(base + "--self-contained 2>" + shell_quote(fs::path(log).filename().string())) ==
+            0) {
+      commit_temp_file(tmp, html);
+      discard_temp_file(log);
       fs::remove(fs::path(dir) / "pandoc.log", ec);
       return "pandoc (" + pandoc_version() + "), images embedded";
     }
+    discard_temp_file(tmp);
+    commit_temp_file(log, dir + "/pandoc.log");
   }
   std::ifstream in(dir + "/report.md");
   std::stringstream md;

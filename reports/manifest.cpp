@@ -157,7 +157,7 @@ std::string manifest_markdown(const json& m) {
     o << (first ? "" : ", ") << k << " " << v.get<std::string>();
     first = false;
   }
-  o << "\n- scene: " << m.value("scene", "") << "\n"
+  o << "\n- scene: " << md_text(m.value("scene", "")) << "\n"
     << "- seeds: " << list(m["seeds"]) << " (" << m.value("seeding", "") << ")\n"
     << "- replicas per run: " << list(m["replicas"]) << "; runs: " << m["runs"].dump() << "\n"
     << "- bootstrap resamples: " << list(m["bootstrap_resamples"]) << "\n"
@@ -182,11 +182,11 @@ std::string manifest_markdown(const json& m) {
                                                 "report_written_by",
                                                 "hardware_threads"};
     if (shown.count(k)) continue;
-    o << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+    o << "- " << k << ": " << md_text(v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
   }
   o << "- methods:\n";
   for (const auto& [k, v] : m["methods"].items())
-    o << "  - " << k << ": " << v.get<std::string>() << "\n";
+    o << "  - " << k << ": " << md_text(v.get<std::string>()) << "\n";
   return o.str();
 }
 

@@ -35,7 +35,7 @@ std::string scene_line(const Scene& scene) {
       if (!v->contains(c)) return;
       v = &(*v)[c];
     }
-    o << (o.tellp() > 0 ? ", " : "") << label << " = " << dump_value(*v);
+    o << (o.tellp() > 0 ? ", " : "") << label << " = " << md_text(dump_value(*v));
   };
   put("N", "system", "N");
   put("ν", "system", "area_fraction");
@@ -108,12 +108,13 @@ std::string source_label(const Scene& scene, const std::string& name) {
 void write_run_report(const std::string& dir, const analysis::Summary& s) {
   const std::string name = s.scene.name.empty() ? dir : s.scene.name;
   std::ostringstream md;
-  md << "# roughgas report: " << name << "\n\n"
-     << "Scene `" << source_label(s.scene, name) << "`: " << scene_line(s.scene)
+  md << "# roughgas report: " << md_text(name) << "\n\n"
+     << "Scene " << md_code(source_label(s.scene, name)) << ": " << scene_line(s.scene)
      << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
      << steady_sentence(s) << "\n\n";
   if (!s.replica_failures.empty())
-    md << "Failed replicas: " << replica_failures_json(s.replica_failures).dump() << "\n\n";
+    md << "Failed replicas: " << md_text(replica_failures_json(s.replica_failures).dump())
+       << "\n\n";
   md << "## Results\n\nValues are ensemble means with one standard error in the last digits "
         "(PDG rounding); the mean-field column is the theory of the paper for this scene.\n\n";
   const Table t = observables_table(s);
@@ -170,9 +171,9 @@ void add_summaries(const analysis::Sweep& sw, std::vector<analysis::Summary>& ou
 
 void sweep_report(const std::string& dir, const analysis::Sweep& sw) {
   std::ostringstream md;
-  md << "# roughgas sweep report: " << sw.scene_path << "\n\n";
+  md << "# roughgas sweep report: " << md_text(sw.scene_path) << "\n\n";
   md << "Varied: ";
-  for (const auto& a : sw.vary) md << "`" << json(a).dump() << "` ";
+  for (const auto& a : sw.vary) md << md_code(json(a).dump()) << " ";
   md << "(" << sw.points.size() << " points; each point's own report is in its directory)."
      << "\n\n## Results\n\n";
   const Table t = sweep_table(sw);
@@ -246,14 +247,18 @@ std::string cost_section(const std::string& dir, const json& c,
   return md.str();
 }
 
-void cost_report(const std::string& dir) {
-  const json c = read_json(dir + "/cost.json");
-  // Each level carries the numbers of its summary (not its scene).
+// Each level carries the numbers of its summary (not its scene).
+std::vector<analysis::Summary> cost_levels(const json& c) {
   std::vector<analysis::Summary> levels;
   for (const auto& l : c.at("levels")) levels.push_back(summary_numbers_from_json(l));
+  return levels;
+}
+
+void cost_report(const std::string& dir, const json& c,
+                 const std::vector<analysis::Summary>& levels) {
   std::ostringstream md;
-  md << "# roughgas cost report: " << c.value("scene", "") << "\n\n"
-     << c.value("description", "") << "\n\n"
+  md << "# roughgas cost report: " << md_text(c.value("scene", "")) << "\n\n"
+     << md_text(c.value("description", "")) << "\n\n"
      << cost_section(dir, c, levels, "")
      << "## Files\n\n[cost.json](cost.json), [cost.csv](cost.csv); "
      << files_note("cost.tex", "manifest.json");
@@ -314,16 +319,27 @@ std::string point_text(const analysis::SweepPoint& p, const std::string& key) {
   return v ? *v : "?";
 }
 
-// DIR/summary.json or DIR/sweep.json, typed.
-analysis::Summary read_summary(const std::string& dir) {
-  return summary_from_json(read_json(dir + "/summary.json"));
-}
-analysis::Sweep read_sweep(const std::string& dir) {
-  return sweep_from_json(read_json(dir + "/sweep.json"));
+// A result file read and typed by `from`; any failure is a MalformedResult naming the file.
+template <class F>
+auto read_result(const std::string& path, F from) {
+  const json j = read_json(path);
+  try {
+    return from(j);
+  } catch (const std::exception& e) {
+    throw MalformedResult(path + " is not a roughgas result (" +
+                          std::string(e.what()).substr(0, 120) + ")");
+  }
 }
 
-void paper_report(const std::string& dir) {
-  const json pj = read_json(dir + "/paper.json");
+// DIR/summary.json or DIR/sweep.json, typed.
+analysis::Summary read_summary(const std::string& dir) {
+  return read_result(dir + "/summary.json", [](const json& j) { return summary_from_json(j); });
+}
+analysis::Sweep read_sweep(const std::string& dir) {
+  return read_result(dir + "/sweep.json", [](const json& j) { return sweep_from_json(j); });
+}
+
+void paper_report(const std::string& dir, const json& pj) {
   const auto part = [&](const std::string& k) -> std::string {
     return pj["parts"].contains(k) ? dir + "/" + pj["parts"][k].get<std::string>() : "";
   };
@@ -539,18 +555,47 @@ std::string sweep_csv(const analysis::Sweep& sweep) {
 }
 
 void write_report(const std::string& dir) {
-  // The most specific result in DIR decides the kind of report.
-  if (fs::exists(dir + "/paper.json")) return paper_report(dir);
+  // The most specific result in DIR decides the kind of report. Everything is read (and a
+  // malformed file refused) before anything is written.
+  if (fs::exists(dir + "/paper.json")) {
+    const json pj = read_json(dir + "/paper.json");
+    if (!pj.is_object() || !pj.contains("parts") || !pj["parts"].is_object())
+      throw MalformedResult(dir + "/paper.json is not a roughgas result (no \"parts\")");
+    try {
+      return paper_report(dir, pj);
+    } catch (const json::exception& e) {
+      throw MalformedResult(dir + "/paper.json or a part of it is malformed (" +
+                            std::string(e.what()).substr(0, 120) + ")");
+    }
+  }
   if (fs::exists(dir + "/sweep.json")) return sweep_report(dir, read_sweep(dir));
-  if (fs::exists(dir + "/cost.json")) return cost_report(dir);
+  if (fs::exists(dir + "/cost.json")) {
+    const json c = read_json(dir + "/cost.json");
+    const auto levels = read_result(dir + "/cost.json", cost_levels);
+    try {
+      return cost_report(dir, c, levels);
+    } catch (const json::exception& e) {
+      throw MalformedResult(dir + "/cost.json is not a roughgas result (" +
+                            std::string(e.what()).substr(0, 120) + ")");
+    }
+  }
   if (fs::exists(dir + "/summary.json")) return write_run_report(dir, read_summary(dir));
   throw std::runtime_error("no summary.json, sweep.json, cost.json or paper.json in " + dir);
 }
 
+void write_cost_report(const std::string& dir, const nlohmann::json& cost) {
+  cost_report(dir, cost, cost_levels(cost));
+}
+
+void write_paper_report(const std::string& dir, const nlohmann::json& paper) {
+  paper_report(dir, paper);
+}
+
 void write_sweep_outputs(const std::string& dir, const analysis::Sweep& sweep) {
-  write_text_atomic(dir + "/sweep.json", to_json(sweep).dump(2) + "\n");
   write_text_atomic(dir + "/sweep.csv", sweep_csv(sweep));
   sweep_report(dir, sweep);
+  // The sweep's completion marker, after every other file of the folder.
+  write_text_atomic(dir + "/sweep.json", to_json(sweep).dump(2) + "\n");
 }
 
 }  // namespace roughgas::reports

@@ -1,11 +1,20 @@
 #pragma once
 // report.md (and report.html, results.tex, figures, manifest.json) of a run, a sweep, the
 // paper or a cost study.
+#include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "analysis/summary.hpp"
 
 namespace roughgas::reports {
+
+// A result file that cannot be read, is not JSON or not what its name says (summary.json,
+// sweep.json, cost.json, paper.json): what() is one line naming the file and what is wrong.
+class MalformedResult : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // The report of one run (or merge) from its summary, with the CSV and XYZ files beside it in
 // DIR (write_run_outputs).
@@ -13,13 +22,19 @@ void write_run_report(const std::string& dir, const analysis::Summary& summary);
 
 // Reads whichever result DIR holds (paper.json, else sweep.json, else cost.json, else
 // summary.json; the CSV files beside them) and writes its report files into DIR. Throws
-// std::runtime_error when DIR holds no result or a malformed one.
+// MalformedResult (report_parts.hpp; one line naming the file) when that result cannot be read
+// or is malformed, std::runtime_error when DIR holds no result.
 void write_report(const std::string& dir);
+
+// The report of a cost study or of the paper from its (not yet written) cost.json / paper.json,
+// so that file can follow the report as the folder's completion marker.
+void write_cost_report(const std::string& dir, const nlohmann::json& cost);
+void write_paper_report(const std::string& dir, const nlohmann::json& paper);
 
 // One row per sweep point: the varied keys, then value and error of every observable.
 std::string sweep_csv(const analysis::Sweep& sweep);
 
-// DIR/sweep.json, DIR/sweep.csv and the sweep report.
+// DIR/sweep.csv, the sweep report, and DIR/sweep.json last (the completion marker).
 void write_sweep_outputs(const std::string& dir, const analysis::Sweep& sweep);
 
 }  // namespace roughgas::reports

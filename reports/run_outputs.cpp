@@ -12,6 +12,12 @@
 namespace roughgas::reports {
 
 namespace {
+// A user's string on a '#' line: control characters (a newline would end the comment) as '?'.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return s;
+}
 // Text that reads back to the same double.
 std::string num(double x) {
   return g_text(x, 17);
@@ -22,8 +28,8 @@ std::string csv_header(const analysis::Summary& summary) {
   std::ostringstream o;
   const auto& name = summary.scene.name;
   const auto [a, b] = summary.replica_range.value_or(std::pair{0, summary.replicas});
-  o << "# roughgas " << summary.version << "; scene " << (name.empty() ? "?" : name) << "; seed "
-    << summary.seed << "; replicas " << a << ":" << b << "\n";
+  o << "# roughgas " << summary.version << "; scene " << (name.empty() ? "?" : one_line(name))
+    << "; seed " << summary.seed << "; replicas " << a << ":" << b << "\n";
   o << "# scene: " << scene_to_json(summary.scene).dump() << "\n";
   return o.str();
 }
@@ -115,7 +121,9 @@ void write_run_outputs(const std::string& dir, const analysis::Summary& summary,
     if (r.ok() && r.index != 0) continue;
     write_text_atomic(dir + "/" + name, snapshot_xyz(r));
   }
-  // summary.json last: its presence means the directory is complete.
+}
+
+void write_summary_json(const std::string& dir, const analysis::Summary& summary) {
   write_text_atomic(dir + "/summary.json", to_json(summary).dump(2) + "\n");
 }
 

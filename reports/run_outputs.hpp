@@ -1,7 +1,8 @@
 #pragma once
 // The files `run` leaves in its output directory, each written to a temporary name and
 // renamed, so an interrupted run never leaves a half-written file:
-//   summary.json   every number of the run (docs/contracts.md), written last
+//   summary.json   every number of the run (docs/contracts.md), written last of all the
+//                  folder's files (after the report): the completion marker
 //   replicas.csv   one row per replica
 //   histograms.csv merged histograms of omega and v (scaled by each snapshot's sigma)
 //   timeseries.csv every replica's sampling instants
@@ -26,8 +27,10 @@ std::string timeseries_csv(const analysis::Summary& summary,
 // Extended XYZ of replica 0's final configuration (OVITO reads it): disks to scale, spin.
 std::string snapshot_xyz(const ReplicaResult& replica0);
 
-// Writes the CSV/XYZ files and then summary.json into dir (which must exist).
+// Writes the CSV/XYZ files into dir (which must exist).
 void write_run_outputs(const std::string& dir, const analysis::Summary& summary,
                        std::span<const ReplicaResult> results);
+// DIR/summary.json; app/ writes it after the report, as the folder's completion marker.
+void write_summary_json(const std::string& dir, const analysis::Summary& summary);
 
 }  // namespace roughgas::reports

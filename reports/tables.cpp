@@ -1,9 +1,12 @@
 // Tables as Markdown and as LaTeX (siunitx), and the small text helpers the report uses.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "analysis/summarize.hpp"
 #include "format/value_error.hpp"
@@ -15,21 +18,74 @@ using nlohmann::json;
 
 json read_json(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read " + path);
-  return json::parse(f);
+  if (!f) throw MalformedResult("cannot read " + path);
+  try {
+    return json::parse(f);
+  } catch (const json::parse_error& e) {
+    throw MalformedResult(path + " is not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
 }
 
 namespace {
-std::string md_cell(std::string s) {
-  // A '|' would end the cell; newlines would end the row.
+bool control(char c) {
+  return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+}
+
+// A cell of a pipe table: '|' would end the cell, newlines the row; '<', '[', '`' and '\'
+// would start HTML, a link or image, code or an escape.
+std::string md_cell(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '|') {
-      o += "\\|";
-    } else if (c == '\n') {
+    if (control(c)) {
       o += ' ';
+    } else if (std::string_view("|\\<>[]`&").find(c) != std::string_view::npos) {
+      o += '\\';
+      o += c;
     } else {
       o += c;
+    }
+  }
+  return o;
+}
+}  // namespace
+
+std::string md_text(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (control(c)) {
+      o += ' ';
+    } else if (std::string_view("\\`*_{}[]<>()#!|&~^$@\"'").find(c) != std::string_view::npos) {
+      o += '\\';
+      o += c;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+std::string md_code(const std::string& s) {
+  std::string t;
+  for (char c : s) t += control(c) ? ' ' : c;
+  std::size_t longest = 0, run = 0;
+  for (char c : t) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  const std::string fence(longest + 1, '`');
+  const bool pad = !t.empty() && (t.front() == '`' || t.back() == '`');
+  return fence + (pad ? " " : "") + t + (pad ? " " : "") + fence;
+}
+
+std::string md_unescape(const std::string& s) {
+  std::string o;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char n = i + 1 < s.size() ? s[i + 1] : '\0';
+    if (s[i] == '\\' && n != '\0' && std::ispunct(static_cast<unsigned char>(n))) {
+      o += n;
+      ++i;
+    } else {
+      o += s[i];
     }
   }
   return o;
@@ -38,6 +94,10 @@ std::string md_cell(std::string s) {
 std::string latex_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
+    if (control(c)) {
+      o += ' ';
+      continue;
+    }
     switch (c) {
       case '&':
       case '%':
@@ -64,7 +124,6 @@ std::string latex_escape(const std::string& s) {
   }
   return o;
 }
-}  // namespace
 
 std::string markdown_table(const Table& t) {
   std::ostringstream o;

@@ -1,11 +1,16 @@
 #include "serial/bytes.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <boost/crc.hpp>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 
 namespace roughgas {
 
@@ -65,17 +70,138 @@ std::vector<std::byte> read_file_bytes(const std::string& path) {
   return out;
 }
 
-void write_file_atomic(const std::string& path, std::span<const std::byte> data) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(data.data()),
-              static_cast<std::streamsize>(data.size()));
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+namespace {
+
+std::string parent_of(const std::string& path) {
+  const auto slash = path.rfind('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+std::string leaf_of(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// The mode a plain open(O_CREAT, 0666) would give under the process umask.
+mode_t file_mode() {
+  static const mode_t m = [] {
+    const mode_t u = ::umask(022);
+    ::umask(u);
+    return static_cast<mode_t>(0666 & ~u);
+  }();
+  return m;
+}
+
+std::mutex g_protected_mutex;
+std::vector<std::string>& protected_inputs() {
+  static std::vector<std::string> v;
+  return v;
+}
+
+// Throws when `path` is (the same file as) an input of the run.
+void refuse_input(const std::string& path) {
+  std::lock_guard lock(g_protected_mutex);
+  for (const auto& in : protected_inputs()) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(path, in, ec) && !ec)
+      throw std::runtime_error("refusing to write " + path + ": it is the input " + in);
   }
-  std::filesystem::rename(tmp, path);
+}
+
+[[noreturn]] void fail(const std::string& what, const std::string& path, int err) {
+  throw std::runtime_error("cannot " + what + " " + path + ": " + std::strerror(err));
+}
+
+}  // namespace
+
+void protect_input(const std::string& path) {
+  std::lock_guard lock(g_protected_mutex);
+  std::error_code ec;
+  const auto abs = std::filesystem::absolute(path, ec);
+  protected_inputs().push_back(ec ? path : abs.string());
+}
+
+void clear_protected_inputs() {
+  std::lock_guard lock(g_protected_mutex);
+  protected_inputs().clear();
+}
+
+std::string make_temp_file(const std::string& path) {
+  std::string name = parent_of(path) + "/." + leaf_of(path) + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(name.data(), O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) fail("create a temporary file for", path, errno);
+  if (::fchmod(fd, file_mode()) != 0) {
+    const int e = errno;
+    ::close(fd);
+    ::unlink(name.c_str());
+    fail("create a temporary file for", path, e);
+  }
+  ::close(fd);
+  return name;
+}
+
+void commit_temp_file(const std::string& temp, const std::string& path) {
+  try {
+    refuse_input(path);
+  } catch (...) {
+    ::unlink(temp.c_str());
+    throw;
+  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(temp.c_str());
+    fail("write", path, e);
+  }
+}
+
+void discard_temp_file(const std::string& temp) {
+  ::unlink(temp.c_str());
+}
+
+void write_file_atomic(const std::string& path, std::span<const std::byte> data) {
+  refuse_input(path);
+  // A unique name made with O_CREAT | O_EXCL | O_NOFOLLOW: a link planted in the folder is
+  // never followed, and two writers never share a temporary.
+  std::string tmp = parent_of(path) + "/." + leaf_of(path) + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) fail("write", path, errno);
+  const auto give_up = [&](int err) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail("write", path, err);
+  };
+  if (::fchmod(fd, file_mode()) != 0) give_up(errno);
+  const char* p = reinterpret_cast<const char*>(data.data());
+  std::size_t left = data.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      give_up(errno);
+    }
+    if (n == 0) give_up(ENOSPC);
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) give_up(errno);
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    fail("write", path, e);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    fail("write", path, e);
+  }
+  // The rename itself reaches the disk with the folder.
+  const int dfd = ::open(parent_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 void write_text_atomic(const std::string& path, std::string_view text) {

@@ -95,8 +95,24 @@ std::span<const std::byte> unframe(std::string_view magic, std::uint32_t version
                                    std::span<const std::byte> file);
 
 std::vector<std::byte> read_file_bytes(const std::string& path);  // throws std::runtime_error
-// Write to PATH.tmp, flush, then rename: readers never see a half-written file.
+// Writes a unique temporary beside PATH (DIR/.NAME.tmp-XXXXXX, created with O_CREAT | O_EXCL |
+// O_NOFOLLOW, so a planted link is never followed), fsyncs it, renames it over PATH and fsyncs
+// the folder: readers never see a half-written file. On any failure the temporary is removed
+// and std::runtime_error says "cannot write PATH: <reason>"; PATH is then unchanged.
+// Refuses (std::runtime_error) a PATH that is the same file as a protected input.
 void write_file_atomic(const std::string& path, std::span<const std::byte> data);
 void write_text_atomic(const std::string& path, std::string_view text);
+
+// For files another program writes (gnuplot, pandoc): an empty, new temporary beside PATH,
+// made as write_file_atomic makes its own; commit renames it over PATH (removing it when that
+// fails or PATH is a protected input), discard removes it.
+std::string make_temp_file(const std::string& path);
+void commit_temp_file(const std::string& temp, const std::string& path);
+void discard_temp_file(const std::string& temp);
+
+// Inputs of the running command (scene file, shards, ...): no write above replaces them,
+// compared by filesystem identity (std::filesystem::equivalent).
+void protect_input(const std::string& path);
+void clear_protected_inputs();
 
 }  // namespace roughgas

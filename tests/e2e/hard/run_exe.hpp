@@ -4,6 +4,7 @@
 // and a scan of JSON results for NaN (nlohmann writes NaN and infinity as null).
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,8 +27,18 @@ struct ExeResult {
   std::string out, err;    // stdout, stderr
 };
 
+// The executable under test: ROUGHGAS_EXE (the build's), or the environment variable
+// ROUGHGAS_EXE_OVERRIDE when set (e.g. an older build, to see which tests it fails).
+inline const char* exe_path() {
+  const char* o = std::getenv("ROUGHGAS_EXE_OVERRIDE");
+  return o && *o ? o : ROUGHGAS_EXE;
+}
+
 struct ExeOptions {
   double timeout_s = 600;
+  // >= 0: RLIMIT_FSIZE of the child in bytes, with SIGXFSZ ignored, so a write beyond it fails
+  // with EFBIG as on a full disk.
+  long long file_size_limit = -1;
   // The figures (gnuplot, ~1.5 s a run) are not what these tests check: without it on PATH
   // the executable writes the .gp scripts and notes that gnuplot is missing.
   bool figures = false;
@@ -65,11 +76,17 @@ inline ExeResult run_exe(const std::vector<std::string>& args, const ExeOptions&
     if (nul >= 0) dup2(nul, 0);
     if (!opt.cwd.empty() && chdir(opt.cwd.c_str()) != 0) _exit(126);
     if (!opt.figures) setenv("PATH", "/nonexistent-roughgas-test-path", 1);
+    if (opt.file_size_limit >= 0) {
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit lim{static_cast<rlim_t>(opt.file_size_limit),
+                       static_cast<rlim_t>(opt.file_size_limit)};
+      setrlimit(RLIMIT_FSIZE, &lim);
+    }
     std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(ROUGHGAS_EXE));
+    argv.push_back(const_cast<char*>(exe_path()));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    execv(ROUGHGAS_EXE, argv.data());
+    execv(exe_path(), argv.data());
     _exit(127);
   }
   setpgid(pid, pid);  // also here: no race with the child's own call
@@ -77,8 +94,7 @@ inline ExeResult run_exe(const std::vector<std::string>& args, const ExeOptions&
   for (;;) {
     const pid_t w = waitpid(pid, &st, WNOHANG);
     if (w == pid) break;
-    const double el =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (el > opt.timeout_s) {
       kill(-pid, SIGKILL);  // the group of the child started above, nothing else
       waitpid(pid, &st, 0);

@@ -1,0 +1,249 @@
+#include "app/output_dir.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+#include "scene/input_error.hpp"
+#include "serial/bytes.hpp"
+
+namespace roughgas::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kLockName = ".roughgas.lock";
+
+// Every file and folder a command of roughgas writes at the top of its output folder.
+const std::set<std::string>& known_names() {
+  static const std::set<std::string> s = {
+      "summary.json",     "scene.toml",    "replicas.bin",   "replicas.csv", "histograms.csv",
+      "timeseries.csv",   "snapshot.xyz",  "checkpoint.bin", "report.md",    "report.html",
+      "results.tex",      "manifest.json", "sweep.json",     "sweep.csv",    "sweep.tex",
+      "cost.json",        "cost.csv",      "cost.tex",       "knobs.tex",    "paper.json",
+      "paper_tables.tex", "pandoc.log",    "partial"};
+  return s;
+}
+
+bool starts_with(const std::string& s, const std::string& p) {
+  return s.rfind(p, 0) == 0;
+}
+
+// NAME of a temporary: ".NAME.tmp-XXXXXX" (write_file_atomic) or "NAME.tmp" (older versions).
+std::string temporary_of(const std::string& name) {
+  if (starts_with(name, ".")) {
+    const auto p = name.rfind(".tmp-");
+    if (p != std::string::npos && p > 1) return name.substr(1, p - 1);
+  }
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0)
+    return name.substr(0, name.size() - 4);
+  return {};
+}
+
+std::string file_mode_error(const std::string& dir, int err) {
+  return "cannot lock output directory " + dir + ": " + std::strerror(err);
+}
+
+std::string read_holder(int fd) {
+  char buf[512];
+  const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+  if (n <= 0) return {};
+  std::string s(buf, static_cast<std::size_t>(n));
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+// Top-level entry of `input` inside `dir`, or "" when the input lies outside it.
+std::string entry_inside(const fs::path& dir, const std::string& input) {
+  std::error_code ec;
+  const fs::path in = fs::weakly_canonical(input, ec);
+  if (ec) return {};
+  const fs::path d = fs::weakly_canonical(dir, ec);
+  if (ec) return {};
+  auto di = d.begin();
+  auto ii = in.begin();
+  for (; di != d.end(); ++di, ++ii)
+    if (ii == in.end() || *di != *ii) return {};
+  return ii == in.end() ? std::string() : ii->string();
+}
+
+}  // namespace
+
+bool roughgas_entry(const std::string& name, bool paper) {
+  if (name == kLockName) return false;
+  const std::string base = temporary_of(name);
+  const std::string& n = base.empty() ? name : base;
+  if (known_names().count(n)) return true;
+  if (paper && (n == "scenes" || n == "fdr")) return true;
+  if (starts_with(n, ".roughgas-write-test")) return true;
+  for (const char* p : {"fig", "point-", "level-", "knob-", "collapse-replica-"})
+    if (starts_with(n, p)) return true;
+  return false;
+}
+
+std::string safe_stem(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '_' || c == '-';
+    s += ok ? c : '_';
+  }
+  s.erase(0, s.find_first_not_of('.'));
+  if (s.find_first_not_of("._-") == std::string::npos) return "scene";
+  return s;
+}
+
+std::string shell_words(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) {
+    if (!out.empty()) out += ' ';
+    if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_./=:,+-@%") == std::string::npos) {
+      out += w;
+      continue;
+    }
+    out += '\'';
+    for (char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += '\'';
+  }
+  return out;
+}
+
+OutputFolder::OutputFolder(OutputFolder&& o) noexcept
+    : dir_(std::move(o.dir_)), fd_(o.fd_), created_(o.created_) {
+  o.fd_ = -1;
+}
+
+OutputFolder& OutputFolder::operator=(OutputFolder&& o) noexcept {
+  if (this != &o) {
+    release();
+    dir_ = std::move(o.dir_);
+    fd_ = o.fd_;
+    created_ = o.created_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+OutputFolder::~OutputFolder() {
+  release();
+}
+
+void OutputFolder::release() {
+  if (fd_ < 0) return;
+  // Unlinked while still held: a command that opened it meanwhile finds, once it holds the
+  // lock, that the name no longer leads to its file, and starts again.
+  ::unlink((dir_ + "/" + kLockName).c_str());
+  ::close(fd_);
+  fd_ = -1;
+}
+
+void OutputFolder::abandon() {
+  release();
+  std::error_code ec;
+  if (created_ && fs::is_empty(dir_, ec) && !ec) fs::remove(dir_, ec);
+}
+
+OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
+                                 const ClaimOptions& opt) {
+  const bool paper = cl.command == "paper";
+  // 1. No input may be a file this command writes or removes (checked before anything is made).
+  for (const auto& in : opt.inputs) {
+    const std::string entry = entry_inside(dir, in);
+    if (!entry.empty() && roughgas_entry(entry, paper))
+      throw InputError("output directory " + dir + " holds the input " + in +
+                       ", which this command would overwrite: choose another output directory");
+  }
+  OutputFolder f;
+  f.dir_ = dir;
+  std::error_code ec;
+  f.created_ = !fs::exists(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("cannot create output directory " + dir + ": " + ec.message());
+  try {
+    // 2. Writable (a unique temporary: nothing planted in the folder is followed).
+    try {
+      discard_temp_file(make_temp_file(dir + "/.roughgas-write-test"));
+    } catch (const std::exception&) {
+      throw InputError("output directory " + dir + " is not writable");
+    }
+    // 3. The lock, held until release().
+    const std::string lock = dir + "/" + kLockName;
+    for (int attempt = 0;; ++attempt) {
+      const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+      if (fd < 0) throw InputError(file_mode_error(dir, errno));
+      if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        const int e = errno;
+        std::string holder = read_holder(fd);
+        ::close(fd);
+        if (e != EWOULDBLOCK) throw InputError(file_mode_error(dir, e));
+        throw InputError("output directory " + dir + " is in use by another roughgas (" +
+                         (holder.empty() ? std::string("pid unknown") : holder) +
+                         "): wait for it to finish or choose another output directory");
+      }
+      struct stat a {
+      }, b{};
+      if (::fstat(fd, &a) == 0 && ::lstat(lock.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
+          a.st_ino == b.st_ino) {
+        f.fd_ = fd;
+        break;
+      }
+      ::close(fd);  // released and removed meanwhile: take the new one
+      if (attempt > 20) throw InputError(file_mode_error(dir, EAGAIN));
+    }
+    std::vector<std::string> words = cl.argv;
+    if (words.empty()) words.push_back("roughgas");
+    const std::string holder = "pid " + std::to_string(::getpid()) + ": " + shell_words(words);
+    if (::ftruncate(f.fd_, 0) != 0 ||
+        ::pwrite(f.fd_, (holder + "\n").data(), holder.size() + 1, 0) < 0) {
+      // The lock holds regardless; only the holder's name is missing.
+    }
+    // 4. An earlier run in the folder: refused, or removed with --replace (only roughgas's own
+    // entries; anything else in the folder stays).
+    std::error_code rc;
+    const bool own = !opt.resume.empty() && fs::equivalent(dir, opt.resume, rc) && !rc;
+    if (opt.check_previous && !own) {
+      // Temporaries alone (of a run that was killed) are no run; --replace removes them too.
+      std::vector<std::string> found, run_files;
+      const bool paper_folder = paper || fs::exists(fs::path(dir) / "paper.json");
+      for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        if (!roughgas_entry(name, paper_folder)) continue;
+        found.push_back(name);
+        if (temporary_of(name).empty() && !starts_with(name, ".roughgas-write-test"))
+          run_files.push_back(name);
+      }
+      std::sort(run_files.begin(), run_files.end());
+      if (!run_files.empty() && !opt.replace) {
+        std::string list;
+        for (std::size_t i = 0; i < run_files.size() && i < 4; ++i)
+          list += (i ? ", " : "") + run_files[i];
+        if (run_files.size() > 4) list += ", ...";
+        throw InputError("output directory " + dir + " holds another run (" + list +
+                         "): pass --replace to remove that run's files first, or choose another "
+                         "output directory");
+      }
+      for (const auto& name : found) {
+        std::error_code re;
+        fs::remove_all(fs::path(dir) / name, re);
+        if (re)
+          throw InputError("--replace: cannot remove " + dir + "/" + name + ": " + re.message());
+      }
+    }
+  } catch (...) {
+    f.abandon();
+    throw;
+  }
+  for (const auto& in : opt.inputs) protect_input(in);
+  return f;
+}
+
+}  // namespace roughgas::app
