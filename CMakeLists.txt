@@ -48,13 +48,17 @@ if(ROUGHGAS_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
-# Version string shown in every output (git describe when available).
+# The version comes from project(VERSION); the git hash rides along as build metadata
+# ("0.1.0+d7ad033"): --version, summary.json and every CSV header show this string.
 execute_process(COMMAND git describe --always --dirty --tags
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROUGHGAS_GIT_DESCRIBE
   OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT ROUGHGAS_GIT_DESCRIBE)
   set(ROUGHGAS_GIT_DESCRIBE "unknown")
 endif()
+set(ROUGHGAS_VERSION_STRING "${PROJECT_VERSION}+${ROUGHGAS_GIT_DESCRIBE}")
+
+include(GNUInstallDirs)
 
 # roughgas_module(NAME DEPS...): every .cpp of the calling folder (but main.cpp and fuzz_*.cpp)
 # becomes the static library roughgas_NAME, linked publicly to DEPS.
@@ -62,14 +66,27 @@ function(roughgas_module name)
   file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   list(FILTER _sources EXCLUDE REGEX ".*/(main|fuzz_[^/]*)\\.cpp$")
   add_library(roughgas_${name} STATIC ${_sources})
-  target_include_directories(roughgas_${name} PUBLIC ${CMAKE_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
+  add_library(roughgas::${name} ALIAS roughgas_${name})
+  set_target_properties(roughgas_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(roughgas_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roughgas> ${RANDOM123_INCLUDE_DIR})
   target_link_libraries(roughgas_${name} PUBLIC ${ARGN})
+  install(TARGETS roughgas_${name} EXPORT roughgasTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/roughgas/${name}
+          FILES_MATCHING PATTERN "*.hpp")
 endfunction()
 
 # Modules, lowest first; data flows scene -> engine -> ensemble -> analysis -> reports -> app.
 foreach(_module serial engine stats format theory scene ensemble fitting analysis reports app)
   add_subdirectory(${_module})
 endforeach()
+
+# The installable package: bin/roughgas, the module libraries and headers,
+# lib/cmake/roughgas (roughgas::roughgas and roughgas::<module>), roughgas.pc, and the scenes
+# and docs under share/roughgas.
+include(cmake/install.cmake)
 
 if(ROUGHGAS_TESTS)
   enable_testing()
