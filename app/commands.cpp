@@ -93,24 +93,26 @@ namespace {
 // stopped the run after its replicas were saved) and writes the rest of the folder.
 void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   SavedResults saved;
-  Scene scene;
   try {
     saved = load_results(dir + "/replicas.bin");
   } catch (const std::exception& e) {
     throw InputError("report " + dir + ": no summary.json, and " + dir +
                      "/replicas.bin cannot be read: " + e.what());
   }
-  try {
-    scene = parse_scene_file(dir + "/scene.toml", {});
-  } catch (const std::exception& e) {
-    throw InputError("report " + dir + ": no summary.json, and " + dir +
-                     "/scene.toml cannot be read: " + e.what());
-  }
-  if (scene_fingerprint(scene) != saved.fingerprint)
+  // replicas.bin records the resolved scene as scene.toml's text: the two must agree.
+  std::ifstream in(dir + "/scene.toml", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || text.str() != saved.fingerprint)
     throw InputError("report " + dir + ": " + dir + "/scene.toml is not the scene of " + dir +
                      "/replicas.bin");
-  // The recorded scene's name and source were the run's; scene.toml keeps the resolved scene.
-  scene = parse_scene_string(saved.fingerprint, {}, scene.name);
+  // The name, as the header line of scene.toml gives it: # roughgas scene "NAME", ...
+  std::string name = "scene";
+  if (const auto a = saved.fingerprint.find('"'); a != std::string::npos && a < 40)
+    if (const auto b = saved.fingerprint.find("\", resolved", a + 1); b != std::string::npos)
+      name = saved.fingerprint.substr(a + 1, b - a - 1);
+  Scene scene = parse_scene_string(saved.fingerprint, {}, name);
+  scene.source_path = dir + "/scene.toml";
   resolve_initial_state(scene);
   analysis::Cost cost;
   for (const auto& r : saved.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;

@@ -221,7 +221,11 @@ OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
         if (temporary_of(name).empty() && !starts_with(name, ".roughgas-write-test"))
           run_files.push_back(name);
       }
-      std::sort(run_files.begin(), run_files.end());
+      // The files that say most (summary.json, replicas.bin, ...) first.
+      std::sort(run_files.begin(), run_files.end(), [](const auto& a, const auto& b) {
+        const bool ka = known_names().count(a) > 0, kb = known_names().count(b) > 0;
+        return ka != kb ? ka : a < b;
+      });
       if (!run_files.empty() && !opt.replace) {
         std::string list;
         for (std::size_t i = 0; i < run_files.size() && i < 4; ++i)

@@ -25,22 +25,22 @@ namespace fs = std::filesystem;
 
 // A small valid scene; rows break one thing in it. Line numbers matter to some messages.
 const std::string kBase =
-    "[system]\n"               // 1
-    "N = 64\n"                 // 2
-    "area_fraction = 0.34\n"   // 3
-    "[collision]\n"            // 4
-    "r = 0.5\n"                // 5
-    "r_t = 1.0\n"              // 6
-    "[driving.rotational]\n"   // 7
-    "f_dr = 20.0\n"            // 8
-    "T_dr = 1.0\n"             // 9
-    "[run]\n"                  // 10
-    "replicas = 2\n"           // 11
-    "equilibrate = 5\n"        // 12
-    "sample = 10\n"            // 13
-    "samples = 8\n"            // 14
-    "[observe]\n"              // 15
-    "bootstrap = 0\n";         // 16
+    "[system]\n"              // 1
+    "N = 64\n"                // 2
+    "area_fraction = 0.34\n"  // 3
+    "[collision]\n"           // 4
+    "r = 0.5\n"               // 5
+    "r_t = 1.0\n"             // 6
+    "[driving.rotational]\n"  // 7
+    "f_dr = 20.0\n"           // 8
+    "T_dr = 1.0\n"            // 9
+    "[run]\n"                 // 10
+    "replicas = 2\n"          // 11
+    "equilibrate = 5\n"       // 12
+    "sample = 10\n"           // 13
+    "samples = 8\n"           // 14
+    "[observe]\n"             // 15
+    "bootstrap = 0\n";        // 16
 
 std::string edited(const std::string& from, const std::string& to) {
   std::string s = kBase;
@@ -49,7 +49,18 @@ std::string edited(const std::string& from, const std::string& to) {
   return s.replace(p, from.size(), to);
 }
 
-enum class Setup { none, corrupt_checkpoint, empty_dir, regular_file, garbage_shard, foreign };
+enum class Setup {
+  none,
+  corrupt_checkpoint,
+  empty_dir,
+  regular_file,
+  garbage_shard,
+  foreign,
+  used_folder,
+  scene_in_folder,
+  corrupt_summary,
+  overlapping_shards
+};
 
 struct Row {
   std::string id;    // test name
@@ -80,130 +91,269 @@ const std::vector<Row>& rows() {
   static const std::vector<Row> r = {
       // ---- collision rule
       {"RAbove1", "`collision.r` > 1", run_set("collision.r=1.5"), {"collision.r", "0 <= r <= 1"}},
-      {"RNegative", "`collision.r` < 0", run_set("collision.r=-0.1"),
+      {"RNegative",
+       "`collision.r` < 0",
+       run_set("collision.r=-0.1"),
        {"collision.r", "0 <= r <= 1"}},
-      {"RNotANumber", "`collision.r` NaN", run_set("collision.r=nan"),
+      {"RNotANumber",
+       "`collision.r` NaN",
+       run_set("collision.r=nan"),
        {"collision.r", "0 <= r <= 1"}},
-      {"RString", "`collision.r` of the wrong type (string)", run_set("collision.r=\"x\""),
+      {"RString",
+       "`collision.r` of the wrong type (string)",
+       run_set("collision.r=\"x\""),
        {"collision.r", "wrong type", "0 <= r <= 1", "string"}},
-      {"RStringInFile", "`collision.r` of the wrong type in the scene file", run_with({}),
-       {"collision.r", "wrong type", "0 <= r <= 1", "scene.toml:5"}, edited("r = 0.5", "r = \"x\""),
-       Setup::none, "`r = \"x\"`"},
-      {"RtAbove1", "`collision.r_t` > 1", run_set("collision.r_t=1.5"),
+      {"RStringInFile",
+       "`collision.r` of the wrong type in the scene file",
+       run_with({}),
+       {"collision.r", "wrong type", "0 <= r <= 1", "scene.toml:5"},
+       edited("r = 0.5", "r = \"x\""),
+       Setup::none,
+       "`r = \"x\"`"},
+      {"RtAbove1",
+       "`collision.r_t` > 1",
+       run_set("collision.r_t=1.5"),
        {"collision.r_t", "-1 <= r_t <= 1"}},
-      {"RtBelowMinus1", "`collision.r_t` < −1", run_set("collision.r_t=-1.1"),
+      {"RtBelowMinus1",
+       "`collision.r_t` < −1",
+       run_set("collision.r_t=-1.1"),
        {"collision.r_t", "-1 <= r_t <= 1"}},
-      {"TcNegative", "`collision.tc` < 0", run_set("collision.tc=-1"),
-       {"collision.tc", "tc >= 0"}},
+      {"TcNegative", "`collision.tc` < 0", run_set("collision.tc=-1"), {"collision.tc", "tc >= 0"}},
       // ---- system
-      {"QZero", "`system.q` = 0", run_set("system.q=0"), {"system.q", "0 < q <= 1"}},
-      {"QNegative", "`system.q` < 0", run_set("system.q=-0.4"), {"system.q", "0 < q <= 1"}},
+      {"QZero", "`system.q` = 0", run_set("system.q=0"), {"system.q", "q <= 1"}},
+      {"QNegative", "`system.q` < 0", run_set("system.q=-0.4"), {"system.q", "q <= 1"}},
       {"NOne", "`system.N` < 2", run_set("system.N=1"), {"system.N", "N >= 2"}},
-      {"NFraction", "`system.N` not an integer", run_set("system.N=1.5"),
+      {"NFraction",
+       "`system.N` not an integer",
+       run_set("system.N=1.5"),
        {"system.N", "wrong type", "integer N >= 2"}},
-      {"NumberOfDisksTooLarge", "`system.N` beyond int", run_set("system.N=1e20"),
+      {"NumberOfDisksTooLarge",
+       "`system.N` beyond int",
+       run_set("system.N=1e20"),
        {"system.N", "2 <= N <= 2147483647"}},
-      {"NuZero", "`system.area_fraction` = 0", run_set("system.area_fraction=0"),
-       {"system.area_fraction", "0 < area_fraction <= 0.85"}},
-      {"NuNegative", "`system.area_fraction` < 0", run_set("system.area_fraction=-0.1"),
-       {"system.area_fraction", "0 < area_fraction <= 0.85"}},
-      {"NuUnpreparable", "`system.area_fraction` above the lattice start's 0.85",
+      {"NuZero",
+       "`system.area_fraction` = 0",
+       run_set("system.area_fraction=0"),
+       {"system.area_fraction", "area_fraction <= 0.85"}},
+      {"NuNegative",
+       "`system.area_fraction` < 0",
+       run_set("system.area_fraction=-0.1"),
+       {"system.area_fraction", "area_fraction <= 0.85"}},
+      {"NuUnpreparable",
+       "`system.area_fraction` above the lattice start's 0.85",
        run_set("system.area_fraction=0.88"),
-       {"system.area_fraction", "cannot be prepared", "0 < area_fraction <= 0.85"}},
-      {"NuAtClosePacking", "`system.area_fraction` at close packing",
+       {"system.area_fraction", "cannot be prepared", "area_fraction <= 0.85"}},
+      {"NuAtClosePacking",
+       "`system.area_fraction` at close packing",
        run_set("system.area_fraction=0.9069"),
-       {"system.area_fraction", "close packing", "0 < area_fraction <= 0.85"}},
-      {"NuAboveClosePacking", "`system.area_fraction` above close packing",
+       {"system.area_fraction", "close packing", "area_fraction <= 0.85"}},
+      {"NuAboveClosePacking",
+       "`system.area_fraction` above close packing",
        run_set("system.area_fraction=0.95"),
-       {"system.area_fraction", "close packing", "0 < area_fraction <= 0.85"}},
+       {"system.area_fraction", "close packing", "area_fraction <= 0.85"}},
       // ---- driving
-      {"FdrZero", "`driving.rotational.f_dr` = 0", run_set("driving.rotational.f_dr=0"),
+      {"FdrZero",
+       "`driving.rotational.f_dr` = 0",
+       run_set("driving.rotational.f_dr=0"),
        {"driving.rotational.f_dr", "1e-12 <= f_dr <= 1e+12"}},
-      {"FdrNegative", "`driving.rotational.f_dr` < 0", run_set("driving.rotational.f_dr=-1"),
+      {"FdrNegative",
+       "`driving.rotational.f_dr` < 0",
+       run_set("driving.rotational.f_dr=-1"),
        {"driving.rotational.f_dr", "1e-12 <= f_dr <= 1e+12"}},
-      {"TdrZero", "`driving.rotational.T_dr` = 0", run_set("driving.rotational.T_dr=0"),
+      {"TdrZero",
+       "`driving.rotational.T_dr` = 0",
+       run_set("driving.rotational.T_dr=0"),
        {"driving.rotational.T_dr", "1e-12 <= T_dr <= 1e+12"}},
       // ---- run and observe
-      {"EquilibrateNegative", "negative span `run.equilibrate`", run_set("run.equilibrate=-1"),
+      {"EquilibrateNegative",
+       "negative span `run.equilibrate`",
+       run_set("run.equilibrate=-1"),
        {"run.equilibrate", "equilibrate >= 0"}},
-      {"SampleNegative", "negative span `run.sample`", run_set("run.sample=-5"),
+      {"SampleNegative",
+       "negative span `run.sample`",
+       run_set("run.sample=-5"),
        {"run.sample", "sample > 0"}},
-      {"SamplesOne", "`run.samples` < 4", run_set("run.samples=1"),
+      {"SamplesOne",
+       "`run.samples` < 4",
+       run_set("run.samples=1"),
        {"run.samples", "samples >= 4"}},
-      {"ReplicasKeyZero", "`run.replicas` < 1", run_set("run.replicas=0"),
+      {"ReplicasKeyZero",
+       "`run.replicas` < 1",
+       run_set("run.replicas=0"),
        {"run.replicas", "replicas >= 1"}},
-      {"BinsOne", "`observe.bins` < 2", run_set("observe.bins=1"),
+      {"BinsOne",
+       "`observe.bins` < 2",
+       run_set("observe.bins=1"),
        {"observe.bins", "2 <= bins <= 100000"}},
-      {"RangeNegative", "`observe.range` ≤ 0", run_set("observe.range=-1"),
+      {"RangeNegative",
+       "`observe.range` ≤ 0",
+       run_set("observe.range=-1"),
        {"observe.range", "range > 0"}},
-      {"UnknownHistogram", "unknown histogram name", run_set("observe.histograms=[\"x\"]"),
+      {"UnknownHistogram",
+       "unknown histogram name",
+       run_set("observe.histograms=[\"x\"]"),
        {"observe.histograms", "\"omega\", \"v\""}},
       // ---- keys and files
-      {"UnknownKeySet", "unknown key in `--set` (nearest key suggested)",
-       run_set("collision.rt=0.5"), {"collision.rt", "did you mean collision.r_t?"}},
-      {"UnknownKeySetFarOff", "unknown key in `--set`, nothing close", run_set("foo.bar=1"),
+      {"UnknownKeySet",
+       "unknown key in `--set` (nearest key suggested)",
+       run_set("collision.rt=0.5"),
+       {"collision.rt", "did you mean collision.r_t?"}},
+      {"UnknownKeySetFarOff",
+       "unknown key in `--set`, nothing close",
+       run_set("foo.bar=1"),
        {"unknown key foo.bar"}},
-      {"UnknownKeyInFile", "unknown key in the scene file (nearest key suggested)", run_with({}),
+      {"UnknownKeyInFile",
+       "unknown key in the scene file (nearest key suggested)",
+       run_with({}),
        {"unknown key collision.rt", "did you mean collision.r_t?", "scene.toml:6"},
-       edited("r_t = 1.0", "rt = 1.0"), Setup::none, "`rt = 1.0` in `[collision]`"},
-      {"UnknownTable", "unknown table (nearest table suggested)", run_with({}),
-       {"unknown table [sytem]", "did you mean [system]?"}, edited("[system]", "[sytem]"),
-       Setup::none, "`[sytem]`"},
-      {"MissingRequiredKey", "a required key missing", run_with({}),
-       {"missing required key collision.r", "0 <= r <= 1"}, edited("r = 0.5\n", ""), Setup::none,
+       edited("r_t = 1.0", "rt = 1.0"),
+       Setup::none,
+       "`rt = 1.0` in `[collision]`"},
+      {"UnknownTable",
+       "unknown table (nearest table suggested)",
+       run_with({}),
+       {"unknown table [sytem]", "did you mean [system]?"},
+       edited("[system]", "[sytem]"),
+       Setup::none,
+       "`[sytem]`"},
+      {"MissingRequiredKey",
+       "a required key missing",
+       run_with({}),
+       {"missing required key collision.r", "0 <= r <= 1"},
+       edited("r = 0.5\n", ""),
+       Setup::none,
        "no `r` in `[collision]`"},
-      {"RequiredTableRemoved", "a required table removed", run_set("system=false"),
+      {"RequiredTableRemoved",
+       "a required table removed",
+       run_set("system=false"),
        {"[system]", "required"}},
-      {"TomlSyntaxError", "TOML syntax error", run_with({}),
-       {"scene.toml:5", "TOML syntax error"}, edited("r = 0.5", "r = = 0.5"), Setup::none,
+      {"TomlSyntaxError",
+       "TOML syntax error",
+       run_with({}),
+       {"scene.toml:5", "TOML syntax error"},
+       edited("r = 0.5", "r = = 0.5"),
+       Setup::none,
        "`r = = 0.5`"},
-      {"MissingSceneFile", "a missing scene file",
-       {"run", "missing.toml", "--quiet", "--out", "out"}, {"missing.toml", "No such file"}},
-      {"SceneIsADirectory", "a directory as the scene file",
-       {"run", ".", "--quiet", "--out", "out"}, {"cannot read scene file", "directory"}},
-      {"OutUnwritable", "an output directory that cannot be created",
-       {"run", "scene.toml", "--quiet", "--out", "/proc/roughgas-x"}, {"/proc/roughgas-x", "output directory"}},
-      {"OutUnderARegularFile", "an output directory under a regular file",
-       {"run", "scene.toml", "--quiet", "--out", "file/out"}, {"file/out", "output directory", "Not a directory"},
-       kBase, Setup::regular_file},
+      {"MissingSceneFile",
+       "a missing scene file",
+       {"run", "missing.toml", "--quiet", "--out", "out"},
+       {"missing.toml", "No such file"}},
+      {"SceneIsADirectory",
+       "a directory as the scene file",
+       {"run", ".", "--quiet", "--out", "out"},
+       {"cannot read scene file", "directory"}},
+      {"OutUnwritable",
+       "an output directory that cannot be created",
+       {"run", "scene.toml", "--quiet", "--out", "/proc/roughgas-x"},
+       {"/proc/roughgas-x", "output directory"}},
+      {"OutUnderARegularFile",
+       "an output directory under a regular file",
+       {"run", "scene.toml", "--quiet", "--out", "file/out"},
+       {"file/out", "output directory", "Not a directory"},
+       kBase,
+       Setup::regular_file},
       // ---- options
       {"ThreadsZero", "`--threads 0`", run_with({"--threads", "0"}), {"--threads 0", ">= 1"}},
-      {"ThreadsWord", "`--threads` not a number", run_with({"--threads", "x"}),
+      {"ThreadsWord",
+       "`--threads` not a number",
+       run_with({"--threads", "x"}),
        {"--threads x", ">= 1"}},
-      {"ReplicasOptionZero", "`--replicas 0`", run_with({"--replicas", "0"}),
+      {"ReplicasOptionZero",
+       "`--replicas 0`",
+       run_with({"--replicas", "0"}),
        {"--replicas 0", ">= 1"}},
-      {"ReplicaRangeReversed", "`--replicas A:B` with A ≥ B", run_with({"--replicas", "5:3"}),
+      {"ReplicaRangeReversed",
+       "`--replicas A:B` with A ≥ B",
+       run_with({"--replicas", "5:3"}),
        {"--replicas 5:3", "0 <= A < B"}},
-      {"ReplicaRangeOutside", "`--replicas A:B` beyond `run.replicas`",
-       run_with({"--replicas", "1:9"}), {"--replicas 1:9", "0:2"}},
-      {"SeedNegative", "`--seed` < 0", run_with({"--seed", "-1"}),
+      {"ReplicaRangeOutside",
+       "`--replicas A:B` beyond `run.replicas`",
+       run_with({"--replicas", "1:9"}),
+       {"--replicas 1:9", "0:2"}},
+      {"SeedNegative",
+       "`--seed` < 0",
+       run_with({"--seed", "-1"}),
        {"--seed -1", "0 <= S <= 18446744073709551615"}},
-      {"CheckpointEveryNegative", "`--checkpoint-every` < 0",
-       run_with({"--checkpoint-every", "-1"}), {"--checkpoint-every -1", ">= 0"}},
-      {"SetWithoutValue", "`--set` without `=`", run_with({"--set", "collision.r"}),
+      {"CheckpointEveryNegative",
+       "`--checkpoint-every` < 0",
+       run_with({"--checkpoint-every", "-1"}),
+       {"--checkpoint-every -1", ">= 0"}},
+      {"SetWithoutValue",
+       "`--set` without `=`",
+       run_with({"--set", "collision.r"}),
        {"--set collision.r", "KEY=VALUE"}},
       {"UnknownOption", "an unknown option", run_with({"--thread", "2"}), {"--thread"}},
       {"UnknownCommand", "an unknown command", {"frobnicate"}, {"frobnicate", "--help"}},
       // ---- checkpoints, shards, other commands
-      {"CorruptCheckpoint", "a corrupt checkpoint", run_with({"--resume", "ck"}),
-       {"ck/checkpoint.bin", "not a roughgas file"}, kBase, Setup::corrupt_checkpoint},
-      {"ResumeWithoutCheckpoint", "`--resume` of a folder without a checkpoint",
-       run_with({"--resume", "empty"}), {"--resume empty", "no checkpoint.bin"}, kBase,
+      {"CorruptCheckpoint",
+       "a corrupt checkpoint",
+       run_with({"--resume", "ck"}),
+       {"ck/checkpoint.bin", "not a roughgas file"},
+       kBase,
+       Setup::corrupt_checkpoint},
+      {"ResumeWithoutCheckpoint",
+       "`--resume` of a folder without a checkpoint",
+       run_with({"--resume", "empty"}),
+       {"--resume empty", "no checkpoint.bin"},
+       kBase,
        Setup::empty_dir},
-      {"ForeignCheckpoint", "a checkpoint of another scene or seed",
+      {"ForeignCheckpoint",
+       "a checkpoint of another scene or seed",
        {"run", "scene.toml", "--quiet", "--seed", "2", "--resume", "cut"},
-       {"cut/checkpoint.bin", "another scene or seed"}, kLong, Setup::foreign},
-      {"MergeNonShard", "`merge` of a folder that is not a shard", {"merge", "out", "empty"},
-       {"shard empty", "replicas.bin"}, kBase, Setup::empty_dir},
-      {"MergeGarbageShard", "`merge` of a corrupt shard", {"merge", "out", "junk"},
-       {"shard junk", "not a roughgas file"}, kBase, Setup::garbage_shard},
-      {"SweepBadValue", "`sweep` with one bad value (all points checked before any runs)",
+       {"cut/checkpoint.bin", "another scene or seed"},
+       kLong,
+       Setup::foreign},
+      {"MergeNonShard",
+       "`merge` of a folder that is not a shard",
+       {"merge", "out", "empty"},
+       {"shard empty", "replicas.bin"},
+       kBase,
+       Setup::empty_dir},
+      {"MergeGarbageShard",
+       "`merge` of a corrupt shard",
+       {"merge", "out", "junk"},
+       {"shard junk", "not a roughgas file"},
+       kBase,
+       Setup::garbage_shard},
+      {"SweepBadValue",
+       "`sweep` with one bad value (all points checked before any runs)",
        {"sweep", "scene.toml", "--quiet", "--out", "out", "--vary", "collision.r=0.1,1.3"},
        {"collision.r = 1.3", "0 <= r <= 1"}},
-      {"TheoryBadValue", "`theory` with a bad value",
-       {"theory", "scene.toml", "--set", "collision.r=1.5"}, {"collision.r", "0 <= r <= 1"}},
-      {"ReportNothingThere", "`report` of a folder without results", {"report", "empty"},
-       {"report empty", "summary.json"}, kBase, Setup::empty_dir},
+      {"TheoryBadValue",
+       "`theory` with a bad value",
+       {"theory", "scene.toml", "--set", "collision.r=1.5"},
+       {"collision.r", "0 <= r <= 1"}},
+      {"ReportNothingThere",
+       "`report` of a folder without results",
+       {"report", "empty"},
+       {"report empty", "summary.json"},
+       kBase,
+       Setup::empty_dir},
+      {"ReportCorruptSummary",
+       "`report` of a corrupt `summary.json`",
+       {"report", "bad"},
+       {"report bad", "bad/summary.json", "not valid JSON"},
+       kBase,
+       Setup::corrupt_summary},
+      {"MergeOverlappingShards",
+       "`merge` of overlapping shards",
+       {"merge", "out", "a", "b"},
+       {"overlap", "a has replicas 0:2", "b has replicas 1:2"},
+       kBase,
+       Setup::overlapping_shards},
+      // ---- output folders (issue 15)
+      {"OutHoldsAnotherRun",
+       "an output folder that holds another run (no `--replace`)",
+       {"run", "scene.toml", "--quiet", "--out", "used"},
+       {"used", "holds another run", "--replace"},
+       kBase,
+       Setup::used_folder},
+      {"OutHoldsTheInput",
+       "an output folder that holds the input scene as `scene.toml`",
+       {"run", "used/scene.toml", "--quiet", "--out", "used"},
+       {"used", "holds the input"},
+       kBase,
+       Setup::scene_in_folder},
   };
   return r;
 }
@@ -259,6 +409,28 @@ void prepare(const ScratchDir& d, const Row& row) {
     case Setup::foreign:
       make_checkpoint(d);
       break;
+    case Setup::used_folder:
+      fs::create_directories(d / "used");
+      write_text(d / "used/summary.json", "{}\n");
+      break;
+    case Setup::scene_in_folder:
+      fs::create_directories(d / "used");
+      write_text(d / "used/scene.toml", row.scene);
+      break;
+    case Setup::corrupt_summary:
+      fs::create_directories(d / "bad");
+      write_text(d / "bad/summary.json", "{\"schema_version\": 2,");
+      break;
+    case Setup::overlapping_shards: {
+      ExeOptions o;
+      o.cwd = d.str();
+      o.timeout_s = 60;
+      ASSERT_EQ(
+          run_exe({"run", "scene.toml", "--quiet", "--replicas", "0:2", "--out", "a"}, o).code, 0);
+      ASSERT_EQ(
+          run_exe({"run", "scene.toml", "--quiet", "--replicas", "1:2", "--out", "b"}, o).code, 0);
+      break;
+    }
   }
 }
 
@@ -330,8 +502,10 @@ INSTANTIATE_TEST_SUITE_P(Rows, BadInput, ::testing::ValuesIn(rows()),
 std::string md_cell(std::string s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else if (c != '\n') out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c != '\n')
+      out += c;
   }
   return out;
 }

@@ -200,12 +200,12 @@ TEST(Faults, FullDiskKeepsTheReplicasAndReportFinishesTheFolder) {
   std::string scene = kTiny;
   scene.replace(scene.find("samples = 8"), 11, "samples = 4000");
   scene.replace(scene.find("sample = 10"), 11, "sample = 40");
-  write_text(d / "scene.toml", scene);
-  ASSERT_EQ(run_in(d, {"run", "scene.toml", "--quiet", "--out", "probe"}).code, 0);
+  write_text(d / "dense-run.toml", scene);
+  ASSERT_EQ(run_in(d, {"run", "dense-run.toml", "--quiet", "--out", "probe"}).code, 0);
   const auto bin = fs::file_size(d / "probe/replicas.bin");
   const auto csv = fs::file_size(d / "probe/timeseries.csv");
   ASSERT_GT(csv, bin + 4096) << "the scene no longer makes timeseries.csv the larger file";
-  const auto r = run_in(d, {"run", "scene.toml", "--quiet", "--out", "out"}, false,
+  const auto r = run_in(d, {"run", "dense-run.toml", "--quiet", "--out", "out"}, false,
                         static_cast<long long>(bin + (csv - bin) / 2));
   EXPECT_EQ(r.code, 3) << describe(r);
   EXPECT_TRUE(one_line(r.err)) << r.err;
@@ -220,6 +220,7 @@ TEST(Faults, FullDiskKeepsTheReplicasAndReportFinishesTheFolder) {
   const auto a = nlohmann::json::parse(read_text(d / "out/summary.json"));
   const auto b = nlohmann::json::parse(read_text(d / "probe/summary.json"));
   EXPECT_EQ(a["observables"]["T_tr"]["text"], b["observables"]["T_tr"]["text"]);
+  EXPECT_EQ(a["scene"]["name"], "dense-run");
   EXPECT_TRUE(fs::exists(d / "out/report.md"));
 }
 
