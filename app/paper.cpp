@@ -93,8 +93,14 @@ std::vector<std::string> plan_overrides(const Plan& p) {
 // A shipped scene: ROUGHGAS_SCENES (environment) or the build's scenes folder.
 std::string shipped_scene(const std::string& file) {
   const char* env = std::getenv("ROUGHGAS_SCENES");
-  const std::string path =
-      (env && *env ? std::string(env) : std::string(ROUGHGAS_SCENES_DIR)) + "/" + file;
+  std::string dir = env && *env ? std::string(env) : std::string(ROUGHGAS_SCENES_DIR);
+  // An installed roughgas finds them in PREFIX/share/roughgas/scenes next to PREFIX/bin.
+  std::error_code ec;
+  const auto installed =
+      fs::read_symlink("/proc/self/exe", ec).parent_path().parent_path() / "share/roughgas/scenes";
+  if (!(env && *env) && !fs::exists(dir + "/" + file) && !ec && fs::exists(installed / file))
+    dir = installed.string();
+  const std::string path = dir + "/" + file;
   if (!fs::exists(path))
     throw InputError("paper needs the shipped scene " + path +
                      " (set ROUGHGAS_SCENES to the folder that holds paper-*.toml)");

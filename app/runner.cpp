@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +13,9 @@
 #include <sstream>
 #include <thread>
 
+#include "analysis/estimates.hpp"
 #include "ensemble/ensemble.hpp"
+#include "format/value_error.hpp"
 #include "scene/input_error.hpp"
 #include "scene/parser.hpp"
 #include "serial/bytes.hpp"
@@ -133,9 +136,9 @@ void resolve_initial_state(Scene& scene) {
   m.T_tr0 = 1.0;
   m.T_rot0 = 1.0;
   const auto p = analysis::theory_for(scene).prediction;
-  if (m.rotational && !m.translational && p.steady.exists) {
+  if ((m.rotational || m.translational) && p.steady.exists) {
     m.T_tr0 = p.steady.T_tr;
-    m.T_rot0 = p.steady.T_rot;
+    if (p.steady.T_rot > 0) m.T_rot0 = p.steady.T_rot;  // 0: rotation decoupled (r_t = -1)
   } else if (!m.rotational && !m.translational && p.cooling.exists && p.cooling.R) {
     m.T_rot0 = *p.cooling.R;
   }
@@ -376,10 +379,30 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
 
 void print_summary_line(const analysis::Summary& s, const std::string& dir) {
   std::ostringstream o;
-  for (const char* k : {"T_tr", "T_rot", "R", "collision_rate", "alpha_omega", "alpha_v"})
-    if (const auto* obs = s.find(k)) o << "  " << k << " = " << obs->text << "\n";
-  std::cout << o.str() << "  steady state: " << (s.steady_state.reached ? "reached" : "NOT reached")
-            << " (" << s.steady_state.detail << ")\n"
+  bool systematic = false;
+  for (const char* k : {"T_tr", "T_rot", "R", "collision_rate", "alpha_omega", "alpha_v"}) {
+    const auto* obs = s.find(k);
+    if (!obs) continue;
+    o << "  " << k << " = " << obs->text;
+    // A fitted exponent shows its fit-range systematic as a second bracket, in the same digits.
+    if (obs->error && obs->systematic_fit_range) {
+      const auto parts = format::pdg_parts(
+          obs->value, *obs->error, analysis::error_digits(s.replicas - s.replica_failures.size()));
+      if (parts.ok) {
+        o << "(" << std::llround(*obs->systematic_fit_range * std::pow(10.0, -parts.last_place))
+          << ")";
+        systematic = true;
+      }
+    }
+    o << "\n";
+  }
+  if (systematic)
+    o << "  (alpha: first bracket statistical, bootstrap over replicas; second the fit-range "
+         "systematic, the spread of alpha over fit ranges |x| <= 3..6 sigma)\n";
+  for (const auto& f : s.replica_failures)
+    o << "  replica " << f.replica << " failed: " << f.status << "\n";
+  std::cout << o.str() << "  steady state: " << s.steady_state.verdict << " ("
+            << s.steady_state.detail << ")\n"
             << "results in " << dir << "/ (summary.json, report.md, report.html)\n";
 }
 
