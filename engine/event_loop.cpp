@@ -558,18 +558,25 @@ void EventLoop::renumber_by_cell(std::vector<Event>& ev) {
 }
 
 // ------------------------------------------------------------------ the loop
+// The work limit is checked at the top of each pass, where no event is half done: stopping
+// there and calling again continues exactly where this call left off (one increment and one
+// compare per pass; a kick adds the N particles it touches).
 template <Effects E>
-AdvanceStatus EventLoop::run(EventLoop& l, double t_end_abs, std::uint64_t limit) {
+AdvanceStatus EventLoop::run(EventLoop& l, double t_end_abs, std::uint64_t limit,
+                             std::uint64_t work_limit) {
   constexpr bool kRotDrive = E.has(Effect::rot_drive), kTrDrive = E.has(Effect::tr_drive);
   State& s = l.s_;
   double t_end = s.rel(t_end_abs);
+  std::uint64_t work = 0;
   for (;;) {
+    if (++work > work_limit) return AdvanceStatus::work_limit;
     const Event* next = s.cal.top();
     const double t_next = next ? next->t : kInf;
     if constexpr (kRotDrive || kTrDrive) {
       const double tk = std::min(s.next_rot, s.next_tr);
       if (tk <= t_next) {
         if (!(tk < t_end)) break;
+        work += static_cast<std::uint64_t>(s.N);
         s.now = tk;
         if (kRotDrive && s.next_rot == tk) l.rot_kick();
         if (kTrDrive && s.next_tr == tk) l.tr_kick();
@@ -656,15 +663,21 @@ EventLoop EventLoop::resume(State s) {
   return EventLoop(std::move(s));
 }
 
-AdvanceStatus EventLoop::advance(double t_end, std::uint64_t collision_limit) {
+AdvanceStatus EventLoop::advance(double t_end, std::uint64_t collision_limit,
+                                 std::uint64_t work_limit) {
   if (s_.counters.collisions >= collision_limit) return AdvanceStatus::collision_limit;
   if (!(t_end > s_.time_abs)) return AdvanceStatus::reached_time;
-  const AdvanceStatus st = run_(*this, t_end, collision_limit);
+  const AdvanceStatus st =
+      run_(*this, t_end, collision_limit, std::max<std::uint64_t>(work_limit, 1));
   if (st == AdvanceStatus::reached_time) {
     s_.now = std::max(s_.now, s_.rel(t_end));
     s_.time_abs = t_end;
   } else {
     s_.time_abs = s_.off_hi + (s_.off_lo + s_.now);
+    // Events before t_end may remain after a work-limit stop: time() must stay below t_end,
+    // or the next call would return at once instead of processing them.
+    if (st == AdvanceStatus::work_limit)
+      s_.time_abs = std::min(s_.time_abs, std::nextafter(t_end, -kInf));
   }
   return st;
 }

@@ -64,17 +64,19 @@ class EventLoop {
   static EventLoop resume(State s);
 
   // Processes events in time order up to t_end (absolute), or until the collision counter
-  // reaches collision_limit (see Simulation::advance).
-  AdvanceStatus advance(double t_end, std::uint64_t collision_limit);
+  // reaches collision_limit, or until more than work_limit units of work are done (see
+  // Simulation::advance).
+  AdvanceStatus advance(double t_end, std::uint64_t collision_limit, std::uint64_t work_limit);
 
   const State& state() const { return s_; }
   Effects effects() const { return fx_; }
   std::size_t bytes() const;  // memory of the state, the scratch arrays and this object
 
  private:
-  using Run = AdvanceStatus (*)(EventLoop&, double, std::uint64_t);
+  using Run = AdvanceStatus (*)(EventLoop&, double, std::uint64_t, std::uint64_t);
   template <Effects E>
-  static AdvanceStatus run(EventLoop& l, double t_end_abs, std::uint64_t limit);
+  static AdvanceStatus run(EventLoop& l, double t_end_abs, std::uint64_t limit,
+                           std::uint64_t work_limit);
   template <std::size_t... I>
   static constexpr std::array<Run, sizeof...(I)> runs(std::index_sequence<I...>);
 

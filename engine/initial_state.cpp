@@ -139,6 +139,9 @@ void validate(const Model& m) {
     if (!((*d)->T_dr >= 0.0) || !std::isfinite((*d)->T_dr)) bad("T_dr must be >= 0");
   }
   if (m.box_length() < 2.0) bad("box smaller than one diameter");
+  if (!(m.box_length() <= kMaxBoxLength))
+    bad("box side " + std::to_string(m.box_length()) + " above the cell grid's " +
+        std::to_string(kMaxBoxLength));
 }
 
 State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream) {

@@ -11,6 +11,11 @@ namespace roughgas::engine {
 // Densest packing of equal disks, pi / (2 sqrt 3).
 inline constexpr double kClosePacking = std::numbers::pi / (2.0 * std::numbers::sqrt3);
 
+// Largest box side the cell grid supports: at most 65535 cells per side, each narrower than
+// 2 sqrt 2 so that it holds at most 4 disks (engine/cell_grid.hpp). N / area_fraction must
+// stay below kMaxBoxLength^2 / pi (about 1.07e10).
+inline constexpr double kMaxBoxLength = 65535 * 2.8;
+
 // Henderson's pair correlation of hard disks at contact, g(nu) = (1 - 7 nu/16) / (1 - nu)^2
 // (the Enskog collision rate is 4/sqrt(pi) nu g(nu) sqrt(T_tr) per particle); 0 <= nu < 1.
 inline double henderson_g(double nu) {

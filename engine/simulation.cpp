@@ -34,13 +34,44 @@ State checked_initial_state(const Model& model, std::uint64_t seed, std::uint64_
 Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream)
     : impl_(std::make_unique<Impl>(EventLoop::start(checked_initial_state(model, seed, stream)))) {}
 
+MemoryEstimate estimate_memory(const Model& m) {
+  const auto n = static_cast<std::size_t>(m.N);
+  CellGrid grid;
+  grid.setup(m.box_length(), m.N);  // sizes only: nothing is allocated
+  const std::size_t cells = grid.ncells();
+  const std::size_t per_particle = sizeof(Particle) + (m.has_rotation() ? sizeof(double) : 0) +
+                                   (m.tc > 0.0 ? sizeof(double) : 0);
+  MemoryEstimate e;
+  // The particle records, spins, TC clocks, the cell lists, velocity-kick scratch, the
+  // vx()/vy() copies made at sampling instants, and the calendar (about two entries of 16
+  // bytes per particle in 256-byte chunks plus its scratch: measured 40-60 bytes per
+  // particle, 64 taken), its buckets and this object.
+  e.resident = n * per_particle;
+  e.resident += cells * (static_cast<std::size_t>(grid.K) * sizeof(std::int32_t) + 1);
+  if (m.translational) e.resident += 2 * n * sizeof(double);
+  e.resident += 2 * n * sizeof(double);
+  e.resident += 64 * n + 1024 * 272 + (64u << 10);
+  // At each re-basing: the current events, and when renumbering (large N) the new order, the
+  // cell offsets and a copy of the largest array being permuted.
+  e.transient = n * sizeof(Event);
+  if (m.N >= 20000) e.transient += n * (sizeof(std::int32_t) + sizeof(Particle)) + 4 * (cells + 1);
+  // A checkpoint: the arrays and one event per particle, plus a little framing.
+  e.checkpoint = n * (per_particle + sizeof(Event)) + 4096;
+  return e;
+}
+
+std::size_t estimated_state_bytes(const Model& m) {
+  return estimate_memory(m).peak();
+}
+
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
-AdvanceStatus Simulation::advance(double t_end, std::uint64_t collision_limit) {
-  return impl_->loop.advance(t_end, collision_limit);
+AdvanceStatus Simulation::advance(double t_end, std::uint64_t collision_limit,
+                                  std::uint64_t work_limit) {
+  return impl_->loop.advance(t_end, collision_limit, work_limit);
 }
 
 double Simulation::time() const {

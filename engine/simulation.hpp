@@ -24,6 +24,7 @@ enum class AdvanceStatus {
   reached_time,     // all events before t_end processed; time() == t_end
   collision_limit,  // stopped right after the collision that reached the limit
   collapse,         // inelastic-collapse guard fired; state is valid, time() < t_end
+  work_limit,       // stopped between two events after the work limit (see advance)
 };
 
 // Positions, velocities and spins all at one instant (the simulation's time()).
@@ -45,6 +46,22 @@ struct EngineStats {
   std::size_t state_bytes = 0;           // memory of all engine arrays (capacity) + the Impl object
 };
 
+// Memory one Simulation of this model needs, from the model alone, before anything is
+// allocated (validated models only); within some 10 % of the measured peak RSS.
+struct MemoryEstimate {
+  std::size_t resident = 0;    // its arrays, cell grid, calendar and sampling copies
+  std::size_t transient = 0;   // extra at a re-basing (events; renumbering at large N)
+  std::size_t checkpoint = 0;  // bytes of one save()
+  std::size_t peak() const { return resident + transient; }
+};
+MemoryEstimate estimate_memory(const Model& model);
+// estimate_memory(model).peak(): what one running replica needs at its peak.
+std::size_t estimated_state_bytes(const Model& model);
+
+// Units of work (see Simulation::advance) that take a few milliseconds at any N: what a
+// caller that checks a stop flag passes as work_limit.
+inline constexpr std::uint64_t kWorkChunk = 1u << 18;
+
 class Simulation {
  public:
   Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream);
@@ -53,8 +70,14 @@ class Simulation {
   Simulation& operator=(Simulation&&) noexcept;
 
   // Process events in time order up to t_end, or until counters().collisions reaches
-  // collision_limit, whichever comes first.
-  AdvanceStatus advance(double t_end, std::uint64_t collision_limit = UINT64_MAX);
+  // collision_limit, whichever comes first. work_limit bounds the work of one call, so a
+  // caller can check for a stop request even when no collision happens (kicks, crossings):
+  // each calendar entry counts 1 and each kick N (the particles it touches), and the call
+  // returns work_limit between two events once more than work_limit units are done. Such a
+  // stop leaves the state exactly as if the run had been split there: calling advance again
+  // with the same t_end and collision_limit continues bit-identically (also after save/load).
+  AdvanceStatus advance(double t_end, std::uint64_t collision_limit = UINT64_MAX,
+                        std::uint64_t work_limit = UINT64_MAX);
 
   double time() const;  // absolute time (re-basing is internal)
   const Counters& counters() const;

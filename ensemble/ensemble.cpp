@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "ensemble/memory.hpp"
 #include "ensemble/scheduler.hpp"
 #include "serial/bytes.hpp"
 
@@ -103,6 +104,8 @@ EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& o,
   const int total = o.last - o.first;
   State st;
   st.results.resize(total);
+  // What cannot fit in memory is refused before anything is allocated (InputError: exit 2).
+  check_memory(scene, std::min(o.threads, total), total);
   Restored restored;
   restored.next_new = o.first;
   if (!resume_from.empty()) restored = read_checkpoint(resume_from, scene, o, st);

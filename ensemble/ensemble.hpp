@@ -36,7 +36,8 @@ struct EnsembleRun {
 };
 
 // Runs (or, with resume_from, continues) the ensemble. Throws std::runtime_error for a
-// checkpoint that is corrupt or belongs to another scene.
+// checkpoint that is corrupt or belongs to another scene, and InputError (before allocating
+// anything) when the run cannot fit in memory (ensemble/memory.hpp).
 EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& options,
                          const std::string& resume_from = {});
 

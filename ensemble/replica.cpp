@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "serial/bytes.hpp"
@@ -125,7 +126,7 @@ ReplicaRun::ReplicaRun(const Scene& scene, engine::Simulation sim, int index)
       static_cast<std::uint64_t>(std::llround(scene.run.equilibrate * scene.model.N / 2.0));
 }
 
-void ReplicaRun::plan_sampling() {
+bool ReplicaRun::plan_sampling(const std::function<bool()>& stopped) {
   const int N = scene_->model.N;
   const double now = sim_.time();
   // Sampling interval from the collision rate seen so far; with (almost) no equilibration,
@@ -139,7 +140,12 @@ void ReplicaRun::plan_sampling() {
     auto probe = engine::Simulation::load(bytes);
     const auto c0 = probe.counters().collisions;
     const double t0 = probe.time();
-    probe.advance(std::numeric_limits<double>::infinity(), c0 + std::max(N, 16));
+    // In chunks of bounded work (kicks may come by the billion between collisions): a stop
+    // request abandons the probe, which is made again from the same state on resume.
+    while (probe.advance(std::numeric_limits<double>::infinity(), c0 + std::max(N, 16),
+                         engine::kWorkChunk) == engine::AdvanceStatus::work_limit) {
+      if (stopped()) return false;
+    }
     const double dt = probe.time() - t0;
     rate = dt > 0 ? 2.0 * static_cast<double>(probe.counters().collisions - c0) / (N * dt) : 0;
   }
@@ -167,6 +173,7 @@ void ReplicaRun::plan_sampling() {
   t0_ = t0;
   dt_ = dt;
   result_.sample_interval = dt;
+  return true;
 }
 
 void ReplicaRun::take_sample() {
@@ -233,7 +240,9 @@ void ReplicaRun::finish() {
 
 bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* progress) {
   const double cpu0 = thread_cpu_seconds();
-  const auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
+  const std::function<bool()> stopped = [&] {
+    return stop && stop->load(std::memory_order_relaxed);
+  };
   const auto pause = [&] {
     result_.cpu_s = cpu_used_ += thread_cpu_seconds() - cpu0;
     return false;
@@ -255,21 +264,30 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
   constexpr double inf = std::numeric_limits<double>::infinity();
   const int N = scene_->model.N;
 
+  // Every advance does bounded work (engine::kWorkChunk: milliseconds), so the stop flag is
+  // seen promptly even when kicks or crossings come by the billion between collisions or
+  // sampling instants; stopping between chunks does not change the trajectory.
   if (phase_ == Phase::equilibrate) {
     const std::uint64_t chunk = std::max<std::uint64_t>(5ull * N, 4096);
     while (sim_.counters().collisions < equilibrate_collisions_) {
       if (stopped()) return pause();
       const auto target = std::min(equilibrate_collisions_, sim_.counters().collisions + chunk);
-      if (sim_.advance(inf, target) == engine::AdvanceStatus::collapse) return collapse();
+      if (sim_.advance(inf, target, engine::kWorkChunk) == engine::AdvanceStatus::collapse)
+        return collapse();
       report();
     }
-    plan_sampling();
+    if (!plan_sampling(stopped)) return pause();
     phase_ = Phase::sample;
   }
   while (phase_ == Phase::sample && samples_done_ < scene_->run.samples) {
     if (stopped()) return pause();
-    if (sim_.advance(t0_ + samples_done_ * dt_) == engine::AdvanceStatus::collapse)
-      return collapse();
+    const auto st = sim_.advance(t0_ + samples_done_ * dt_,
+                                 std::numeric_limits<std::uint64_t>::max(), engine::kWorkChunk);
+    if (st == engine::AdvanceStatus::collapse) return collapse();
+    if (st == engine::AdvanceStatus::work_limit) {
+      report();
+      continue;  // not at the sampling instant yet
+    }
     if (samples_done_ == 0) start_ = sim_.counters();
     take_sample();
     ++samples_done_;

@@ -1,17 +1,18 @@
 #pragma once
 // One replica from start to result: equilibrate, sample at fixed time intervals placed between
-// driving kicks, accumulate. Resumable: a ReplicaRun can stop between two sampling instants and
+// driving kicks, accumulate. Resumable: a ReplicaRun can stop within a few milliseconds of work and
 // be saved, and a restored one continues bit-identically.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "scene/scene.hpp"
 #include "stats/histogram.hpp"
 #include "stats/moments.hpp"
-#include "scene/scene.hpp"
 
 namespace roughgas {
 
@@ -53,8 +54,8 @@ ReplicaResult read_result(ByteReader& r);
 class ReplicaRun {
  public:
   ReplicaRun(const Scene& scene, int index);
-  // Runs until done or until *stop becomes true (checked between sampling instants and
-  // between equilibration chunks). Returns true when finished.
+  // Runs until done or until *stop becomes true (checked every few milliseconds of work, also
+  // inside a sampling interval). Returns true when finished.
   bool run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* collisions_progress);
   bool finished() const { return phase_ == Phase::done; }
   ReplicaResult& result() { return result_; }
@@ -65,7 +66,8 @@ class ReplicaRun {
  private:
   enum class Phase : std::uint8_t { equilibrate, sample, done };
   ReplicaRun(const Scene& scene, engine::Simulation sim, int index);
-  void plan_sampling();
+  // False when `stopped` turned true first (nothing changed; plan again on resume).
+  bool plan_sampling(const std::function<bool()>& stopped);
   void take_sample();
   void finish();
 

@@ -10,7 +10,7 @@
 // Only the calling thread talks to the scheduler (submit, pause, collect, ...); it polls
 // collect() and does its own timing (interrupt flag, periodic checkpoint, progress callback),
 // so a callback never runs on a replica thread. A replica notices pause() or cancel() only at
-// ReplicaRun::run's checks (between sampling instants and between equilibration chunks).
+// ReplicaRun::run's checks (every few milliseconds of simulation work).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>

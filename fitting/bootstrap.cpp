@@ -55,7 +55,7 @@ double quantile_sorted(std::span<const double> sorted, double p) {
 }
 
 BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int resamples,
-                          std::uint64_t seed, int threads) {
+                          std::uint64_t seed, int threads, const std::atomic<bool>* stop) {
   if (n_replicas < 1) throw std::invalid_argument("bootstrap: n_replicas must be >= 1");
   if (resamples < 1) throw std::invalid_argument("bootstrap: resamples must be >= 1");
   if (!statistic) throw std::invalid_argument("bootstrap: empty statistic");
@@ -66,7 +66,9 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
 
   // Task 0: full sample; 1..nb: resamples; then leave-one-out. Each writes its own slot.
   std::vector<double> values(n_tasks, 0.0);
+  const auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
   auto run_task = [&](std::size_t task) {
+    if (stopped()) return;  // the result is discarded below
     std::vector<int> m(n, 1);
     if (task >= 1 && task <= nb) {
       std::fill(m.begin(), m.end(), 0);
@@ -97,6 +99,11 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
 
   BootstrapResult res;
   res.n_resamples = resamples;
+  if (stopped()) {
+    res.interrupted = true;
+    res.note = "interrupted";
+    return res;
+  }
   const double theta = values[0];
   for (std::size_t k = 1; k <= nb; ++k) {
     if (std::isnan(values[k])) {

@@ -2,6 +2,7 @@
 // indices are resampled with replacement, never samples.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -41,14 +42,19 @@ struct BootstrapResult {
   int n_jackknife_failed = 0;
   std::vector<double> resamples;  // valid resample values in resample order
   std::vector<double> jackknife;  // leave-one-replica-out values (empty if any failed)
+  bool interrupted = false;       // *stop ended it: ok = false, note "interrupted"
 };
 
 // Resample k draws its replica indices from std::mt19937_64 seeded with stream_seed(seed, k),
 // so the result is bit-identical for any thread count. Quantiles are linear interpolation
 // between order statistics (type 7); z0 counts ties with the estimate as half.
 // threads <= 0 means std::thread::hardware_concurrency().
+// stop: once *stop is true no further statistic is evaluated (one running on each thread
+// finishes; give the statistic the same flag, e.g. GennormFitOptions::stop, to end it too) and
+// the result comes back with ok = false and interrupted = true. nullptr: never.
 BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int resamples = 1999,
-                          std::uint64_t seed = 1, int threads = 1);
+                          std::uint64_t seed = 1, int threads = 1,
+                          const std::atomic<bool>* stop = nullptr);
 
 // Quantile (type 7) of sorted data; p in [0, 1]. Exposed for tests and callers.
 double quantile_sorted(std::span<const double> sorted, double p);

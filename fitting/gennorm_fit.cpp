@@ -9,6 +9,7 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -208,6 +209,10 @@ struct Problem {
   double best_f = kInf;
   std::vector<double> best_x;
   std::string error;
+  const std::atomic<bool>* stop = nullptr;
+  bool interrupted = false;
+
+  bool stop_requested() const { return stop && stop->load(std::memory_order_relaxed); }
 
   double value(const std::vector<double>& x) {
     ++f_evals;
@@ -218,6 +223,10 @@ struct Problem {
 
   static double thunk(const std::vector<double>& x, std::vector<double>& grad, void* data) {
     auto& p = *static_cast<Problem*>(data);
+    if (p.stop_requested()) {
+      p.interrupted = true;
+      throw nlopt::forced_stop();
+    }
     try {
       ++p.calls;
       const double fx = p.value(x);
@@ -283,7 +292,9 @@ Outcome minimise(Problem& p, nlopt::algorithm alg, std::vector<double> x0, doubl
     out.message = nlopt_status_text(out.status);
   } catch (const nlopt::forced_stop&) {
     out.status = nlopt::FORCED_STOP;
-    out.message = "objective failed: " + (p.error.empty() ? std::string("forced stop") : p.error);
+    out.message = p.interrupted ? std::string("interrupted")
+                                : "objective failed: " +
+                                      (p.error.empty() ? std::string("forced stop") : p.error);
   } catch (const std::exception& e) {
     out.status = nlopt::FAILURE;
     out.message = e.what() + (p.error.empty() ? std::string() : ": " + p.error);
@@ -414,6 +425,7 @@ GennormFitResult fit_gennorm(const HistogramView& h, const GennormFitOptions& o)
   const double a_start = o.alpha_start.value_or(alpha_from_kurtosis(m.kurt));
 
   Problem p;
+  p.stop = o.stop;
   p.lb = {o.alpha_min, std::min(sigma0, s_start) / 100.0};
   p.ub = {o.alpha_max, std::max(sigma0, s_start) * 100.0};
   std::vector<double> x0 = {std::clamp(a_start, o.alpha_min, o.alpha_max), s_start};
@@ -432,6 +444,13 @@ GennormFitResult fit_gennorm(const HistogramView& h, const GennormFitOptions& o)
   Outcome out = minimise(p, lbfgs ? nlopt::LD_LBFGS : nlopt::LN_BOBYQA, x0, o.xtol_rel, o.ftol_abs,
                          o.maxeval, lbfgs ? std::vector<double>{} : step);
   r.message = out.message;
+  if (p.interrupted) {
+    r.interrupted = true;
+    r.status = out.status;
+    r.evaluations = p.calls;
+    r.likelihood_evaluations = p.f_evals;
+    return r;
+  }
   if (!nlopt_converged(out.status) && out.status != nlopt::FORCED_STOP && !p.best_x.empty()) {
     // L-BFGS with finite-difference gradients can stop with a generic failure when its line
     // search stalls next to the minimum (and BOBYQA, rarely, vice versa): polish from the
@@ -447,7 +466,9 @@ GennormFitResult fit_gennorm(const HistogramView& h, const GennormFitOptions& o)
   r.status = out.status;
   r.evaluations = p.calls;
   r.at_bound = out.at_bound;
-  r.converged = nlopt_converged(out.status) && std::isfinite(out.f) && !p.best_x.empty();
+  r.interrupted = p.interrupted;
+  r.converged =
+      !p.interrupted && nlopt_converged(out.status) && std::isfinite(out.f) && !p.best_x.empty();
   if (p.best_x.empty()) return r;
   r.alpha = out.x[0];
   r.sigma = out.x[1];
@@ -458,7 +479,7 @@ GennormFitResult fit_gennorm(const HistogramView& h, const GennormFitOptions& o)
   const double f_min = model.half_chi2(r.alpha, r.sigma, r.location);
   r.chi2_lambda = std::isfinite(f_min) ? 2.0 * f_min : 0.0;
   int hess_evals = 0;
-  if (o.compute_covariance && r.converged) {
+  if (o.compute_covariance && r.converged && !p.stop_requested()) {
     Eigen::MatrixXd H;
     auto safe_f = [&](const std::vector<double>& x) { return p.f(x); };
     if (hessian(safe_f, out.x, p.lb, p.ub, H, hess_evals)) {
@@ -520,6 +541,7 @@ UnbinnedFitResult fit_gennorm_unbinned(std::span<const double> x_in, const Unbin
     for (double v : ax) sum += std::pow(v, a);
     return std::pow(a * sum / N, 1.0 / a);
   };
+  const auto stopped = [&] { return o.stop && o.stop->load(std::memory_order_relaxed); };
   auto nll = [&](double a) {
     ++evals;
     const double s = s_hat(a);
@@ -543,7 +565,7 @@ UnbinnedFitResult fit_gennorm_unbinned(std::span<const double> x_in, const Unbin
   const double k = 1.3;
   double a = std::max(b / k, o.alpha_min), c = std::min(b * k, o.alpha_max);
   double fa = nll(a), fb = nll(b), fc = nll(c);
-  for (int it = 0; it < 60 && !(fb < fa && fb < fc); ++it) {
+  for (int it = 0; it < 60 && !(fb < fa && fb < fc) && !stopped(); ++it) {
     if (fa <= fb && a > o.alpha_min) {  // move down
       c = b, fc = fb, b = a, fb = fa;
       a = std::max(b / k, o.alpha_min), fa = nll(a);
@@ -553,6 +575,12 @@ UnbinnedFitResult fit_gennorm_unbinned(std::span<const double> x_in, const Unbin
     } else {
       break;
     }
+  }
+  if (stopped()) {
+    r.interrupted = true;
+    r.message = "interrupted";
+    r.evaluations = evals;
+    return r;
   }
   double best = b;
   if (!(fb < fa && fb < fc)) {
@@ -576,6 +604,12 @@ UnbinnedFitResult fit_gennorm_unbinned(std::span<const double> x_in, const Unbin
     int st = gsl_min_fminimizer_set_with_values(mz.get(), &F, b, fb, a, fa, c, fc);
     int it = 0;
     while (st == GSL_SUCCESS && it++ < 200) {
+      if (stopped()) {
+        r.interrupted = true;
+        r.message = "interrupted";
+        r.evaluations = evals;
+        return r;
+      }
       st = gsl_min_fminimizer_iterate(mz.get());
       if (st != GSL_SUCCESS) break;
       st = gsl_min_test_interval(gsl_min_fminimizer_x_lower(mz.get()),
@@ -662,6 +696,7 @@ PaperFitResult fit_paper_least_squares(const HistogramView& h, const PaperFitOpt
     return chi2;
   };
   Problem p;
+  p.stop = o.stop;
   p.lb = {1e-8, 1e-8, 0.2};
   p.ub = {1e4, 1e4, 20.0};
   p.f = [&](const std::vector<double>& t) { return eval(t, nullptr); };
@@ -671,7 +706,8 @@ PaperFitResult fit_paper_least_squares(const HistogramView& h, const PaperFitOpt
   r.status = out.status;
   r.message = out.message;
   r.evaluations = p.calls;
-  r.converged = nlopt_converged(out.status) && !p.best_x.empty();
+  r.interrupted = p.interrupted;
+  r.converged = !p.interrupted && nlopt_converged(out.status) && !p.best_x.empty();
   if (p.best_x.empty()) return r;
   r.A = out.x[0];
   r.B = out.x[1];
@@ -739,10 +775,20 @@ GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult
   std::vector<double> counts(prob.size());
   const HistogramView toy{counts, fit.range_lo, fit.range_hi};
   for (int t = 0; t < g.n_toys; ++t) {
+    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+      g.interrupted = true;
+      g.message = "interrupted";
+      return g;
+    }
     gsl_ran_multinomial(rng.get(), prob.size(), static_cast<unsigned int>(n_in), prob.data(),
                         n.data());
     std::copy(n.begin(), n.end(), counts.begin());
     const GennormFitResult tf = fit_gennorm(toy, toy_opt);
+    if (tf.interrupted) {
+      g.interrupted = true;
+      g.message = "interrupted";
+      return g;
+    }
     if (!tf.converged) continue;
     ++g.n_valid;
     if (tf.chi2_lambda >= fit.chi2_lambda) ++g.n_at_least;
@@ -765,6 +811,10 @@ RangeSystematic alpha_vs_fit_range(const HistogramView& h, std::span<const doubl
     GennormFitOptions opt = options;
     opt.x_max = xm;
     const GennormFitResult f = fit_gennorm(h, opt);
+    if (f.interrupted) {
+      s.interrupted = true;
+      break;
+    }
     s.points.push_back({xm, f.alpha, f.alpha_error, f.converged});
     if (f.converged) {
       ++s.n_converged;

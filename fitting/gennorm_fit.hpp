@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -58,6 +59,9 @@ struct GennormFitOptions {
   double ftol_abs = 1e-10;  // on chi2_lambda / 2
   int maxeval = 3000;
   bool compute_covariance = true;
+  // A stop request (e.g. set by SIGINT/SIGTERM): once *stop is true the fit ends at its next
+  // likelihood evaluation with converged = false and interrupted = true. nullptr: never.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct GennormFitResult {
@@ -88,6 +92,7 @@ struct GennormFitResult {
   int evaluations = 0;             // objective calls made by NLopt
   int likelihood_evaluations = 0;  // including finite differences and the Hessian
   std::string method;
+  bool interrupted = false;  // options.stop ended the fit (message "interrupted")
 };
 
 // Default fit: Poisson likelihood over bins with expected counts from CDF differences
@@ -112,7 +117,8 @@ struct UnbinnedFitOptions {
   bool subtract_mean = false;  // centre the samples on their mean first (location not fitted)
   double alpha_min = 0.2;
   double alpha_max = 20.0;
-  std::optional<double> alpha_start;  // default: from the sample kurtosis
+  std::optional<double> alpha_start;        // default: from the sample kurtosis
+  const std::atomic<bool>* stop = nullptr;  // as GennormFitOptions::stop
 };
 
 struct UnbinnedFitResult {
@@ -129,6 +135,7 @@ struct UnbinnedFitResult {
   std::string message;
   int evaluations = 0;
   std::string method;
+  bool interrupted = false;
 };
 
 // Profile likelihood in alpha (s profiled in closed form), GSL Brent minimisation.
@@ -147,6 +154,7 @@ struct PaperFitOptions {
   double xtol_rel = 1e-10;
   double ftol_abs = 1e-12;
   int maxeval = 5000;
+  const std::atomic<bool>* stop = nullptr;  // as GennormFitOptions::stop
 };
 
 struct PaperFitResult {
@@ -160,6 +168,7 @@ struct PaperFitResult {
   std::string message;
   int evaluations = 0;
   std::string method;
+  bool interrupted = false;
 };
 
 // f(x) = A exp(-B |x|^alpha), A, B, alpha free, least squares on the density
@@ -176,11 +185,12 @@ struct GoodnessOfFit {
   int n_toys = 0;
   int n_valid = 0;  // toys whose refit converged
   int n_at_least = 0;
+  bool interrupted = false;  // options.stop ended the toys (ok = false)
 };
 
 // Toy Monte Carlo: multinomial histograms with the observed total in range drawn from the
 // fitted model (gsl_rng mt19937 per call, seeded with stream_seed(seed, 0)), each refitted
-// with the same options (starting at the fitted values).
+// with the same options (starting at the fitted values). options.stop ends the toys early.
 GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult& fit,
                                   const GennormFitOptions& options = {}, int n_toys = 200,
                                   std::uint64_t seed = 1);
@@ -196,6 +206,7 @@ struct RangeSystematic {
   std::vector<RangePoint> points;
   double spread = 0.0;  // max - min of alpha over converged points: the quoted systematic
   int n_converged = 0;
+  bool interrupted = false;  // options.stop ended it (the points so far are kept)
 };
 
 inline constexpr double kDefaultFitRanges[] = {3.0, 4.0, 5.0, 6.0};

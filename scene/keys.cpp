@@ -97,9 +97,8 @@ constexpr std::array kKeys = {
     KeySpec{.key = "system.area_fraction",
             .type = real,
             .required = true,
-            .min = 0,
+            .min = kMinAreaFraction,
             .max = kMaxPreparableAreaFraction,
-            .min_open = true,
             .packing_limits = true,
             .field = member<&Scene::model, &Model::area_fraction>(),
             .meaning = "ν = N π a² / L² (a = 1); ν ≥ π/(2√3) ≈ 0.9069 cannot exist, ν > 0.85 "
@@ -108,9 +107,8 @@ constexpr std::array kKeys = {
     KeySpec{
         .key = "system.q",
         .type = real,
-        .min = 0,
+        .min = kMinInertia,
         .max = 1,
-        .min_open = true,
         .field = member<&Scene::model, &Model::q>(),
         .meaning = "moment of inertia I = q M a² (2/5 solid spheres, 1/2 disks, 2/3 hollow shells)",
         .aliases = "inertia moment"},

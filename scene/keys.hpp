@@ -20,6 +20,14 @@ namespace roughgas {
 // Above this the lattice start plus melting is not supported (docs/physics.md, close packing).
 inline constexpr double kMaxPreparableAreaFraction = 0.85;
 
+// Lower bounds of system.area_fraction and system.q: below them a run cannot finish in
+// reasonable time or loses its numbers. A disk crosses about 0.3/sqrt(nu) cells between
+// collisions (cells of side ~2.4 in a box of side sqrt(N pi / nu)), 300 at nu = 1e-6, and
+// the driving kicks per collision grow as f_dr / nu; spins scale as 1/sqrt(q), so at
+// q = 1e-6 they are 1000 times the velocities, and at denormal q their squares overflow.
+inline constexpr double kMinAreaFraction = 1e-6;
+inline constexpr double kMinInertia = 1e-6;
+
 // run.seed's upper bound, uint64 max (as a bound, not exact).
 inline constexpr double kSeedMax = 18446744073709551615.0;
 

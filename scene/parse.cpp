@@ -1,8 +1,11 @@
 #include "scene/parse.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <filesystem>
-#include <fstream>
 #include <system_error>
 
 #include "scene/describe.hpp"
@@ -118,23 +121,50 @@ Scene parse_scene_string(std::string_view toml, const std::vector<std::string>& 
 }
 
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError("cannot read scene file " + path + ": it is a directory");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError("cannot read scene file " + path + ": " +
-                     (err ? std::error_code(err, std::generic_category()).message()
-                          : std::string("cannot open it")));
+  const auto fail = [&](const std::string& why) {
+    throw InputError("cannot read scene file " + path + ": " + why);
+  };
+  const auto errno_text = [](int err, const char* fallback) {
+    return err ? std::error_code(err, std::generic_category()).message() : std::string(fallback);
+  };
+  // Only a regular file (or a symlink to one) is read: opening a FIFO would block until a
+  // writer comes, deaf to SIGINT/SIGTERM, and a device or socket is no scene either. The file
+  // is opened non-blocking and checked again on the descriptor, so a FIFO swapped in after
+  // the first check cannot block either.
+  const auto not_regular = [](mode_t mode) {
+    return std::string(S_ISFIFO(mode)   ? "it is a FIFO (named pipe)"
+                       : S_ISSOCK(mode) ? "it is a socket"
+                       : S_ISCHR(mode)  ? "it is a character device"
+                       : S_ISBLK(mode)  ? "it is a block device"
+                                        : "it is not a regular file") +
+           ", not a regular file";
+  };
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) fail("it is a directory");
+    if (!S_ISREG(st.st_mode)) fail(not_regular(st.st_mode));
   }
+  errno = 0;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) fail(errno_text(errno, "cannot open it"));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  if (::fstat(fd, &st) != 0) fail(errno_text(errno, "cannot stat it"));
+  if (S_ISDIR(st.st_mode)) fail("it is a directory");
+  if (!S_ISREG(st.st_mode)) fail(not_regular(st.st_mode));
   std::string text(kMaxFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw InputError("cannot read scene file " + path + ": read error");
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxFileBytes)
-    throw InputError("cannot read scene file " + path + ": larger than 16 MiB, not a scene");
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t k = ::read(fd, text.data() + got, text.size() - got);
+    if (k < 0 && errno == EINTR) continue;
+    if (k < 0) fail("read error");
+    if (k == 0) break;
+    got += static_cast<std::size_t>(k);
+  }
+  text.resize(got);
+  if (text.size() > kMaxFileBytes) fail("larger than 16 MiB, not a scene");
   Scene s = parse_impl(text, overrides, path, true);
   s.name = std::filesystem::path(path).stem().string();
   s.source_path = path;

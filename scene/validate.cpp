@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <sstream>
 #include <system_error>
 
@@ -269,6 +270,17 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
       continue;
     }
     k.field.set(s, convert(ctx, k, *n));
+  }
+  // Together N and area_fraction set the box, which the engine's cell grid must cover.
+  if (!(s.model.box_length() <= engine::kMaxBoxLength)) {
+    const double max_ratio = engine::kMaxBoxLength * engine::kMaxBoxLength / std::numbers::pi;
+    throw InputError("system.N = " + std::to_string(s.model.N) +
+                     " at system.area_fraction = " + format_double(s.model.area_fraction) +
+                     " needs a box of side " + format_double(std::round(s.model.box_length())) +
+                     ", above the " + format_double(engine::kMaxBoxLength) +
+                     " the cell grid supports: N / area_fraction must stay below " +
+                     format_double(std::floor(max_ratio)) +
+                     where(ctx, "system.N", lookup(root, "system.N")));
   }
   return s;
 }

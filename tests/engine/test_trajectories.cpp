@@ -11,10 +11,12 @@
 // determinism, checkpoint round trips, momentum, energy balance and no overlap.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <vector>
 
 #include "engine/simulation.hpp"
@@ -177,6 +179,70 @@ TEST(Trajectories, DeterministicResumableAndPhysical) {
       EXPECT_GT(k.kicks, 0u);
     }
   }
+}
+
+// advance() in bounded chunks of work (as a replica checking its stop flag runs it) must
+// give the same bits as one call: the golden hash itself, whatever the chunk sizes, with a
+// checkpoint taken right after a work-limit stop on the way.
+AdvanceStatus chunked(Simulation& s, double t_end, std::uint64_t limit, std::size_t& k,
+                      int& stops) {
+  static constexpr std::uint64_t kSizes[] = {1, 2, 7, 1000, 4096, 12345};
+  for (;;) {
+    const AdvanceStatus st = s.advance(t_end, limit, kSizes[k++ % std::size(kSizes)]);
+    if (st != AdvanceStatus::work_limit) return st;
+    ++stops;
+    EXPECT_LT(s.time(), t_end);
+  }
+}
+
+TEST(Trajectories, WorkLimitedChunksGiveTheSameBits) {
+  for (const Scene& sc : scenes()) {
+    SCOPED_TRACE(sc.name);
+    Simulation whole(sc.model, sc.seed, sc.stream);
+    run(sc, whole);
+    Simulation s(sc.model, sc.seed, sc.stream);
+    std::size_t k = 0;
+    int stops = 0;
+    EXPECT_EQ(chunked(s, sc.t_first, UINT64_MAX, k, stops), AdvanceStatus::reached_time);
+    EXPECT_EQ(chunked(s, 1e300, sc.collisions / 2, k, stops), AdvanceStatus::collision_limit);
+    // A checkpoint right after a work-limit stop in the middle of the collisions.
+    ASSERT_EQ(s.advance(1e300, sc.collisions, 333), AdvanceStatus::work_limit);
+    std::vector<std::byte> buf;
+    s.save(buf);
+    Simulation r = Simulation::load(buf);
+    EXPECT_EQ(chunked(s, 1e300, sc.collisions, k, stops), AdvanceStatus::collision_limit);
+    EXPECT_EQ(chunked(r, 1e300, sc.collisions, k, stops), AdvanceStatus::collision_limit);
+    EXPECT_GT(stops, 20);
+    EXPECT_EQ(state_hash(s), state_hash(whole));
+    EXPECT_EQ(state_hash(r, false), state_hash(whole, false));
+#if defined(__x86_64__) && !defined(__FMA__)
+    EXPECT_EQ(state_hash(s), sc.golden);
+#endif
+  }
+}
+
+// Kicks with no collision in between (f_dr = 1e12, the allowed maximum): one advance must
+// still return after bounded work, a kick counting the N spins it touches.
+TEST(Trajectories, WorkLimitBoundsKickOnlyStretches) {
+  Model m = base(256, 0.5, 1.0);
+  m.rotational = Driving{1e12, 1.0};
+  Simulation s(m, 1, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(s.advance(1.0, UINT64_MAX, kWorkChunk), AdvanceStatus::work_limit);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(secs, 0.5);
+  EXPECT_LE(s.counters().kicks, kWorkChunk / 256 + 1);
+  EXPECT_GT(s.counters().kicks, 0u);
+  EXPECT_LT(s.time(), 1.0);
+  // The same stretch in one call and in chunks of one kick each: the same bits.
+  Simulation a(m, 2, 0), b(m, 2, 0);
+  const double t = 3000.5e-12;  // 3000 kicks
+  EXPECT_EQ(a.advance(t), AdvanceStatus::reached_time);
+  int calls = 0;
+  while (b.advance(t, UINT64_MAX, 1) == AdvanceStatus::work_limit) ++calls;
+  EXPECT_GE(calls, 3000);
+  EXPECT_EQ(state_hash(a), state_hash(b));
+  EXPECT_EQ(a.counters().kicks, 3000u);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "scene/parser.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
@@ -101,9 +102,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"collision.r_t", "-1.5",
                  "collision.r_t = -1.5 is out of range: allowed -1 <= r_t <= 1"},
         BadValue{"collision.tc", "-1", "collision.tc = -1 is out of range: allowed tc >= 0"},
-        BadValue{"system.q", "0", "system.q = 0 is out of range: allowed 0 < q <= 1"},
-        BadValue{"system.q", "-1", "system.q = -1 is out of range: allowed 0 < q <= 1"},
-        BadValue{"system.q", "1.5", "system.q = 1.5 is out of range: allowed 0 < q <= 1"},
+        BadValue{"system.q", "0", "system.q = 0 is out of range: allowed 1e-06 <= q <= 1"},
+        BadValue{"system.q", "-1", "system.q = -1 is out of range: allowed 1e-06 <= q <= 1"},
+        BadValue{"system.q", "1.5", "system.q = 1.5 is out of range: allowed 1e-06 <= q <= 1"},
+        // Denormal sizes ran for minutes without end (issue 15): bad input.
+        BadValue{"system.q", "4.9e-324",
+                 "system.q = 5e-324 is out of range: allowed 1e-06 <= q <= 1"},
+        BadValue{"system.q", "1e-310",
+                 "system.q = 1e-310 is out of range: allowed 1e-06 <= q <= 1"},
+        BadValue{"system.area_fraction", "1e-310",
+                 "system.area_fraction = 1e-310 is out of range: allowed 1e-06 <= area_fraction "
+                 "<= 0.85"},
         BadValue{"system.N", "1", "system.N = 1 is out of range: allowed N >= 2"},
         BadValue{"system.N", "-5", "system.N = -5 is out of range: allowed N >= 2"},
         BadValue{"system.N", "1.5", "system.N = 1.5 has the wrong type: expected an integer"},
@@ -112,10 +121,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "system.N = 99999999999 is out of range: allowed 2 <= N <= 2147483647"},
         BadValue{"system.N", "\"many\"", "system.N = \"many\" has the wrong type"},
         BadValue{"system.N", "[1, 2]", "system.N = [...] has the wrong type"},
-        BadValue{"system.area_fraction", "0",
-                 "system.area_fraction = 0 is out of range: allowed 0 < area_fraction <= 0.85"},
+        BadValue{
+            "system.area_fraction", "0",
+            "system.area_fraction = 0 is out of range: allowed 1e-06 <= area_fraction <= 0.85"},
         BadValue{"system.area_fraction", "-0.1",
-                 "system.area_fraction = -0.1 is out of range: allowed 0 < area_fraction"},
+                 "system.area_fraction = -0.1 is out of range: allowed 1e-06 <= area_fraction"},
         BadValue{"system.area_fraction", "0.907",
                  "system.area_fraction = 0.907 is at/above close packing π/(2√3) ≈ 0.9069"},
         BadValue{"system.area_fraction", "0.95",
@@ -202,7 +212,7 @@ TEST(SceneParser, MissingRequiredKeys) {
   for (const auto& [key, expected] : std::map<std::string, std::string>{
            {"system.N", "missing required key system.N (an integer N >= 2)"},
            {"system.area_fraction",
-            "missing required key system.area_fraction (a number 0 < area_fraction <= 0.85)"},
+            "missing required key system.area_fraction (a number 1e-06 <= area_fraction <= 0.85)"},
            {"collision.r", "missing required key collision.r (a number 0 <= r <= 1)"},
            {"collision.r_t", "missing required key collision.r_t (a number -1 <= r_t <= 1)"}}) {
     KeyValues kv = kBase;
@@ -286,6 +296,48 @@ TEST_F(SceneFile, MissingOrUnreadableFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("cannot read scene file " + dir.string() + ": ", 0), 0u);
   }
+}
+
+// Only regular files are read: a FIFO would block open() (deaf to SIGINT), a device never
+// ends. A symlink to a regular file is read as before.
+TEST_F(SceneFile, OnlyRegularFilesAreRead) {
+  const std::string fifo = (dir / "fifo.toml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    parse_scene_file(fifo, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot read scene file " + fifo + ": it is a FIFO (named pipe), not a regular file");
+  }
+  try {
+    parse_scene_file("/dev/zero", {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  const std::string real = write("real.toml", render(kBase));
+  std::filesystem::create_symlink(real, dir / "link.toml");
+  const Scene s = parse_scene_file((dir / "link.toml").string(), {});
+  EXPECT_EQ(s.model.N, 1024);
+  EXPECT_EQ(s.name, "link");
+}
+
+// N and area_fraction together set the box, which the cell grid must cover.
+TEST(SceneParser, BoxBeyondTheCellGridIsRefused) {
+  try {
+    parse_scene_string(render(kBase), {"system.N=2000000000", "system.area_fraction=0.01"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("system.N = 2000000000 at system.area_fraction = 0.01 "
+                                          "needs a box of side 792665",
+                                          0),
+              0u)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("N / area_fraction must stay below"), std::string::npos);
+  }
+  EXPECT_NO_THROW(
+      parse_scene_string(render(kBase), {"system.N=1000000000", "system.area_fraction=0.1"}));
 }
 
 TEST(SceneParser, DefaultsFilledIn) {
@@ -454,7 +506,7 @@ TEST(SceneWriters, TomlRoundTrip) {
        "observe.snapshot=false", "system.N=2147483647"}));
   Scene s;  // built in code, not parsed
   s.model.N = 2;
-  s.model.area_fraction = 1e-9;
+  s.model.area_fraction = 1e-6;
   s.model.r = 0.0;
   s.model.r_t = -1.0;
   s.model.translational = engine::Driving{0.001, 5.0};
