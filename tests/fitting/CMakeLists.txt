@@ -3,7 +3,7 @@
 roughgas_add_tests(roughgas_fitting_tests fitting
   LIBS roughgas_fitting
   SOURCES gsl_setup.cpp bootstrap_test.cpp
-          gennorm_fit_test.cpp)
+          gennorm_fit_test.cpp stop_test.cpp)
 roughgas_add_tests(roughgas_fitting_long_tests long
   LIBS roughgas_fitting
   SOURCES gsl_setup.cpp fitting_long_test.cpp)
