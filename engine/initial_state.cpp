@@ -21,7 +21,7 @@ bool overlaps_any(const State& s, double px, double py) {
 }
 
 // Random sequential placement; false when `budget` tries did not place everyone.
-bool place_random(State& s, std::uint64_t budget) {
+bool place_random(State& s, std::uint64_t budget, const std::atomic<bool>* stop) {
   const double L = s.grid.L;
   s.grid.clear();
   Uniforms u{stream_key(s.seed, s.stream), kPosition, 0};
@@ -29,6 +29,7 @@ bool place_random(State& s, std::uint64_t budget) {
   for (int i = 0; i < s.N; ++i) {
     for (;;) {
       if (++tries > budget) return false;
+      if ((tries & 4095u) == 0 && stop && stop->load(std::memory_order_relaxed)) throw Stopped();
       const double px = std::min(u.next() * L, std::nextafter(L, 0.0));
       const double py = std::min(u.next() * L, std::nextafter(L, 0.0));
       if (overlaps_any(s, px, py)) continue;
@@ -144,11 +145,12 @@ void validate(const Model& m) {
         std::to_string(kMaxBoxLength));
 }
 
-State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream) {
+State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream,
+                    const std::atomic<bool>* stop) {
   State s(m, seed, stream);
   const auto n = static_cast<std::uint64_t>(s.N);
-  const bool placed = (m.area_fraction <= 0.5 && place_random(s, 1000 * n + 10000)) ||
-                      place_lattice(s) || place_random(s, 100000 * n + 100000);
+  const bool placed = (m.area_fraction <= 0.5 && place_random(s, 1000 * n + 10000, stop)) ||
+                      place_lattice(s) || place_random(s, 100000 * n + 100000, stop);
   if (!placed) throw std::invalid_argument("engine: cannot place the disks at this area fraction");
   init_velocities(s);
   return s;

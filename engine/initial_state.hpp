@@ -3,6 +3,7 @@
 // on a near-hexagonal lattice that melts in the first collisions per disk, else at random
 // with a larger budget), Maxwellian velocities with zero momentum and Gaussian spins, both
 // rescaled to T_tr0 and T_rot0 exactly. The calendar stays empty: the event loop predicts.
+#include <atomic>
 #include <cstdint>
 
 #include "engine/model.hpp"
@@ -14,7 +15,9 @@ namespace roughgas::engine {
 void validate(const Model& m);
 
 // The start of replica (seed, stream) of a valid model, particles listed in their cells.
-// Throws std::invalid_argument when the disks cannot be placed at this area fraction.
-State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream);
+// Throws std::invalid_argument when the disks cannot be placed at this area fraction, and
+// Stopped (engine/simulation.hpp) when *stop becomes true during the placement.
+State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream,
+                    const std::atomic<bool>* stop = nullptr);
 
 }  // namespace roughgas::engine

@@ -25,14 +25,17 @@ struct Simulation::Impl {
 };
 
 namespace {
-State checked_initial_state(const Model& model, std::uint64_t seed, std::uint64_t stream) {
+State checked_initial_state(const Model& model, std::uint64_t seed, std::uint64_t stream,
+                            const std::atomic<bool>* stop) {
   validate(model);
-  return initial_state(model, seed, stream);
+  return initial_state(model, seed, stream, stop);
 }
 }  // namespace
 
-Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream)
-    : impl_(std::make_unique<Impl>(EventLoop::start(checked_initial_state(model, seed, stream)))) {}
+Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream,
+                       const std::atomic<bool>* stop)
+    : impl_(std::make_unique<Impl>(
+          EventLoop::start(checked_initial_state(model, seed, stream, stop)))) {}
 
 MemoryEstimate estimate_memory(const Model& m) {
   const auto n = static_cast<std::size_t>(m.N);

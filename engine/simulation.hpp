@@ -1,10 +1,12 @@
 #pragma once
 // One replica: an exact event-driven simulation of rough inelastic disks in a periodic box.
 // No threads, no files, no globals; one counter-based random stream keyed by (seed, stream).
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "engine/model.hpp"
@@ -62,9 +64,18 @@ std::size_t estimated_state_bytes(const Model& model);
 // caller that checks a stop flag passes as work_limit.
 inline constexpr std::uint64_t kWorkChunk = 1u << 18;
 
+// Thrown by the Simulation constructor when its stop flag became true while the initial state
+// was being prepared (placement takes a minute at N = 10^6, nu = 0.5). Nothing is left behind:
+// constructing again starts over and gives the same state.
+struct Stopped : std::runtime_error {
+  Stopped() : std::runtime_error("stopped while preparing the initial state") {}
+};
+
 class Simulation {
  public:
-  Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream);
+  // stop: checked every few thousand placement tries (see Stopped); nullptr: never.
+  Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream,
+             const std::atomic<bool>* stop = nullptr);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;

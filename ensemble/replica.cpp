@@ -108,10 +108,11 @@ ReplicaResult read_result(ByteReader& rd) {
   return r;
 }
 
-ReplicaRun::ReplicaRun(const Scene& scene, int index)
-    : ReplicaRun(scene,
-                 engine::Simulation(scene.model, scene.run.seed, static_cast<std::uint64_t>(index)),
-                 index) {}
+ReplicaRun::ReplicaRun(const Scene& scene, int index, const std::atomic<bool>* stop)
+    : ReplicaRun(
+          scene,
+          engine::Simulation(scene.model, scene.run.seed, static_cast<std::uint64_t>(index), stop),
+          index) {}
 
 ReplicaRun::ReplicaRun(const Scene& scene, engine::Simulation sim, int index)
     : scene_(&scene), sim_(std::move(sim)) {

@@ -53,7 +53,8 @@ ReplicaResult read_result(ByteReader& r);
 // A replica in progress.
 class ReplicaRun {
  public:
-  ReplicaRun(const Scene& scene, int index);
+  // stop: the preparation of the initial state ends with engine::Stopped when it is raised.
+  ReplicaRun(const Scene& scene, int index, const std::atomic<bool>* stop = nullptr);
   // Runs until done or until *stop becomes true (checked every few milliseconds of work, also
   // inside a sampling interval). Returns true when finished.
   bool run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* collisions_progress);

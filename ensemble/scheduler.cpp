@@ -41,9 +41,12 @@ void ReplicaScheduler::thread_main() {
       running_.emplace(key(task.job), Running{task.job, task.collisions.get()});
     }
     std::optional<ReplicaResult> result;
+    bool unstarted = false;  // stopped while preparing its initial state
     try {
-      if (!task.run) task.run.emplace(*task.job.scene, task.job.index);
+      if (!task.run) task.run.emplace(*task.job.scene, task.job.index, &stop_);
       if (task.run->run(&stop_, task.collisions.get())) result = std::move(task.run->result());
+    } catch (const engine::Stopped&) {
+      unstarted = true;
     } catch (const std::exception& e) {
       result.emplace();
       result->index = task.job.index;
@@ -59,6 +62,12 @@ void ReplicaScheduler::thread_main() {
       if (result) {
         finished_collisions_ += task.collisions->load(std::memory_order_relaxed);
         finished_.push_back({task.job.job, std::move(*result)});
+      } else if (unstarted && !cancelled_) {
+        // Back among the fresh ones, in order: a checkpoint lists those never started as the
+        // queue from its first index on.
+        const auto at = std::find_if(fresh_.begin(), fresh_.end(),
+                                     [&](const Task& t) { return key(task.job) < key(t.job); });
+        fresh_.insert(at, std::move(task));
       } else if (!cancelled_) {
         const auto k = key(task.job);
         parked_.emplace(k, std::move(task));

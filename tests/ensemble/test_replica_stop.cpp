@@ -89,6 +89,36 @@ TEST(ReplicaStop, StopsAnywhereKeepTheBits) {
   }
 }
 
+// Placing 10^5 disks at nu = 0.5 takes seconds (10^6: a minute): the stop flag ends it, and
+// an ensemble interrupted then checkpoints the replica as not started.
+TEST(ReplicaStop, PreparingTheInitialStateSeesTheStopFlag) {
+  Scene s = scene_of(100000, 20, 10, 8);
+  s.model.area_fraction = 0.5;
+  std::atomic<bool> stop{false};
+  std::jthread raiser([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    stop = true;
+  });
+  const auto t0 = Clock::now();
+  EXPECT_THROW(ReplicaRun(s, 0, &stop), engine::Stopped);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 0.5);
+
+  std::atomic<bool> interrupt{false};
+  EnsembleOptions o;
+  o.first = 0;
+  o.last = 2;
+  o.threads = 2;
+  o.interrupt = &interrupt;
+  std::jthread raiser2([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    interrupt = true;
+  });
+  const auto t1 = Clock::now();
+  const EnsembleRun run = run_ensemble(s, o);
+  EXPECT_TRUE(run.interrupted);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t1).count(), 0.8);
+}
+
 TEST(Memory, EstimateScalesWithNAndTheReplicasAtOnce) {
   Scene s = scene_of(1000000, 20, 10, 8);
   const auto one = estimate_ensemble_memory(s, 1, 16);
