@@ -48,13 +48,15 @@ Observable bootstrapped_alpha(const fitting::GennormFitResult& fit, bool omega,
     const auto c = as_doubles(*h);
     fitting::GennormFitOptions fo;
     fo.compute_covariance = false;
+    fo.stop = options.interrupt;
     fo.alpha_start = fit.alpha;
     fo.sigma_start = fit.sigma;
     const auto f = fitting::fit_gennorm(fitting::HistogramView{c, h->lo(), h->hi()}, fo);
     return f.converged ? f.alpha : NAN;
   };
-  const auto b = fitting::bootstrap(static_cast<int>(ok_index.size()), statistic,
-                                    options.bootstrap_resamples, seed, options.threads);
+  const auto b =
+      fitting::bootstrap(static_cast<int>(ok_index.size()), statistic, options.bootstrap_resamples,
+                         seed, options.threads, options.interrupt);
   // The bootstrap variance of a mean over n units is low by (n - 1)/n; undo that (with 16
   // replicas it brings the 68 % coverage from ~0.62 back to ~0.68 in the fitting tests).
   const double n = static_cast<double>(ok_index.size());
@@ -85,7 +87,11 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
   if (!merged || merged->in_range() == 0) return;
   const auto counts = as_doubles(*merged);
   const fitting::HistogramView view{counts, merged->lo(), merged->hi()};
-  const auto fit = fitting::fit_gennorm(view);
+  fitting::GennormFitOptions base;
+  base.stop = options.interrupt;
+  const auto stopped = [&] { return options.interrupt && options.interrupt->load(); };
+  const auto fit = fitting::fit_gennorm(view, base);
+  if (stopped()) return;
   auto& obs = summary.observables;
   DistributionFits& fits = summary.fits[name];
   fits.fit = fit_record(fit);
@@ -111,14 +117,17 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
                    "samples within a replica are correlated, so this error is too small)";
   }
   // Fit-range systematic: alpha is set mostly by the tails.
-  const auto sys = fitting::alpha_vs_fit_range(view);
+  if (stopped()) return;
+  const auto sys = fitting::alpha_vs_fit_range(view, fitting::kDefaultFitRanges, base);
   for (const auto& p : sys.points)
     fits.alpha_vs_range.push_back({p.x_max, p.alpha, p.alpha_error, p.converged});
   alpha.systematic_fit_range = sys.spread;
   obs[key] = alpha;
 
   // The paper's fit (A, B, alpha free, least squares): kept for comparison, biased.
-  const auto paper = fitting::fit_paper_least_squares(view);
+  fitting::PaperFitOptions paper_options;
+  paper_options.stop = options.interrupt;
+  const auto paper = fitting::fit_paper_least_squares(view, paper_options);
   if (paper.converged) {
     obs[key + "_paper_fit"] = make_observable(
         paper.alpha, paper.alpha_error, ok_index.size(),
@@ -127,7 +136,7 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
   fits.paper = PaperFitRecord{paper.A,   paper.B,         paper.alpha, paper.chi2,
                               paper.ndf, paper.converged, paper.method};
   if (options.toys > 0) {
-    const auto g = fitting::toy_goodness_of_fit(view, fit, {}, options.toys, summary.seed + 7);
+    const auto g = fitting::toy_goodness_of_fit(view, fit, base, options.toys, summary.seed + 7);
     fits.fit.p_value_toys = g.p_value;
     fits.fit.toys = g.n_valid;
   }

@@ -2,6 +2,7 @@
 // From replica results to the numbers a user sees: ensemble means with errors (replica spread
 // and within-replica blocking, the larger one used), the steady-state verdict, distribution
 // fits with bootstrap over replicas, and the mean-field reference for the scene.
+#include <atomic>
 #include <optional>
 #include <span>
 
@@ -16,6 +17,9 @@ struct AnalysisOptions {
   int bootstrap_resamples = 1999;
   int threads = 1;
   int toys = 100;  // toy Monte Carlo sets for the goodness-of-fit p-value
+  // Set (e.g. by SIGINT/SIGTERM): the fits and the bootstrap stop at their next step, and the
+  // summary is incomplete; the caller must not present it.
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 // The mean-field theory of a scene: the only place that turns a scene into theory.

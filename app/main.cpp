@@ -49,6 +49,9 @@ static int run_main(int argc, char** argv) {
     if (cl.command == "cost") return cost_command(cl);
     if (cl.command == "paper") return paper_command(cl);
     throw InputError("command '" + cl.command + "' is not available in this build");
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "roughgas: %s\n", e.what());
+    return kExitInterrupted;
   } catch (const InputError& e) {
     if (echo_rank()) std::fprintf(stderr, "roughgas: %s\n", e.what());
     return kExitInput;

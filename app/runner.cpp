@@ -204,14 +204,9 @@ std::string resume_command(const CommandLine& cl, const std::string& dir) {
 analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
                                 std::span<const ReplicaResult> results, const analysis::Cost& cost,
                                 const CommandLine& cl, const RunOptions& opts) {
-  analysis::AnalysisOptions ao = opts.analysis ? *opts.analysis : analysis::AnalysisOptions{};
-  ao.threads = thread_count(cl);
-  ao.bootstrap_resamples = scene.observe.bootstrap;
-  auto summary = analysis::summarize(scene, results, ao);
-  summary.cost = cost;
-  if (opts.analysis) summary.analysis = analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys};
   // The replica results first: once replicas.bin and scene.toml are there, `roughgas report
-  // DIR` rebuilds everything else, so a full disk later loses no simulation.
+  // DIR` rebuilds everything else, so a full disk or a signal during the analysis loses no
+  // simulation.
   const std::string fingerprint = scene_fingerprint(scene);
   const int first = results.empty() ? 0 : results.front().index;
   std::error_code ec;
@@ -225,6 +220,16 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
                              (checkpoint ? dir + "/checkpoint.bin (resume from it)"
                                          : std::string("nothing of this run")));
   }
+  analysis::AnalysisOptions ao = opts.analysis ? *opts.analysis : analysis::AnalysisOptions{};
+  ao.threads = thread_count(cl);
+  ao.bootstrap_resamples = scene.observe.bootstrap;
+  ao.interrupt = &g_interrupt;
+  auto summary = analysis::summarize(scene, results, ao);
+  if (g_interrupt.load())
+    throw Interrupted("interrupted during the analysis; kept: " + dir + "/replicas.bin and " + dir +
+                      "/scene.toml (`roughgas report " + dir + "` finishes the folder)");
+  summary.cost = cost;
+  if (opts.analysis) summary.analysis = analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys};
   fs::remove(dir + "/checkpoint.bin", ec);
   write_run_files(dir, summary, results);
   return summary;

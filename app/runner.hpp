@@ -3,6 +3,7 @@
 // sweep, merge, paper and cost all go through it.
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct RunOptions {
   const analysis::AnalysisOptions* analysis = nullptr;
   bool progress = true;    // per-replica progress on stderr (never with cl.quiet)
   bool checkpoint = true;  // DIR/checkpoint.bin on interrupt and every cl.checkpoint_every s
+};
+
+// A signal arrived after the simulation, during the analysis or the report (exit 4).
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct RunOutcome {
