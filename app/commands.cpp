@@ -84,6 +84,10 @@ int run_command(const CommandLine& cl) {
     return kExitInterrupted;
   }
   if (!cl.quiet) print_summary_line(out.summary, dir);
+  // A failed replica is named on the console even with --quiet (summary.json has the rest).
+  if (cl.quiet)
+    for (const auto& f : out.summary.replica_failures)
+      std::fprintf(stderr, "roughgas: replica %d failed: %s\n", f.replica, f.status.c_str());
   return out.summary.replica_failures.empty() ? kExitOk : kExitFailure;
 }
 

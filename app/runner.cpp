@@ -15,6 +15,7 @@
 
 #include "analysis/estimates.hpp"
 #include "ensemble/ensemble.hpp"
+#include "ensemble/memory.hpp"
 #include "format/value_error.hpp"
 #include "scene/input_error.hpp"
 #include "scene/parser.hpp"
@@ -312,6 +313,9 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
     if (plan.command_line_wins) ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
     scenes.push_back(load_scene(cl, ov));
   }
+  // Every point must fit in memory before any runs (bad input otherwise: nothing written).
+  for (const auto& sc : scenes)
+    check_memory(sc, std::min(thread_count(cl), sc.run.replicas), sc.run.replicas);
   OutputFolder folder;
   if (writer_rank()) {
     if (plan.claim) {
