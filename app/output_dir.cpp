@@ -155,10 +155,15 @@ void OutputFolder::abandon() {
 OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
                                  const ClaimOptions& opt) {
   const bool paper = cl.command == "paper";
+  // A stopped MPI run leaves its shards in DIR/partial for `merge DIR DIR/partial/*`: merge
+  // reads them there and neither writes nor removes that folder.
+  const auto merge_input = [&](const std::string& entry) {
+    return cl.command == "merge" && entry == "partial";
+  };
   // 1. No input may be a file this command writes or removes (checked before anything is made).
   for (const auto& in : opt.inputs) {
     const std::string entry = entry_inside(dir, in);
-    if (!entry.empty() && roughgas_entry(entry, paper))
+    if (!entry.empty() && !merge_input(entry) && roughgas_entry(entry, paper))
       throw InputError("output directory " + dir + " holds the input " + in +
                        ", which this command would overwrite: choose another output directory");
   }
@@ -216,7 +221,7 @@ OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
       const bool paper_folder = paper || fs::exists(fs::path(dir) / "paper.json");
       for (const auto& e : fs::directory_iterator(dir)) {
         const std::string name = e.path().filename().string();
-        if (!roughgas_entry(name, paper_folder)) continue;
+        if (merge_input(name) || !roughgas_entry(name, paper_folder)) continue;
         found.push_back(name);
         if (temporary_of(name).empty() && !starts_with(name, ".roughgas-write-test"))
           run_files.push_back(name);
