@@ -14,6 +14,7 @@
 #include "ensemble/replica.hpp"
 #include "scene/input_error.hpp"
 #include "serial/bytes.hpp"
+#include "tests/ensemble/replica_bits.hpp"
 
 namespace roughgas {
 namespace {
@@ -37,12 +38,7 @@ Scene scene_of(int N, double f_dr, double sample, int samples) {
   return s;
 }
 
-std::vector<std::byte> bits(ReplicaResult r) {
-  r.cpu_s = 0;
-  ByteWriter w;
-  write_result(w, r);
-  return w.bytes();
-}
+using testing::bits;
 
 // Runs `run` until it stops, with *stop raised after `after` from another thread.
 bool run_until_stopped(ReplicaRun& run, std::chrono::microseconds after) {

@@ -13,6 +13,7 @@
 #include "ensemble/ensemble.hpp"
 #include "ensemble/scheduler.hpp"
 #include "serial/bytes.hpp"
+#include "tests/ensemble/replica_bits.hpp"
 
 namespace roughgas {
 namespace {
@@ -39,13 +40,7 @@ Scene tiny_scene() {
   return s;
 }
 
-// A result's bytes without the CPU time it measured (the only field that may differ).
-std::vector<std::byte> bits(ReplicaResult r) {
-  r.cpu_s = 0;
-  ByteWriter w;
-  write_result(w, r);
-  return w.bytes();
-}
+using testing::bits;
 
 std::vector<std::vector<std::byte>> bits(const std::vector<ReplicaResult>& rs) {
   std::vector<std::vector<std::byte>> out;
