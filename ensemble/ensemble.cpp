@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::string_view kCheckpointMagic = "roughgas-checkpoint";
 constexpr std::string_view kResultsMagic = "roughgas-replicas";
-constexpr std::uint32_t kFormat = 1;
+constexpr std::uint32_t kFormat = 2;  // 2: ReplicaResult::shape_blocks
 
 using Clock = std::chrono::steady_clock;
 

@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -57,6 +58,10 @@ std::optional<stats::Histogram> read_hist(ByteReader& r) {
 
 }  // namespace
 
+int shape_block_count(int samples) {
+  return std::clamp(samples / 2, 1, kShapeBlocks);
+}
+
 double ReplicaResult::collision_rate(int N) const {
   const double span = t_end - t_begin;
   return span > 0 ? 2.0 * static_cast<double>(collisions) / (N * span) : 0.0;
@@ -77,6 +82,13 @@ void write_result(ByteWriter& w, const ReplicaResult& r) {
   for (const auto* m : {&r.T_tr, &r.T_rot, &r.omega_scaled, &r.v_scaled}) write_moments(w, *m);
   write_hist(w, r.h_omega);
   write_hist(w, r.h_v);
+  w.put<std::int32_t>(static_cast<std::int32_t>(r.shape_blocks.size()));
+  for (const auto& b : r.shape_blocks) {
+    write_moments(w, b.omega_scaled);
+    write_moments(w, b.v_scaled);
+    write_hist(w, b.h_omega);
+    write_hist(w, b.h_v);
+  }
   w.put_vector(r.series);
   const auto& s = r.final_state;
   w.put(s.time);
@@ -100,6 +112,15 @@ ReplicaResult read_result(ByteReader& rd) {
   for (auto* m : {&r.T_tr, &r.T_rot, &r.omega_scaled, &r.v_scaled}) *m = read_moments(rd);
   r.h_omega = read_hist(rd);
   r.h_v = read_hist(rd);
+  const auto blocks = rd.get<std::int32_t>();
+  if (blocks < 0 || blocks > kShapeBlocks) throw std::runtime_error("bad shape blocks");
+  r.shape_blocks.resize(static_cast<std::size_t>(blocks));
+  for (auto& b : r.shape_blocks) {
+    b.omega_scaled = read_moments(rd);
+    b.v_scaled = read_moments(rd);
+    b.h_omega = read_hist(rd);
+    b.h_v = read_hist(rd);
+  }
   r.series = rd.get_vector<SeriesPoint>();
   auto& s = r.final_state;
   s.time = rd.get<double>();
@@ -122,6 +143,11 @@ ReplicaRun::ReplicaRun(const Scene& scene, engine::Simulation sim, int index)
   const auto bins = static_cast<std::size_t>(ob.bins);
   if (ob.hist_omega && rotation) result_.h_omega.emplace(-ob.range, ob.range, bins);
   if (ob.hist_v) result_.h_v.emplace(-ob.range, ob.range, bins);
+  result_.shape_blocks.resize(static_cast<std::size_t>(shape_block_count(scene.run.samples)));
+  for (auto& b : result_.shape_blocks) {
+    b.h_omega = result_.h_omega;
+    b.h_v = result_.h_v;
+  }
   // Each collision counts for both partners: C collisions = 2C/N per particle.
   equilibrate_collisions_ =
       static_cast<std::uint64_t>(std::llround(scene.run.equilibrate * scene.model.N / 2.0));
@@ -187,6 +213,9 @@ void ReplicaRun::take_sample() {
 
   // Scale each snapshot by its own mean and sigma: pooling snapshots whose temperature
   // fluctuates would inflate the kurtosis by ~3 var(T)/T^2.
+  const auto B = result_.shape_blocks.size();
+  auto& block = result_.shape_blocks[static_cast<std::size_t>(samples_done_) * B /
+                                     static_cast<std::size_t>(scene_->run.samples)];
   const auto omega = sim_.omega();
   if (!omega.empty()) {
     double m = 0, s2 = 0;
@@ -198,7 +227,8 @@ void ReplicaRun::take_sample() {
       for (double w : omega) {
         const double x = (w - m) / s;
         result_.omega_scaled.add(x);
-        if (result_.h_omega) result_.h_omega->add(x);
+        block.omega_scaled.add(x);
+        if (result_.h_omega) result_.h_omega->add(x), block.h_omega->add(x);
       }
     }
   }
@@ -215,9 +245,13 @@ void ReplicaRun::take_sample() {
       const double x = (vx[i] - mx) / s, y = (vy[i] - my) / s;
       result_.v_scaled.add(x);
       result_.v_scaled.add(y);
+      block.v_scaled.add(x);
+      block.v_scaled.add(y);
       if (result_.h_v) {
         result_.h_v->add(x);
         result_.h_v->add(y);
+        block.h_v->add(x);
+        block.h_v->add(y);
       }
     }
   }

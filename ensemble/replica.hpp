@@ -26,6 +26,19 @@ struct SeriesPoint {
   double injected = 0, dissipated = 0;
 };
 
+// The snapshots of one stretch of consecutive sampling intervals (see
+// ReplicaResult::shape_blocks): the units of time-correlated resampling of shape observables.
+struct ShapeBlock {
+  stats::Moments omega_scaled, v_scaled;
+  std::optional<stats::Histogram> h_omega, h_v;
+};
+
+// Snapshots are split into this many consecutive time blocks (fewer when there are fewer
+// than 2 snapshots per block).
+inline constexpr int kShapeBlocks = 8;
+// Blocks for `samples` snapshots: min(kShapeBlocks, samples / 2), at least 1.
+int shape_block_count(int samples);
+
 struct ReplicaResult {
   int index = 0;
   std::string status = "ok";  // "ok", or what stopped it (collapse guard, exception)
@@ -38,6 +51,9 @@ struct ReplicaResult {
   stats::Moments T_tr, T_rot;             // over sampling instants
   stats::Moments omega_scaled, v_scaled;  // (x - <x>)/sigma of each snapshot, all particles
   std::optional<stats::Histogram> h_omega, h_v;
+  // The same snapshots in shape_block_count(samples) consecutive time blocks (snapshot k of S
+  // in block k * B / S); their sums are the totals above.
+  std::vector<ShapeBlock> shape_blocks;
   std::vector<SeriesPoint> series;
   engine::Snapshot final_state;  // replica 0 only, when the scene asks for a snapshot
 
