@@ -79,7 +79,7 @@ function(roughgas_module name)
 endfunction()
 
 # Modules, lowest first; data flows scene -> engine -> ensemble -> analysis -> reports -> app.
-foreach(_module serial engine stats format theory scene ensemble fitting analysis reports app)
+foreach(_module serial engine stats structure format theory scene ensemble fitting analysis reports app)
   add_subdirectory(${_module})
 endforeach()
 

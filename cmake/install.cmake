@@ -1,7 +1,7 @@
 # Install rules and the CMake/pkg-config package files (included from the top CMakeLists.txt).
 include(CMakePackageConfigHelpers)
 
-set(_modules serial engine stats format theory scene ensemble fitting analysis reports app)
+set(_modules serial engine stats structure format theory scene ensemble fitting analysis reports app)
 # roughgas::roughgas: every module (the executable target is called roughgas, hence _all).
 add_library(roughgas_all INTERFACE)
 set_target_properties(roughgas_all PROPERTIES EXPORT_NAME roughgas)
@@ -25,7 +25,7 @@ install(FILES ${CMAKE_BINARY_DIR}/roughgasConfig.cmake
 
 # pkg-config: the module libraries in link order (highest first), then the system libraries.
 set(_libs "")
-foreach(_m app reports analysis fitting ensemble scene theory format stats engine serial)
+foreach(_m app reports analysis fitting ensemble scene theory format structure stats engine serial)
   string(APPEND _libs " -lroughgas_${_m}")
 endforeach()
 configure_file(${CMAKE_CURRENT_LIST_DIR}/roughgas.pc.in ${CMAKE_BINARY_DIR}/roughgas.pc @ONLY)

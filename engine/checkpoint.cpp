@@ -103,6 +103,15 @@ State read(std::span<const std::byte> payload) {
                            &s.rebases, &s.renumbers, &s.guard_n})
     *v = r.get<std::uint64_t>();
   s.counters = r.get<Counters>();
+  // The stable ids, written only once the engine has renumbered (absent: identity).
+  if (!r.done()) {
+    get_array(r, s.id, n);
+    std::vector<std::uint8_t> hit(n, 0);
+    for (std::int32_t v : s.id) {
+      if (v < 0 || static_cast<std::size_t>(v) >= n || hit[static_cast<std::size_t>(v)]++)
+        fail("bad id list");
+    }
+  }
   if (!r.done()) fail("trailing bytes");
 
   // Structural validation so a corrupt-but-checksummed file cannot cause out-of-range access.
@@ -175,6 +184,7 @@ void save_checkpoint(const State& s, std::vector<std::byte>& out) {
                           s.rebases, s.renumbers, s.guard_n})
     w.put(v);
   w.put(s.counters);
+  if (!s.id.empty()) w.put_vector(s.id);
   out = frame(kMagic, kVersion, w.bytes());
 }
 

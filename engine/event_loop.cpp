@@ -396,6 +396,8 @@ inline void EventLoop::collide_pair(int i, int j) {
     s_.tlast[ki] = s_.now;
     s_.tlast[kj] = s_.now;
   }
+  if (log_) [[unlikely]]
+    log_collision(-((a.vx - b.vx) * nx + (a.vy - b.vy) * ny));
   double lost;
   if constexpr (Rough) {
     lost = collide<true>(*cf, nx, ny, a.vx, a.vy, s_.omega[ki], b.vx, b.vy, s_.omega[kj]);
@@ -413,6 +415,19 @@ inline void EventLoop::collide_pair(int i, int j) {
 #endif
   predict(i);
   predict(j);
+}
+
+void EventLoop::log_collision(double un) {
+  CollisionLog& g = *log_;
+  ++g.n;
+  g.sum += un;
+  g.sum2 += un * un;
+  const double k = g.bin_width > 0 ? un / g.bin_width : -1.0;
+  if (k >= 0 && k < static_cast<double>(g.counts.size())) {
+    ++g.counts[static_cast<std::size_t>(k)];
+  } else {
+    ++g.overflow;
+  }
 }
 
 inline void EventLoop::check_overlap(int i) const {
@@ -552,6 +567,11 @@ void EventLoop::renumber_by_cell(std::vector<Event>& ev) {
   permute(s_.p);
   permute(s_.omega);
   permute(s_.tlast);
+  if (s_.id.empty()) {
+    s_.id.resize(nn);
+    for (std::size_t k = 0; k < nn; ++k) s_.id[k] = static_cast<std::int32_t>(k);
+  }
+  permute(s_.id);
   for (Event& e : ev) e.id = new_of[static_cast<std::size_t>(e.id)];
   s_.grid.rebuild(s_.p);
   ++s_.renumbers;
@@ -653,6 +673,8 @@ EventLoop EventLoop::start(State s) {
   std::vector<Event> none;
   l.renumber_by_cell(none);
   l.s_.renumbers = 0;
+  l.s_.id.clear();  // ids are the order after this first renumbering
+  l.s_.id.shrink_to_fit();
   l.predict_all();
   l.schedule_kicks();
   l.refresh_guard();

@@ -71,6 +71,7 @@ class EventLoop {
   const State& state() const { return s_; }
   Effects effects() const { return fx_; }
   std::size_t bytes() const;  // memory of the state, the scratch arrays and this object
+  void log_collisions(CollisionLog* log) { log_ = log; }
 
  private:
   using Run = AdvanceStatus (*)(EventLoop&, double, std::uint64_t, std::uint64_t);
@@ -99,6 +100,7 @@ class EventLoop {
   template <bool Rough, bool TC>
   void collide_pair(int i, int j);
   void check_overlap(int i) const;
+  void log_collision(double un);
 
   // The prefetch pipeline (large N).
   void prefetch_pipeline() const;
@@ -133,6 +135,7 @@ class EventLoop {
   std::vector<std::int32_t> cand_;
   std::vector<double> cand_x_, cand_y_;
   std::vector<double> kick_x_, kick_y_;
+  CollisionLog* log_ = nullptr;  // pre-collision normal velocities, when attached
 };
 
 }  // namespace roughgas::engine

@@ -57,9 +57,11 @@ MemoryEstimate estimate_memory(const Model& m) {
   // At each re-basing: the current events, and when renumbering (large N) the new order, the
   // cell offsets and a copy of the largest array being permuted.
   e.transient = n * sizeof(Event);
+  if (m.N >= 20000) e.resident += n * sizeof(std::int32_t);  // stable ids (State::id)
   if (m.N >= 20000) e.transient += n * (sizeof(std::int32_t) + sizeof(Particle)) + 4 * (cells + 1);
   // A checkpoint: the arrays and one event per particle, plus a little framing.
   e.checkpoint = n * (per_particle + sizeof(Event)) + 4096;
+  if (m.N >= 20000) e.checkpoint += n * sizeof(std::int32_t);
   return e;
 }
 
@@ -144,6 +146,13 @@ void Simulation::snapshot(Snapshot& out) const {
     out.vy[k] = s.p[k].vy;
   }
   out.omega = s.omega;
+  out.id.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    out.id[k] = s.id.empty() ? static_cast<std::int32_t>(k) : s.id[k];
+}
+
+void Simulation::log_collisions(CollisionLog* log) {
+  impl_->loop.log_collisions(log);
 }
 
 double Simulation::min_gap() const {

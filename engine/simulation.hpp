@@ -34,6 +34,20 @@ struct Snapshot {
   double time = 0.0;
   double box = 0.0;
   std::vector<double> x, y, vx, vy, omega;
+  // id[k]: the stable id of entry k, the same disk for the whole run whatever the engine's
+  // renumbering by cell (ids are the order right after the start).
+  std::vector<std::int32_t> id;
+};
+
+// The pre-collision normal relative velocity u_n = -(v_1 - v_2).n > 0 of every collision, while
+// a log is attached (Simulation::log_collisions; off: one null-pointer test per collision).
+// The caller sizes `counts` and sets `bin_width`; bin k holds u_n in [k w, (k + 1) w).
+struct CollisionLog {
+  double bin_width = 0;
+  std::vector<std::uint64_t> counts;
+  std::uint64_t overflow = 0;  // u_n beyond the last bin
+  std::uint64_t n = 0;         // collisions logged
+  double sum = 0, sum2 = 0;    // of u_n and u_n^2
 };
 
 // Engine internals for benchmarks and tests (added; not needed by ordinary users).
@@ -107,6 +121,9 @@ class Simulation {
 
   // Copy of the full state extrapolated to time(); does not change the simulation.
   void snapshot(Snapshot& out) const;
+  // Attaches a log of pre-collision normal velocities (not owned; nullptr detaches). Not part
+  // of the state: a checkpoint neither saves nor restores it, and the trajectory is unchanged.
+  void log_collisions(CollisionLog* log);
   // Smallest pair gap |r_ij| - 2a at time() (O(N) with the cell grid); for tests.
   double min_gap() const;
 

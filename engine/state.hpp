@@ -73,6 +73,8 @@ struct State {
   std::vector<Particle> p;
   std::vector<double> omega;  // only with rotation
   std::vector<double> tlast;  // time of each particle's last collision; only with TC
+  // Stable id of the disk in each slot; empty = identity (no renumbering since the start).
+  std::vector<std::int32_t> id;
 
   // One current event per particle (superseded entries are skipped by their count).
   EventCalendar cal;
@@ -139,7 +141,7 @@ struct State {
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(p) + b(omega) + b(tlast) + grid.bytes() + cal.bytes();
+    return b(p) + b(omega) + b(tlast) + b(id) + grid.bytes() + cal.bytes();
   }
 };
 

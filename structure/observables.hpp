@@ -1,0 +1,68 @@
+#pragma once
+// Everything the structure module measures in one replica, each part present only when the
+// scene asks for it ([observe] structure, velocity_correlations, autocorrelation, collisions,
+// [observe.trajectory]); an observable that is not asked for is absent and costs nothing.
+// ensemble/replica.cpp feeds it: add_snapshot at every sampling instant, at_stop at the extra
+// instants next_stop() asks for (autocorrelation lags, trajectory frames).
+#include <limits>
+#include <optional>
+
+#include "engine/simulation.hpp"
+#include "structure/autocorrelation.hpp"
+#include "structure/collision_statistics.hpp"
+#include "structure/contact_clusters.hpp"
+#include "structure/number_fluctuations.hpp"
+#include "structure/pair_correlation.hpp"
+#include "structure/structure_factor.hpp"
+#include "structure/trajectory.hpp"
+#include "structure/velocity_correlations.hpp"
+
+namespace roughgas {
+class ByteWriter;
+class ByteReader;
+}  // namespace roughgas
+
+namespace roughgas::structure {
+
+struct Requests {
+  bool structure = false, velocity_correlations = false, autocorrelation = false,
+       collisions = false;
+  int trajectory_frames = 0;      // 0: no trajectory for this replica
+  double trajectory_every = 1.0;  // collisions per particle between frames
+  bool any() const {
+    return structure || velocity_correlations || autocorrelation || collisions ||
+           trajectory_frames > 0;
+  }
+};
+
+struct StructureData {
+  std::optional<PairCorrelation> g;
+  std::optional<StructureFactor> S;
+  std::optional<NumberFluctuations> nf;
+  std::optional<ContactClusters> clusters;
+  std::optional<VelocityCorrelations> vcorr;
+  std::optional<Autocorrelation> acf;
+  std::optional<CollisionStatistics> coll;
+  std::optional<TrajectoryRecorder> trajectory;
+
+  bool empty() const {
+    return !g && !S && !nf && !clusters && !vcorr && !acf && !coll && !trajectory;
+  }
+  // At the first sampling instant: what was asked, with the collision rate per particle and
+  // T_tr measured so far (they set the autocorrelation lags, the frame interval and the u_n
+  // bins). L: the box side.
+  void start(const Requests& q, double L, double rate, double T_tr, double t0);
+  bool wants_snapshot() const { return g || S || nf || clusters || vcorr || acf || trajectory; }
+  void add_snapshot(const engine::Snapshot& s);  // a sampling instant
+  double next_stop() const {
+    const double inf = std::numeric_limits<double>::infinity();
+    return std::min(acf ? acf->next_time() : inf, trajectory ? trajectory->next_time() : inf);
+  }
+  void at_stop(const engine::Snapshot& s);  // at next_stop()
+  void finish();                            // end of the run: drops unfinished windows
+};
+
+void write(ByteWriter& w, const StructureData& d);
+StructureData read_structure(ByteReader& r);
+
+}  // namespace roughgas::structure

@@ -1,0 +1,2 @@
+roughgas_add_tests(roughgas_structure_tests structure LIBS roughgas_structure roughgas_engine
+  SOURCES test_equilibrium.cpp test_parts.cpp)
