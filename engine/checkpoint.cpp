@@ -16,7 +16,8 @@ namespace {
 constexpr std::string_view kMagic = "roughgas-engine";
 // 3: current events only (calendar queue), own framing with FNV-1a.
 // 4: serial/ framing (CRC-32), same payload.
-constexpr std::uint32_t kVersion = 4;
+// 5: the running energies and their time integrals (Counters::E_tr_dt, E_rot_dt).
+constexpr std::uint32_t kVersion = 5;
 // Versions up to 3 began with these 8 bytes and a 32-bit version.
 constexpr char kOldMagic[8] = {'R', 'G', 'A', 'S', 'E', 'N', 'G', '1'};
 
@@ -97,7 +98,8 @@ State read(std::span<const std::byte> payload) {
   const std::vector<Event> events = r.get_vector<Event>();
   if (events.size() > n) fail("array size mismatch");
   for (double* v : {&s.now, &s.off_hi, &s.off_lo, &s.time_abs, &s.next_rot, &s.next_tr,
-                    &s.diss_comp, &s.inj_comp, &s.guard_t0, &s.guard_eps})
+                    &s.diss_comp, &s.inj_comp, &s.guard_t0, &s.guard_eps, &s.E_tr, &s.E_rot,
+                    &s.e_mark, &s.itr, &s.irot, &s.itr_comp, &s.irot_comp})
     *v = r.get<double>();
   for (std::uint64_t* v : {&s.events_since_rebase, &s.rot_kicks, &s.tr_kicks, &s.events, &s.stale,
                            &s.rebases, &s.renumbers, &s.guard_n})
@@ -177,8 +179,9 @@ void save_checkpoint(const State& s, std::vector<std::byte>& out) {
   w.put_vector(s.grid.slots);
   w.put_vector(s.grid.occ);
   w.put_vector(s.current_events());
-  for (double v : {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp,
-                   s.inj_comp, s.guard_t0, s.guard_eps})
+  for (double v :
+       {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp, s.inj_comp,
+        s.guard_t0, s.guard_eps, s.E_tr, s.E_rot, s.e_mark, s.itr, s.irot, s.itr_comp, s.irot_comp})
     w.put(v);
   for (std::uint64_t v : {s.events_since_rebase, s.rot_kicks, s.tr_kicks, s.events, s.stale,
                           s.rebases, s.renumbers, s.guard_n})

@@ -398,12 +398,20 @@ inline void EventLoop::collide_pair(int i, int j) {
   }
   if (log_) [[unlikely]]
     log_collision(-((a.vx - b.vx) * nx + (a.vy - b.vy) * ny));
+  integrate_energy();
   double lost;
   if constexpr (Rough) {
-    lost = collide<true>(*cf, nx, ny, a.vx, a.vy, s_.omega[ki], b.vx, b.vy, s_.omega[kj]);
+    double& w1 = s_.omega[ki];
+    double& w2 = s_.omega[kj];
+    const double rot0 = w1 * w1 + w2 * w2;
+    lost = collide<true>(*cf, nx, ny, a.vx, a.vy, w1, b.vx, b.vy, w2);
+    const double d_rot = 0.5 * s_.model.q * ((w1 * w1 + w2 * w2) - rot0);
+    s_.E_rot += d_rot;
+    s_.E_tr -= lost + d_rot;
   } else {
     double w1 = 0, w2 = 0;
     lost = collide<false>(*cf, nx, ny, a.vx, a.vy, w1, b.vx, b.vy, w2);
+    s_.E_tr -= lost;
   }
   kahan_add(s_.counters.dissipated, s_.diss_comp, lost);
   ++a.count;
@@ -430,6 +438,22 @@ void EventLoop::log_collision(double un) {
   }
 }
 
+// Adds E dt since the last mark to the energies' time integrals and moves the mark to now: call
+// before every change of E_tr or E_rot (and at a re-basing, which moves the time origin).
+inline void EventLoop::integrate_energy() {
+  const double dt = s_.now - s_.e_mark;
+  kahan_add(s_.itr, s_.itr_comp, s_.E_tr * dt);
+  kahan_add(s_.irot, s_.irot_comp, s_.E_rot * dt);
+  s_.e_mark = s_.now;
+}
+
+// The integrals up to now into the counters; changes nothing that is accumulated.
+inline void EventLoop::publish_energy() {
+  const double dt = s_.now - s_.e_mark;
+  s_.counters.E_tr_dt = s_.itr + s_.E_tr * dt;
+  s_.counters.E_rot_dt = s_.irot + s_.E_rot * dt;
+}
+
 inline void EventLoop::check_overlap(int i) const {
   const double g = s_.gap_of(i);
   if (g < -1e-9) {
@@ -450,6 +474,7 @@ inline void EventLoop::schedule_kicks() {
 }
 
 inline void EventLoop::rot_kick() {
+  integrate_energy();
   Normals g{stream_key(s_.seed, s_.stream), kRotKick, s_.rot_kicks};
   const double s = std::sqrt(s_.model.rotational->T_dr / s_.model.q);
   double sum = 0;
@@ -460,6 +485,7 @@ inline void EventLoop::rot_kick() {
     sum += n * n - o * o;
   }
   kahan_add(s_.counters.injected, s_.inj_comp, 0.5 * s_.model.q * sum);
+  s_.E_rot += 0.5 * s_.model.q * sum;
   ++s_.rot_kicks;
   ++s_.counters.kicks;
   s_.next_rot = kick_time(s_.rot_kicks + 1, s_.model.rotational->f_dr);
@@ -470,6 +496,7 @@ inline void EventLoop::sync_all() {
 }
 
 inline void EventLoop::tr_kick() {
+  integrate_energy();
   sync_all();
   Normals g{stream_key(s_.seed, s_.stream), kTrKick, s_.tr_kicks};
   const double s = std::sqrt(s_.model.translational->T_dr);
@@ -495,6 +522,7 @@ inline void EventLoop::tr_kick() {
     sum += (q.vx * q.vx - ox * ox) + (q.vy * q.vy - oy * oy);
   }
   kahan_add(s_.counters.injected, s_.inj_comp, 0.5 * sum);
+  s_.E_tr += 0.5 * sum;
   ++s_.tr_kicks;
   ++s_.counters.kicks;
   s_.next_tr = kick_time(s_.tr_kicks + 1, s_.model.translational->f_dr);
@@ -512,6 +540,7 @@ inline void EventLoop::refresh_guard() {
 
 // Moves the time origin to `now` so stored times stay small; optionally renumbers.
 inline void EventLoop::rebase() {
+  integrate_energy();
   sync_all();
   const double d = s_.now;
   for (Particle& q : s_.p) {
@@ -532,6 +561,10 @@ inline void EventLoop::rebase() {
   s_.off_hi = s2;
   s_.guard_t0 -= d;
   s_.now = 0.0;
+  s_.e_mark = 0.0;
+  // The running energies from the particles, so their rounding never accumulates.
+  s_.E_tr = s_.E_tr_sum();
+  s_.E_rot = s_.E_rot_sum();
   schedule_kicks();
   refresh_guard();
   s_.events_since_rebase = 0;
@@ -678,6 +711,10 @@ EventLoop EventLoop::start(State s) {
   l.predict_all();
   l.schedule_kicks();
   l.refresh_guard();
+  l.s_.E_tr = l.s_.E_tr_sum();
+  l.s_.E_rot = l.s_.E_rot_sum();
+  l.s_.e_mark = l.s_.now;
+  l.publish_energy();
   return l;
 }
 
@@ -701,6 +738,7 @@ AdvanceStatus EventLoop::advance(double t_end, std::uint64_t collision_limit,
     if (st == AdvanceStatus::work_limit)
       s_.time_abs = std::min(s_.time_abs, std::nextafter(t_end, -kInf));
   }
+  publish_energy();
   return st;
 }
 

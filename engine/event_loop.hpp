@@ -100,6 +100,8 @@ class EventLoop {
   template <bool Rough, bool TC>
   void collide_pair(int i, int j);
   void check_overlap(int i) const;
+  void integrate_energy();
+  void publish_energy();
   void log_collision(double un);
 
   // The prefetch pipeline (large N).

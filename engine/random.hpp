@@ -18,11 +18,12 @@ using Philox = r123::Philox4x64;
 
 // What a stream is for (the counter's third word); `index` then says which one.
 enum Purpose : std::uint64_t {
-  kPosition = 1,  // the random start (index 0)
-  kVelocity = 2,  // initial velocities (index 0)
-  kSpin = 3,      // initial spins (index 0)
-  kRotKick = 4,   // spin kick k (index k)
-  kTrKick = 5,    // velocity kick k (index k)
+  kPosition = 1,       // the random start (index 0)
+  kVelocity = 2,       // initial velocities (index 0)
+  kSpin = 3,           // initial spins (index 0)
+  kRotKick = 4,        // spin kick k (index k)
+  kTrKick = 5,         // velocity kick k (index k)
+  kSnapshotPhase = 6,  // the sampling's snapshot instant in interval k (index k; ensemble/)
 };
 
 inline Philox::key_type stream_key(std::uint64_t seed, std::uint64_t stream) {

@@ -170,6 +170,8 @@ EngineStats Simulation::stats() const {
   e.superseded_entries = s.superseded;
   e.rebases = s.rebases;
   e.renumbers = s.renumbers;
+  e.E_tr = s.E_tr;
+  e.E_rot = s.E_rot;
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   e.state_bytes = impl_->loop.bytes() + b(impl_->vx_out) + b(impl_->vy_out) +
                   (sizeof(Impl) - sizeof(EventLoop));

@@ -20,6 +20,10 @@ struct Counters {
   std::uint64_t kicks = 0;  // driving instants processed (rotational + translational)
   double dissipated = 0.0;  // total energy lost in collisions (units of T0, >= 0)
   double injected = 0.0;    // total energy put in by kicks (units of T0)
+  // Exact time integrals since t = 0 of the kinetic energies (units of T0 x time): between
+  // events they are constant, so the loop adds E dt at each collision and kick. The mean of
+  // T_tr over [t1, t2] is (E_tr_dt(t2) - E_tr_dt(t1)) / (N (t2 - t1)); of T_rot, 2 E_rot_dt / N.
+  double E_tr_dt = 0.0, E_rot_dt = 0.0;
 };
 
 enum class AdvanceStatus {
@@ -60,6 +64,7 @@ struct EngineStats {
   std::uint64_t renumbers = 0;           // particle renumberings by cell (particle order changes!)
   std::uint64_t cells = 0;               // cells in the grid
   std::size_t state_bytes = 0;           // memory of all engine arrays (capacity) + the Impl object
+  double E_tr = 0, E_rot = 0;            // the loop's running kinetic energies (units of T0)
 };
 
 // Memory one Simulation of this model needs, from the model alone, before anything is

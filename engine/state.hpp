@@ -90,6 +90,12 @@ struct State {
 
   Counters counters;
   double diss_comp = 0, inj_comp = 0;  // Kahan compensations of dissipated and injected
+  // Running kinetic energies (units of T0), kept at O(1) per collision and O(N) per kick
+  // (recomputed from the particles at each re-basing), their time integrals up to the instant
+  // e_mark (relative frame) of the last change, with Kahan compensations. counters.E_tr_dt and
+  // E_rot_dt are these extended to now at the end of each advance, so how a run is split into
+  // advance calls never changes what is accumulated.
+  double E_tr = 0, E_rot = 0, e_mark = 0, itr = 0, irot = 0, itr_comp = 0, irot_comp = 0;
   std::uint64_t events = 0, stale = 0, superseded = 0, rebases = 0, renumbers = 0;
 
   // Collapse guard: collisions in the current window, its start, the threshold.
@@ -122,6 +128,13 @@ struct State {
     double s = 0;
     for (const Particle& q : p) s += q.vx * q.vx + q.vy * q.vy;
     return s / (2.0 * N);
+  }
+  // Fresh O(N) sums of the kinetic energies (units of T0).
+  double E_tr_sum() const { return N * T_tr(); }
+  double E_rot_sum() const {
+    double s = 0;
+    for (double o : omega) s += o * o;
+    return 0.5 * model.q * s;
   }
 
   // Minimum gap of particle i to every other particle near it, at `now`.

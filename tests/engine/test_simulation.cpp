@@ -139,11 +139,12 @@ TEST(Simulation, CheckpointOfAnotherVersionIsRefused) {
   std::memcpy(old.data(), tag, 8);
   std::memcpy(old.data() + 8, &v3, 4);
   expect_unknown_version(old);
-  // The same payload framed as version 5.
-  const auto payload = roughgas::unframe("roughgas-engine", 4, buf);
-  expect_unknown_version(roughgas::frame("roughgas-engine", 5, payload));
+  // The same payload framed as version 4 (before the energy integrals) and as version 6.
+  const auto payload = roughgas::unframe("roughgas-engine", 5, buf);
+  expect_unknown_version(roughgas::frame("roughgas-engine", 4, payload));
+  expect_unknown_version(roughgas::frame("roughgas-engine", 6, payload));
   // And a foreign file is not an engine checkpoint at all.
-  EXPECT_THROW(Simulation::load(roughgas::frame("roughgas-replicas", 4, payload)),
+  EXPECT_THROW(Simulation::load(roughgas::frame("roughgas-replicas", 5, payload)),
                std::runtime_error);
 }
 
