@@ -73,6 +73,10 @@ std::string type_text(const KeySpec& k) {
       return "an integer";
     case histograms:
       return "an array of histogram names";
+    case choice:
+      return "a string";
+    case targets:
+      return "an array of strings KEY=ERROR";
     case table:
       return "a table";
   }
@@ -89,6 +93,13 @@ std::string expectation(const KeySpec& k) {
       return type_text(k) + " " + range_text(k);
     case histograms:
       return "an array of strings out of \"omega\", \"v\"";
+    case choice: {
+      std::string allowed;
+      for (auto c : k.choices) allowed += (allowed.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+      return "one of " + allowed;
+    }
+    case targets:
+      return "an array of strings KEY=ERROR or KEY=ERROR%";
     case boolean:
       return "true or false";
     case table:
@@ -107,6 +118,8 @@ std::string toml_value(const KeyValue& v) {
           return toml_double(x);
         else if constexpr (std::is_same_v<T, bool>)
           return x ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>)
+          return "\"" + x + "\"";
         else if constexpr (std::is_same_v<T, std::uint64_t>) {
           // TOML integers are int64: larger seeds are written as a decimal string.
           if (x > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))

@@ -1,6 +1,8 @@
 #include "scene/keys.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <limits>
 #include <optional>
 
@@ -76,6 +78,48 @@ constexpr FieldAccess kHistogramField = {
       const auto& h = std::get<std::vector<std::string>>(v);
       s.observe.hist_omega = std::find(h.begin(), h.end(), "omega") != h.end();
       s.observe.hist_v = std::find(h.begin(), h.end(), "v") != h.end();
+    }};
+
+constexpr FieldAccess kPhaseField = {
+    [](const Scene& s) {
+      return KeyValue{std::string(kPhaseNames[static_cast<std::size_t>(s.observe.phase)])};
+    },
+    [](Scene& s, const KeyValue& v) {
+      const auto& name = std::get<std::string>(v);
+      const auto it = std::find(kPhaseNames.begin(), kPhaseNames.end(), name);
+      s.observe.phase = static_cast<SnapshotPhase>(it - kPhaseNames.begin());
+    }};
+
+constexpr FieldAccess kTargetField = {
+    [](const Scene& s) {
+      std::vector<std::string> t;
+      for (const auto& x : s.run.target) t.push_back(target_text(x));
+      return KeyValue{std::move(t)};
+    },
+    [](Scene& s, const KeyValue& v) {
+      s.run.target.clear();
+      for (const auto& text : std::get<std::vector<std::string>>(v)) {
+        Target t;
+        if (parse_target(text, t).empty()) s.run.target.push_back(t);
+      }
+    }};
+
+// A key of [observe.trajectory]; reading it absent gives the defaults.
+template <auto Member>
+constexpr FieldAccess trajectory() {
+  return {[](const Scene& s) {
+            const auto& t = s.observe.trajectory;
+            return to_value(t ? *t.*Member : TrajectoryParams{}.*Member);
+          },
+          [](Scene& s, const KeyValue& v) {
+            if (auto& t = s.observe.trajectory) from_value(v, *t.*Member);
+          }};
+}
+
+constexpr TableAccess kTrajectoryTable = {
+    [](const Scene& s) { return s.observe.trajectory.has_value(); },
+    [](Scene& s) {
+      if (!s.observe.trajectory) s.observe.trajectory.emplace();
     }};
 
 using enum KeyType;
@@ -247,6 +291,20 @@ constexpr std::array kKeys = {
             .field = member<&Scene::run, &RunParams::samples>(),
             .meaning = "sampling instants over the sampled span",
             .aliases = "nsamples instants"},
+    KeySpec{.key = "run.target",
+            .type = targets,
+            .field = kTargetField,
+            .meaning = "target errors, e.g. [\"alpha_omega=0.06\", \"R=1%\"]: the ensemble grows "
+                       "in batches of run.replicas until each is met (empty: a fixed ensemble)",
+            .aliases = "targets goal error"},
+    KeySpec{.key = "run.max_replicas",
+            .type = integer,
+            .min = 1,
+            .max = kIntMax,
+            .show_max = false,
+            .field = member<&Scene::run, &RunParams::max_replicas>(),
+            .meaning = "at most this many replicas while growing toward run.target",
+            .aliases = "maxreplicas cap budget"},
     KeySpec{.key = "observe", .type = table, .meaning = "what to measure"},
     KeySpec{.key = "observe.histograms",
             .type = histograms,
@@ -273,8 +331,42 @@ constexpr std::array kKeys = {
     KeySpec{.key = "observe.snapshot",
             .type = boolean,
             .field = member<&Scene::observe, &ObserveParams::snapshot>(),
-            .meaning = "keep the final configuration of replica 0",
+            .meaning = "keep the final configuration of replica 0 (the snapshot figure)",
             .aliases = "configuration final"},
+    KeySpec{.key = "observe.particle_files",
+            .type = boolean,
+            .field = member<&Scene::observe, &ObserveParams::particle_files>(),
+            .meaning = "also write that configuration as snapshot.xyz and fig1_snapshot.csv",
+            .aliases = "xyz particles files"},
+    KeySpec{.key = "observe.phase",
+            .type = choice,
+            .field = kPhaseField,
+            .meaning = "when snapshots are taken within the kick interval: \"time\" (uniform "
+                       "over the phase: time averages), \"after_kick\", \"before_kick\", "
+                       "\"mid\" (half-way between kicks)",
+            .aliases = "snapshot_phase kick_phase sampling",
+            .choices = kPhaseNames},
+    KeySpec{.key = "observe.structure",
+            .type = boolean,
+            .field = member<&Scene::observe, &ObserveParams::structure>(),
+            .meaning = "pair correlation g(r), structure factor S(k), number fluctuations, "
+                       "contact clusters",
+            .aliases = "rdf gr sk clusters"},
+    KeySpec{.key = "observe.velocity_correlations",
+            .type = boolean,
+            .field = member<&Scene::observe, &ObserveParams::velocity_correlations>(),
+            .meaning = "equal-time spatial correlations of velocity and spin",
+            .aliases = "correlations vcorr"},
+    KeySpec{.key = "observe.autocorrelation",
+            .type = boolean,
+            .field = member<&Scene::observe, &ObserveParams::autocorrelation>(),
+            .meaning = "velocity and spin autocorrelation functions in time",
+            .aliases = "vacf acf"},
+    KeySpec{.key = "observe.collisions",
+            .type = boolean,
+            .field = member<&Scene::observe, &ObserveParams::collisions>(),
+            .meaning = "distribution of the pre-collision normal relative velocity",
+            .aliases = "precollision impacts"},
     KeySpec{
         .key = "observe.bootstrap",
         .type = integer,
@@ -284,6 +376,34 @@ constexpr std::array kKeys = {
         .meaning =
             "bootstrap resamples over replicas for the fitted exponents (0: Hessian error only)",
         .aliases = "resamples nboot"},
+    KeySpec{.key = "observe.trajectory",
+            .type = table,
+            .presence = kTrajectoryTable,
+            .meaning = "write a multi-frame extended XYZ movie (absent: none)"},
+    KeySpec{.key = "observe.trajectory.every",
+            .type = real,
+            .min = 0,
+            .max = kMaxPerParticle,
+            .min_open = true,
+            .show_max = false,
+            .field = trajectory<&TrajectoryParams::every>(),
+            .meaning = "collisions per particle between frames",
+            .aliases = "interval stride"},
+    KeySpec{.key = "observe.trajectory.frames",
+            .type = integer,
+            .min = 1,
+            .max = 100000,
+            .field = trajectory<&TrajectoryParams::frames>(),
+            .meaning = "frames written per replica",
+            .aliases = "nframes count"},
+    KeySpec{.key = "observe.trajectory.replicas",
+            .type = integer,
+            .min = 1,
+            .max = kIntMax,
+            .show_max = false,
+            .field = trajectory<&TrajectoryParams::replicas>(),
+            .meaning = "the first this many replicas write a trajectory",
+            .aliases = "which"},
 };
 
 // Every leaf reads and writes its member; tables have no member.
@@ -304,6 +424,38 @@ const KeySpec* find_scene_key(std::string_view dotted) {
   for (const auto& k : kKeys)
     if (k.key == dotted) return &k;
   return nullptr;
+}
+
+std::string parse_target(std::string_view text, Target& out) {
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos) return "expected KEY=ERROR, e.g. alpha_omega=0.06 or R=1%";
+  const auto trim = [](std::string_view v) {
+    while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
+    while (!v.empty() && v.back() == ' ') v.remove_suffix(1);
+    return v;
+  };
+  const std::string_view key = trim(text.substr(0, eq));
+  std::string_view err = trim(text.substr(eq + 1));
+  if (std::find(kTargetNames.begin(), kTargetNames.end(), key) == kTargetNames.end()) {
+    std::string allowed;
+    for (auto n : kTargetNames) allowed += (allowed.empty() ? "" : ", ") + std::string(n);
+    return "unknown observable \"" + std::string(key.substr(0, 40)) + "\": allowed " + allowed;
+  }
+  const bool relative = !err.empty() && err.back() == '%';
+  if (relative) err.remove_suffix(1);
+  double e = 0;
+  const auto res = std::from_chars(err.data(), err.data() + err.size(), e);
+  if (err.empty() || res.ec != std::errc{} || res.ptr != err.data() + err.size() ||
+      !std::isfinite(e) || e <= 0 || (relative && e >= 100))
+    return "error must be a number > 0 (a percentage 0 < p < 100 with %)";
+  out = Target{std::string(key), e, relative};
+  return "";
+}
+
+std::string target_text(const Target& t) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, t.error);
+  return t.key + "=" + std::string(buf, res.ptr) + (t.relative ? "%" : "");
 }
 
 bool key_present(const Scene& s, const KeySpec& k) {

@@ -34,11 +34,25 @@ inline constexpr double kSeedMax = 18446744073709551615.0;
 // The names observe.histograms accepts.
 inline constexpr std::array<std::string_view, 2> kHistogramNames = {"omega", "v"};
 
-enum class KeyType { table, integer, real, boolean, seed, histograms };
+// The names observe.phase accepts, in SnapshotPhase order.
+inline constexpr std::array<std::string_view, 4> kPhaseNames = {"time", "after_kick", "before_kick",
+                                                                "mid"};
+
+// The observables run.target may name (keys of summary.json's "observables").
+inline constexpr std::array<std::string_view, 12> kTargetNames = {
+    "T_tr",           "T_rot",          "R",
+    "collision_rate", "injection_rate", "dissipation_rate",
+    "alpha_omega",    "alpha_v",        "kurtosis_omega",
+    "kurtosis_v",     "g_contact",      "S_k_min"};
+
+// choice: one string out of KeySpec::choices; targets: run.target's "KEY=ERROR" strings.
+enum class KeyType { table, integer, real, boolean, seed, histograms, choice, targets };
 
 // A key's value in the form the key table moves it around: integer keys as int64, real keys
-// as double, run.seed as uint64, observe.histograms as the list of names.
-using KeyValue = std::variant<std::int64_t, double, bool, std::uint64_t, std::vector<std::string>>;
+// as double, run.seed as uint64, observe.histograms and run.target as lists of strings, a
+// choice as its string.
+using KeyValue =
+    std::variant<std::int64_t, double, bool, std::uint64_t, std::vector<std::string>, std::string>;
 
 // How a leaf key reads and writes its Scene member.
 struct FieldAccess {
@@ -69,6 +83,7 @@ struct KeySpec {
   TableAccess presence{};      // tables
   std::string_view meaning;    // one line, units; goes into the README
   std::string_view aliases{};  // space-separated names users type instead (for suggestions)
+  std::span<const std::string_view> choices{};  // choice keys: the allowed strings
 
   constexpr std::string_view leaf() const { return key.substr(key.rfind('.') + 1); }
   constexpr bool is_table() const { return type == KeyType::table; }
@@ -78,6 +93,11 @@ struct KeySpec {
 std::span<const KeySpec> scene_keys();
 // nullptr when `dotted` is not a key or table of the scene format.
 const KeySpec* find_scene_key(std::string_view dotted);
+
+// run.target items: "KEY=ERROR" (absolute) or "KEY=ERROR%" (relative), KEY from kTargetNames,
+// ERROR > 0. parse_target returns "" and fills `out`, or says what is wrong.
+std::string parse_target(std::string_view text, Target& out);
+std::string target_text(const Target& t);
 
 // Whether table `k` (for a leaf: the table holding it) is present in `s`.
 bool key_present(const Scene& s, const KeySpec& k);

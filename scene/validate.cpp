@@ -198,6 +198,51 @@ KeyValue convert_histograms(const Context& ctx, const KeySpec& k, const toml::no
   return names;
 }
 
+KeyValue convert_choice(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  const auto sv = n.as_string();
+  if (!sv) fail_type(ctx, k, n);
+  const std::string& name = sv->get();
+  if (std::find(k.choices.begin(), k.choices.end(), name) != k.choices.end()) return name;
+  std::string allowed, hint;
+  for (auto c : k.choices) {
+    allowed += (allowed.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+    if (hint.empty() && name.size() <= 80 && levenshtein(normalized(name), normalized(c)) <= 2)
+      hint = " (did you mean \"" + std::string(c) + "\"?)";
+  }
+  throw InputError(std::string(k.key) + " = " + quote_text(name) + " is not allowed: allowed " +
+                   allowed + hint + where(ctx, k.key, &n));
+}
+
+KeyValue convert_targets(const Context& ctx, const KeySpec& k, const toml::node& n) {
+  std::vector<std::string> items;
+  if (auto sv = n.as_string()) {
+    // One string "alpha_omega=0.06,R=1%" (from --set run.target=...).
+    for (const auto& item : split_value_list(sv->get()))
+      if (!item.empty()) items.push_back(item);
+  } else if (auto arr = n.as_array()) {
+    for (const auto& el : *arr) {
+      auto s = el.as_string();
+      if (!s) {
+        throw InputError(std::string(k.key) + ": element " + node_text(el) +
+                         " has the wrong type: expected a string KEY=ERROR" +
+                         where(ctx, k.key, &n));
+      }
+      items.push_back(s->get());
+    }
+  } else {
+    fail_type(ctx, k, n);
+  }
+  std::vector<std::string> canonical;
+  for (const auto& item : items) {
+    Target t;
+    if (const auto why = parse_target(item, t); !why.empty())
+      throw InputError(std::string(k.key) + ": " + quote_text(item.substr(0, 80)) + ": " + why +
+                       where(ctx, k.key, &n));
+    canonical.push_back(target_text(t));
+  }
+  return canonical;
+}
+
 KeyValue convert(const Context& ctx, const KeySpec& k, const toml::node& n) {
   switch (k.type) {
     case real:
@@ -211,6 +256,10 @@ KeyValue convert(const Context& ctx, const KeySpec& k, const toml::node& n) {
       fail_type(ctx, k, n);
     case histograms:
       return convert_histograms(ctx, k, n);
+    case choice:
+      return convert_choice(ctx, k, n);
+    case targets:
+      return convert_targets(ctx, k, n);
     case table:
       break;
   }

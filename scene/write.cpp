@@ -68,14 +68,22 @@ std::string scene_reference_markdown() {
       case histograms:
         allowed = "any of \"omega\", \"v\"";
         break;
+      case choice:
+        for (auto c : k.choices)
+          allowed += (allowed.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+        break;
+      case targets:
+        allowed = "`KEY=ERROR` or `KEY=ERROR%`, KEY an observable";
+        break;
       case table:
         break;
     }
-    const char* type = k.type == real         ? "float"
-                       : k.type == boolean    ? "bool"
-                       : k.type == histograms ? "array of strings"
-                       : k.type == seed       ? "integer or string"
-                                              : "integer";
+    const char* type = k.type == real                              ? "float"
+                       : k.type == boolean                         ? "bool"
+                       : k.type == histograms || k.type == targets ? "array of strings"
+                       : k.type == choice                          ? "string"
+                       : k.type == seed                            ? "integer or string"
+                                                                   : "integer";
     md += "| `" + std::string(k.key) + "` | " + type + " | `" + def_text + "` | " + allowed +
           " | " + std::string(k.meaning) + " |\n";
   }

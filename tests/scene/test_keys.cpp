@@ -33,6 +33,12 @@ KeyValue other_value(const KeySpec& k, const Scene& s) {
       return std::get<std::vector<std::string>>(now).size() == 1
                  ? std::vector<std::string>{"omega", "v"}
                  : std::vector<std::string>{"v"};
+    case KeyType::choice:
+      return std::string(std::get<std::string>(now) == k.choices[0] ? k.choices[1] : k.choices[0]);
+    case KeyType::targets:
+      return std::get<std::vector<std::string>>(now).empty()
+                 ? std::vector<std::string>{"alpha_omega=0.06", "R=1%"}
+                 : std::vector<std::string>{};
     case KeyType::table:
       break;
   }
@@ -41,9 +47,9 @@ KeyValue other_value(const KeySpec& k, const Scene& s) {
 
 // demo.toml with every optional table present.
 Scene everything_present() {
-  return parse_scene_file(
-      ROUGHGAS_SCENES_DIR "/demo.toml",
-      {"driving.rotational=true", "driving.translational=true", "initial=true"});
+  return parse_scene_file(ROUGHGAS_SCENES_DIR "/demo.toml",
+                          {"driving.rotational=true", "driving.translational=true", "initial=true",
+                           "observe.trajectory=true"});
 }
 
 TEST(SceneKeyTable, EveryLeafOwnsOneMember) {
@@ -85,7 +91,8 @@ TEST(SceneKeyTable, TablePresence) {
     SCOPED_TRACE(std::string(k.key));
     EXPECT_TRUE(key_present(full, k));
     const bool optional = k.key == "driving" || k.key == "driving.rotational" ||
-                          k.key == "driving.translational" || k.key == "initial";
+                          k.key == "driving.translational" || k.key == "initial" ||
+                          k.key == "observe.trajectory";
     EXPECT_EQ(key_present(pristine, k), !optional);
     EXPECT_EQ(k.heading, k.key != "driving");
   }

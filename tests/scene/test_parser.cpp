@@ -518,7 +518,8 @@ TEST(SceneWriters, TomlRoundTrip) {
 
 TEST(SceneWriters, JsonHasEveryKey) {
   const Scene s = parse_scene_string(
-      render(kBase) + "[driving.rotational]\n[driving.translational]\n[initial]\n", {});
+      render(kBase) + "[driving.rotational]\n[driving.translational]\n[initial]\n",
+      {"observe.trajectory=true"});
   const auto j = scene_to_json(s);
   for (const auto& k : scene_keys()) {
     const std::string ptr = "/" + [&] {
@@ -664,6 +665,46 @@ TEST(SceneWriters, OddNamesStayWritable) {
   s.source_path = "dir\xfe/x.toml";
   EXPECT_NO_THROW((void)scene_to_json(s).dump());
   EXPECT_TRUE(same_scene(s, parse_scene_string(scene_to_toml(s), {}, s.name)));
+}
+
+}  // namespace
+}  // namespace roughgas::app
+
+namespace roughgas::app {
+namespace {
+
+TEST(SceneChoiceAndTargets, PhaseAcceptsItsNamesOnly) {
+  EXPECT_EQ(parse_scene_string(render(kBase), {}).observe.phase, SnapshotPhase::time);
+  EXPECT_EQ(parse_scene_string(render(kBase), {"observe.phase=after_kick"}).observe.phase,
+            SnapshotPhase::after_kick);
+  const std::string msg = error_of(render(kBase), {"observe.phase=afterkick"});
+  EXPECT_NE(msg.find("observe.phase"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("\"before_kick\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean \"after_kick\""), std::string::npos) << msg;
+  EXPECT_NE(error_of(render(kBase), {"observe.phase=3"}).find("observe.phase"), std::string::npos);
+}
+
+TEST(SceneChoiceAndTargets, TargetsParseAndRefuseNonsense) {
+  const Scene s = parse_scene_string(render(kBase), {"run.target=alpha_omega=0.06, R = 1%"});
+  ASSERT_EQ(s.run.target.size(), 2u);
+  EXPECT_EQ(s.run.target[0], (Target{"alpha_omega", 0.06, false}));
+  EXPECT_EQ(s.run.target[1], (Target{"R", 1.0, true}));
+  EXPECT_DOUBLE_EQ(s.run.target[1].absolute(-3.0), 0.03);
+  for (const char* bad : {"run.target=alpha=0.1", "run.target=R=0", "run.target=R=-1%",
+                          "run.target=R", "run.target=R=150%", "run.target=R=nan"}) {
+    const std::string msg = error_of(render(kBase), {bad});
+    EXPECT_NE(msg.find("run.target"), std::string::npos) << bad << ": " << msg;
+  }
+}
+
+TEST(SceneChoiceAndTargets, TrajectoryTableIsOptional) {
+  EXPECT_FALSE(parse_scene_string(render(kBase), {}).observe.trajectory);
+  const Scene s = parse_scene_string(render(kBase) + "[observe.trajectory]\nframes = 7\n", {});
+  ASSERT_TRUE(s.observe.trajectory);
+  EXPECT_EQ(s.observe.trajectory->frames, 7);
+  EXPECT_NE(error_of(render(kBase) + "[observe.trajectory]\nframes = 0\n")
+                .find("observe.trajectory.frames"),
+            std::string::npos);
 }
 
 }  // namespace
