@@ -16,7 +16,8 @@ namespace {
 
 constexpr std::string_view kCheckpointMagic = "roughgas-checkpoint";
 constexpr std::string_view kResultsMagic = "roughgas-replicas";
-constexpr std::uint32_t kFormat = 2;  // 2: ReplicaResult::shape_blocks
+// 2: ReplicaResult::shape_blocks; 3: interval time averages, kick cycle, engine checkpoint 5.
+constexpr std::uint32_t kFormat = 3;
 
 using Clock = std::chrono::steady_clock;
 

@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 
+#include "engine/random.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas {
@@ -19,10 +20,11 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// Interval between kicks of whichever driving the scene has (0 when undriven).
-double kick_period(const engine::Model& m) {
-  if (m.rotational) return 1.0 / m.rotational->f_dr;
-  if (m.translational) return 1.0 / m.translational->f_dr;
+// Kick frequency of whichever driving the scene has (rotational first; 0 when undriven). Kick k
+// happens at k / f.
+double kick_frequency(const engine::Model& m) {
+  if (m.rotational) return m.rotational->f_dr;
+  if (m.translational) return m.translational->f_dr;
   return 0.0;
 }
 
@@ -89,11 +91,15 @@ void write_result(ByteWriter& w, const ReplicaResult& r) {
     write_hist(w, b.h_omega);
     write_hist(w, b.h_v);
   }
+  w.put<std::int32_t>(static_cast<std::int32_t>(r.kick_cycle.size()));
+  for (const auto& b : r.kick_cycle)
+    for (const auto* m : {&b.T_tr, &b.T_rot, &b.omega_scaled}) write_moments(w, *m);
   w.put_vector(r.series);
   const auto& s = r.final_state;
   w.put(s.time);
   w.put(s.box);
   for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.omega}) w.put_vector(*v);
+  structure::write(w, r.structure);
 }
 
 ReplicaResult read_result(ByteReader& rd) {
@@ -121,11 +127,17 @@ ReplicaResult read_result(ByteReader& rd) {
     b.h_omega = read_hist(rd);
     b.h_v = read_hist(rd);
   }
+  const auto bins = rd.get<std::int32_t>();
+  if (bins != 0 && bins != kKickBins) throw std::runtime_error("bad kick cycle");
+  r.kick_cycle.resize(static_cast<std::size_t>(bins));
+  for (auto& b : r.kick_cycle)
+    for (auto* m : {&b.T_tr, &b.T_rot, &b.omega_scaled}) *m = read_moments(rd);
   r.series = rd.get_vector<SeriesPoint>();
   auto& s = r.final_state;
   s.time = rd.get<double>();
   s.box = rd.get<double>();
   for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.omega}) *v = rd.get_vector<double>();
+  r.structure = structure::read_structure(rd);
   return r;
 }
 
@@ -148,6 +160,8 @@ ReplicaRun::ReplicaRun(const Scene& scene, engine::Simulation sim, int index)
     b.h_omega = result_.h_omega;
     b.h_v = result_.h_v;
   }
+  if (kick_frequency(scene.model) > 0 && ob.phase == SnapshotPhase::time)
+    result_.kick_cycle.resize(kKickBins);
   // Each collision counts for both partners: C collisions = 2C/N per particle.
   equilibrate_collisions_ =
       static_cast<std::uint64_t>(std::llround(scene.run.equilibrate * scene.model.N / 2.0));
@@ -178,23 +192,29 @@ bool ReplicaRun::plan_sampling(const std::function<bool()>& stopped) {
   }
   const int S = scene_->run.samples;
   const double span = rate > 0 ? scene_->run.sample / rate : 1.0;
-  double dt = span / std::max(S - 1, 1);
+  double dt = span / S;
   double t0 = now;
-  // Place sampling instants between kicks: right before or after one, T_rot is biased by up to
-  // T_dr/2. With several kicks per interval sample at mid-interval; with several samples per
-  // kick interval spread them evenly over its phase.
-  if (const double P = kick_period(scene_->model); P > 0) {
-    const double first = std::ceil(now / P) * P;
-    if (dt >= P) {
-      dt = std::round(dt / P) * P;
-      t0 = first + 0.5 * P;
+  period_ = 0;
+  if (const double f = kick_frequency(scene_->model); f > 0) {
+    // Intervals start on a kick.
+    const double P = 1.0 / f;
+    period_ = P;
+    kick0_ = static_cast<std::int64_t>(std::ceil(now * f));
+    t0 = static_cast<double>(kick0_) / f;
+    if (scene_->observe.phase == SnapshotPhase::time) {
+      // The S intervals cover n whole kick periods (at least 4, so the series sees several
+      // kick cycles), so an instant uniform in a random interval is uniform over the kick
+      // phase at any f_dr / Omega, and the interval means average whole kick cycles.
+      const double n = std::max(std::round(span / P), std::min(4.0, static_cast<double>(S)));
+      dt = std::max(n, 1.0) * P / S;
     } else {
-      // Cover at least 4 whole kick periods (more if the span asks for it), or the samples
-      // would see only part of a kick cycle and the rates over the span would mean nothing.
-      const double periods = std::max(4.0, std::ceil(span / P));
-      const double m = std::max(1.0, std::floor((S - 1) / periods));
-      dt = P / m;
-      t0 = first + 0.5 * dt;
+      // A snapshot at a fixed phase needs a kick in every interval: whole kick periods each.
+      kicks_per_interval_ = std::max<std::int64_t>(1, std::llround(dt / P));
+      dt = static_cast<double>(kicks_per_interval_) * P;
+      // "Right after / before" a kick: 1e-6 of the shorter of the kick period and the mean
+      // free time (a collision in between is unlikely), well above the rounding of t.
+      const double free = rate > 0 ? 1.0 / rate : P;
+      delta_ = std::max(1e-6 * std::min(P, free), 1e-12 * (t0 + S * dt));
     }
   }
   t0_ = t0;
@@ -203,14 +223,55 @@ bool ReplicaRun::plan_sampling(const std::function<bool()>& stopped) {
   return true;
 }
 
-void ReplicaRun::take_sample() {
-  const double Ttr = sim_.T_tr(), Trot = sim_.T_rot();
+double ReplicaRun::snapshot_time(int k) const {
+  engine::Uniforms u{
+      engine::stream_key(scene_->run.seed, static_cast<std::uint64_t>(result_.index)),
+      engine::kSnapshotPhase, static_cast<std::uint64_t>(k)};
+  const double x = u.next();  // (0, 1]
+  const double begin = t0_ + k * dt_, end = t0_ + (k + 1) * dt_;
+  if (period_ <= 0 || scene_->observe.phase == SnapshotPhase::time)
+    return begin + x * (end - begin);
+  // One of the interval's kicks, at random, and the instant at the asked phase of its period.
+  const std::int64_t m = kicks_per_interval_;
+  const std::int64_t j =
+      kick0_ + k * m + std::min<std::int64_t>(m - 1, static_cast<std::int64_t>(x * m));
+  const double f = kick_frequency(scene_->model);
+  const double kick = static_cast<double>(j) / f, next = static_cast<double>(j + 1) / f;
+  switch (scene_->observe.phase) {
+    case SnapshotPhase::after_kick:
+      return std::min(kick + delta_, end);
+    case SnapshotPhase::before_kick:
+      return std::clamp(next - delta_, begin, end);
+    default:
+      return std::clamp(0.5 * (kick + next), begin, end);
+  }
+}
+
+// The interval just ended at time(): its exact time averages from the energy integrals.
+void ReplicaRun::close_interval() {
   const auto& c = sim_.counters();
+  const double N = scene_->model.N;
+  const double span = (t0_ + (samples_done_ + 1) * dt_) - (t0_ + samples_done_ * dt_);
+  const double Ttr = (c.E_tr_dt - prev_.E_tr_dt) / (N * span);
+  const double Trot = 2.0 * (c.E_rot_dt - prev_.E_rot_dt) / (N * span);
   result_.series.push_back({sim_.time(), Ttr, Trot, static_cast<double>(c.collisions),
                             static_cast<double>(c.tc_collisions), c.injected, c.dissipated});
   result_.T_tr.add(Ttr);
   result_.T_rot.add(Trot);
+  prev_ = c;
+}
 
+void ReplicaRun::take_snapshot() {
+  KickBin* kick = nullptr;
+  if (!result_.kick_cycle.empty()) {
+    const double x = sim_.time() * kick_frequency(scene_->model);
+    const double phase = x - std::floor(x);
+    const auto b =
+        std::min<std::size_t>(kKickBins - 1, static_cast<std::size_t>(phase * kKickBins));
+    kick = &result_.kick_cycle[b];
+    kick->T_tr.add(sim_.T_tr());
+    kick->T_rot.add(sim_.T_rot());
+  }
   // Scale each snapshot by its own mean and sigma: pooling snapshots whose temperature
   // fluctuates would inflate the kurtosis by ~3 var(T)/T^2.
   const auto B = result_.shape_blocks.size();
@@ -228,6 +289,7 @@ void ReplicaRun::take_sample() {
         const double x = (w - m) / s;
         result_.omega_scaled.add(x);
         block.omega_scaled.add(x);
+        if (kick) kick->omega_scaled.add(x);
         if (result_.h_omega) result_.h_omega->add(x), block.h_omega->add(x);
       }
     }
@@ -255,9 +317,44 @@ void ReplicaRun::take_sample() {
       }
     }
   }
+  if (!result_.structure.empty()) {
+    if (result_.structure.wants_snapshot()) {
+      sim_.snapshot(snap_);
+    } else {
+      snap_.time = sim_.time();
+    }
+    result_.structure.add_snapshot(snap_);
+  }
+}
+
+// The structure observables the scene asks for, from the first sampling instant on; the
+// collision rate and T_tr so far set their time and velocity scales.
+void ReplicaRun::start_structure() {
+  const auto& ob = scene_->observe;
+  structure::Requests q;
+  q.structure = ob.structure;
+  q.velocity_correlations = ob.velocity_correlations;
+  q.autocorrelation = ob.autocorrelation;
+  q.collisions = ob.collisions;
+  if (ob.trajectory && result_.index < ob.trajectory->replicas) {
+    q.trajectory_frames = ob.trajectory->frames;
+    q.trajectory_every = ob.trajectory->every;
+  }
+  if (!q.any()) return;
+  const int N = scene_->model.N;
+  const double t = sim_.time();
+  const double rate = t > 0 && sim_.counters().collisions > 0
+                          ? 2.0 * static_cast<double>(sim_.counters().collisions) / (N * t)
+                          : scene_->run.sample / (scene_->run.samples * dt_);
+  // The u_n bins scale with the scene's initial T_tr, the same in every replica (they merge).
+  const double T_ref = scene_->model.T_tr0 > 0 ? scene_->model.T_tr0 : sim_.T_tr();
+  result_.structure.start(q, scene_->model.box_length(), rate, T_ref, t);
+  if (result_.structure.coll) sim_.log_collisions(&result_.structure.coll->log());
 }
 
 void ReplicaRun::finish() {
+  sim_.log_collisions(nullptr);
+  result_.structure.finish();
   const auto& c = sim_.counters();
   result_.collisions_total = c.collisions;
   if (samples_done_ > 0) {
@@ -298,6 +395,9 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
   };
   constexpr double inf = std::numeric_limits<double>::infinity();
   const int N = scene_->model.N;
+  // The u_n log is not part of the engine's state: attach it again (after a move or a load).
+  if (result_.structure.coll && phase_ == Phase::sample)
+    sim_.log_collisions(&result_.structure.coll->log());
 
   // Every advance does bounded work (engine::kWorkChunk: milliseconds), so the stop flag is
   // seen promptly even when kicks or crossings come by the billion between collisions or
@@ -316,16 +416,36 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
   }
   while (phase_ == Phase::sample && samples_done_ < scene_->run.samples) {
     if (stopped()) return pause();
-    const auto st = sim_.advance(t0_ + samples_done_ * dt_,
-                                 std::numeric_limits<std::uint64_t>::max(), engine::kWorkChunk);
+    const int k = samples_done_;
+    double target = stage_ == 0 ? t0_ : stage_ == 1 ? snapshot_time(k) : t0_ + (k + 1) * dt_;
+    // Autocorrelation lags and trajectory frames between the sampling instants.
+    const double extra = stage_ == 0 ? inf : result_.structure.next_stop();
+    const bool at_extra = extra < target;
+    if (at_extra) target = extra;
+    const auto st =
+        sim_.advance(target, std::numeric_limits<std::uint64_t>::max(), engine::kWorkChunk);
     if (st == engine::AdvanceStatus::collapse) return collapse();
     if (st == engine::AdvanceStatus::work_limit) {
       report();
-      continue;  // not at the sampling instant yet
+      continue;  // not at the instant yet
     }
-    if (samples_done_ == 0) start_ = sim_.counters();
-    take_sample();
-    ++samples_done_;
+    if (at_extra) {
+      sim_.snapshot(snap_);
+      result_.structure.at_stop(snap_);
+      continue;
+    }
+    if (stage_ == 0) {
+      start_ = prev_ = sim_.counters();
+      start_structure();
+      stage_ = 1;
+    } else if (stage_ == 1) {
+      take_snapshot();
+      stage_ = 2;
+    } else {
+      close_interval();
+      ++samples_done_;
+      stage_ = 1;
+    }
     report();
   }
   account();
@@ -336,8 +456,14 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
 void ReplicaRun::save(ByteWriter& w) const {
   w.put(static_cast<std::uint8_t>(phase_));
   w.put<std::int32_t>(samples_done_);
+  w.put(stage_);
   w.put(t0_);
   w.put(dt_);
+  w.put(delta_);
+  w.put(period_);
+  w.put(kick0_);
+  w.put(kicks_per_interval_);
+  w.put(prev_);
   w.put(equilibrate_collisions_);
   w.put(start_);
   w.put(cpu_used_);
@@ -350,18 +476,28 @@ void ReplicaRun::save(ByteWriter& w) const {
 ReplicaRun ReplicaRun::load(const Scene& scene, ByteReader& r) {
   const auto phase = r.get<std::uint8_t>();
   const auto samples_done = r.get<std::int32_t>();
+  const auto stage = r.get<std::uint8_t>();
   const auto t0 = r.get<double>(), dt = r.get<double>();
+  const auto delta = r.get<double>(), period = r.get<double>();
+  const auto kick0 = r.get<std::int64_t>(), per = r.get<std::int64_t>();
+  const auto prev = r.get<engine::Counters>();
   const auto eq = r.get<std::uint64_t>();
   const auto start = r.get<engine::Counters>();
   const auto cpu = r.get<double>();
   auto result = read_result(r);
   auto sim = engine::Simulation::load(r.get_bytes());
-  if (phase > 2) throw std::runtime_error("bad replica phase");
+  if (phase > 2 || stage > 2) throw std::runtime_error("bad replica phase");
   ReplicaRun run(scene, std::move(sim), result.index);
   run.phase_ = static_cast<Phase>(phase);
   run.samples_done_ = samples_done;
+  run.stage_ = stage;
   run.t0_ = t0;
   run.dt_ = dt;
+  run.delta_ = delta;
+  run.period_ = period;
+  run.kick0_ = kick0;
+  run.kicks_per_interval_ = per;
+  run.prev_ = prev;
   run.equilibrate_collisions_ = eq;
   run.start_ = start;
   run.cpu_used_ = cpu;
