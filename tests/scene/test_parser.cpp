@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <string>
@@ -705,6 +706,22 @@ TEST(SceneChoiceAndTargets, TrajectoryTableIsOptional) {
   EXPECT_NE(error_of(render(kBase) + "[observe.trajectory]\nframes = 0\n")
                 .find("observe.trajectory.frames"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace roughgas::app
+
+namespace roughgas::app {
+namespace {
+
+// The README's key reference is the generated table, verbatim: a key added to the table
+// cannot be missing from the README.
+TEST(SceneWriters, ReadmeKeyTableIsCurrent) {
+  std::ifstream in(ROUGHGAS_SCENES_DIR "/../README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string md = scene_reference_markdown();
+  EXPECT_NE(readme.find(md), std::string::npos) << "README.md's key table should read:\n" << md;
 }
 
 }  // namespace
