@@ -1,6 +1,11 @@
 #include "analysis/distribution_fits.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <optional>
 
 #include "analysis/estimates.hpp"
 #include "fitting/bootstrap.hpp"
@@ -37,37 +42,87 @@ FitRecord fit_record(const fitting::GennormFitResult& fit) {
   return f;
 }
 
-// The bootstrap over whole replicas (the independent unit) of the fitted alpha.
-Observable bootstrapped_alpha(const fitting::GennormFitResult& fit, bool omega,
-                              std::span<const ReplicaResult> all, const std::vector<int>& ok_index,
-                              const AnalysisOptions& options, std::uint64_t seed) {
-  const auto statistic = [&](std::span<const int> mult) {
-    std::vector<int> weights(all.size(), 0);
-    for (std::size_t k = 0; k < ok_index.size(); ++k) weights[ok_index[k]] = mult[k];
-    const auto h = merged_histogram(all, omega, weights);
-    const auto c = as_doubles(*h);
-    fitting::GennormFitOptions fo;
-    fo.compute_covariance = false;
-    fo.stop = options.interrupt;
-    fo.alpha_start = fit.alpha;
-    fo.sigma_start = fit.sigma;
-    const auto f = fitting::fit_gennorm(fitting::HistogramView{c, h->lo(), h->hi()}, fo);
-    return f.converged ? f.alpha : NAN;
-  };
-  const auto b =
-      fitting::bootstrap(static_cast<int>(ok_index.size()), statistic, options.bootstrap_resamples,
-                         seed, options.threads, options.interrupt);
-  // The bootstrap variance of a mean over n units is low by (n - 1)/n; undo that (with 16
-  // replicas it brings the 68 % coverage from ~0.62 back to ~0.68 in the fitting tests).
-  const double n = static_cast<double>(ok_index.size());
-  const double error = b.standard_error * std::sqrt(n / (n - 1.0));
-  Observable o;
-  o.value = fit.alpha;
-  o.error = error;
-  o.text = format::pdg_text(fit.alpha, error, error_digits(ok_index.size()));
-  o.method = fit.method + "; error: SD of " + std::to_string(b.n_valid) +
-             " bootstrap resamples of " + std::to_string(ok_index.size()) +
-             " replicas, times sqrt(n/(n-1))" + (b.note.empty() ? "" : " (" + b.note + ")");
+// The resampling unit of a shape observable: one time block of one replica (or the whole
+// replica when it keeps no blocks). Consecutive blocks span many correlation times, so units
+// are close to independent; their number (replicas x blocks) makes the error itself precise.
+struct ShapeUnit {
+  int replica = 0;  // position among the successful replicas
+  const stats::Moments* moments = nullptr;
+  const stats::Histogram* histogram = nullptr;
+};
+
+struct ShapeUnits {
+  std::vector<ShapeUnit> units;
+  int replicas = 0;
+  bool blocked = false;  // false: some replica keeps no time blocks (units = replicas)
+};
+
+// A replica's time blocks as units; false when it keeps none (replicas.bin of an older
+// version) or a block lacks the histogram.
+bool add_blocks(const ReplicaResult& r, int replica, bool omega, std::vector<ShapeUnit>& out) {
+  if (r.shape_blocks.empty()) return false;
+  for (const auto& b : r.shape_blocks) {
+    const auto& h = omega ? b.h_omega : b.h_v;
+    if (!h) return false;
+    out.push_back({replica, omega ? &b.omega_scaled : &b.v_scaled, &*h});
+  }
+  return true;
+}
+
+ShapeUnits shape_units(std::span<const ReplicaResult> all, const std::vector<int>& ok_index,
+                       bool omega) {
+  ShapeUnits u;
+  u.replicas = static_cast<int>(ok_index.size());
+  u.blocked = true;
+  for (std::size_t k = 0; k < ok_index.size(); ++k) {
+    std::vector<ShapeUnit> blocks;
+    if (!add_blocks(all[ok_index[k]], static_cast<int>(k), omega, blocks) || blocks.size() < 2) {
+      u.blocked = false;
+      break;
+    }
+    u.units.insert(u.units.end(), blocks.begin(), blocks.end());
+  }
+  if (!u.blocked) {
+    u.units.clear();
+    for (std::size_t k = 0; k < ok_index.size(); ++k) {
+      const auto& r = all[ok_index[k]];
+      const auto& h = omega ? r.h_omega : r.h_v;
+      u.units.push_back(
+          {static_cast<int>(k), omega ? &r.omega_scaled : &r.v_scaled, h ? &*h : nullptr});
+    }
+  }
+  return u;
+}
+
+// Replicas in at most this many contiguous groups for the delete-a-group jackknife.
+constexpr int kMaxJackknifeGroups = 32;
+
+// Delete-a-group jackknife over replicas of a statistic of unit multiplicities: the
+// replica-level error, which sees correlation between the blocks of one replica.
+double replica_jackknife_se(const ShapeUnits& u,
+                            const std::function<double(std::span<const int>)>& statistic,
+                            const std::atomic<bool>* stop) {
+  const int G = std::min(u.replicas, kMaxJackknifeGroups);
+  if (G < 2) return NAN;
+  std::vector<double> values;
+  std::vector<int> mult(u.units.size());
+  for (int g = 0; g < G; ++g) {
+    if (stop && stop->load()) return NAN;
+    for (std::size_t i = 0; i < u.units.size(); ++i)
+      mult[i] = (u.units[i].replica * G / u.replicas) == g ? 0 : 1;
+    const double v = statistic(mult);
+    if (!std::isfinite(v)) return NAN;
+    values.push_back(v);
+  }
+  double mean = 0;
+  for (double v : values) mean += v;
+  mean /= G;
+  double ss = 0;
+  for (double v : values) ss += (v - mean) * (v - mean);
+  return std::sqrt(ss * (G - 1.0) / G);
+}
+
+BootstrapRecord bootstrap_record(const fitting::BootstrapResult& b) {
   BootstrapRecord rec;
   rec.interval_68 = interval(b.bca_valid ? b.bca_68 : b.percentile_68);
   rec.interval_68_kind = b.bca_valid ? "BCa" : "percentile (BCa degenerate)";
@@ -77,8 +132,79 @@ Observable bootstrapped_alpha(const fitting::GennormFitResult& fit, bool omega,
   rec.bias = b.bias;
   rec.resamples = b.n_resamples;
   rec.resamples_failed = b.n_failed;
-  o.bootstrap = rec;
+  return rec;
+}
+
+// A shape observable (fitted alpha, kurtosis) with its error: the larger of a bootstrap over
+// (replica, time-block) units and a jackknife over replicas (docs/statistics.md).
+Observable shape_observable(double value, const std::string& what, const ShapeUnits& u,
+                            const std::function<double(std::span<const int>)>& statistic,
+                            const AnalysisOptions& options, std::uint64_t seed) {
+  const int U = static_cast<int>(u.units.size());
+  const auto b = fitting::bootstrap(U, statistic, options.bootstrap_resamples, seed,
+                                    options.threads, options.interrupt);
+  // The bootstrap variance of a mean over n units is low by (n - 1)/n; undo that.
+  const double se_units = b.standard_error * std::sqrt(U / (U - 1.0));
+  const double se_replicas =
+      u.blocked ? replica_jackknife_se(u, statistic, options.interrupt) : NAN;
+  double error = se_units;
+  if (std::isfinite(se_replicas)) error = std::max(error, se_replicas);
+  if (!b.ok) error = NAN;
+  Observable o;
+  o.value = value;
+  if (std::isfinite(error)) o.error = error;
+  o.text = format::pdg_text(value, error, error_digits(static_cast<std::size_t>(u.replicas)));
+  char buf[512];
+  if (u.blocked) {
+    const int G = std::min(u.replicas, kMaxJackknifeGroups);
+    std::snprintf(buf, sizeof buf,
+                  "%s; error = larger of a bootstrap over %d (replica, time-block) units "
+                  "(%d replicas x %d blocks; SD of %d resamples times sqrt(n/(n-1)): %.3g) and a "
+                  "jackknife over %d %s (%.3g)",
+                  what.c_str(), U, u.replicas, U / std::max(u.replicas, 1), b.n_valid, se_units, G,
+                  G == u.replicas ? "replicas" : "groups of replicas", se_replicas);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "%s; error: SD of %d bootstrap resamples of %d replicas, times sqrt(n/(n-1)) "
+                  "(no time blocks kept: errors from few replicas are themselves uncertain)",
+                  what.c_str(), b.n_valid, U);
+  }
+  o.method = buf;
+  if (!b.note.empty()) o.method += " (" + b.note + ")";
+  o.bootstrap = bootstrap_record(b);
+  o.shape_error =
+      ShapeErrorRecord{U, u.replicas, se_units,
+                       std::isfinite(se_replicas) ? std::optional(se_replicas) : std::nullopt};
   return o;
+}
+
+// Counts of the units' histograms merged with multiplicities `mult`.
+std::vector<double> merged_counts(const ShapeUnits& u, std::span<const int> mult) {
+  std::vector<double> c;
+  for (std::size_t i = 0; i < u.units.size(); ++i) {
+    if (mult[i] == 0 || !u.units[i].histogram) continue;
+    const auto& h = u.units[i].histogram->counts();
+    if (c.empty()) c.assign(h.size(), 0.0);
+    for (std::size_t j = 0; j < h.size(); ++j) c[j] += mult[i] * static_cast<double>(h[j]);
+  }
+  return c;
+}
+
+// The fitted alpha with its error over units.
+Observable shape_alpha(const fitting::GennormFitResult& fit, const ShapeUnits& u, double lo,
+                       double hi, const AnalysisOptions& options, std::uint64_t seed) {
+  const auto statistic = [&](std::span<const int> mult) {
+    const auto c = merged_counts(u, mult);
+    if (c.empty()) return double(NAN);
+    fitting::GennormFitOptions fo;
+    fo.compute_covariance = false;
+    fo.stop = options.interrupt;
+    fo.alpha_start = fit.alpha;
+    fo.sigma_start = fit.sigma;
+    const auto f = fitting::fit_gennorm(fitting::HistogramView{c, lo, hi}, fo);
+    return f.converged ? f.alpha : double(NAN);
+  };
+  return shape_observable(fit.alpha, fit.method, u, statistic, options, seed);
 }
 
 void add_one(const std::string& name, bool omega, std::span<const ReplicaResult> all,
@@ -105,9 +231,11 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
     return;
   }
 
+  const auto units = shape_units(all, ok_index, omega);
+  const bool resample = units.units.size() >= 2 && options.bootstrap_resamples > 0;
   Observable alpha;
-  if (ok_index.size() >= 2 && options.bootstrap_resamples > 0) {
-    alpha = bootstrapped_alpha(fit, omega, all, ok_index, options, summary.seed * 2 + omega);
+  if (resample) {
+    alpha = shape_alpha(fit, units, merged->lo(), merged->hi(), options, summary.seed * 2 + omega);
   } else {
     alpha.value = fit.alpha;
     alpha.error = fit.alpha_error;
@@ -122,6 +250,11 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
   for (const auto& p : sys.points)
     fits.alpha_vs_range.push_back({p.x_max, p.alpha, p.alpha_error, p.converged});
   alpha.systematic_fit_range = sys.spread;
+  if (alpha.error && sys.n_converged >= 2) {
+    const auto t =
+        text_with_systematic(alpha.value, *alpha.error, sys.spread, error_digits(ok_index.size()));
+    if (!t.empty()) alpha.text_with_systematic = t;
+  }
   obs[key] = alpha;
 
   // The paper's fit (A, B, alpha free, least squares): kept for comparison, biased.
@@ -141,20 +274,29 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
     fits.fit.toys = g.n_valid;
   }
 
-  // Kurtosis of the scaled component, merged over replicas; error from the replica spread.
+  // Kurtosis of the scaled component, merged over replicas; error over the same units.
   stats::Moments merged_m;
-  std::vector<double> per;
-  for (int i : ok_index) {
-    const auto& m = omega ? all[i].omega_scaled : all[i].v_scaled;
-    merged_m.merge(m);
-    per.push_back(m.kurtosis());
-  }
-  const auto se = stats::replica_mean_se(per);
+  for (int i : ok_index) merged_m.merge(omega ? all[i].omega_scaled : all[i].v_scaled);
   const double K = merged_m.kurtosis();
-  Observable kurtosis =
-      make_observable(K, se.available ? se.se : NAN, ok_index.size(),
-                      "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas; "
-                      "error from the spread of replica kurtoses");
+  const std::string what = "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas";
+  Observable kurtosis;
+  if (resample) {
+    const auto statistic = [&](std::span<const int> mult) {
+      stats::Moments m;
+      for (std::size_t i = 0; i < units.units.size(); ++i)
+        for (int k = 0; k < mult[i]; ++k) m.merge(*units.units[i].moments);
+      return m.kurtosis();
+    };
+    if (stopped()) return;
+    kurtosis = shape_observable(K, what, units, statistic, options, summary.seed * 2 + omega + 11);
+  } else {
+    std::vector<double> per;
+    for (int i : ok_index)
+      per.push_back((omega ? all[i].omega_scaled : all[i].v_scaled).kurtosis());
+    const auto se = stats::replica_mean_se(per);
+    kurtosis = make_observable(K, se.available ? se.se : NAN, ok_index.size(),
+                               what + "; error from the spread of replica kurtoses");
+  }
   kurtosis.alpha_from_kurtosis = fitting::alpha_from_kurtosis(K);
   obs["kurtosis_" + name] = kurtosis;
 }

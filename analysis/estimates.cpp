@@ -21,6 +21,23 @@ Observable make_observable(double value, double error, std::size_t replicas, std
   return o;
 }
 
+std::string text_with_systematic(double value, double error, double systematic, int max_digits) {
+  const auto parts = format::pdg_parts(value, error, max_digits);
+  if (!parts.ok || !std::isfinite(systematic) || systematic < 0) return {};
+  const std::string text = format::pdg_text(value, error, max_digits);
+  char buf[64];
+  const auto open = text.rfind('(');
+  if (open != std::string::npos && text.find('.', open) != std::string::npos) {
+    // "12.3(1.5)": the systematic keeps its decimal point too.
+    std::snprintf(buf, sizeof buf, "(%.*f)", -parts.last_place, systematic);
+  } else {
+    const double scaled = std::round(systematic * std::pow(10.0, -parts.last_place));
+    std::snprintf(buf, sizeof buf, "(%.0f)",
+                  scaled * (parts.last_place > 0 ? std::pow(10.0, parts.last_place) : 1.0));
+  }
+  return text + buf;
+}
+
 Estimate estimate(const std::vector<const ReplicaResult*>& ok, const SeriesFn& series) {
   Estimate e;
   e.replicas = ok.size();

@@ -19,6 +19,10 @@ int error_digits(std::size_t replicas);
 // An Observable with PDG text; a non-finite error is left out.
 Observable make_observable(double value, double error, std::size_t replicas, std::string method);
 
+// value(statistical)(systematic) with both brackets in the digits of the statistical error,
+// e.g. "1.535(2)(92)"; empty when the error is not a usable number.
+std::string text_with_systematic(double value, double error, double systematic, int max_digits);
+
 // A per-sample series of one replica.
 using SeriesFn = std::function<std::vector<double>(const ReplicaResult&)>;
 

@@ -113,6 +113,17 @@ analysis::Observable observable_from(const In& in) {
   if (in.has("systematic_fit_range"))
     o.systematic_fit_range = in.at("systematic_fit_range").number();
   if (in.has("alpha_from_kurtosis")) o.alpha_from_kurtosis = in.at("alpha_from_kurtosis").number();
+  if (in.has("shape_error")) {
+    const In e = in.at("shape_error");
+    analysis::ShapeErrorRecord r;
+    r.units = e.at("units").integer();
+    r.replicas = e.at("replicas").integer();
+    r.se_units = e.at("se_units").number();
+    if (e.has("se_replicas")) r.se_replicas = e.at("se_replicas").number();
+    o.shape_error = r;
+  }
+  if (in.has("text_with_systematic"))
+    o.text_with_systematic = in.at("text_with_systematic").string();
   return o;
 }
 
@@ -258,6 +269,13 @@ json observable_json(const analysis::Observable& o) {
   }
   if (o.systematic_fit_range) j["systematic_fit_range"] = *o.systematic_fit_range;
   if (o.alpha_from_kurtosis) j["alpha_from_kurtosis"] = *o.alpha_from_kurtosis;
+  if (o.shape_error) {
+    const auto& e = *o.shape_error;
+    json je = {{"units", e.units}, {"replicas", e.replicas}, {"se_units", e.se_units}};
+    if (e.se_replicas) je["se_replicas"] = *e.se_replicas;
+    j["shape_error"] = je;
+  }
+  if (o.text_with_systematic) j["text_with_systematic"] = *o.text_with_systematic;
   return j;
 }
 
