@@ -14,8 +14,6 @@
 namespace roughgas::theory {
 namespace {
 
-constexpr double kMaxPacking = 0.9068996821171089;  // pi/(2 sqrt 3)
-
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("mean-field theory: ") + what);
 }
@@ -42,7 +40,8 @@ int rhs(double /*t*/, const double y[], double dydt[], void* params) {
 }  // namespace
 
 Coefficients coefficients(double nu, double q, double r, double r_t) {
-  require(std::isfinite(nu) && nu > 0.0 && nu < kMaxPacking, "nu must lie in (0, pi/(2 sqrt 3))");
+  require(std::isfinite(nu) && nu > 0.0 && nu < engine::kClosePacking,
+          "nu must lie in (0, pi/(2 sqrt 3))");
   require(std::isfinite(q) && q > 0.0, "q must be positive");
   require(std::isfinite(r) && r >= 0.0 && r <= 1.0, "r must lie in [0, 1]");
   require(std::isfinite(r_t) && r_t >= -1.0 && r_t <= 1.0, "r_t must lie in [-1, 1]");
