@@ -6,6 +6,7 @@
 
 #include "analysis/distribution_fits.hpp"
 #include "analysis/estimates.hpp"
+#include "analysis/structure_summary.hpp"
 #include "stats/blocking.hpp"
 #include "stats/steady_state.hpp"
 
@@ -199,6 +200,7 @@ Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
   }
   add_means(scene, ok, s);
   s.steady_state = steady_state(scene, s.theory, ok, s.replica_failures.size());
+  add_structure(scene, ok, s);  // [observe] structure and dynamics (structure_summary.hpp)
   add_distribution_fits(scene, results, options, s);
   return s;
 }

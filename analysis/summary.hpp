@@ -114,6 +114,23 @@ struct AnalysisRecord {
   int bootstrap_resamples = 0, toys = 0;
 };
 
+// A curve of the structure and dynamics observables (summary.json "structure"): per point x,
+// the value and one standard error, and the comparison value where theory gives one.
+struct CurvePoint {
+  double x = 0, y = 0, error = 0;
+};
+struct Curve {
+  std::string x, y;    // what the columns are, in words with units
+  std::string method;  // how values and errors were obtained
+  std::vector<CurvePoint> points;
+  std::vector<double> theory;  // one per point, or empty
+  std::string theory_label;    // what `theory` is
+};
+struct StructureSummary {
+  std::map<std::string, Curve> curves;      // g_r, S_k, number_fluctuations, cluster_sizes, ...
+  std::map<std::string, double> reference;  // theory at the scene's nu and the measured T_tr
+};
+
 struct Summary {
   std::string version;
   Scene scene;  // resolved: every default filled in
@@ -128,6 +145,7 @@ struct Summary {
   std::vector<ReplicaFailure> replica_failures;
   std::optional<InitialState> initial;
   std::optional<AnalysisRecord> analysis;  // recorded when the caller chose the options
+  std::optional<StructureSummary> structure;  // [observe] structure and dynamics, when asked
 
   const Observable* find(const std::string& key) const {
     const auto it = observables.find(key);

@@ -9,6 +9,7 @@
 
 #include "format/value_error.hpp"
 #include "reports/report_parts.hpp"
+#include "reports/structure_figures.hpp"
 #include "reports/summary_json.hpp"
 #include "scene/json.hpp"
 #include "serial/bytes.hpp"
@@ -138,6 +139,7 @@ void write_run_report(const std::string& dir, const analysis::Summary& s) {
     md << "Fitted exponents: α_ω = " << obs_text(s, "alpha_omega")
        << ", α_v = " << obs_text(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
   }
+  md << structure_section(dir, s);  // [observe] structure and dynamics, when asked
   md << "## Files\n\n" << files_note("results.tex", "manifest.json");
   const json m = build_manifest(std::span(&s, 1), source_label(s.scene, name));
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");

@@ -5,6 +5,7 @@
 
 #include "analysis/summarize.hpp"
 #include "reports/report_parts.hpp"
+#include "reports/structure_figures.hpp"
 #include "reports/summary_json.hpp"
 #include "scene/json.hpp"
 #include "serial/bytes.hpp"
@@ -121,6 +122,7 @@ void write_run_outputs(const std::string& dir, const analysis::Summary& summary,
     if (r.ok() && r.index != 0) continue;
     write_text_atomic(dir + "/" + name, snapshot_xyz(r));
   }
+  write_trajectories(dir, results);  // [observe.trajectory] (structure_figures.hpp)
 }
 
 void write_summary_json(const std::string& dir, const analysis::Summary& summary) {

@@ -189,6 +189,59 @@ void numbers_from(const In& in, analysis::Summary& s) {
   s.observables = observables_from(in.at("observables"));
 }
 
+// "structure": {"reference": {name: number}, "curves": {name: {x, y, method, points: [[x, y,
+// error]...], theory, theory_label}}}.
+analysis::StructureSummary structure_from(const In& in) {
+  analysis::StructureSummary st;
+  const In ref = in.at("reference");
+  if (!ref.raw().is_object()) ref.fail("expected an object, got " + type_name(ref.raw()));
+  for (const auto& [k, v] : ref.raw().items()) st.reference[k] = ref.at(k).number();
+  const In curves = in.at("curves");
+  if (!curves.raw().is_object()) curves.fail("expected an object, got " + type_name(curves.raw()));
+  for (const auto& [k, v] : curves.raw().items()) {
+    const In c = curves.at(k);
+    analysis::Curve cv;
+    cv.x = c.at("x").string();
+    cv.y = c.at("y").string();
+    cv.method = c.at("method").string();
+    const In pts = c.at("points");
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const In p = pts.at(i);
+      if (p.size() != 3) p.fail("expected [x, y, error]");
+      cv.points.push_back({p.at(0).number(), p.at(1).number(), p.at(2).number()});
+    }
+    if (c.has("theory")) {
+      const In t = c.at("theory");
+      if (t.size() != cv.points.size()) t.fail("expected one value per point");
+      for (std::size_t i = 0; i < t.size(); ++i) cv.theory.push_back(t.at(i).number());
+      cv.theory_label = c.at("theory_label").string();
+    }
+    st.curves.emplace(k, std::move(cv));
+  }
+  return st;
+}
+
+// "kick_cycle": {"f_dr", "collision_rate", "method", "bins": [{"phase": [lo, hi], "snapshots",
+// "T_tr", "T_rot", "K_omega"}]} (observables as in "observables").
+analysis::KickCycle kick_cycle_from(const In& in) {
+  analysis::KickCycle kc;
+  kc.f_dr = in.at("f_dr").number();
+  kc.collision_rate = in.at("collision_rate").number();
+  kc.method = in.at("method").string();
+  const In bins = in.at("bins");
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    const In b = bins.at(i);
+    analysis::KickCycleBin out;
+    out.phase = interval_from(b.at("phase"));
+    out.snapshots = b.at("snapshots").unsigned_integer();
+    out.T_tr = observable_from(b.at("T_tr"));
+    out.T_rot = observable_from(b.at("T_rot"));
+    out.K_omega = observable_from(b.at("K_omega"));
+    kc.bins.push_back(std::move(out));
+  }
+  return kc;
+}
+
 analysis::Summary summary_from(const In& in) {
   analysis::Summary s;
   if (in.has("schema_version")) {
@@ -240,6 +293,7 @@ analysis::Summary summary_from(const In& in) {
     s.analysis =
         analysis::AnalysisRecord{a.at("bootstrap_resamples").integer(), a.at("toys").integer()};
   }
+  if (in.has_value("structure")) s.structure = structure_from(in.at("structure"));
   s.theory = analysis::theory_for(s.scene);
   return s;
 }
@@ -368,6 +422,20 @@ json to_json(const analysis::Summary& s) {
   if (s.analysis)
     j["analysis"] = {{"bootstrap_resamples", s.analysis->bootstrap_resamples},
                      {"toys", s.analysis->toys}};
+  if (s.structure) {
+    json st{{"reference", json::object()}, {"curves", json::object()}};
+    for (const auto& [k, v] : s.structure->reference) st["reference"][k] = v;
+    for (const auto& [k, c] : s.structure->curves) {
+      json cj{{"x", c.x}, {"y", c.y}, {"method", c.method}, {"points", json::array()}};
+      for (const auto& p : c.points) cj["points"].push_back({p.x, p.y, p.error});
+      if (!c.theory.empty()) {
+        cj["theory"] = c.theory;
+        cj["theory_label"] = c.theory_label;
+      }
+      st["curves"][k] = std::move(cj);
+    }
+    j["structure"] = std::move(st);
+  }
   return j;
 }
 

@@ -1,0 +1,197 @@
+#include "reports/structure_figures.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "reports/gnuplot.hpp"
+#include "reports/report_parts.hpp"
+#include "serial/bytes.hpp"
+#include "structure/trajectory.hpp"
+
+namespace roughgas::reports {
+
+namespace {
+
+struct Panel {
+  const char* curve;
+  const char* title;
+  bool logx = false, logy = false;
+};
+// The panels of the structure figure, in order.
+constexpr Panel kPanels[] = {
+    {"g_r", "(a) pair correlation g(r)"},
+    {"S_k", "(b) structure factor S(k)", true, true},
+    {"number_fluctuations", "(c) number fluctuations var(n)/<n>", true, false},
+    {"cluster_sizes", "(d) contact clusters (gap < 0.1a) per snapshot", true, true},
+    {"u_n", "(e) pre-collision normal velocity u_n/sqrt(T_tr)", false, true},
+    {"C_L", "(f) velocity correlations: longitudinal"},
+    {"C_T", "(g) velocity correlations: transverse"},
+    {"C_omega", "(h) spin correlation"},
+    {"vacf", "(i) velocity autocorrelation"},
+    {"spin_acf", "(j) spin autocorrelation"},
+};
+
+std::string num(double x) {
+  return std::isfinite(x) ? g_text(x, 10) : "";
+}
+
+std::string curve_csv(const analysis::Curve& c) {
+  std::ostringstream o;
+  o << "# x: " << c.x << "; y: " << c.y << "; " << c.method;
+  if (!c.theory.empty()) o << "; theory: " << c.theory_label;
+  o << "\nx,y,error,theory\n";
+  for (std::size_t k = 0; k < c.points.size(); ++k) {
+    const auto& p = c.points[k];
+    o << num(p.x) << ',' << num(p.y) << ',' << num(p.error) << ','
+      << (k < c.theory.size() ? num(c.theory[k]) : "") << '\n';
+  }
+  return o.str();
+}
+
+// Points with y > 0 only where a log axis needs it (gnuplot skips empty cells).
+std::string panel_plot(const Panel& p, const std::vector<std::string>& files,
+                       const std::vector<std::string>& labels, bool theory) {
+  std::ostringstream gp;
+  gp << "set title " << gp_quote(p.title) << "\n"
+     << (p.logx ? "set logscale x\n" : "unset logscale x\n")
+     << (p.logy ? "set logscale y\n" : "unset logscale y\n") << "plot ";
+  static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (i) gp << ", ";
+    gp << "'" << files[i] << "' skip 2 using 1:($2" << (p.logy ? " > 0 ? $2 : 1/0" : "")
+       << "):3 with yerrorbars pt 7 ps 0.4 lc rgb '" << colours[i % 4] << "' title "
+       << gp_quote(labels[i]);
+  }
+  if (theory)
+    gp << ", '" << files[0] << "' skip 2 using 1:4 with lines dt 2 lc rgb 'black' title 'theory'";
+  gp << "\n";
+  return gp.str();
+}
+
+}  // namespace
+
+std::string structure_section(const std::string& dir, const analysis::Summary& s) {
+  if (!s.structure || s.structure->curves.empty()) return "";
+  const auto& st = *s.structure;
+  std::ostringstream md, gp;
+  md << "## Structure and dynamics\n\n"
+     << "Curves over the snapshots of every replica (each point ±1 standard error; dashed: the "
+        "theory named in each CSV's first line). Data: ";
+  int panels = 0;
+  for (const auto& p : kPanels) {
+    const auto it = st.curves.find(p.curve);
+    if (it == st.curves.end() || it->second.points.empty()) continue;
+    const std::string file = std::string("structure_") + p.curve + ".csv";
+    write_text_atomic(dir + "/" + file, curve_csv(it->second));
+    md << (panels ? ", " : "") << "[" << file << "](" << file << ")";
+    gp << panel_plot(p, {file}, {s.scene.name.empty() ? "this run" : s.scene.name},
+                     !it->second.theory.empty());
+    ++panels;
+  }
+  md << ".\n\n";
+  if (panels > 0) {
+    const int cols = panels >= 3 ? 3 : panels, rows = (panels + cols - 1) / cols;
+    const std::string body = "set multiplot layout " + std::to_string(rows) + "," +
+                             std::to_string(cols) + "\nset key top right\n" + gp.str() +
+                             "unset multiplot\n";
+    const auto f =
+        render_figure(dir, "fig_structure", "Structure and dynamics of the gas (±1 standard error)",
+                      "structure_g_r.csv", body, 420 * cols, 330 * rows);
+    md << figure_markdown(f);
+  }
+  Table t{{"quantity", "value", "reference"}, {}};
+  const auto row = [&](const char* key, const std::string& what, const std::string& reference) {
+    if (s.find(key)) t.rows.push_back({what + " (" + key + ")", obs_text(s, key), reference});
+  };
+  const auto refv = [&](const char* k) {
+    const auto it = st.reference.find(k);
+    return it == st.reference.end() ? std::string("—") : fmt(it->second, 5);
+  };
+  row("g_contact", "g at contact", "Henderson " + refv("g_contact_henderson"));
+  row("S_k_min", "S(k = 2π/L)", "equilibrium disks S(0) = " + refv("S0_henderson"));
+  row("number_fluctuations_largest", "var(n)/⟨n⟩, l = L/2",
+      "S(0)(1 − 1/4) = " + (st.reference.count("S0_henderson")
+                                ? fmt(0.75 * st.reference.at("S0_henderson"), 4)
+                                : std::string("—")));
+  row("cluster_mean_size", "mean contact-cluster size Σs²/N", "—");
+  row("cluster_largest_fraction", "largest cluster / N", "—");
+  row("un_mean_ratio", "⟨u_n⟩ / √(π T_tr)", "molecular chaos: 1");
+  row("un2_ratio", "⟨u_n²⟩ / 4T_tr (dissipation per collision vs mean field)", "1");
+  row("collision_excess", "collision rate / Enskog(g_H, T_tr)", "1");
+  row("collision_excess_g", "g_contact / g_H", "1");
+  row("collision_excess_velocity", "collision rate / Enskog(measured g, T_tr)", "1");
+  row("C_L_contact", "longitudinal velocity correlation at contact", "−1/(N−1)");
+  row("C_T_contact", "transverse velocity correlation at contact", "−1/(N−1)");
+  row("C_omega_contact", "spin correlation at contact", "—");
+  row("vacf_0", "VACF(0)", "T_tr/M = " + obs_text(s, "T_tr"));
+  row("vacf_decay_rate", "VACF initial decay rate",
+      "elastic smooth: the collision rate " + obs_text(s, "collision_rate"));
+  row("spin_decorrelation_time", "spin decorrelation time (1/e)", "—");
+  if (!t.rows.empty()) md << markdown_table(t) << "\n";
+  return md.str();
+}
+
+std::string structure_comparison(const std::string& dir, const std::string& prefix,
+                                 std::span<const analysis::Summary> runs,
+                                 std::span<const std::string> labels) {
+  std::ostringstream md, gp;
+  int panels = 0;
+  for (const auto& p : kPanels) {
+    std::vector<std::string> files, names;
+    bool theory = false;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (!runs[i].structure) continue;
+      const auto it = runs[i].structure->curves.find(p.curve);
+      if (it == runs[i].structure->curves.end() || it->second.points.empty()) continue;
+      const std::string file = prefix + "structure_" + std::to_string(i) + "_" + p.curve + ".csv";
+      write_text_atomic(dir + "/" + file, curve_csv(it->second));
+      if (files.empty()) theory = !it->second.theory.empty();
+      files.push_back(file);
+      names.push_back(labels[i]);
+    }
+    if (files.empty()) continue;
+    gp << panel_plot(p, files, names, theory);
+    ++panels;
+  }
+  if (panels == 0) return "";
+  const int cols = panels >= 3 ? 3 : panels, rows = (panels + cols - 1) / cols;
+  const auto f = render_figure(
+      dir, prefix + "fig_structure_compare",
+      "The runs side by side (±1 standard error; dashed: the theory of the first run's CSV)",
+      prefix + "structure_0_g_r.csv",
+      "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) +
+          "\nset key top right\n" + gp.str() + "unset multiplot\n",
+      420 * cols, 330 * rows);
+  md << figure_markdown(f);
+  Table t;
+  t.header.push_back("quantity");
+  for (const auto& l : labels) t.header.push_back(l);
+  for (const char* key :
+       {"T_tr", "collision_rate", "collision_excess", "g_contact", "collision_excess_g",
+        "collision_excess_velocity", "un_mean_ratio", "un2_ratio", "S_k_min",
+        "number_fluctuations_largest", "cluster_mean_size", "cluster_largest_fraction",
+        "C_L_contact", "C_T_contact", "C_omega_contact", "vacf_decay_rate",
+        "spin_decorrelation_time"}) {
+    std::vector<std::string> r{key};
+    bool any = false;
+    for (const auto& s : runs) {
+      r.push_back(obs_text(s, key));
+      any = any || s.find(key);
+    }
+    if (any) t.rows.push_back(std::move(r));
+  }
+  md << markdown_table(t) << "\n";
+  return md.str();
+}
+
+void write_trajectories(const std::string& dir, std::span<const ReplicaResult> results) {
+  for (const auto& r : results) {
+    if (!r.structure.trajectory || r.structure.trajectory->frames().empty()) continue;
+    std::ostringstream o;
+    structure::write_extended_xyz(o, r.structure.trajectory->frames());
+    write_text_atomic(dir + "/trajectory-" + std::to_string(r.index) + ".xyz", o.str());
+  }
+}
+
+}  // namespace roughgas::reports
