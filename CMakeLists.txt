@@ -15,6 +15,7 @@ option(ROUGHGAS_TESTS "Build the tests" ON)
 option(ROUGHGAS_BENCH "Build the benchmarks" ON)
 option(ROUGHGAS_FUZZ "Build the libFuzzer scene-parser target (needs clang)" OFF)
 option(ROUGHGAS_MPI "Distribute replicas over MPI ranks" OFF)
+option(ROUGHGAS_PYTHON "Build the Python module (when pybind11 and numpy are found)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(ROUGHGAS_WERROR)
@@ -60,6 +61,14 @@ set(ROUGHGAS_VERSION_STRING "${PROJECT_VERSION}+${ROUGHGAS_GIT_DESCRIBE}")
 
 include(GNUInstallDirs)
 
+# The module libraries are linked into the executable and into the Python module (a shared
+# object), so they are position-independent; without semantic interposition GCC still inlines
+# and calls them directly as in a plain executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # roughgas_module(NAME DEPS...): every .cpp of the calling folder (but main.cpp and fuzz_*.cpp)
 # becomes the static library roughgas_NAME, linked publicly to DEPS.
 function(roughgas_module name)
@@ -87,6 +96,9 @@ endforeach()
 # lib/cmake/roughgas (roughgas::roughgas and roughgas::<module>), roughgas.pc, and the scenes
 # and docs under share/roughgas.
 include(cmake/install.cmake)
+if(ROUGHGAS_PYTHON)
+  add_subdirectory(python)  # the Python module roughgas, in build/python
+endif()
 
 if(ROUGHGAS_TESTS)
   enable_testing()

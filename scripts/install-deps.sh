@@ -8,6 +8,9 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev librandom123-dev
   gnuplot-nox pandoc
   clang libclang-rt-14-dev
+  # The Python module (pybind11 + numpy, for Debian's /usr/bin/python3), its tests, the
+  # matplotlib example, and headless Chromium for the report screenshot test.
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib chromium
 )
 # Optional: the MPI build (-DROUGHGAS_MPI=ON) and its tests. Open MPI is large, so the default
 # set-up leaves it out; ROUGHGAS_WITH_MPI=1 adds it.

@@ -11,7 +11,7 @@ function(roughgas_add_tests name label)
                        WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
-foreach(m serial engine stats structure format theory scene ensemble fitting analysis reports app e2e faults package)
+foreach(m serial engine stats structure format theory scene ensemble fitting analysis reports app e2e faults package python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})
   endif()

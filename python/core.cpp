@@ -1,0 +1,280 @@
+// roughgas._core: the compiled part of the Python module. It runs scenes through the same
+// pieces as the command line (scene parsing and --set overrides, run_ensemble, summarize, the
+// run folder's files) and hands back what the CLI would write: summary.json's text and the
+// replicas/histograms/timeseries CSVs. The pure-Python package (roughgas/__init__.py) turns
+// those into dicts and numpy arrays, so a result read back from a folder (roughgas.load) and one
+// made in memory are parsed by the same code.
+//
+// Threads: the simulation and the analysis run on a worker thread with the GIL released; the
+// calling thread wakes every 50 ms, takes the GIL and lets Python run its signal handlers. A
+// KeyboardInterrupt (Ctrl-C) raises the stop flag of the ensemble and of the fits, and is
+// re-raised once the worker has stopped. Bad input (InputError) becomes ValueError with the
+// command line's own one-line message.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <filesystem>
+#include <future>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "analysis/summarize.hpp"
+#include "app/cli.hpp"
+#include "app/output_dir.hpp"
+#include "app/runner.hpp"
+#include "ensemble/ensemble.hpp"
+#include "reports/report.hpp"
+#include "reports/run_outputs.hpp"
+#include "reports/summary_json.hpp"
+#include "scene/input_error.hpp"
+#include "scene/parser.hpp"
+#include "serial/bytes.hpp"
+
+namespace py = pybind11;
+using namespace roughgas;
+
+namespace {
+
+// Raised by a KeyboardInterrupt seen while a worker runs (the worker's own exception).
+struct Stopped : std::runtime_error {
+  Stopped() : std::runtime_error("interrupted") {}
+};
+
+// Runs fn(stop) on a worker thread with the GIL released. Ctrl-C (Python's SIGINT handler,
+// run here every 50 ms) sets stop; the KeyboardInterrupt is raised after the worker returns.
+template <class Fn>
+auto interruptible(Fn fn) -> decltype(fn(std::declval<const std::atomic<bool>&>())) {
+  using R = decltype(fn(std::declval<const std::atomic<bool>&>()));
+  std::atomic<bool> stop{false};
+  std::packaged_task<R()> task([&] { return fn(stop); });
+  auto result = task.get_future();
+  PyObject *type = nullptr, *value = nullptr, *trace = nullptr;  // the pending signal's error
+  {
+    py::gil_scoped_release release;
+    std::thread worker(std::move(task));
+    while (result.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (stop.load()) continue;
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        PyErr_Fetch(&type, &value, &trace);
+        stop.store(true);
+      }
+    }
+    worker.join();
+  }
+  if (type) {
+    PyErr_Restore(type, value, trace);
+    throw py::error_already_set();
+  }
+  return result.get();  // rethrows the worker's exception (InputError -> ValueError)
+}
+
+// Where a scene comes from: a file, or TOML text (a dict turned into TOML by the package).
+struct SceneSource {
+  std::string path, toml, name;
+};
+
+app::CommandLine command_line(const SceneSource& src, const std::vector<std::string>& sets,
+                              std::optional<int> replicas, std::optional<std::uint64_t> seed,
+                              std::optional<int> threads) {
+  app::CommandLine cl;
+  cl.command = "run";
+  cl.scene = src.path.empty() ? "<" + src.name + ">" : src.path;
+  cl.sets = sets;
+  cl.replicas = replicas;
+  cl.seed = seed;
+  if (threads && *threads < 1)
+    throw InputError("threads = " + std::to_string(*threads) + ": must be >= 1 (None: all cores)");
+  if (replicas && *replicas < 1)
+    throw InputError("replicas = " + std::to_string(*replicas) + ": must be >= 1");
+  cl.threads = threads;
+  cl.quiet = true;
+  cl.argv = {"python -m roughgas"};
+  return cl;
+}
+
+// The scene with the overrides in the command line's order (--set, then --replicas, --seed)
+// and its initial state resolved: app::load_scene for TOML text as well as for a file.
+Scene load_scene(const SceneSource& src, const app::CommandLine& cl) {
+  if (!src.path.empty()) return app::load_scene(cl);
+  std::vector<std::string> overrides = cl.sets;
+  if (cl.replicas) overrides.push_back("run.replicas=" + std::to_string(*cl.replicas));
+  if (cl.seed) overrides.push_back("run.seed=" + std::to_string(*cl.seed));
+  Scene scene = parse_scene_string(src.toml, overrides, src.name);
+  app::resolve_initial_state(scene);
+  return scene;
+}
+
+SceneSource source(const std::string& path, const std::string& toml, const std::string& name) {
+  SceneSource s{path, toml, name.empty() ? "scene" : name};
+  if (!path.empty() && !std::filesystem::exists(path))
+    throw InputError("scene " + path + ": no such file");
+  return s;
+}
+
+py::dict run_scene(const std::string& path, const std::string& toml, const std::string& name,
+                   const std::vector<std::string>& sets, std::optional<int> replicas,
+                   std::optional<std::uint64_t> seed, std::optional<int> threads,
+                   const std::string& out, bool replace) {
+  const SceneSource src = source(path, toml, name);
+  const app::CommandLine cl = command_line(src, sets, replicas, seed, threads);
+  const Scene scene = load_scene(src, cl);
+  app::OutputFolder folder;
+  if (!out.empty()) {
+    app::ClaimOptions claim;
+    if (!path.empty()) claim.inputs = {path};
+    claim.replace = replace;
+    folder = app::claim_output_folder(out, cl, claim);
+  }
+  struct Texts {
+    std::string summary, replicas, histograms, timeseries;
+  };
+  Texts texts;
+  try {
+    texts = interruptible([&](const std::atomic<bool>& stop) {
+      EnsembleOptions o;
+      o.first = 0;
+      o.last = scene.run.replicas;
+      o.threads = app::thread_count(cl);
+      o.interrupt = &stop;
+      o.fingerprint = scene_fingerprint(scene);
+      EnsembleRun run = run_ensemble(scene, o);
+      if (run.interrupted || stop.load()) throw Stopped();
+      analysis::Cost cost;
+      cost.wall_s = run.wall_s;
+      for (const auto& r : run.results)
+        cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
+      // As app::write_outputs: scene.toml and replicas.bin before the analysis, so an
+      // interrupted analysis keeps the simulation (`roughgas report DIR` finishes it).
+      if (!out.empty()) {
+        write_text_atomic(out + "/scene.toml", scene_to_toml(scene));
+        save_results(out + "/replicas.bin", o.fingerprint, 0, scene.run.replicas, run.results);
+      }
+      analysis::AnalysisOptions ao;
+      ao.threads = o.threads;
+      ao.bootstrap_resamples = scene.observe.bootstrap;
+      ao.interrupt = &stop;
+      analysis::Summary summary = analysis::summarize(scene, run.results, ao);
+      if (stop.load()) throw Stopped();
+      summary.cost = cost;
+      if (!out.empty()) summary = app::write_run_files(out, summary, run.results);  // as written
+      return Texts{reports::to_json(summary).dump(), reports::replicas_csv(summary, run.results),
+                   reports::histograms_csv(summary, run.results),
+                   reports::timeseries_csv(summary, run.results)};
+    });
+  } catch (const InputError&) {
+    folder.abandon();  // bad input leaves nothing behind, as on the command line
+    throw;
+  } catch (const py::error_already_set&) {
+    folder.abandon();  // Ctrl-C: an empty folder this call made is removed again
+    throw;
+  }
+  py::dict d;
+  d["summary"] = texts.summary;
+  d["replicas_csv"] = texts.replicas;
+  d["histograms_csv"] = texts.histograms;
+  d["timeseries_csv"] = texts.timeseries;
+  return d;
+}
+
+// The resolved scene as summary.json's "scene" (JSON text): validation without running.
+std::string resolve(const std::string& path, const std::string& toml, const std::string& name,
+                    const std::vector<std::string>& sets, std::optional<int> replicas,
+                    std::optional<std::uint64_t> seed) {
+  const SceneSource src = source(path, toml, name);
+  return scene_to_json(load_scene(src, command_line(src, sets, replicas, seed, {}))).dump();
+}
+
+// `roughgas theory SCENE --set ...`: the same JSON text.
+std::string theory_of(const std::string& path, const std::string& toml, const std::string& name,
+                      const std::vector<std::string>& sets) {
+  const SceneSource src = source(path, toml, name);
+  const Scene scene = load_scene(src, command_line(src, sets, {}, {}, {}));
+  return reports::theory_json(analysis::theory_for(scene)).dump();
+}
+
+// Claims a sweep's folder for the whole sweep (locked until release()).
+class SweepFolder {
+ public:
+  SweepFolder(const std::string& dir, const std::string& scene_path, bool replace) : dir_(dir) {
+    app::CommandLine cl;
+    cl.command = "sweep";
+    cl.argv = {"python -m roughgas"};
+    app::ClaimOptions claim;
+    if (!scene_path.empty()) claim.inputs = {scene_path};
+    claim.replace = replace;
+    folder_ = app::claim_output_folder(dir, cl, claim);
+  }
+  void release() { folder_.release(); }
+  void abandon() { folder_.abandon(); }
+
+ private:
+  std::string dir_;
+  app::OutputFolder folder_;
+};
+
+// sweep.csv, the sweep report and sweep.json (last) of points already written into dir:
+// points are (values [(key, value)], directory relative to dir, summary.json text).
+void write_sweep(const std::string& dir, const std::string& scene_path,
+                 const std::vector<std::vector<std::string>>& vary,
+                 const std::vector<std::tuple<std::vector<std::pair<std::string, std::string>>,
+                                              std::string, std::string>>& points) {
+  analysis::Sweep sweep;
+  sweep.version = ROUGHGAS_VERSION;
+  sweep.scene_path = scene_path;
+  sweep.vary = vary;
+  for (const auto& [values, directory, summary] : points) {
+    analysis::SweepPoint p;
+    p.values = values;
+    p.directory = directory;
+    p.summary = reports::summary_from_json(nlohmann::json::parse(summary));
+    sweep.points.push_back(std::move(p));
+  }
+  reports::write_sweep_outputs(dir, sweep);
+}
+
+// Checks summary.json's text as the report reader does (ValueError naming the key).
+void check_summary(const std::string& text, const std::string& file) {
+  try {
+    (void)reports::summary_from_json(nlohmann::json::parse(text));
+  } catch (const std::exception& e) {
+    throw InputError(file + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "roughgas compiled core (use the roughgas package, not this module)";
+  m.attr("version") = ROUGHGAS_VERSION;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const reports::MalformedResult& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const Stopped&) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+    }
+  });
+  m.def("run", &run_scene, py::arg("path"), py::arg("toml"), py::arg("name"), py::arg("sets"),
+        py::arg("replicas"), py::arg("seed"), py::arg("threads"), py::arg("out"),
+        py::arg("replace"));
+  m.def("resolve", &resolve, py::arg("path"), py::arg("toml"), py::arg("name"), py::arg("sets"),
+        py::arg("replicas"), py::arg("seed"));
+  m.def("theory", &theory_of, py::arg("path"), py::arg("toml"), py::arg("name"), py::arg("sets"));
+  m.def("write_sweep", &write_sweep, py::arg("dir"), py::arg("scene_path"), py::arg("vary"),
+        py::arg("points"));
+  m.def("check_summary", &check_summary, py::arg("text"), py::arg("file"));
+  py::class_<SweepFolder>(m, "SweepFolder")
+      .def(py::init<const std::string&, const std::string&, bool>(), py::arg("dir"),
+           py::arg("scene_path"), py::arg("replace"))
+      .def("release", &SweepFolder::release)
+      .def("abandon", &SweepFolder::abandon);
+}
