@@ -1,6 +1,15 @@
-# Module analysis tests: theory for a scene, checked against simulations; errors of the shape
-# observables on synthetic data.
+# Module analysis tests: theory for a scene, checked against simulations; the steady-state
+# verdict on simulations. The calibration over independent ensembles is labelled "long".
 roughgas_add_tests(roughgas_analysis_tests analysis
   LIBS roughgas_analysis
-  SOURCES ${CMAKE_SOURCE_DIR}/tests/fitting/gsl_setup.cpp test_theory_for.cpp
+  SOURCES ${CMAKE_SOURCE_DIR}/tests/fitting/gsl_setup.cpp test_theory_for.cpp test_verdict.cpp
           test_shape_errors.cpp)
+# One ctest test (not discovered per case) so that it can have its own timeout: at K = 30 it
+# runs ~10-20 minutes on 2 cores.
+add_executable(roughgas_analysis_long_tests ${CMAKE_SOURCE_DIR}/tests/fitting/gsl_setup.cpp
+                                            calibration_test.cpp)
+target_link_libraries(roughgas_analysis_long_tests PRIVATE roughgas_analysis GTest::gtest
+                                                           GTest::gtest_main)
+add_test(NAME CalibrationLong COMMAND roughgas_analysis_long_tests
+         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(CalibrationLong PROPERTIES LABELS long TIMEOUT 7200)
