@@ -17,8 +17,10 @@
 #include <chrono>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <future>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -110,6 +112,14 @@ Scene load_scene(const SceneSource& src, const app::CommandLine& cl) {
   return scene;
 }
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw std::runtime_error("cannot read " + path);
+  return text.str();
+}
+
 SceneSource source(const std::string& path, const std::string& toml, const std::string& name) {
   SceneSource s{path, toml, name.empty() ? "scene" : name};
   if (!path.empty() && !std::filesystem::exists(path))
@@ -162,8 +172,12 @@ py::dict run_scene(const std::string& path, const std::string& toml, const std::
       analysis::Summary summary = analysis::summarize(scene, run.results, ao);
       if (stop.load()) throw Stopped();
       summary.cost = cost;
-      if (!out.empty()) summary = app::write_run_files(out, summary, run.results);  // as written
-      return Texts{reports::to_json(summary).dump(), reports::replicas_csv(summary, run.results),
+      std::string summary_text = reports::to_json(summary).dump();
+      if (!out.empty()) {
+        app::write_run_files(out, summary, run.results);
+        summary_text = read_text(out + "/summary.json");  // as written (with the report's cost)
+      }
+      return Texts{summary_text, reports::replicas_csv(summary, run.results),
                    reports::histograms_csv(summary, run.results),
                    reports::timeseries_csv(summary, run.results)};
     });
