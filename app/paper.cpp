@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <tuple>
 
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
@@ -219,9 +220,21 @@ int paper_command(const CommandLine& cl_in) {
     run_sweep({"driving.rotational.f_dr", "driving.rotational.T_dr"}, v, "fdr");
     pj["parts"]["fdr"] = "fdr";
   }
+  // Beyond the paper (issue 17): the structure and dynamics of the r = 0.1 point against
+  // elastic smooth disks (equilibrium hard disks) at the same nu.
+  say("beyond the paper (structure at r = 0.1 and of elastic disks)");
+  for (const auto& [file, part, key] :
+       {std::tuple{"beyond-r0.1.toml", "beyond-r0.1", "beyond_r01"},
+        std::tuple{"beyond-elastic.toml", "beyond-elastic", "beyond_elastic"}}) {
+    scene_file(file);
+    std::vector<std::string> ov = overrides;
+    ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
+    sim_wall += run_point_into(load_scene(cl, ov), dir + "/" + part, cl, ao).cost.wall_s;
+    pj["parts"][key] = part;
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   pj["wall_s"] = wall;
-  const int runs = 1 + int(plan.r.size() + plan.r_t.size() + plan.fdr.size());
+  const int runs = 3 + int(plan.r.size() + plan.r_t.size() + plan.fdr.size());
   pj["planned_collisions"] = planned_collisions(plan, runs);
   if (plan.mode != "full") {
     // Full plan: same points, N = 11025, 16 replicas, 2500 collisions per particle.
@@ -248,7 +261,14 @@ int paper_command(const CommandLine& cl_in) {
       "least-squares fit (alpha_*_paper_fit here); roughgas' default is the unbiased Poisson "
       "likelihood fit (alpha_*). tc_fraction is the share of collisions the TC model made "
       "elastic in the normal direction; where it is large (r_t < 0 at r = 0.1, r <= 0.01) the "
-      "results depend on t_c, which `roughgas cost` prices.");
+      "results depend on t_c, which `roughgas cost` prices. α is quoted as "
+      "value(statistical)(fit-range systematic). The paper's α pair, 1.92(6) and 1.41(6), is "
+      "reproduced only by snapshots right after a kick at f_dr ≈ 0.1 Ω "
+      "(scenes/paper-after-kick.toml, N = 1024, 16 replicas: α_ω = 1.957(5)(17), α_v from the "
+      "kurtosis 1.43, likelihood fit 1.542(3)(95)); there the snapshots' R is about 6.8 "
+      "(T_rot = 113.6(5), T_tr = 16.60(11) in the first eighth of the kick interval) against "
+      "the paper's R near mean field (3.43), which only the time average (3.522(5)) matches. "
+      "So the paper's α and its R cannot come from one way of sampling (docs/paper.md).");
   reports::write_paper_report(dir, pj);
   // The completion marker, after every other file of the folder.
   write_text_atomic(dir + "/paper.json", pj.dump(2) + "\n");

@@ -1,2 +1,2 @@
-roughgas_add_tests(roughgas_structure_tests structure LIBS roughgas_structure roughgas_engine
-  SOURCES test_equilibrium.cpp test_parts.cpp)
+roughgas_add_tests(roughgas_structure_tests structure LIBS roughgas_ensemble roughgas_structure roughgas_engine
+  SOURCES test_equilibrium.cpp test_parts.cpp test_replica_hooks.cpp)
