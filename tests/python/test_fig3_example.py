@@ -38,3 +38,14 @@ def test_fig3_example_writes_its_figure(tmp_path):
     # Coloured markers and curves (not only black axes and text).
     sat = img.max(axis=2) - img.min(axis=2)
     assert (sat > 0.3).mean() > 0.002
+
+
+def test_readme_example_is_examples_readme_py():
+    """The README's "From Python" code block is examples/readme.py, verbatim."""
+    with open(os.path.join(SRC, "README.md")) as f:
+        readme = f.read()
+    section = readme[readme.index("## From Python"):]
+    block = section[section.index("```python\n") + 10:]
+    block = block[:block.index("```\n")]
+    with open(os.path.join(SRC, "examples", "readme.py")) as f:
+        assert f.read() == block
