@@ -51,6 +51,45 @@ double pick_T_rot(const SeriesPoint& p) {
   return p.T_rot;
 }
 
+// The kick cycle: per phase bin, the mean over replicas of each replica's bin mean (T_tr,
+// T_rot) or bin kurtosis (K_omega, of the snapshot-scaled spins), error from their spread.
+void add_kick_cycle(const Scene& scene, const std::vector<const ReplicaResult*>& ok, Summary& s) {
+  if (ok.empty() || ok.front()->kick_cycle.empty()) return;
+  KickCycle kc;
+  const auto& m = scene.model;
+  kc.f_dr = m.rotational ? m.rotational->f_dr : m.translational ? m.translational->f_dr : 0.0;
+  if (const auto* c = s.find("collision_rate")) kc.collision_rate = c->value;
+  kc.method =
+      "one snapshot per sampling interval at a stratified random instant (uniform over the "
+      "kick phase), binned by t f_dr mod 1; per bin the mean over replicas of each replica's "
+      "bin mean (K_omega: bin kurtosis of the snapshot-scaled spins); error = replica-spread SE";
+  const std::size_t bins = ok.front()->kick_cycle.size();
+  for (std::size_t b = 0; b < bins; ++b) {
+    KickCycleBin out;
+    out.phase = {static_cast<double>(b) / bins, static_cast<double>(b + 1) / bins};
+    std::vector<double> tr, rot, kw;
+    for (const auto* r : ok) {
+      if (r->kick_cycle.size() != bins) continue;
+      const auto& k = r->kick_cycle[b];
+      out.snapshots += k.T_tr.count();
+      if (k.T_tr.count() == 0) continue;
+      tr.push_back(k.T_tr.mean());
+      rot.push_back(k.T_rot.mean());
+      if (k.omega_scaled.count() > 1) kw.push_back(k.omega_scaled.kurtosis());
+    }
+    const auto obs = [&](const std::vector<double>& v) {
+      if (v.empty()) return make_observable(NAN, NAN, 0, kc.method);
+      const auto e = stats::replica_mean_se(v);
+      return make_observable(e.mean, e.available ? e.se : NAN, v.size(), kc.method);
+    };
+    out.T_tr = obs(tr);
+    out.T_rot = obs(rot);
+    out.K_omega = obs(kw);
+    kc.bins.push_back(std::move(out));
+  }
+  s.kick_cycle = std::move(kc);
+}
+
 void add_means(const Scene& scene, const std::vector<const ReplicaResult*>& ok, Summary& s) {
   const auto& m = scene.model;
   const int N = m.N;
@@ -199,6 +238,7 @@ Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
     return s;
   }
   add_means(scene, ok, s);
+  add_kick_cycle(scene, ok, s);
   s.steady_state = steady_state(scene, s.theory, ok, s.replica_failures.size());
   add_structure(scene, ok, s);  // [observe] structure and dynamics (structure_summary.hpp)
   add_distribution_fits(scene, results, options, s);

@@ -114,6 +114,20 @@ struct AnalysisRecord {
   int bootstrap_resamples = 0, toys = 0;
 };
 
+// The kick cycle (driven scenes, observe.phase = "time"): the snapshots binned by their phase
+// t f_dr mod 1 within the kick interval (0: right after a kick), with the instantaneous T_tr,
+// T_rot and the spin kurtosis K_omega of each bin (summary.json "kick_cycle").
+struct KickCycleBin {
+  Interval phase;
+  std::uint64_t snapshots = 0;  // over all replicas
+  Observable T_tr, T_rot, K_omega;
+};
+struct KickCycle {
+  double f_dr = 0, collision_rate = 0;  // kicks per unit time; collisions per particle
+  std::string method;
+  std::vector<KickCycleBin> bins;
+};
+
 // A curve of the structure and dynamics observables (summary.json "structure"): per point x,
 // the value and one standard error, and the comparison value where theory gives one.
 struct CurvePoint {
@@ -146,6 +160,7 @@ struct Summary {
   std::optional<InitialState> initial;
   std::optional<AnalysisRecord> analysis;  // recorded when the caller chose the options
   std::optional<StructureSummary> structure;  // [observe] structure and dynamics, when asked
+  std::optional<KickCycle> kick_cycle;       // driven, observe.phase = "time"
 
   const Observable* find(const std::string& key) const {
     const auto it = observables.find(key);

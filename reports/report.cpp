@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "format/value_error.hpp"
+#include "reports/kick_cycle.hpp"
 #include "reports/report_parts.hpp"
 #include "reports/structure_figures.hpp"
 #include "reports/summary_json.hpp"
@@ -140,6 +141,7 @@ void write_run_report(const std::string& dir, const analysis::Summary& s) {
        << ", α_v = " << obs_text(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
   }
   md << structure_section(dir, s);  // [observe] structure and dynamics, when asked
+  md << kick_cycle_section(dir, s);  // driven with f_dr below a few collision rates
   md << "## Files\n\n" << files_note("results.tex", "manifest.json");
   const json m = build_manifest(std::span(&s, 1), source_label(s.scene, name));
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");

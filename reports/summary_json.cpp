@@ -294,6 +294,7 @@ analysis::Summary summary_from(const In& in) {
         analysis::AnalysisRecord{a.at("bootstrap_resamples").integer(), a.at("toys").integer()};
   }
   if (in.has_value("structure")) s.structure = structure_from(in.at("structure"));
+  if (in.has_value("kick_cycle")) s.kick_cycle = kick_cycle_from(in.at("kick_cycle"));
   s.theory = analysis::theory_for(s.scene);
   return s;
 }
@@ -435,6 +436,19 @@ json to_json(const analysis::Summary& s) {
       st["curves"][k] = std::move(cj);
     }
     j["structure"] = std::move(st);
+  }
+  if (s.kick_cycle) {
+    json bins = json::array();
+    for (const auto& b : s.kick_cycle->bins)
+      bins.push_back({{"phase", interval_json(b.phase)},
+                      {"snapshots", b.snapshots},
+                      {"T_tr", observable_json(b.T_tr)},
+                      {"T_rot", observable_json(b.T_rot)},
+                      {"K_omega", observable_json(b.K_omega)}});
+    j["kick_cycle"] = {{"f_dr", s.kick_cycle->f_dr},
+                       {"collision_rate", s.kick_cycle->collision_rate},
+                       {"method", s.kick_cycle->method},
+                       {"bins", bins}};
   }
   return j;
 }
