@@ -3,8 +3,10 @@
 // and within-replica blocking, the larger one used), the steady-state verdict, distribution
 // fits with bootstrap over replicas, and the mean-field reference for the scene.
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <span>
+#include <string_view>
 
 #include "analysis/summary.hpp"
 #include "ensemble/replica.hpp"
@@ -20,6 +22,9 @@ struct AnalysisOptions {
   // Set (e.g. by SIGINT/SIGTERM): the fits and the bootstrap stop at their next step, and the
   // summary is incomplete; the caller must not present it.
   const std::atomic<bool>* interrupt = nullptr;
+  // The analysis' progress: a step ("bootstrap", "toys") with items done and the most that
+  // may run, from the calling thread, every few hundred ms. Empty: none.
+  std::function<void(std::string_view step, int done, int total)> progress;
 };
 
 // The mean-field theory of a scene: the only place that turns a scene into theory.

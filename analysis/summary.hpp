@@ -94,8 +94,11 @@ struct ReplicaFailure {
 };
 
 struct Cost {
-  double wall_s = 0, cpu_s = 0;
+  double wall_s = 0, cpu_s = 0;  // wall_s: the whole run (simulation, analysis and report)
   std::uint64_t collisions = 0;
+  // The wall time of each phase: the ensemble, summarize() (fits, bootstrap, toys) and the
+  // files (CSVs, figures, report); 0 where unknown (a summary.json of an older version).
+  double simulate_s = 0, analyse_s = 0, report_s = 0;
 };
 
 struct InitialState {
@@ -145,6 +148,21 @@ struct StructureSummary {
   std::map<std::string, double> reference;  // theory at the scene's nu and the measured T_tr
 };
 
+// run.target: how the ensemble grew toward its target errors (batches of replicas).
+struct TargetOutcome {
+  struct Item {
+    std::string key, wanted_text;  // "alpha_omega", "0.06" or "1%"
+    double wanted = 0;             // absolute, at the final value
+    std::optional<double> error;   // the final standard error
+    bool met = false;
+  };
+  std::vector<Item> targets;
+  std::vector<int> batches;      // replicas after each batch
+  std::string stopped_by;        // "every target met" or "run.max_replicas = M reached"
+  int predicted_replicas = 0;    // after the first batch, from error ∝ replicas^-1/2
+  double predicted_cpu_s = 0;    // that many replicas at the first batch's CPU s per replica
+};
+
 struct Summary {
   std::string version;
   Scene scene;  // resolved: every default filled in
@@ -159,6 +177,7 @@ struct Summary {
   std::vector<ReplicaFailure> replica_failures;
   std::optional<InitialState> initial;
   std::optional<AnalysisRecord> analysis;  // recorded when the caller chose the options
+  std::optional<TargetOutcome> target;     // a run that grew toward run.target
   std::optional<StructureSummary> structure;  // [observe] structure and dynamics, when asked
   std::optional<KickCycle> kick_cycle;       // driven, observe.phase = "time"
 

@@ -119,11 +119,23 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     replace_flag(sub);
   };
 
+  // run and sweep: --target KEY=ERROR grows the ensemble (run.target, run.max_replicas).
+  auto grow_option = [&](CLI::App* sub) {
+    sub->add_option("--target", target_text,
+                    "KEY=ERROR or KEY=ERROR%: add replicas in batches until the standard error "
+                    "of observable KEY is at most ERROR (absolute, or % of the value), at most "
+                    "run.max_replicas (sets run.target)")
+        ->type_name("KEY=ERROR")
+        ->expected(1)
+        ->take_all();
+  };
   CLI::App* run = app.add_subcommand("run", "simulate a scene and write DIR/summary.json");
   run_options(run);
+  grow_option(run);
 
   CLI::App* sweep = app.add_subcommand("sweep", "run a scene over a grid of key values");
   run_options(sweep);
+  grow_option(sweep);
   sweep
       ->add_option("--vary", vary_text,
                    "KEY=V1,V2,... (repeat for a grid), e.g. --vary collision.r=0.1,0.5,0.9")
@@ -219,6 +231,18 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     if (!varied.insert(key).second)
       throw InputError("--vary " + v + ": " + key + " is varied twice");
     cl.vary.emplace_back(key, std::move(values));
+  }
+  if ((cl.command == "run" || cl.command == "sweep") && !target_text.empty()) {
+    // One --set of the scene key, which checks each KEY=ERROR (known observable, ERROR > 0).
+    std::string list;
+    for (const auto& t : target_text) {
+      split_key_value("--target", t, "alpha_omega=0.06");
+      if (t.find_first_of("\"\\") != std::string::npos)
+        throw InputError("--target " + t + ": expected KEY=ERROR or KEY=ERROR%");
+      list += (list.empty() ? "\"" : ", \"") + t + "\"";
+    }
+    cl.sets.push_back("run.target=[" + list + "]");
+    return cl;
   }
   for (const auto& t : target_text) {
     auto [key, value] = split_key_value("--target", t, "alpha_v=0.02");

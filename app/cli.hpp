@@ -3,7 +3,7 @@
 //
 //   roughgas run SCENE [--replicas N | --replicas A:B] [--threads T] [--seed S] [--out DIR]
 //                      [--set K=V]... [--quiet] [--checkpoint-every SECONDS] [--resume DIR]
-//                      [--replace]
+//                      [--replace] [--target KEY=ERROR[%]]...
 //   roughgas sweep SCENE --vary KEY=V1,V2,...  (repeatable: grid)  [same options as run]
 //   roughgas theory SCENE [--set K=V]...
 //   roughgas report DIR
@@ -46,7 +46,8 @@ struct CommandLine {
   std::string resume;                                   // --resume DIR
   std::vector<std::string> shards;                      // merge SHARD...
   std::vector<std::pair<std::string, double>> targets;  // cost --target KEY=VALUE
-  bool quick = false;                                   // paper --quick
+  // (run and sweep --target KEY=ERROR becomes the last of `sets`: run.target=["KEY=ERROR"])
+  bool quick = false;  // paper --quick
   // --replace (run, sweep, cost, merge, paper): the output folder may hold an earlier run,
   // whose files are removed first. Without it such a folder is refused.
   bool replace = false;

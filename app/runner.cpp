@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "analysis/estimates.hpp"
@@ -18,6 +20,7 @@
 #include "ensemble/memory.hpp"
 #include "format/value_error.hpp"
 #include "scene/input_error.hpp"
+#include "scene/keys.hpp"
 #include "scene/parser.hpp"
 #include "serial/bytes.hpp"
 #ifdef ROUGHGAS_MPI
@@ -31,6 +34,8 @@ namespace roughgas::app {
 namespace fs = std::filesystem;
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 std::atomic<bool> g_interrupt{false};
 extern "C" void on_signal(int) {
@@ -65,11 +70,33 @@ class ProgressPrinter {
     }
   }
 
+  // A step of the analysis: "analysing: bootstrap 312/1999".
+  static void analysis_step(bool quiet, std::string_view step, int done, int total) {
+    if (quiet) return;
+    const bool tty = isatty(2);
+    static auto last = Clock::now() - std::chrono::hours(1);
+    const auto now = Clock::now();
+    if (!tty && now - last < std::chrono::seconds(10) && done < total) return;
+    last = now;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "analysing: %.*s %d/%d", static_cast<int>(step.size()),
+                  step.data(), done, total);
+    if (tty) {
+      std::fprintf(stderr, "\r%s\033[K", buf);
+    } else {
+      std::fprintf(stderr, "%s\n", buf);
+    }
+  }
+
  private:
   bool quiet_, tty_;
   std::uint64_t expected_;
   double last_ = -1e9;
 };
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 std::uint64_t expected_collisions(const Scene& scene, int replicas) {
   return static_cast<std::uint64_t>((scene.run.equilibrate + scene.run.sample) * scene.model.N /
@@ -87,7 +114,8 @@ EnsembleOptions ensemble_options(const CommandLine& cl) {
 
 analysis::Cost cost_of(const EnsembleRun& run) {
   analysis::Cost cost;
-  cost.wall_s = run.wall_s;
+  cost.wall_s = run.wall_s;  // write_outputs adds the analysis and the report
+  cost.simulate_s = run.wall_s;
   for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
   return cost;
 }
@@ -129,7 +157,54 @@ std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan) {
   return points;
 }
 
+// A shard (--replicas A:B of a larger ensemble): merge makes the report and the bootstrap.
+bool shard_of(const Scene& scene, std::span<const ReplicaResult> results) {
+  const int first = results.empty() ? 0 : results.front().index;
+  return first != 0 || first + static_cast<int>(results.size()) != scene.run.replicas;
+}
+
+// summary.json alone (the completion marker), after replicas.bin and scene.toml.
+analysis::Summary write_shard_files(const std::string& dir, const analysis::Summary& summary) {
+  try {
+    reports::write_summary_json(dir, summary);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + "; kept: " + dir + "/replicas.bin and " + dir +
+                             "/scene.toml (`roughgas merge` reads them)");
+  }
+  return summary;
+}
+
 }  // namespace
+
+analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResult> results,
+                                const CommandLine& cl, const RunOptions& opts,
+                                const std::string& dir) {
+  analysis::AnalysisOptions ao = opts.analysis ? *opts.analysis : analysis::AnalysisOptions{};
+  ao.threads = thread_count(cl);
+  ao.bootstrap_resamples = scene.observe.bootstrap;
+  ao.interrupt = &g_interrupt;
+  const bool shard = shard_of(scene, results);
+  if (shard) ao.bootstrap_resamples = ao.toys = 0;  // merge does them over all replicas
+  const bool quiet = cl.quiet || !opts.progress || !writer_rank();
+  ao.progress = [quiet](std::string_view step, int done, int total) {
+    ProgressPrinter::analysis_step(quiet, step, done, total);
+  };
+  auto summary = analysis::summarize(scene, results, ao);
+  if (!quiet && isatty(2)) std::fprintf(stderr, "\r\033[K");  // end the progress line
+  if (g_interrupt.load())
+    throw Interrupted("interrupted during the analysis; kept: " + dir + "/replicas.bin and " + dir +
+                      "/scene.toml (`roughgas report " + dir + "` finishes the folder)");
+  if (shard) {
+    // Say why there is no bootstrap: this is a part of an ensemble, not a small one.
+    for (auto& [key, o] : summary.observables)
+      if (!o.bootstrap && key.rfind("alpha_", 0) == 0 && key.find("paper") == std::string::npos)
+        o.method += "; a shard of replicas " + std::to_string(summary.replica_range->first) + ":" +
+                    std::to_string(summary.replica_range->second) +
+                    ": `roughgas merge` of all shards gives the bootstrap error";
+  }
+  if (opts.analysis) summary.analysis = analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys};
+  return summary;
+}
 
 void resolve_initial_state(Scene& scene) {
   if (scene.initial_given) return;
@@ -208,41 +283,49 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   // The replica results first: once replicas.bin and scene.toml are there, `roughgas report
   // DIR` rebuilds everything else, so a full disk or a signal during the analysis loses no
   // simulation.
+  const auto t_saving = Clock::now();
   const std::string fingerprint = scene_fingerprint(scene);
   const int first = results.empty() ? 0 : results.front().index;
   std::error_code ec;
   const bool checkpoint = fs::exists(dir + "/checkpoint.bin", ec);
   try {
     write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
-    save_results(dir + "/replicas.bin", fingerprint, first, first + int(results.size()),
-                 std::vector<ReplicaResult>(results.begin(), results.end()));
+    save_results(dir + "/replicas.bin", fingerprint, first, first + int(results.size()), results);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; kept: " +
                              (checkpoint ? dir + "/checkpoint.bin (resume from it)"
                                          : std::string("nothing of this run")));
   }
-  analysis::AnalysisOptions ao = opts.analysis ? *opts.analysis : analysis::AnalysisOptions{};
-  ao.threads = thread_count(cl);
-  ao.bootstrap_resamples = scene.observe.bootstrap;
-  ao.interrupt = &g_interrupt;
-  auto summary = analysis::summarize(scene, results, ao);
-  if (g_interrupt.load())
-    throw Interrupted("interrupted during the analysis; kept: " + dir + "/replicas.bin and " + dir +
-                      "/scene.toml (`roughgas report " + dir + "` finishes the folder)");
+  const auto t_analyse = Clock::now();
+  analysis::Summary summary;
+  if (opts.summarized) {
+    summary = *opts.summarized;
+  } else {
+    summary = summarize_run(scene, results, cl, opts, dir);
+  }
   summary.cost = cost;
-  if (opts.analysis) summary.analysis = analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys};
+  summary.cost.analyse_s += seconds_since(t_analyse);
+  // The total so far: the ensemble, saving replicas.bin and the analysis; the report follows.
+  summary.cost.wall_s = cost.wall_s + seconds_since(t_saving);
   fs::remove(dir + "/checkpoint.bin", ec);
-  write_run_files(dir, summary, results);
-  return summary;
+  if (shard_of(scene, results)) return write_shard_files(dir, summary);
+  return write_run_files(dir, summary, results);
 }
 
-void write_run_files(const std::string& dir, const analysis::Summary& summary,
-                     std::span<const ReplicaResult> results) {
+analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
+                                  std::span<const ReplicaResult> results) {
   try {
+    const auto t0 = Clock::now();
     reports::write_run_outputs(dir, summary, results);
     reports::write_run_report(dir, summary);
+    // The report's time joins the total, and the manifest quotes that total.
+    analysis::Summary s = summary;
+    s.cost.report_s = seconds_since(t0);
+    s.cost.wall_s += s.cost.report_s;
+    reports::update_manifest_cost(dir, s);
     // The completion marker, after every other file of the folder (docs/contracts.md).
-    reports::write_summary_json(dir, summary);
+    reports::write_summary_json(dir, s);
+    return s;
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; kept: " + dir + "/replicas.bin and " + dir +
                              "/scene.toml (`roughgas report " + dir +
@@ -250,8 +333,105 @@ void write_run_files(const std::string& dir, const analysis::Summary& summary,
   }
 }
 
+namespace {
+
+// run.target: replicas [0, n) in batches, each batch continuing where the last stopped (replica
+// k keeps its stream), summarised after each until every target is met or run.max_replicas.
+RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
+                     const RunOptions& opts) {
+  const int cap = std::max(scene.run.max_replicas, scene.run.replicas);
+  const int threads = thread_count(cl);
+  Scene batch_scene = scene;
+  batch_scene.run.replicas = cap;
+  std::vector<ReplicaResult> all;
+  analysis::Cost cost;
+  analysis::TargetOutcome outcome;
+  analysis::Summary summary;
+  Scene current = scene;
+  for (int n = std::min(scene.run.replicas, cap);;) {
+    EnsembleOptions o = ensemble_options(cl);
+    o.first = static_cast<int>(all.size());
+    o.last = n;
+    o.fingerprint = scene_fingerprint(batch_scene);
+    if (opts.progress)
+      o.on_progress = ProgressPrinter(cl.quiet, expected_collisions(scene, n - o.first));
+    if (!cl.quiet)
+      std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
+    EnsembleRun run = run_ensemble(batch_scene, o);
+    if (run.interrupted || g_interrupt.load()) {
+      RunOutcome out;
+      out.interrupted = true;
+      out.checkpoint_error = "a run growing toward run.target keeps no checkpoint";
+      return out;
+    }
+    const auto c = cost_of(run);
+    cost.wall_s += c.wall_s;
+    cost.simulate_s += c.simulate_s;
+    cost.cpu_s += c.cpu_s;
+    cost.collisions += c.collisions;
+    for (auto& r : run.results) all.push_back(std::move(r));
+    outcome.batches.push_back(n);
+    current.run.replicas = n;
+    const auto t0 = Clock::now();
+    summary = summarize_run(current, all, cl, opts, dir);
+    cost.analyse_s += seconds_since(t0);
+    cost.wall_s += seconds_since(t0);
+    // Each target at the current ensemble; the replicas it needs if error ∝ replicas^-1/2.
+    outcome.targets.clear();
+    double need = n;
+    bool all_met = true;
+    for (const auto& t : scene.run.target) {
+      analysis::TargetOutcome::Item item;
+      item.key = t.key;
+      item.wanted_text = target_text(t).substr(t.key.size() + 1);
+      const auto* obs = summary.find(t.key);
+      if (obs) {
+        item.wanted = t.absolute(obs->value);
+        item.error = obs->error;
+      }
+      item.met = item.error && std::isfinite(*item.error) && *item.error <= item.wanted;
+      all_met = all_met && item.met;
+      if (!item.met)
+        need = std::max(need, item.error && item.wanted > 0 && std::isfinite(*item.error)
+                                  ? n * (*item.error / item.wanted) * (*item.error / item.wanted)
+                                  : 2.0 * n);
+      outcome.targets.push_back(item);
+    }
+    if (outcome.batches.size() == 1) {
+      outcome.predicted_replicas = static_cast<int>(std::min<double>(std::ceil(need), 1e9));
+      outcome.predicted_cpu_s = cost.cpu_s / n * outcome.predicted_replicas;
+    }
+    if (all_met) {
+      outcome.stopped_by = "every target met";
+      break;
+    }
+    if (n >= cap) {
+      outcome.stopped_by = "run.max_replicas = " + std::to_string(cap) + " reached";
+      break;
+    }
+    // The next batch: 10 % beyond the prediction, at most 4x, whole rounds of the threads.
+    double next = std::min(std::ceil(need * 1.1), 4.0 * n);
+    next = std::ceil(next / threads) * threads;
+    n = static_cast<int>(std::clamp<double>(next, n + 1, cap));
+  }
+  RunOptions final_opts = opts;
+  final_opts.summarized = &summary;
+  summary.target = outcome;
+  RunOutcome out;
+  out.summary = write_outputs(current, dir, all, cost, cl, final_opts);
+  return out;
+}
+
+}  // namespace
+
 RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
                     const CommandLine& cl, const RunOptions& opts) {
+  bool grow = !scene.run.target.empty() && first == 0 && last == scene.run.replicas &&
+              opts.resume_from.empty();
+#ifdef ROUGHGAS_MPI
+  grow = grow && !distributed();
+#endif
+  if (grow) return grow_into(scene, dir, cl, opts);
   EnsembleOptions o = ensemble_options(cl);
   o.first = first;
   o.last = last;

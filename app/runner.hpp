@@ -23,6 +23,9 @@ struct RunOptions {
   const analysis::AnalysisOptions* analysis = nullptr;
   bool progress = true;    // per-replica progress on stderr (never with cl.quiet)
   bool checkpoint = true;  // DIR/checkpoint.bin on interrupt and every cl.checkpoint_every s
+  // Given: write_outputs writes this summary instead of summarising again (its cost is
+  // replaced by write_outputs' argument plus the seconds spent since).
+  const analysis::Summary* summarized = nullptr;
 };
 
 // A signal arrived after the simulation, during the analysis or the report (exit 4).
@@ -54,6 +57,9 @@ std::string resume_command(const CommandLine& cl, const std::string& dir);
 
 // Runs replicas [first, last) of scene into dir (which must exist) and writes every result file
 // there. Interrupted (SIGINT/SIGTERM): returns with interrupted set and no result files.
+// With run.target (whole ensemble, no resume, not under MPI) the ensemble grows in batches
+// from run.replicas until every target is met or run.max_replicas; summary.target says how.
+// A shard writes scene.toml, replicas.bin and a short summary.json (no bootstrap, no report).
 RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
                     const CommandLine& cl, const RunOptions& opts = {});
 
@@ -63,10 +69,19 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
                                 std::span<const ReplicaResult> results, const analysis::Cost& cost,
                                 const CommandLine& cl, const RunOptions& opts = {});
 
-// The CSVs, the report and summary.json (last) of a summarized run. A failure (a full disk)
-// says what is kept: replicas.bin and scene.toml, from which `roughgas report DIR` finishes.
-void write_run_files(const std::string& dir, const analysis::Summary& summary,
-                     std::span<const ReplicaResult> results);
+// summarize() of replicas `results` of scene with the command line's threads, the scene's
+// bootstrap and the progress line; a shard (replicas A:B of a larger ensemble) gets no
+// bootstrap and no toys (merge makes them). Throws Interrupted on a signal.
+analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResult> results,
+                                const CommandLine& cl, const RunOptions& opts,
+                                const std::string& dir);
+
+// The CSVs, the report and summary.json (last) of a summarized run; returns the summary as
+// written, with the report's seconds in cost.report_s and added to cost.wall_s (manifest.json
+// quotes that total). A failure (a full disk) says what is kept: replicas.bin and scene.toml,
+// from which `roughgas report DIR` finishes.
+analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
+                                  std::span<const ReplicaResult> results);
 
 // One axis of a sweep: keys varied together, one tuple of values per point.
 struct SweepAxis {

@@ -167,7 +167,7 @@ EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& o,
 }
 
 void save_results(const std::string& path, const std::string& fingerprint, int first, int last,
-                  const std::vector<ReplicaResult>& results) {
+                  std::span<const ReplicaResult> results) {
   ByteWriter w;
   w.put_string(fingerprint);
   w.put<std::int32_t>(first);

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,7 +44,7 @@ EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& options,
 
 // Saved replica results (DIR/replicas.bin): what `merge` and `report` rebuild from.
 void save_results(const std::string& path, const std::string& fingerprint, int first, int last,
-                  const std::vector<ReplicaResult>& results);
+                  std::span<const ReplicaResult> results);
 struct SavedResults {
   std::string fingerprint;
   int first = 0, last = 0;

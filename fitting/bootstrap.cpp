@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "fitting/seeding.hpp"
+#include "fitting/work_context.hpp"
 
 namespace roughgas::fitting {
 namespace {
@@ -54,51 +55,110 @@ double quantile_sorted(std::span<const double> sorted, double p) {
   return sorted[i] + (h - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
 }
 
+double sd_relative_error(std::span<const double> v) {
+  const double B = static_cast<double>(v.size());
+  if (v.size() < 4) return std::numeric_limits<double>::infinity();
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= B;
+  double m2 = 0.0, m4 = 0.0;
+  for (double x : v) {
+    const double d2 = (x - mean) * (x - mean);
+    m2 += d2;
+    m4 += d2 * d2;
+  }
+  m2 /= B;
+  m4 /= B;
+  if (!(m2 > 0.0)) return 0.0;
+  const double excess = std::max(m4 / (m2 * m2) - (B - 3.0) / (B - 1.0), 0.0);
+  return 0.5 * std::sqrt(excess / B);
+}
+
 BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int resamples,
-                          std::uint64_t seed, int threads, const std::atomic<bool>* stop) {
+                          std::uint64_t seed, int threads, const std::atomic<bool>* stop,
+                          double error_of_error) {
   if (n_replicas < 1) throw std::invalid_argument("bootstrap: n_replicas must be >= 1");
   if (resamples < 1) throw std::invalid_argument("bootstrap: resamples must be >= 1");
   if (!statistic) throw std::invalid_argument("bootstrap: empty statistic");
   const auto n = static_cast<std::size_t>(n_replicas);
-  const auto nb = static_cast<std::size_t>(resamples);
+  const auto max_nb = static_cast<std::size_t>(resamples);
   const bool do_jack = n_replicas >= 2;
-  const std::size_t n_tasks = 1 + nb + (do_jack ? n : 0);
+  const bool adaptive = error_of_error > 0.0;
+  const int n_threads =
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
-  // Task 0: full sample; 1..nb: resamples; then leave-one-out. Each writes its own slot.
-  std::vector<double> values(n_tasks, 0.0);
+  // values[0]: full sample; values[k], k >= 1: resample k - 1. Each task writes its own slot.
+  std::vector<double> values(1, 0.0);
+  // Leave-one-out for up to kMaxJackknifeGroups units; beyond, delete-a-group (contiguous
+  // groups): the acceleration sum(U^3)/sum(U^2)^1.5 keeps its expectation, since third and
+  // second cumulants both add over a group, and 128 units cost 32 refits instead of 128.
+  const std::size_t groups = n <= kMaxJackknifeGroups ? n : kJackknifeGroupsBeyond;
+  std::vector<double> jack(do_jack ? groups : 0, 0.0);
   const auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
-  auto run_task = [&](std::size_t task) {
-    if (stopped()) return;  // the result is discarded below
-    std::vector<int> m(n, 1);
-    if (task >= 1 && task <= nb) {
-      std::fill(m.begin(), m.end(), 0);
-      std::mt19937_64 rng(stream_seed(seed, task - 1));
-      for (std::size_t j = 0; j < n; ++j) ++m[bounded(rng, n)];
-    } else if (task > nb) {
-      m[task - nb - 1] = 0;
-    }
-    values[task] = evaluate(statistic, m);
+  std::size_t nb = 0;  // resamples run so far
+  // Resamples [nb, upto) (and the full sample with the first batch).
+  const auto run_resamples = [&](std::size_t upto) {
+    const std::size_t from = nb, first_task = nb == 0 ? 0 : nb + 1;
+    values.resize(upto + 1, 0.0);
+    parallel_for(
+        upto + 1 - first_task, n_threads,
+        [&](std::size_t i) {
+          if (stopped()) return;  // the result is discarded below
+          const std::size_t task = first_task + i;
+          std::vector<int> m(n, 1);
+          if (task >= 1) {
+            std::fill(m.begin(), m.end(), 0);
+            std::mt19937_64 rng(stream_seed(seed, task - 1));
+            for (std::size_t j = 0; j < n; ++j) ++m[bounded(rng, n)];
+          }
+          values[task] = evaluate(statistic, m);
+        },
+        [&](std::size_t d) {
+          // d tasks of this batch are done (the first batch includes the full sample).
+          report_progress("bootstrap", static_cast<int>(from + d - (first_task == 0 ? 1 : 0)),
+                          resamples);
+        });
+    nb = upto;
+  };
+  const auto valid_values = [&] {
+    std::vector<double> v;
+    v.reserve(nb);
+    for (std::size_t k = 1; k <= nb; ++k)
+      if (!std::isnan(values[k])) v.push_back(values[k]);
+    return v;
   };
 
-  unsigned n_threads = threads > 0 ? static_cast<unsigned>(threads)
-                                   : std::max(1u, std::thread::hardware_concurrency());
-  n_threads = static_cast<unsigned>(std::min<std::size_t>(n_threads, n_tasks));
-  if (n_threads <= 1) {
-    for (std::size_t t = 0; t < n_tasks; ++t) run_task(t);
-  } else {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::thread> pool;
-    pool.reserve(n_threads);
-    for (unsigned w = 0; w < n_threads; ++w) {
-      pool.emplace_back([&] {
-        for (std::size_t t; (t = next.fetch_add(1)) < n_tasks;) run_task(t);
-      });
+  constexpr std::size_t kFirstBatch = 100, kStep = 50;
+  run_resamples(adaptive ? std::min(max_nb, kFirstBatch) : max_nb);
+  double eoe = 0.0;
+  while (!stopped()) {
+    const auto v = valid_values();
+    eoe = sd_relative_error(v);
+    if (!adaptive || nb >= max_nb || eoe <= error_of_error || std::isnan(values[0])) break;
+    // B scales as (error of error)^-2; 10 % margin, whole steps, at least one more step.
+    double want = static_cast<double>(nb);
+    if (std::isfinite(eoe) && v.size() >= 4) {
+      want = static_cast<double>(v.size()) * 1.1 * (eoe / error_of_error) * (eoe / error_of_error);
+      want *= static_cast<double>(nb) / static_cast<double>(v.size());  // failures run too
     }
-    for (auto& th : pool) th.join();
+    std::size_t next = static_cast<std::size_t>(std::ceil(std::min(want, 1e9) / kStep)) * kStep;
+    next = std::min(std::max(next, nb + kStep), max_nb);
+    run_resamples(next);
   }
+  if (do_jack && !stopped()) {
+    parallel_for(groups, n_threads, [&](std::size_t g) {
+      if (stopped()) return;
+      std::vector<int> m(n, 1);
+      for (std::size_t i = g * n / groups; i < (g + 1) * n / groups; ++i) m[i] = 0;
+      jack[g] = evaluate(statistic, m);
+    });
+  }
+  report_progress("bootstrap", static_cast<int>(nb), static_cast<int>(nb), true);
 
   BootstrapResult res;
-  res.n_resamples = resamples;
+  res.n_resamples = static_cast<int>(nb);
+  res.max_resamples = resamples;
+  res.error_of_error = eoe;
   if (stopped()) {
     res.interrupted = true;
     res.note = "interrupted";
@@ -123,7 +183,7 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
     return res;
   }
   if (res.n_failed > 0) {
-    res.note = std::to_string(res.n_failed) + " of " + std::to_string(resamples) +
+    res.note = std::to_string(res.n_failed) + " of " + std::to_string(nb) +
                " resamples failed and were excluded";
   }
 
@@ -155,14 +215,14 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
     fallback("needs at least two replicas for the jackknife");
     return res;
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::isnan(values[1 + nb + i])) ++res.n_jackknife_failed;
+  for (std::size_t i = 0; i < jack.size(); ++i) {
+    if (std::isnan(jack[i])) ++res.n_jackknife_failed;
   }
   if (res.n_jackknife_failed > 0) {
     fallback(std::to_string(res.n_jackknife_failed) + " jackknife values failed");
     return res;
   }
-  res.jackknife.assign(values.begin() + static_cast<std::ptrdiff_t>(1 + nb), values.end());
+  res.jackknife = std::move(jack);
 
   const auto below = std::lower_bound(sorted.begin(), sorted.end(), theta) - sorted.begin();
   const auto not_above = std::upper_bound(sorted.begin(), sorted.end(), theta) - sorted.begin();
@@ -176,7 +236,7 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
 
   double jmean = 0.0;
   for (double v : res.jackknife) jmean += v;
-  jmean /= static_cast<double>(n);
+  jmean /= static_cast<double>(res.jackknife.size());
   double s2 = 0.0, s3 = 0.0;
   for (double v : res.jackknife) {
     const double d = jmean - v;

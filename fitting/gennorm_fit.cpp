@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "fitting/seeding.hpp"
+#include "fitting/work_context.hpp"
 
 namespace roughgas::fitting {
 namespace {
@@ -30,6 +31,47 @@ void require(bool ok, const char* what) {
 // ln(Gamma(3/a)/Gamma(1/a)) via lgamma: Gamma(1/a) overflows below a ~ 0.006.
 double log_ratio31(double a) {
   return std::lgamma(3.0 / a) - std::lgamma(1.0 / a);
+}
+
+// Q(1/alpha, (|z|/s)^alpha) / 2: the tail probability beyond |z| of the generalized normal
+// with scale s, i.e. gsl_cdf_exppow_P(-|z|, s, alpha) = gsl_cdf_exppow_Q(|z|, s, alpha), with
+// ln Gamma(1/alpha) computed once per model evaluation instead of once per edge (GSL's
+// general routine costs ~1.3 us per edge; this ~0.15 us). Series for P below u = a + 1,
+// Lentz's continued fraction for Q above (Numerical Recipes 6.2); relative accuracy ~1e-15.
+// NaN if neither converges (the caller then asks GSL).
+double exppow_tail(double z, double scale, double alpha, double lgamma_a) {
+  const double a = 1.0 / alpha;
+  if (z == 0.0) return 0.5;
+  const double L = std::log(std::abs(z) / scale);
+  const double u = std::exp(alpha * L);
+  if (!std::isfinite(u)) return u > 0 ? 0.0 : 0.5;
+  // ln(u^a e^-u / Gamma(a)), with a ln u = L.
+  const double log_pref = L - u - lgamma_a;
+  constexpr double kEps = 4e-16, kTiny = 1e-300;
+  if (u < a + 1.0) {
+    double ap = a, del = 1.0 / a, sum = del;
+    for (int n = 0; n < 1000; ++n) {
+      ap += 1.0;
+      del *= u / ap;
+      sum += del;
+      if (std::abs(del) < std::abs(sum) * kEps) return 0.5 * (1.0 - sum * std::exp(log_pref));
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  double b = u + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2.0;
+    d = an * d + b;
+    if (std::abs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::abs(c) < kTiny) c = kTiny;
+    d = 1.0 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1.0) < kEps) return 0.5 * std::exp(log_pref) * h;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 void validate(const HistogramView& h) {
@@ -91,14 +133,17 @@ class BinnedModel {
   // Normalised bin probabilities over the selection; false on a non-finite CDF value.
   bool probabilities(double alpha, double sigma, double loc, std::vector<double>& p) const {
     const double s = gennorm_scale(alpha, sigma);
+    const double lgamma_a = std::lgamma(1.0 / alpha);
     for (std::size_t j = 0; j < edges_.size(); ++j) {
       const double z = edges_[j] - loc;
       pos_[j] = z >= 0.0;
       if (loc == 0.0 && mirror_[j] >= 0 && z != 0.0) {
         v_[j] = v_[static_cast<std::size_t>(mirror_[j])];  // Q(|z|) = P(-|z|)
       } else {
-        // Upper tail from Q: 1 - P would cancel catastrophically far out.
-        v_[j] = pos_[j] ? gsl_cdf_exppow_Q(z, s, alpha) : gsl_cdf_exppow_P(z, s, alpha);
+        // The tail beyond |z| (P below 0, Q above): 1 - P would cancel far out.
+        v_[j] = exppow_tail(z, s, alpha, lgamma_a);
+        if (!std::isfinite(v_[j]))
+          v_[j] = pos_[j] ? gsl_cdf_exppow_Q(z, s, alpha) : gsl_cdf_exppow_P(z, s, alpha);
       }
       if (!std::isfinite(v_[j])) return false;
     }
@@ -735,8 +780,8 @@ PaperFitResult fit_paper_least_squares(const HistogramView& h, const PaperFitOpt
 // ---- goodness of fit and fit-range systematics ----------------------------------------------
 
 GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult& fit,
-                                  const GennormFitOptions& options, int n_toys,
-                                  std::uint64_t seed) {
+                                  const GennormFitOptions& options, int n_toys, std::uint64_t seed,
+                                  int threads) {
   validate(h);
   GoodnessOfFit g;
   g.n_toys = std::max(n_toys, 0);
@@ -758,40 +803,59 @@ GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult
     g.message = "total counts in range must lie in [1, 4e9]";
     return g;
   }
-  std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937),
-                                                        gsl_rng_free);
-  if (!rng) {
-    g.message = "gsl_rng_alloc failed";
-    return g;
-  }
-  // mt19937 takes an unsigned long seed; the hash is never 0 (seed 0 aliases 4357 there).
-  gsl_rng_set(rng.get(), static_cast<unsigned long>(stream_seed(seed, 0)));
   GennormFitOptions toy_opt = options;
   toy_opt.x_max.reset();
   toy_opt.alpha_start = fit.alpha;
   toy_opt.sigma_start = fit.sigma;
   toy_opt.compute_covariance = false;
-  std::vector<unsigned int> n(prob.size());
-  std::vector<double> counts(prob.size());
-  const HistogramView toy{counts, fit.range_lo, fit.range_hi};
-  for (int t = 0; t < g.n_toys; ++t) {
-    if (options.stop && options.stop->load(std::memory_order_relaxed)) {
+  // Toy t draws from its own mt19937 seeded with stream_seed(seed, t) (never 0: seed 0 aliases
+  // 4357 there) and writes only its own slot, so any thread count gives the same bits.
+  enum : char { kPending, kFailed, kBelow, kAtLeast, kStopped, kNoRng };
+  std::vector<char> outcome(static_cast<std::size_t>(g.n_toys), kPending);
+  const auto stopped = [&] {
+    return options.stop && options.stop->load(std::memory_order_relaxed);
+  };
+  parallel_for(
+      outcome.size(), threads > 0 ? threads : scope_threads(),
+      [&](std::size_t t) {
+        if (stopped()) {
+          outcome[t] = kStopped;
+          return;
+        }
+        std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937),
+                                                              gsl_rng_free);
+        if (!rng) {
+          outcome[t] = kNoRng;
+          return;
+        }
+        gsl_rng_set(rng.get(), static_cast<unsigned long>(stream_seed(seed, t)));
+        std::vector<unsigned int> n(prob.size());
+        std::vector<double> counts(prob.size());
+        gsl_ran_multinomial(rng.get(), prob.size(), static_cast<unsigned int>(n_in), prob.data(),
+                            n.data());
+        std::copy(n.begin(), n.end(), counts.begin());
+        const GennormFitResult tf =
+            fit_gennorm(HistogramView{counts, fit.range_lo, fit.range_hi}, toy_opt);
+        outcome[t] = tf.interrupted                      ? kStopped
+                     : !tf.converged                     ? kFailed
+                     : tf.chi2_lambda >= fit.chi2_lambda ? kAtLeast
+                                                         : kBelow;
+      },
+      [&](std::size_t done) { report_progress("toys", static_cast<int>(done), g.n_toys); });
+  report_progress("toys", g.n_toys, g.n_toys, true);
+  for (char o : outcome) {
+    if (o == kStopped) {
       g.interrupted = true;
       g.message = "interrupted";
       return g;
     }
-    gsl_ran_multinomial(rng.get(), prob.size(), static_cast<unsigned int>(n_in), prob.data(),
-                        n.data());
-    std::copy(n.begin(), n.end(), counts.begin());
-    const GennormFitResult tf = fit_gennorm(toy, toy_opt);
-    if (tf.interrupted) {
-      g.interrupted = true;
-      g.message = "interrupted";
+    if (o == kNoRng) {
+      g.message = "gsl_rng_alloc failed";
       return g;
     }
-    if (!tf.converged) continue;
+    if (o == kFailed) continue;
     ++g.n_valid;
-    if (tf.chi2_lambda >= fit.chi2_lambda) ++g.n_at_least;
+    if (o == kAtLeast) ++g.n_at_least;
   }
   if (g.n_valid == 0) {
     g.message = "no toy refit converged";

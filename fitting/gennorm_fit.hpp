@@ -189,11 +189,13 @@ struct GoodnessOfFit {
 };
 
 // Toy Monte Carlo: multinomial histograms with the observed total in range drawn from the
-// fitted model (gsl_rng mt19937 per call, seeded with stream_seed(seed, 0)), each refitted
-// with the same options (starting at the fitted values). options.stop ends the toys early.
+// fitted model (toy t from gsl_rng mt19937 seeded with stream_seed(seed, t)), each refitted
+// with the same options (starting at the fitted values), on `threads` threads (<= 0: the
+// calling thread's WorkScope, fitting/work_context.hpp); the same bits for any thread count.
+// options.stop ends the toys early. Progress ("toys", done, n_toys) goes to the WorkScope.
 GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult& fit,
                                   const GennormFitOptions& options = {}, int n_toys = 200,
-                                  std::uint64_t seed = 1);
+                                  std::uint64_t seed = 1, int threads = 0);
 
 struct RangePoint {
   double x_max = 0.0;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "reports/report_parts.hpp"
+#include "serial/bytes.hpp"
 
 #if __has_include(<boost/version.hpp>)
 #include <boost/version.hpp>
@@ -111,7 +112,7 @@ json build_manifest(std::span<const analysis::Summary> summaries, const std::str
   std::set<std::uint64_t> seeds;
   std::set<int> resamples;
   json replicas = json::array();
-  double wall = 0, cpu = 0;
+  double wall = 0, cpu = 0, simulate = 0, analyse = 0, report = 0;
   std::uint64_t collisions = 0;
   json methods = json::object();
   for (const auto& s : summaries) {
@@ -119,6 +120,9 @@ json build_manifest(std::span<const analysis::Summary> summaries, const std::str
     replicas.push_back(s.replicas);
     wall += s.cost.wall_s;
     cpu += s.cost.cpu_s;
+    simulate += s.cost.simulate_s;
+    analyse += s.cost.analyse_s;
+    report += s.cost.report_s;
     collisions += s.cost.collisions;
     for (const auto& [k, o] : s.observables) {
       if (o.bootstrap) resamples.insert(o.bootstrap->resamples);
@@ -134,6 +138,9 @@ json build_manifest(std::span<const analysis::Summary> summaries, const std::str
   m["methods"] = methods;
   m["runs"] = summaries.size();
   m["wall_s"] = wall;
+  m["simulate_s"] = simulate;
+  m["analyse_s"] = analyse;
+  m["report_s"] = report;
   m["cpu_s"] = cpu;
   m["collisions"] = collisions;
   if (extra.is_object())
@@ -161,7 +168,12 @@ std::string manifest_markdown(const json& m) {
     << "- seeds: " << list(m["seeds"]) << " (" << m.value("seeding", "") << ")\n"
     << "- replicas per run: " << list(m["replicas"]) << "; runs: " << m["runs"].dump() << "\n"
     << "- bootstrap resamples: " << list(m["bootstrap_resamples"]) << "\n"
-    << "- wall time: " << m["wall_s"].dump() << " s; CPU time: " << m["cpu_s"].dump()
+    << "- wall time: " << m["wall_s"].dump() << " s";
+  if (m.value("simulate_s", 0.0) > 0)
+    o << " (simulation " << fmt(m["simulate_s"].get<double>(), 3) << " s, analysis "
+      << fmt(m.value("analyse_s", 0.0), 3) << " s, report " << fmt(m.value("report_s", 0.0), 3)
+      << " s so far)";
+  o << "; CPU time: " << m["cpu_s"].dump()
     << " s (simulation, summed over replicas); collisions: " << m["collisions"].dump() << "\n";
   for (const auto& [k, v] : m.items()) {
     static const std::set<std::string> shown = {"version",
@@ -176,6 +188,9 @@ std::string manifest_markdown(const json& m) {
                                                 "runs",
                                                 "bootstrap_resamples",
                                                 "wall_s",
+                                                "simulate_s",
+                                                "analyse_s",
+                                                "report_s",
                                                 "cpu_s",
                                                 "collisions",
                                                 "methods",
@@ -188,6 +203,17 @@ std::string manifest_markdown(const json& m) {
   for (const auto& [k, v] : m["methods"].items())
     o << "  - " << k << ": " << md_text(v.get<std::string>()) << "\n";
   return o.str();
+}
+
+void update_manifest_cost(const std::string& dir, const analysis::Summary& summary) {
+  const std::string path = dir + "/manifest.json";
+  json m = read_json(path);
+  const auto& c = summary.cost;
+  m["wall_s"] = c.wall_s;
+  m["simulate_s"] = c.simulate_s;
+  m["analyse_s"] = c.analyse_s;
+  m["report_s"] = c.report_s;
+  write_text_atomic(path, m.dump(2) + "\n");
 }
 
 }  // namespace roughgas::reports

@@ -20,6 +20,10 @@ class MalformedResult : public std::runtime_error {
 // DIR (write_run_outputs).
 void write_run_report(const std::string& dir, const analysis::Summary& summary);
 
+// Rewrites DIR/manifest.json's wall_s, simulate_s, analyse_s and report_s with the summary's
+// final cost (known only once the report is written).
+void update_manifest_cost(const std::string& dir, const analysis::Summary& summary);
+
 // Reads whichever result DIR holds (paper.json, else sweep.json, else cost.json, else
 // summary.json; the CSV files beside them) and writes its report files into DIR. Throws
 // MalformedResult (report_parts.hpp; one line naming the file) when that result cannot be read

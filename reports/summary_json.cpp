@@ -169,8 +169,13 @@ analysis::DistributionFits fits_from(const In& in) {
 }
 
 analysis::Cost cost_from(const In& in) {
-  return {in.at("wall_s").number(), in.at("cpu_s").number(),
-          in.at("collisions").unsigned_integer()};
+  analysis::Cost c{in.at("wall_s").number(), in.at("cpu_s").number(),
+                   in.at("collisions").unsigned_integer()};
+  // Absent in a summary.json of an older version.
+  if (in.has_value("simulate_s")) c.simulate_s = in.at("simulate_s").number();
+  if (in.has_value("analyse_s")) c.analyse_s = in.at("analyse_s").number();
+  if (in.has_value("report_s")) c.report_s = in.at("report_s").number();
+  return c;
 }
 
 std::map<std::string, analysis::Observable> observables_from(const In& in) {
@@ -295,6 +300,25 @@ analysis::Summary summary_from(const In& in) {
   }
   if (in.has_value("structure")) s.structure = structure_from(in.at("structure"));
   if (in.has_value("kick_cycle")) s.kick_cycle = kick_cycle_from(in.at("kick_cycle"));
+  if (in.has_value("target")) {  // a run that grew toward run.target
+    const In t = in.at("target");
+    analysis::TargetOutcome o;
+    o.stopped_by = t.at("stopped_by").string();
+    o.predicted_replicas = t.at("predicted_replicas").integer();
+    o.predicted_cpu_s = t.at("predicted_cpu_s").number();
+    for (std::size_t i = 0; i < t.at("batches").size(); ++i)
+      o.batches.push_back(t.at("batches").at(i).integer());
+    const In items = t.at("targets");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const In x = items.at(i);
+      analysis::TargetOutcome::Item item{x.at("key").string(), x.at("wanted_text").string(),
+                                         x.at("wanted").number(), std::nullopt,
+                                         x.at("met").boolean()};
+      if (x.has_value("error")) item.error = x.at("error").number();
+      o.targets.push_back(item);
+    }
+    s.target = o;
+  }
   s.theory = analysis::theory_for(s.scene);
   return s;
 }
@@ -404,10 +428,14 @@ json to_json(const analysis::Summary& s) {
   if (s.replica_range) j["replica_range"] = {s.replica_range->first, s.replica_range->second};
   j["seed"] = s.seed;
   const auto& c = s.cost;
+  const double sim_s = c.simulate_s > 0 ? c.simulate_s : c.wall_s;  // the ensemble's wall time
   j["cost"] = {{"wall_s", c.wall_s},
+               {"simulate_s", c.simulate_s},
+               {"analyse_s", c.analyse_s},
+               {"report_s", c.report_s},
                {"cpu_s", c.cpu_s},
                {"collisions", c.collisions},
-               {"collisions_per_s", c.wall_s > 0 ? c.collisions / c.wall_s : 0.0},
+               {"collisions_per_s", sim_s > 0 ? c.collisions / sim_s : 0.0},
                {"collisions_per_cpu_s", c.cpu_s > 0 ? c.collisions / c.cpu_s : 0.0}};
   j["replica_failures"] = replica_failures_json(s.replica_failures);
   j["theory"] = theory_summary_json(s.theory);
@@ -449,6 +477,20 @@ json to_json(const analysis::Summary& s) {
                        {"collision_rate", s.kick_cycle->collision_rate},
                        {"method", s.kick_cycle->method},
                        {"bins", bins}};
+  }
+  if (s.target) {
+    json items = json::array();
+    for (const auto& t : s.target->targets) {
+      json x = {{"key", t.key}, {"wanted_text", t.wanted_text}, {"wanted", t.wanted},
+                {"met", t.met}};
+      x["error"] = t.error ? json(*t.error) : json(nullptr);
+      items.push_back(x);
+    }
+    j["target"] = {{"targets", items},
+                   {"batches", s.target->batches},
+                   {"stopped_by", s.target->stopped_by},
+                   {"predicted_replicas", s.target->predicted_replicas},
+                   {"predicted_cpu_s", s.target->predicted_cpu_s}};
   }
   return j;
 }

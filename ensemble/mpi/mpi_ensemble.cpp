@@ -1,12 +1,16 @@
 #include "ensemble/mpi/mpi_ensemble.hpp"
 
+#include <fcntl.h>  // AT_FDCWD
 #include <mpi.h>
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc >= 2.28)
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <optional>
@@ -302,13 +306,19 @@ void Coordinator::save_partial() {
     const auto& res = results_[j];
     if (job.dir.empty() || std::none_of(res.begin(), res.end(), [](auto& r) { return bool(r); }))
       continue;
+    // The new save is built whole in DIR/.partial.tmp-stage and then swapped with DIR/partial in
+    // one atomic step, so a process killed at any instant (mpirun ends the ranks soon after its
+    // SIGTERM) leaves either the previous complete save or this one, never a half-written one.
     const fs::path part = fs::path(job.dir) / "partial";
+    // (named as a temporary of "partial", which output folders recognise)
+    const fs::path stage = fs::path(job.dir) / ".partial.tmp-stage";
     std::error_code ec;
-    fs::remove_all(part, ec);  // the previous save; every shard below is rewritten
-    fs::create_directories(part);
+    fs::remove_all(stage, ec);  // a save that was itself cut short
+    fs::create_directories(stage);
+    const auto staged = [&](const fs::path& p) { return stage / p.lexically_relative(part); };
     // Named as the scene, so a run of this file records the same fingerprint.
     const std::string scene_file = (part / (job.scene->name + ".toml")).string();
-    write_text_atomic(scene_file, job.fingerprint);
+    write_text_atomic(staged(scene_file).string(), job.fingerprint);
     std::vector<std::pair<int, int>> have, missing;
     for (int i = job.first; i < job.last;) {
       const bool ok = res[i - job.first].has_value();
@@ -318,7 +328,8 @@ void Coordinator::save_partial() {
       i = k;
     }
     for (const auto& [a, b] : have) {
-      const fs::path shard = part / ("replicas-" + std::to_string(a) + "-" + std::to_string(b));
+      const fs::path shard =
+          staged(part / ("replicas-" + std::to_string(a) + "-" + std::to_string(b)));
       fs::create_directories(shard);
       std::vector<ReplicaResult> rs;
       for (int i = a; i < b; ++i) rs.push_back(*res[i - job.first]);
@@ -341,7 +352,15 @@ void Coordinator::save_partial() {
     if (job.first != 0 || job.last != job.scene->run.replicas)
       note += "(merge needs shards covering all " + std::to_string(job.scene->run.replicas) +
               " replicas: add the other shards of the ensemble)\n";
-    write_text_atomic((part / "MISSING.txt").string(), note);
+    write_text_atomic((stage / "MISSING.txt").string(), note);
+    // Swap: the previous save (if any) ends up in the stage and is removed.
+    if (renameat2(AT_FDCWD, stage.c_str(), AT_FDCWD, part.c_str(), RENAME_EXCHANGE) == 0) {
+      fs::remove_all(stage, ec);
+    } else if (errno == ENOENT) {
+      fs::rename(stage, part);  // the first save
+    } else {
+      throw std::runtime_error("cannot replace " + part.string() + ": " + std::strerror(errno));
+    }
   }
 }
 
@@ -460,7 +479,10 @@ DistributedRun Coordinator::run() {
   if (out.complete) {
     std::error_code ec;
     for (const auto& job : jobs_)
-      if (!job.dir.empty()) fs::remove_all(fs::path(job.dir) / "partial", ec);
+      if (!job.dir.empty()) {
+        fs::remove_all(fs::path(job.dir) / "partial", ec);
+        fs::remove_all(fs::path(job.dir) / ".partial.tmp-stage", ec);
+      }
   } else {
     out.failure = "the distributed run stopped before every replica finished (state saved " +
                   reason_ +

@@ -53,6 +53,19 @@ TEST(Cli, RunWithEveryOption) {
   EXPECT_EQ(cl.resume, "out/old");
 }
 
+TEST(Cli, RunAndSweepTargetsBecomeTheSceneKey) {
+  const auto cl = parse(
+      {"run", "a.toml", "--set", "run.seed=2", "--target", "alpha_omega=0.06", "--target", "R=1%"});
+  ASSERT_EQ(cl.sets.size(), 2u);
+  EXPECT_EQ(cl.sets[0], "run.seed=2");
+  EXPECT_EQ(cl.sets[1], "run.target=[\"alpha_omega=0.06\", \"R=1%\"]");
+  const auto sw =
+      parse({"sweep", "a.toml", "--vary", "collision.r=0.1,0.2", "--target", "T_tr=2%"});
+  EXPECT_EQ(sw.sets.back(), "run.target=[\"T_tr=2%\"]");
+  EXPECT_TRUE(contains(error_of({"run", "a.toml", "--target", "alpha_omega"}), "--target"));
+  EXPECT_TRUE(contains(error_of({"run", "a.toml", "--target", "R=\"1\""}), "--target"));
+}
+
 TEST(Cli, RunDefaults) {
   const auto cl = parse({"run", "a.toml"});
   EXPECT_EQ(cl.command, "run");

@@ -1,4 +1,5 @@
 #include "fitting/bootstrap.hpp"
+#include "fitting/work_context.hpp"
 
 #include <gtest/gtest.h>
 
@@ -62,7 +63,7 @@ void expect_identical(const rf::BootstrapResult& a, const rf::BootstrapResult& b
 TEST(Bootstrap, MeanOfReplicasHasTheTextbookError) {
   const int n = 40;
   const auto v = replica_values(n, 11);
-  const auto res = rf::bootstrap(n, weighted_mean(v), 1999, 7);
+  const auto res = rf::bootstrap(n, weighted_mean(v), 1999, 7, 1, nullptr, 0.0);  // all 1999
   ASSERT_TRUE(res.ok) << res.note;
   double m = 0.0, s2 = 0.0;
   for (double x : v) m += x;
@@ -111,7 +112,7 @@ TEST(Bootstrap, ResampleMultiplicitiesSumToTheReplicaCount) {
     seen_sums.push_back(s);
     return static_cast<double>(m[0]);
   };
-  const auto res = rf::bootstrap(n, stat, 200, 5, 1);
+  const auto res = rf::bootstrap(n, stat, 200, 5, 1, nullptr, 0.0);
   ASSERT_EQ(seen_sums.size(), 1u + 200u + 9u);
   EXPECT_EQ(seen_sums[0], n);  // full sample
   for (std::size_t i = 1; i <= 200; ++i) EXPECT_EQ(seen_sums[i], n);
@@ -157,7 +158,7 @@ TEST(Bootstrap, FailedResamplesAreExcludedAndCounted) {
     if (m[1] == 3) return std::numeric_limits<double>::quiet_NaN();
     return weighted_mean(v)(m);
   };
-  const auto res = rf::bootstrap(n, stat, 500, 2, 2);
+  const auto res = rf::bootstrap(n, stat, 500, 2, 2, nullptr, 0.0);
   ASSERT_TRUE(res.ok);
   EXPECT_GT(res.n_failed, 100);  // P(m0 = 0) = 0.9^10 = 0.35
   EXPECT_EQ(res.n_valid + res.n_failed, 500);
@@ -173,6 +174,102 @@ TEST(Bootstrap, FullSampleFailureIsReported) {
   EXPECT_FALSE(res.ok);
   EXPECT_FALSE(res.note.empty());
   EXPECT_EQ(res.n_failed, 50);
+}
+
+TEST(Bootstrap, AdaptiveStopsWhenTheErrorOfTheErrorIsBelowTheTarget) {
+  const int n = 40;
+  const auto v = replica_values(n, 21);
+  const auto res = rf::bootstrap(n, weighted_mean(v), 1999, 7, 2);
+  ASSERT_TRUE(res.ok) << res.note;
+  // A mean is nearly Gaussian: the SD of B values has relative error ~ 1/sqrt(2B), so 5 %
+  // needs about 200 resamples; the batches overshoot by at most one step and 10 %.
+  EXPECT_LE(res.error_of_error, rf::kDefaultErrorOfError);
+  EXPECT_GE(res.n_resamples, 150);
+  EXPECT_LE(res.n_resamples, 500);
+  EXPECT_EQ(res.max_resamples, 1999);
+  EXPECT_EQ(res.n_valid, res.n_resamples);
+  double m = 0.0, s2 = 0.0;
+  for (double x : v) m += x;
+  m /= n;
+  for (double x : v) s2 += (x - m) * (x - m);
+  const double se = std::sqrt(s2 / n) / std::sqrt(n);
+  // Within 3 of its own (5 %) errors of the plug-in SE.
+  EXPECT_NEAR(res.standard_error / se, 1.0, 0.15);
+  // A tighter target takes more resamples.
+  const auto tight = rf::bootstrap(n, weighted_mean(v), 1999, 7, 2, nullptr, 0.025);
+  EXPECT_GT(tight.n_resamples, 2 * res.n_resamples);
+  EXPECT_LE(tight.error_of_error, 0.025);
+}
+
+TEST(Bootstrap, AdaptiveIsBitIdenticalForAnyThreadCount) {
+  const int n = 12;
+  const auto v = replica_values(n, 5);
+  auto stat = [&](std::span<const int> m) { return std::exp(2.0 * weighted_mean(v)(m)); };
+  const auto one = rf::bootstrap(n, stat, 1999, 3, 1);
+  const auto two = rf::bootstrap(n, stat, 1999, 3, 2);
+  const auto five = rf::bootstrap(n, stat, 1999, 3, 5);
+  EXPECT_LT(one.n_resamples, 1999);
+  EXPECT_EQ(one.n_resamples, two.n_resamples);
+  EXPECT_EQ(one.n_resamples, five.n_resamples);
+  expect_identical(one, two);
+  expect_identical(one, five);
+  // The first B resamples are those of a fixed-count bootstrap of B: only the stop adapts.
+  const auto fixed = rf::bootstrap(n, stat, one.n_resamples, 3, 1, nullptr, 0.0);
+  expect_identical(one, fixed);
+}
+
+TEST(Bootstrap, ErrorOfTheStandardDeviationOfGaussianValues) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> d(0.0, 2.0);
+  std::vector<double> x(20000);
+  for (auto& e : x) e = d(rng);
+  // Var(s)/s^2 = 1/(2(B-1)) for Gaussian data.
+  EXPECT_NEAR(rf::sd_relative_error(x) / std::sqrt(1.0 / (2.0 * (x.size() - 1))), 1.0, 0.05);
+  // Uniform data (kurtosis 1.8): 0.5 sqrt(0.8 / B).
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (auto& e : x) e = u(rng);
+  EXPECT_NEAR(rf::sd_relative_error(x) / (0.5 * std::sqrt(0.8 / x.size())), 1.0, 0.05);
+  EXPECT_EQ(rf::sd_relative_error(std::vector<double>(10, 3.0)), 0.0);
+}
+
+TEST(Bootstrap, ProgressReachesTheResamplesRun) {
+  std::vector<std::pair<int, int>> seen;
+  const rf::WorkScope scope(2, [&](std::string_view step, int done, int total) {
+    EXPECT_EQ(step, "bootstrap");
+    seen.emplace_back(done, total);
+  });
+  const auto v = replica_values(10, 1);
+  const auto res = rf::bootstrap(10, weighted_mean(v), 999, 1, 2);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back().first, res.n_resamples);
+  for (const auto& [done, total] : seen) EXPECT_LE(done, total);
+}
+
+TEST(Bootstrap, ManyUnitsUseAGroupedJackknifeWithTheSameAcceleration) {
+  // The mean of n = 256 exponential values (skewness 2): a = skewness / (6 sqrt(n)) = 1/48.
+  // 32 groups estimate the same number; their scatter, averaged over 40 data sets, is small.
+  const int n = 256;
+  double sum_a = 0, sum_a2 = 0;
+  const int sets = 40;
+  for (int k = 0; k < sets; ++k) {
+    std::mt19937_64 rng(100 + k);
+    std::exponential_distribution<double> d(1.0);
+    std::vector<double> v(n);
+    for (auto& x : v) x = d(rng);
+    int calls = 0;
+    auto stat = [&](std::span<const int> m) {
+      ++calls;
+      return weighted_mean(v)(m);
+    };
+    const auto res = rf::bootstrap(n, stat, 100, 2 + k, 1, nullptr, 0.0);
+    ASSERT_EQ(res.jackknife.size(), rf::kJackknifeGroupsBeyond);
+    ASSERT_EQ(calls, 1 + 100 + static_cast<int>(rf::kJackknifeGroupsBeyond));
+    sum_a += res.acceleration;
+    sum_a2 += res.acceleration * res.acceleration;
+  }
+  const double mean = sum_a / sets;
+  const double se = std::sqrt((sum_a2 / sets - mean * mean) / (sets - 1));
+  EXPECT_NEAR(mean, 1.0 / 48.0, 3.0 * se + 0.002) << "se " << se;
 }
 
 TEST(Bootstrap, QuantileType7) {

@@ -1,4 +1,5 @@
 #include "fitting/gennorm_fit.hpp"
+#include "fitting/work_context.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +16,8 @@ namespace rf = roughgas::fitting;
 namespace rt = roughgas::fitting::test;
 
 TEST(Gennorm, PaperParametersTestVectors) {
-  // docs/statistics.md: alpha -> (A sigma, B) for the normalised distribution with variance sigma^2.
+  // docs/statistics.md: alpha -> (A sigma, B) for the normalised distribution with variance
+  // sigma^2.
   struct Row {
     double alpha, A, B;
   };
@@ -176,9 +178,18 @@ TEST(Gennorm, ToyGoodnessOfFit) {
   EXPECT_GT(g.p_value, 0.01);
   std::printf("toy GOF: chi2 %.1f/%d, p_toy %.2f, p_asymptotic %.2f, 100 toys in %.2f s\n",
               g.chi2_observed, f.ndf, g.p_value, g.p_asymptotic, s);
-  // Same seed, same answer.
-  const auto g2 = rf::toy_goodness_of_fit({h, -6.0, 6.0}, f, {}, 100, 3);
+  // Same seed, same answer, on any number of threads (toy t has its own stream).
+  const auto g2 = rf::toy_goodness_of_fit({h, -6.0, 6.0}, f, {}, 100, 3, 1);
+  const auto g3 = rf::toy_goodness_of_fit({h, -6.0, 6.0}, f, {}, 100, 3, 3);
   EXPECT_EQ(g.n_at_least, g2.n_at_least);
+  EXPECT_EQ(g.n_at_least, g3.n_at_least);
+  EXPECT_EQ(g.n_valid, g3.n_valid);
+  // Under a WorkScope of 2 threads (as the analysis runs them), the same again.
+  {
+    const rf::WorkScope scope(2, {});
+    const auto g4 = rf::toy_goodness_of_fit({h, -6.0, 6.0}, f, {}, 100, 3);
+    EXPECT_EQ(g.n_at_least, g4.n_at_least);
+  }
 
   // A bimodal sample is not a generalized normal: p ~ 0.
   std::vector<double> y = rt::draw(rng.get(), 2.0, 20000);

@@ -1,0 +1,129 @@
+// The runner end to end (issue 16): growth toward run.target, the cost split, shards.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/e2e/cli_harness.hpp"
+
+namespace roughgas::testing {
+namespace {
+
+using nlohmann::json;
+
+// 64 disks: every run here takes well under a second of simulation.
+const std::string kScene = R"(
+[system]
+N = 64
+area_fraction = 0.34
+[collision]
+r = 0.5
+r_t = 1.0
+[driving.rotational]
+f_dr = 20.0
+T_dr = 1.0
+[run]
+replicas = 2
+seed = 3
+equilibrate = 20
+sample = 60
+samples = 20
+[observe]
+bins = 40
+bootstrap = 200
+)";
+
+json summary_of(const std::string& dir) {
+  return json::parse(read_text(dir + "/summary.json"));
+}
+
+TEST(Pipeline, GrowingTowardATargetKeepsEveryReplicasBits) {
+  ScratchDir d("grow");
+  const auto scene = scene_file(d, kScene);
+  const auto g = run_cli("run " + scene + " --quiet --threads 2 --target T_tr=1.5% --set " +
+                         "run.max_replicas=24 --out " + d / "grown");
+  ASSERT_EQ(g.code, 0) << g.output;
+  const json s = summary_of(d / "grown");
+  ASSERT_TRUE(s.contains("target")) << s.dump(1);
+  const json& t = s["target"];
+  const int n = s["replicas"].get<int>();
+  // Batches grow from run.replicas to the final count.
+  ASSERT_GE(t["batches"].size(), 1u);
+  EXPECT_EQ(t["batches"][0].get<int>(), 2);
+  EXPECT_EQ(t["batches"].back().get<int>(), n);
+  const double err = s["observables"]["T_tr"]["error"].get<double>();
+  const double value = s["observables"]["T_tr"]["value"].get<double>();
+  if (t["stopped_by"] == "every target met") {
+    EXPECT_LE(err, 0.015 * value);
+    EXPECT_TRUE(t["targets"][0]["met"].get<bool>());
+  } else {
+    EXPECT_EQ(n, 24) << t.dump();
+    EXPECT_GT(err, 0.015 * value);
+  }
+  EXPECT_GT(t["predicted_replicas"].get<int>(), 0);
+  // The same n replicas run in one go give the same numbers: replica k keeps its stream.
+  const auto once = run_cli("run " + scene + " --quiet --threads 1 --replicas " +
+                            std::to_string(n) + " --out " + d / "once");
+  ASSERT_EQ(once.code, 0) << once.output;
+  const json o = summary_of(d / "once");
+  for (const char* key : {"T_tr", "T_rot", "R", "collision_rate", "alpha_omega"})
+    EXPECT_EQ(s["observables"][key].dump(), o["observables"][key].dump()) << key;
+}
+
+TEST(Pipeline, AnUnreachableTargetStopsAtTheCap) {
+  ScratchDir d("cap");
+  const auto scene = scene_file(d, kScene);
+  const auto r = run_cli("run " + scene + " --quiet --target T_tr=1e-9 --target R=1% " +
+                         "--set run.max_replicas=5 --out " + d / "out");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json s = summary_of(d / "out");
+  EXPECT_EQ(s["replicas"].get<int>(), 5);
+  EXPECT_EQ(s["target"]["stopped_by"].get<std::string>(), "run.max_replicas = 5 reached");
+  EXPECT_FALSE(s["target"]["targets"][0]["met"].get<bool>());
+  EXPECT_EQ(s["target"]["targets"][1]["wanted_text"].get<std::string>(), "1%");
+}
+
+TEST(Pipeline, CostSplitsThePhasesAndTheManifestQuotesTheTotal) {
+  ScratchDir d("cost");
+  const auto scene = scene_file(d, kScene);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "out").code, 0);
+  const json c = summary_of(d / "out")["cost"];
+  for (const char* k : {"simulate_s", "analyse_s", "report_s"})
+    EXPECT_GT(c[k].get<double>(), 0) << k;
+  const double parts =
+      c["simulate_s"].get<double>() + c["analyse_s"].get<double>() + c["report_s"].get<double>();
+  EXPECT_GE(c["wall_s"].get<double>(), parts * 0.999);
+  EXPECT_LE(c["wall_s"].get<double>(), parts + 1.0);  // saving replicas.bin, scene.toml
+  const json m = json::parse(read_text(d / "out/manifest.json"));
+  EXPECT_EQ(m["wall_s"].get<double>(), c["wall_s"].get<double>());
+  EXPECT_EQ(m["report_s"].get<double>(), c["report_s"].get<double>());
+}
+
+TEST(Pipeline, AShardWritesItsReplicasAndAShortSummaryAndMergeTheReport) {
+  ScratchDir d("shard");
+  std::string text = kScene;
+  text.replace(text.find("replicas = 2"), 12, "replicas = 4");
+  const auto scene = scene_file(d, text);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 0:2 --out " + d / "a").code, 0);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 2:4 --out " + d / "b").code, 0);
+  for (const char* f : {"summary.json", "replicas.bin", "scene.toml"})
+    EXPECT_TRUE(std::filesystem::exists(d / "a/" + f)) << f;
+  for (const char* f : {"report.md", "report.html", "histograms.csv", "manifest.json"})
+    EXPECT_FALSE(std::filesystem::exists(d / "a/" + f)) << f;
+  const json a = summary_of(d / "a");
+  EXPECT_FALSE(a["observables"]["alpha_omega"].contains("resamples"));
+  EXPECT_NE(a["observables"]["alpha_omega"]["method"].get<std::string>().find("a shard"),
+            std::string::npos);
+  const auto m = run_cli("merge " + d / "m" + " " + d / "a" + " " + d / "b" + " --quiet");
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_TRUE(std::filesystem::exists(d / "m/report.md"));
+  const json s = summary_of(d / "m");
+  EXPECT_TRUE(s["observables"]["alpha_omega"].contains("resamples"));
+  // The merge equals the whole ensemble run at once.
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "all").code, 0);
+  EXPECT_EQ(s["observables"].dump(), summary_of(d / "all")["observables"].dump());
+}
+
+}  // namespace
+}  // namespace roughgas::testing
