@@ -32,9 +32,9 @@ struct BootstrapRecord {
 
 // Shape observables (fitted alpha, kurtosis): the two error estimates whose larger is `error`.
 struct ShapeErrorRecord {
-  int units = 0, replicas = 0;       // (replica, time-block) units resampled; replicas
-  double se_units = 0;               // bootstrap over units, times sqrt(n/(n-1))
-  std::optional<double> se_replicas; // jackknife over replicas (absent without time blocks)
+  int units = 0, replicas = 0;        // (replica, time-block) units resampled; replicas
+  double se_units = 0;                // bootstrap over units, times sqrt(n/(n-1))
+  std::optional<double> se_replicas;  // jackknife over replicas (absent without time blocks)
 };
 
 // One number a user sees: value, one standard error, PDG text, and how both were obtained.
@@ -43,9 +43,9 @@ struct Observable {
   std::optional<double> error;  // absent where none can be given (e.g. one replica)
   std::string text;
   std::string method;
-  std::optional<BootstrapRecord> bootstrap;    // fitted exponents
-  std::optional<double> systematic_fit_range;  // fitted exponents: spread over fit ranges
-  std::optional<double> alpha_from_kurtosis;   // kurtoses: the alpha of that kurtosis
+  std::optional<BootstrapRecord> bootstrap;     // fitted exponents
+  std::optional<double> systematic_fit_range;   // fitted exponents: spread over fit ranges
+  std::optional<double> alpha_from_kurtosis;    // kurtoses: the alpha of that kurtosis
   std::optional<ShapeErrorRecord> shape_error;  // fitted exponents and kurtoses
   // Fitted exponents: value(statistical)(fit-range systematic), e.g. "1.535(2)(92)".
   std::optional<std::string> text_with_systematic;
