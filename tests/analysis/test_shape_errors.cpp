@@ -55,12 +55,13 @@ ReplicaResult replica(gsl_rng* rng, double alpha, int blocks, int per_block) {
   return r;
 }
 
-analysis::Summary analyse(const std::vector<ReplicaResult>& results) {
+analysis::Summary analyse(const std::vector<ReplicaResult>& results, int threads = 1) {
   analysis::Summary s;
   s.seed = 5;
   analysis::AnalysisOptions o;
   o.bootstrap_resamples = 200;
   o.toys = 0;
+  o.threads = threads;
   analysis::add_distribution_fits(shape_scene(), results, o, s);
   return s;
 }
@@ -133,6 +134,20 @@ TEST(ShapeErrors, WithoutBlocksTheReplicasAreTheUnits) {
   EXPECT_EQ(a->shape_error->units, 8);
   EXPECT_FALSE(a->shape_error->se_replicas);
   EXPECT_NE(a->method.find("bootstrap resamples of 8 replicas"), std::string::npos) << a->method;
+}
+
+// The same bits for any thread count (resamples keyed by their index, units merged in order).
+TEST(ShapeErrors, SameBitsForOneAndThreeThreads) {
+  auto rng = ft::make_rng(15, 0);
+  std::vector<ReplicaResult> results;
+  for (int i = 0; i < 4; ++i) results.push_back(replica(rng.get(), 1.6, 8, 800));
+  const auto a = analyse(results, 1), b = analyse(results, 3);
+  for (const char* key : {"alpha_omega", "kurtosis_omega"}) {
+    ASSERT_TRUE(a.find(key) && b.find(key) && a.find(key)->error && b.find(key)->error) << key;
+    EXPECT_EQ(*a.find(key)->error, *b.find(key)->error) << key;
+    EXPECT_EQ(a.find(key)->shape_error->se_units, b.find(key)->shape_error->se_units) << key;
+    EXPECT_EQ(a.find(key)->value, b.find(key)->value) << key;
+  }
 }
 
 TEST(ShapeErrors, AlphaCarriesBothErrorsInOneText) {
