@@ -169,7 +169,7 @@ int paper_command(const CommandLine& cl_in) {
     opts.checkpoint = false;
     const auto sweep = run_sweep_into(cl, sp, dir + "/" + part, opts);
     if (!sweep) throw std::runtime_error("interrupted");
-    for (const auto& p : sweep->points) sim_wall += p.summary.cost.wall_s;
+    for (const auto& p : sweep->points) sim_wall += p.summary.cost.simulate_s;
   };
   const auto say = [&](const std::string& s) {
     if (!cl.quiet) std::fprintf(stderr, "paper: %s\n", s.c_str());
@@ -181,7 +181,7 @@ int paper_command(const CommandLine& cl_in) {
   {
     std::vector<std::string> ov = overrides;
     ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
-    sim_wall += run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao).cost.wall_s;
+    sim_wall += run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao).cost.simulate_s;
     pj["parts"]["fig1_fig3"] = "fig1-fig3";
   }
   // Fig. 2: r from 0.99 to 1e-4 at r_t = 1 (t_c varied with r).
