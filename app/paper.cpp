@@ -229,7 +229,7 @@ int paper_command(const CommandLine& cl_in) {
     scene_file(file);
     std::vector<std::string> ov = overrides;
     ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
-    sim_wall += run_point_into(load_scene(cl, ov), dir + "/" + part, cl, ao).cost.wall_s;
+    sim_wall += run_point_into(load_scene(cl, ov), dir + "/" + part, cl, ao).cost.simulate_s;
     pj["parts"][key] = part;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
