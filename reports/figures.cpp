@@ -2,21 +2,29 @@
 // `skip 1` and any CSV reader takes it as is) and a gnuplot script beside it.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include <boost/math/special_functions/gamma.hpp>
+
+#include "analysis/summarize.hpp"
 #include "reports/report_parts.hpp"
+#include "scene/parse.hpp"
+#include "scene/write.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 
 namespace {
 
+// Round-trip precision: the figure's data reads back to the numbers it was drawn from.
 std::string num(double x) {
-  return g_text(x, 10);
+  return g_text(x, 17);
 }
 
 // Empty cell (gnuplot: missing) for values a log axis cannot show or that do not exist.
@@ -88,8 +96,55 @@ std::string figure_markdown(const Figure& f, const std::string& prefix) {
   return o.str();
 }
 
-std::optional<Figure> snapshot_figure(const std::string& dir, const std::string& xyz,
-                                      const std::string& name, const std::string& caption) {
+std::string snapshot_figure_data(const std::string& header, double box,
+                                 const std::vector<double>& x, const std::vector<double>& y,
+                                 const std::vector<double>& omega) {
+  const std::size_t n = x.size();
+  std::ostringstream o;
+  o << header;
+  const auto w = [&](std::size_t i) { return i < omega.size() ? omega[i] : 0.0; };
+  if (n <= kMaxSnapshotDisks) {
+    o << "# snapshot figure: disks; box " << g_text(box, 17) << "; particles " << n
+      << "; cells 0\nx,y,radius,omega_z\n";
+    for (std::size_t i = 0; i < n; ++i)
+      o << g_text(x[i], 17) << "," << g_text(y[i], 17) << ",1," << g_text(w(i), 17) << "\n";
+    return o.str();
+  }
+  // About 8 disks per cell, at most 160 x 160 cells: a map whose size does not grow with N.
+  const int G = std::clamp(static_cast<int>(std::lround(std::sqrt(n / 8.0))), 16, 160);
+  const double h = box / G;
+  std::vector<double> count(std::size_t(G) * G, 0.0), w2(count.size(), 0.0);
+  double w2_all = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto cell = [&](double c) {
+      const double u = c - box * std::floor(c / box);
+      return std::min(G - 1, std::max(0, static_cast<int>(u / h)));
+    };
+    const std::size_t k = std::size_t(cell(y[i])) * G + cell(x[i]);
+    count[k] += 1;
+    w2[k] += w(i) * w(i);
+    w2_all += w(i) * w(i);
+  }
+  const double mean_w2 = w2_all / n;
+  o << "# snapshot figure: map; box " << g_text(box, 17) << "; particles " << n << "; cells " << G
+    << "\n# area_fraction: disk centres per cell times pi a^2 over the cell's area; "
+       "spin_temperature: <omega_z^2> in the cell over its mean over all disks\n"
+    << "x,y,area_fraction,spin_temperature\n";
+  for (int j = 0; j < G; ++j)
+    for (int i = 0; i < G; ++i) {
+      const std::size_t k = std::size_t(j) * G + i;
+      o << g_text((i + 0.5) * h, 17) << "," << g_text((j + 0.5) * h, 17) << ","
+        << g_text(count[k] * M_PI / (h * h), 17) << ","
+        << (count[k] > 0 && mean_w2 > 0 ? g_text(w2[k] / count[k] / mean_w2, 17) : "NaN") << "\n";
+    }
+  return o.str();
+}
+
+namespace {
+
+// The snapshot figure data of an extended XYZ file (an older run folder), or "" when it cannot
+// be read.
+std::string snapshot_data_from_xyz(const std::string& xyz) {
   std::ifstream in(xyz);
   if (!in) return {};
   std::string line;
@@ -99,34 +154,95 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
   if (const auto p = line.find("Lattice=\""); p != std::string::npos)
     L = std::strtod(line.c_str() + p + 9, nullptr);
   if (!(L > 0)) return {};
-  std::ostringstream csv;
-  csv << "x,y,radius,omega_z\n";
-  double s2 = 0;
-  std::size_t n = 0;
+  std::vector<double> xs, ys, om;
   while (std::getline(in, line)) {
     std::istringstream ls(line);
     std::string sp;
-    double x, y, z, vx, vy, vz, rad, om;
-    if (!(ls >> sp >> x >> y >> z >> vx >> vy >> vz >> rad >> om)) continue;
-    csv << num(x) << "," << num(y) << "," << num(rad) << "," << num(om) << "\n";
-    s2 += om * om;
-    ++n;
+    double x, y, z, vx, vy, vz, rad, w;
+    if (!(ls >> sp >> x >> y >> z >> vx >> vy >> vz >> rad >> w)) continue;
+    xs.push_back(x), ys.push_back(y), om.push_back(w);
   }
-  if (n == 0) return {};
-  const std::string data = name + "_snapshot.csv";
-  write_text_atomic(dir + "/" + data, csv.str());
-  // Colour range ±2.5 sigma_omega, symmetric so zero spin is the middle of the palette.
-  const double cb = std::max(1e-12, 2.5 * std::sqrt(s2 / n));
+  if (xs.empty()) return {};
+  return snapshot_figure_data("# from " + fs::path(xyz).filename().string() + "\n", L, xs, ys, om);
+}
+
+}  // namespace
+
+std::optional<Figure> snapshot_figure(const std::string& dir, const std::string& src_dir,
+                                      const std::string& name, const std::string& caption) {
+  const std::string src = src_dir + "/" + kSnapshotFigureData;
+  std::string text;
+  if (std::ifstream in(src); in) {
+    std::stringstream b;
+    b << in.rdbuf();
+    text = b.str();
+  } else {
+    text = snapshot_data_from_xyz(src_dir + "/snapshot.xyz");
+  }
+  if (text.empty()) return {};
+  // The "# snapshot figure:" line: kind, box, particles, cells.
+  const auto at = text.find("# snapshot figure: ");
+  if (at == std::string::npos) return {};
+  const std::string info = text.substr(at, text.find('\n', at) - at);
+  const bool map = info.find(": map;") != std::string::npos;
+  const auto number = [&](const std::string& label) {
+    const auto p = info.find("; " + label + " ");
+    return p == std::string::npos ? 0.0 : std::strtod(info.c_str() + p + label.size() + 3, nullptr);
+  };
+  const double L = number("box");
+  const auto n = static_cast<std::size_t>(number("particles"));
+  if (!(L > 0) || n == 0) return {};
+  // The figure's data beside it (the run folder's own file when drawn there).
+  std::string data = kSnapshotFigureData;
+  if (fs::weakly_canonical(dir) != fs::weakly_canonical(src_dir) || !fs::exists(src)) {
+    data = name + "_data.csv";
+    write_text_atomic(dir + "/" + data, text);
+  }
   std::ostringstream gp;
   gp << kStyle << "set offsets 0, 0, 0, 0\nunset key\nset size ratio -1\nset xrange [0:" << num(L)
-     << "]\nset yrange [0:" << num(L)
-     << "]\nset xlabel 'x / a'\nset ylabel 'y / a'\nset cblabel 'ω_z'\n"
-     << "set palette defined (0 '#3b4cc0', 1 '#dddddd', 2 '#b40426')\n"
-     << "set cbrange [" << num(-cb) << ":" << num(cb) << "]\nset title "
-     << gp_quote("N = " + std::to_string(n) + ", disks to scale, coloured by spin") << "\n"
-     << "plot '" << data
-     << "' skip 1 using 1:2:3:4 with circles lc palette fs solid 0.9 noborder notitle\n";
-  return render_figure(dir, name, caption, data, gp.str(), 760, 700);
+     << "]\nset yrange [0:" << num(L) << "]\nset xlabel 'x / a'\nset ylabel 'y / a'\n";
+  if (!map) {
+    // Colour range ±2.5 sigma_omega, symmetric so zero spin is the middle of the palette.
+    double s2 = 0;
+    std::istringstream in(text);
+    std::string line;
+    std::size_t rows = 0;
+    bool header = false;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      if (!header) {
+        header = true;
+        continue;
+      }
+      const double w = std::strtod(line.c_str() + line.rfind(',') + 1, nullptr);
+      s2 += w * w, ++rows;
+    }
+    const double cb = std::max(1e-12, 2.5 * std::sqrt(s2 / std::max<std::size_t>(rows, 1)));
+    gp << "set cblabel 'ω_z'\nset palette defined (0 '#3b4cc0', 1 '#dddddd', 2 '#b40426')\n"
+       << "set cbrange [" << num(-cb) << ":" << num(cb) << "]\nset title "
+       << gp_quote("N = " + std::to_string(n) + ", disks to scale, coloured by spin") << "\n"
+       << "plot '" << data
+       << "' skip 1 using 1:2:3:4 with circles lc palette fs solid 0.9 noborder notitle\n";
+    // An SVG of a few thousand disks stays small (about 100 bytes each); beyond, PNG only.
+    return render_figure(dir, name, caption, data, gp.str(), 760, 700, n <= 4096);
+  }
+  const int G = static_cast<int>(number("cells"));
+  const double mean_nu = n * M_PI / (L * L);
+  gp << "set multiplot layout 1,2 title "
+     << gp_quote("N = " + std::to_string(n) + ": coarse-grained on " + std::to_string(G) + " × " +
+                 std::to_string(G) + " cells (about " + fmt(double(n) / (G * G), 2) +
+                 " disks each)")
+     << "\nset title '(a) local area fraction ν'\nset cblabel 'ν'\n"
+     << "set palette defined (0 '#ffffff', 1 '#6baed6', 2 '#08306b')\nset cbrange [0:"
+     << num(std::min(0.9069, 2.5 * mean_nu)) << "]\nplot '" << data
+     << "' skip 1 using 1:2:3 with image notitle\n"
+     << "set title '(b) local spin temperature ⟨ω_z^2⟩_{cell} / ⟨ω_z^2⟩'\n"
+     << "set cblabel 'T_{rot} / ⟨T_{rot}⟩'\nset logscale cb\nset cbrange [0.25:4]\n"
+     << "set cbtics ('1/4' 0.25, '1/2' 0.5, '1' 1, '2' 2, '4' 4)\n"
+     << "set palette defined (0 '#3b4cc0', 1 '#eeeeee', 2 '#b40426')\nplot '" << data
+     << "' skip 1 using 1:2:4 with image notitle\nunset logscale cb\n";
+  // The map is G x G pixels of data: its SVG stays small too.
+  return render_figure(dir, name, caption, data, gp.str(), 1300, 640, true);
 }
 
 std::optional<Figure> distributions_figure(const std::string& dir, const analysis::Summary& summary,
@@ -165,11 +281,21 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
     return f.A * std::exp(-f.B * std::pow(std::abs(x), f.alpha));
   };
   const std::vector<std::string> qs = {"omega", "v"};
+  // The paper's exponents (Fig. 3): the generalized normal of unit variance with that alpha.
+  const std::map<std::string, double> paper_alpha = {{"omega", 1.92}, {"v", 1.41}};
+  const auto paper_density = [](double alpha, double x) {
+    const double s = std::sqrt(std::tgamma(1 / alpha) / std::tgamma(3 / alpha));
+    return alpha / (2 * s * std::tgamma(1 / alpha)) * std::exp(-std::pow(std::abs(x) / s, alpha));
+  };
   std::size_t nb = 0;
   for (const auto& q : qs)
     if (h.count(q)) nb = std::max(nb, h[q].size());
   std::ostringstream csv;
-  csv << "x,omega_density,omega_error,omega_fit,v_density,v_error,v_fit,gaussian\n";
+  csv << provenance_line(summary)
+      << "# density: count / (total * width); low, high: the central 68 % Poisson (Garwood) "
+         "interval of the count, as densities\n"
+      << "x,omega_density,omega_low,omega_high,omega_fit,omega_paper,v_density,v_low,v_high,"
+         "v_fit,v_paper,gaussian\n";
   const auto& ref = h.count("omega") ? h["omega"] : h["v"];
   for (std::size_t i = 0; i < nb && i < ref.size(); ++i) {
     const double x = 0.5 * (ref[i].lo + ref[i].hi);
@@ -177,74 +303,198 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
     for (const auto& q : qs) {
       if (h.count(q) && i < h[q].size() && h[q][i].count > 0) {
         const auto& b = h[q][i];
-        csv << "," << num(b.density) << "," << num(b.density / std::sqrt(b.count));
+        // Garwood: [P^-1(n, 0.1587), P^-1(n + 1, 0.8413)] of the regularized gamma: a single
+        // count still has a lower error (0.173) a log axis can show.
+        const double per_count = b.density / b.count;
+        const double lo = boost::math::gamma_p_inv(b.count, 0.15865525393145707);
+        const double hi = boost::math::gamma_p_inv(b.count + 1, 0.8413447460685429);
+        csv << "," << num(b.density) << "," << num(lo * per_count) << "," << num(hi * per_count);
       } else {
-        csv << ",,";
+        csv << ",,,";
       }
-      csv << "," << (h.count(q) ? cell(fit(q, x), true) : "");
+      csv << "," << (h.count(q) ? cell(fit(q, x), true) : "") << ","
+          << (h.count(q) ? num(paper_density(paper_alpha.at(q), x)) : "");
     }
     csv << "," << num(std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI)) << "\n";
   }
   const std::string data = name + "_distributions.csv";
   write_text_atomic(dir + "/" + data, csv.str());
   std::ostringstream gp;
+  // The key sits low in the middle, under the peak and between the tails.
   gp << kStyle
      << "set offsets 0, 0, 0, 0\nset logscale y\nset format y '10^{%L}'\nset yrange [1e-7:1]\n"
+     << "set key bottom center box opaque samplen 2.5 spacing 1.1 font ',10'\n"
      << "set multiplot layout 1," << (h.size() > 1 ? 2 : 1) << "\n";
   int col = 2;
   for (const auto& q : qs) {
     if (h.count(q)) {
-      const std::string a = obs_text(summary, "alpha_" + q);
+      const std::string a = obs_text_both(summary, "alpha_" + q);
       const std::string sym = q == "omega" ? "ω" : "v";
       gp << "set title " << gp_quote(q == "omega" ? "(a) spin ω_z" : "(b) velocity components")
          << "\nset xlabel " << gp_quote("(" + sym + " − ⟨" + sym + "⟩)/σ") << "\n"
          << "set ylabel 'probability density'\n"
-         << "plot '" << data << "' skip 1 using 1:" << col << ":" << col + 1
-         << " with yerrorbars ls 1 title 'simulation', '' skip 1 using 1:" << col + 2
+         << "plot '" << data << "' skip 1 using 1:" << col << ":" << col + 1 << ":" << col + 2
+         << " with yerrorbars ls 1 title 'simulation (68 % Poisson)', '' skip 1 using 1:" << col + 3
          << " with lines ls 2 dt 2 title " << gp_quote("fit, α = " + a)
-         << ", '' skip 1 using 1:8 with lines ls 4 dt 1 lc rgb '#000000' title 'Gaussian "
+         << ", '' skip 1 using 1:" << col + 4 << " with lines ls 3 dt 4 title "
+         << gp_quote("paper, α = " + std::string(q == "omega" ? "1.92(6)" : "1.41(6)"))
+         << ", '' skip 1 using 1:12 with lines ls 4 dt 1 lc rgb '#000000' title 'Gaussian "
             "(Maxwellian)'\n";
     }
-    col += 3;
+    col += 5;
   }
-  return render_figure(dir, name, caption, data, gp.str(), 1100, 500);
+  return render_figure(dir, name, caption, data, gp.str(), 1200, 520);
 }
+
+std::string axis_symbol(const std::string& key, bool enhanced) {
+  static const std::map<std::string, std::pair<std::string, std::string>> symbols = {
+      {"collision.r", {"r", "r"}},
+      {"collision.r_t", {"r_t", "r_{t}"}},
+      {"collision.tc", {"t_c", "t_{c}"}},
+      {"system.N", {"N", "N"}},
+      {"system.area_fraction", {"ν", "ν"}},
+      {"system.q", {"q", "q"}},
+      {"driving.rotational.f_dr", {"f_dr", "f_{dr}"}},
+      {"driving.rotational.T_dr", {"T_dr", "T_{dr}"}},
+      {"driving.translational.f_dr", {"f_dr (translational)", "f_{dr}^{tr}"}},
+      {"driving.translational.T_dr", {"T_dr (translational)", "T_{dr}^{tr}"}}};
+  if (const auto it = symbols.find(key); it != symbols.end())
+    return enhanced ? it->second.second : it->second.first;
+  std::string tail = key.substr(key.rfind('.') + 1);
+  if (!enhanced) return tail;
+  if (const auto u = tail.find('_'); u != std::string::npos && u + 1 < tail.size())
+    tail = tail.substr(0, u) + "_{" + tail.substr(u + 1) + "}";
+  return tail;
+}
+
+namespace {
+
+// The mean-field steady state of `scene` with `key` set to x (as --set would), or nullopt where
+// the scene refuses that value or no steady state exists.
+std::optional<theory::SteadyState> steady_at(const std::string& toml, const std::string& key,
+                                             double x) {
+  for (const std::string& v : {g_text(x, 12), std::to_string(std::lround(x))}) {
+    try {
+      const Scene sc = parse_scene_string(toml, {key + "=" + v});
+      const auto th = analysis::theory_for(sc);
+      if (!th.driven || !th.prediction.steady.exists) return {};
+      return th.prediction.steady;
+    } catch (const std::exception&) {
+    }
+  }
+  return {};
+}
+
+// x values for a dense theory curve over [lo, hi]: log-spaced when the axis is.
+std::vector<double> dense_axis(double lo, double hi, bool log_axis, int n = 120) {
+  std::vector<double> xs;
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    xs.push_back(log_axis ? lo * std::pow(hi / lo, t) : lo + (hi - lo) * t);
+  }
+  return xs;
+}
+
+}  // namespace
 
 std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep& sweep,
                                    const std::string& name) {
-  if (sweep.vary.size() != 1 || sweep.vary[0].empty()) return {};
+  if (sweep.vary.empty() || sweep.vary.size() > 2) return {};
+  for (const auto& a : sweep.vary)
+    if (a.size() != 1) return {};
+  // x: the first axis; a second axis makes a family of curves, one per value.
   const std::string key = sweep.vary[0][0];
+  const std::string family = sweep.vary.size() == 2 ? sweep.vary[1][0] : "";
   const auto pts = sorted_points(sweep, key);
   if (pts.size() < 2) return {};
-  std::ostringstream csv;
-  csv << key << ",T_tr,T_tr_error,T_rot,T_rot_error,R,R_error,T_tr_mf,T_rot_mf,R_mf\n";
-  std::vector<double> xs;
+  std::vector<std::string> members;  // family values, in order of first appearance
   for (const auto& [x, p] : pts) {
-    xs.push_back(x);
-    csv << num(x);
-    for (const char* k : {"T_tr", "T_rot", "R"})
-      csv << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k));
-    for (const char* k : {"T_tr", "T_rot", "R"})
-      csv << "," << cell(theory_number(p->summary.theory, k));
-    csv << "\n";
+    const auto* v = family.empty() ? nullptr : point_value(*p, family);
+    const std::string f = v ? *v : "";
+    if (std::find(members.begin(), members.end(), f) == members.end()) members.push_back(f);
+  }
+  std::vector<double> xs;
+  for (const auto& [x, p] : pts) xs.push_back(x);
+  const bool log_x = wants_log(xs);
+  // One table: each row is a simulation point (columns 3-8) or a theory point (9-11), with
+  // its family index in column 2; one block per family (gnuplot's `index`), sorted by x.
+  std::ostringstream blocks;
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    std::vector<std::pair<double, std::string>> rows;
+    std::string toml;
+    for (const auto& [x, p] : pts) {
+      const auto* v = family.empty() ? nullptr : point_value(*p, family);
+      if ((v ? *v : "") != members[m]) continue;
+      std::ostringstream r;
+      r << num(x) << "," << m;
+      for (const char* k : {"T_tr", "T_rot", "R"})
+        r << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k));
+      r << ",,,";
+      rows.push_back({x, r.str()});
+      if (toml.empty()) toml = scene_to_toml(p->summary.scene);
+    }
+    if (toml.empty()) continue;
+    for (const double x : dense_axis(xs.front(), xs.back(), log_x)) {
+      const auto mf = steady_at(toml, key, x);
+      if (!mf) continue;
+      rows.push_back({x, num(x) + "," + std::to_string(m) + ",,,,,,," + num(mf->T_tr) + "," +
+                             num(mf->T_rot) + "," + num(mf->R)});
+    }
+    std::stable_sort(rows.begin(), rows.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (m) blocks << "\n\n";
+    for (const auto& r : rows) blocks << r.second << "\n";
   }
   const std::string data = name + ".csv";
-  write_text_atomic(dir + "/" + data, csv.str());
+  const std::string sym = axis_symbol(key, false), esym = axis_symbol(key, true);
+  std::string header = provenance_line(sweep) +
+                       "# points: simulation, one standard error; *_mf: mean field computed "
+                       "densely along " +
+                       key + " (theory_for)";
+  if (!family.empty()) header += "; family: index of the value of " + family;
+  write_text_atomic(dir + "/" + data, header + "\n" + key +
+                                          ",family,T_tr,T_tr_error,T_rot,T_rot_error,R,R_error,"
+                                          "T_tr_mf,T_rot_mf,R_mf\n" +
+                                          blocks.str());
+  const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                                            "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   std::ostringstream gp;
   gp << kStyle << "set key below\n"
-     << (wants_log(xs) ? "set logscale x\n" : "") << "set xlabel " << gp_quote(key)
-     << "\nset multiplot layout 1,2\nset title '(a) temperatures'\nset ylabel 'T / T_0'\n"
-     << "plot '" << data << "' skip 1 using 1:4:5 with yerrorbars ls 1 title 'T_{rot}', '' "
-     << "skip 1 using 1:9 with lines ls 1 dt 2 title 'T_{rot} MF', '' skip 1 using 1:2:3 with "
-        "yerrorbars ls 2 title 'T_{tr}', '' skip 1 using 1:8 with lines ls 2 dt 2 title 'T_{tr} "
-        "MF'\n"
-     << "set title '(b) R = T_{rot}/T_{tr}'\nset ylabel 'R'\nplot '" << data
-     << "' skip 1 using 1:6:7 with yerrorbars ls 1 title 'simulation', '' skip 1 using 1:10 with "
-        "lines ls 4 title 'mean field'\n";
-  return render_figure(dir, name,
-                       "R and temperatures against " + key +
-                           " (points: simulation, ±1 standard error; lines: mean field)",
-                       data, gp.str(), 1100, 480);
+     << (log_x ? "set logscale x\n" : "") << "set xlabel " << gp_quote(esym) << "\n"
+     << "set multiplot layout 1,2\n";
+  if (family.empty()) {
+    gp << "set title '(a) temperatures'\nset ylabel 'T / T_0'\nplot '" << data
+       << "' skip 2 using 1:5:6 with yerrorbars ls 1 title 'T_{rot}', '' skip 2 using 1:10 "
+          "with lines ls 1 dt 2 title 'T_{rot} mean field', '' skip 2 using 1:3:4 with "
+          "yerrorbars ls 2 title 'T_{tr}', '' skip 2 using 1:9 with lines ls 2 dt 2 title "
+          "'T_{tr} mean field'\n"
+       << "set title '(b) R = T_{rot}/T_{tr}'\nset ylabel 'R'\nplot '" << data
+       << "' skip 2 using 1:7:8 with yerrorbars ls 1 title 'simulation', '' skip 2 using 1:11 "
+          "with lines ls 4 title 'mean field'\n";
+  } else {
+    const std::string fsym = axis_symbol(family, true);
+    for (int panel = 0; panel < 2; ++panel) {
+      const int y = panel == 0 ? 5 : 7, mf = panel == 0 ? 10 : 11;
+      gp << "set title " << gp_quote(panel == 0 ? "(a) T_{rot}" : "(b) R = T_{rot}/T_{tr}")
+         << "\nset ylabel " << gp_quote(panel == 0 ? "T_{rot} / T_0" : "R") << "\nplot ";
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        const std::string lc = " lc rgb '" + colours[m % colours.size()] + "'";
+        gp << (m ? ", " : "") << "'" << data << "' skip 2 index " << m << " using 1:" << y << ":"
+           << y + 1 << " with yerrorbars pt 7 ps 0.8" << lc << " title "
+           << gp_quote(fsym + " = " + members[m]) << ", '' skip 2 index " << m << " using 1:" << mf
+           << " with lines lw 1.5 dt 2" << lc << " notitle";
+      }
+      gp << "\n";
+    }
+  }
+  const std::string caption =
+      family.empty()
+          ? "R and temperatures against " + sym +
+                " (points: simulation, ±1 standard error; dashed: mean field, computed densely "
+                "from the theory)"
+          : "T_rot and R against " + sym + ", one curve per " + axis_symbol(family, false) +
+                " (points: simulation, ±1 standard error; dashed: mean field, computed densely)";
+  return render_figure(dir, name, caption, data, gp.str(), 1200, 520);
 }
 
 FdrCheck fdr_check(const analysis::Sweep& sweep) {
@@ -317,7 +567,8 @@ std::optional<Figure> fdr_figure(const std::string& dir, const analysis::Sweep& 
   const auto pts = sorted_points(sweep, c.key);
   if (pts.size() < 2) return {};
   std::ostringstream csv;
-  csv << "f_dr,T_rot,T_rot_error,T_tr,T_tr_error,R,R_error,T_rot_mf,T_tr_mf,R_mf,"
+  csv << provenance_line(sweep)
+      << "f_dr,T_rot,T_rot_error,T_tr,T_tr_error,R,R_error,T_rot_mf,T_tr_mf,R_mf,"
          "collision_rate\n";
   for (const auto& [x, p] : pts) {
     csv << num(x);
@@ -378,10 +629,12 @@ std::optional<Figure> paper_fig2(const std::string& dir, const analysis::Sweep& 
     rows.push_back({x, num(x) + ",,,,," + num(mf->T_rot / mf0->T_rot) + "," + num(mf->R)});
   }
   const std::string data = name + "_temperature_vs_r.csv";
-  write_rows_by_x(dir, data,
-                  "r,T_rot_over_T_rot_mf_r0,T_rot_over_T_rot_mf_r0_error,R,R_error,T_rot_over_T_"
-                  "rot_mf_r0_theory,R_theory",
-                  std::move(rows));
+  write_rows_by_x(
+      dir, data,
+      provenance_line(sweep) +
+          "r,T_rot_over_T_rot_mf_r0,T_rot_over_T_rot_mf_r0_error,R,R_error,T_rot_over_T_"
+          "rot_mf_r0_theory,R_theory",
+      std::move(rows));
   std::ostringstream gp;
   gp << kStyle
      << "set offsets 0, 0, graph 0.06, graph 0.06\nset logscale x\nset format x '10^{%L}'\n"
@@ -417,7 +670,7 @@ std::optional<Figure> paper_fig4(const std::string& dir, const analysis::Sweep& 
     if (mf) rows.push_back({x, num(x) + ",,," + num(mf->R)});
   }
   const std::string data = name + "_R_vs_rt.csv";
-  write_rows_by_x(dir, data, "r_t,R,R_error,R_theory", std::move(rows));
+  write_rows_by_x(dir, data, provenance_line(sweep) + "r_t,R,R_error,R_theory", std::move(rows));
   std::ostringstream gp;
   gp << kStyle << "set offsets 0, 0, graph 0.06, graph 0.06\nset logscale y\nset format y '%g'\n"
      << "set xrange [-1.02:1.02]\nset xlabel 'r_t'\n"
@@ -440,7 +693,10 @@ std::optional<Figure> cost_figure(const std::string& dir, const json& cost,
     return {};
   const std::vector<std::string> keys = {"T_rot", "R", "alpha_omega", "alpha_v"};
   std::ostringstream csv;
-  csv << "cpu_s";
+  csv << provenance_line(cost.value("version", std::string("?")),
+                         cost.value("scene", std::string()),
+                         levels.empty() ? 0 : levels.front().seed)
+      << "cpu_s";
   for (const auto& k : keys) csv << "," << k << "_error";
   csv << ",replicas,sample\n";
   for (std::size_t i = 0; i < levels.size(); ++i) {
@@ -455,14 +711,19 @@ std::optional<Figure> cost_figure(const std::string& dir, const json& cost,
   gp << kStyle << "set logscale xy\nset xlabel 'CPU seconds (simulation)'\n"
      << "set ylabel 'standard error'\nset key outside right\nset title 'Statistical error "
         "against cost (lines: fitted error ∝ cost^b)'\nplot ";
+  // Each series its own colour; labels in gnuplot's enhanced text (subscripts in braces).
+  const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+  const std::map<std::string, std::string> labels = {
+      {"T_rot", "T_{rot}"}, {"R", "R"}, {"alpha_omega", "α_{ω}"}, {"alpha_v", "α_{v}"}};
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    gp << (i ? ", " : "") << "'" << data << "' skip 1 using 1:" << i + 2 << " with points ls "
-       << (i % 3) + 1 << " pt " << 5 + 2 * i << " title " << gp_quote(keys[i]);
+    const std::string lc = " lc rgb '" + colours[i % colours.size()] + "'";
+    gp << (i ? ", " : "") << "'" << data << "' skip 1 using 1:" << i + 2 << " with points pt "
+       << 5 + 2 * i << " ps 1.1" << lc << " title " << gp_quote(labels.at(keys[i]));
     const auto& sc = cost["scaling"];
     if (sc.contains(keys[i]) && sc[keys[i]].contains("exponent")) {
       gp << ", exp(" << num(sc[keys[i]]["log_prefactor"].get<double>()) << ")*x**("
-         << num(sc[keys[i]]["exponent"].get<double>()) << ") with lines ls " << (i % 3) + 1
-         << " dt " << i + 1 << " notitle";
+         << num(sc[keys[i]]["exponent"].get<double>()) << ") with lines lw 1.5" << lc << " dt "
+         << i + 1 << " notitle";
     }
   }
   gp << "\n";

@@ -87,7 +87,8 @@ bool non_empty(const fs::path& p) {
 }  // namespace
 
 Figure render_figure(const std::string& dir, const std::string& name, const std::string& caption,
-                     const std::string& csv, const std::string& body, int width, int height) {
+                     const std::string& csv, const std::string& body, int width, int height,
+                     bool want_svg) {
   Figure f{name, caption, csv, false, false, ""};
   const bool have_gnuplot = !gnuplot_version().empty();
   const std::string png = have_gnuplot ? png_terminal() : "pngcairo";
@@ -96,12 +97,13 @@ Figure render_figure(const std::string& dir, const std::string& name, const std:
   const auto script = [&](const std::string& svg_out, const std::string& png_out) {
     std::ostringstream gp;
     gp << "# " << caption << "\n# Data: " << csv << ". Rebuild: gnuplot " << name << ".gp\n"
-       << "set datafile separator ','\nset datafile commentschars '#'\n"
-       << "set terminal svg size " << width << "," << height
-       << " dynamic enhanced font 'Helvetica,14' background '#ffffff'\n"
-       << "set output " << gp_quote(svg_out) << "\n"
-       << body << "\nunset multiplot\nset output\n"
-       << "set terminal " << png << " size " << width << "," << height
+       << "set datafile separator ','\nset datafile commentschars '#'\n";
+    if (want_svg)
+      gp << "set terminal svg size " << width << "," << height
+         << " dynamic enhanced font 'Helvetica,14' background '#ffffff'\n"
+         << "set output " << gp_quote(svg_out) << "\n"
+         << body << "\nunset multiplot\nset output\n";
+    gp << "set terminal " << png << " size " << width << "," << height
        << " enhanced font 'Helvetica,11' background '#ffffff'\n"
        << "set output " << gp_quote(png_out) << "\n"
        << body << "\nunset multiplot\nset output\n";
@@ -127,11 +129,11 @@ Figure render_figure(const std::string& dir, const std::string& name, const std:
     }
     const int st = run_shell("cd " + shell_quote(dir) + " && gnuplot " + shell_quote(leaf(tgp)) +
                              " > " + shell_quote(leaf(tlog)) + " 2>&1");
-    f.svg = non_empty(tsvg);
+    f.svg = want_svg && non_empty(tsvg);
     f.png = non_empty(tpng);
     if (st != 0) {
       f.note = "gnuplot exited with status " + std::to_string(st) + " (see " + name + ".log)";
-    } else if (!f.svg || !f.png) {
+    } else if ((want_svg && !f.svg) || !f.png) {
       f.note = "gnuplot wrote no image (see " + name + ".log)";
     }
     std::error_code ec;

@@ -16,10 +16,11 @@ struct Figure {
 
 // Writes DIR/NAME.gp, whose `body` (plot commands reading files in DIR) is rendered once to
 // NAME.svg and once to NAME.png, then runs gnuplot in DIR and checks its exit status and the
-// images. width/height in pixels.
+// images. width/height in pixels. svg = false: the PNG only (a figure whose SVG would be
+// large).
 Figure render_figure(const std::string& dir, const std::string& name, const std::string& caption,
                      const std::string& csv, const std::string& body, int width = 800,
-                     int height = 560);
+                     int height = 560, bool svg = true);
 
 // "gnuplot 5.4 patchlevel 4", or empty when gnuplot cannot be run.
 std::string gnuplot_version();

@@ -1,5 +1,6 @@
 // report.md -> report.html: pandoc with every image embedded; without pandoc a plain converter
 // (headings, pipe tables, images as data URIs, lists, paragraphs) so the HTML always exists.
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -54,12 +55,102 @@ std::string esc(const std::string& md) {
   return o;
 }
 
+// Plain HTML text (no Markdown escapes to undo).
+std::string html_text(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') {
+      o += "&lt;";
+    } else if (c == '>') {
+      o += "&gt;";
+    } else if (c == '&') {
+      o += "&amp;";
+    } else if (c == '"') {
+      o += "&quot;";
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+// Inline Markdown of the reports: backslash escapes, `code`, **bold**, [text](link) and the
+// anchors the report writes (<a id="NAME"></a>, NAME of letters, digits, '-' and '_').
+std::string inline_html(const std::string& md) {
+  std::string o, run;
+  const auto flush = [&] { o += html_text(run), run.clear(); };
+  bool bold = false;
+  for (std::size_t i = 0; i < md.size(); ++i) {
+    const char c = md[i];
+    if (c == '\\' && i + 1 < md.size() && std::ispunct(static_cast<unsigned char>(md[i + 1]))) {
+      run += md[++i];
+    } else if (c == '`') {
+      std::size_t n = md.find_first_not_of('`', i) - i;
+      const auto close = md.find(std::string(n, '`'), i + n);
+      if (close == std::string::npos) {
+        run += md.substr(i, n), i += n - 1;
+        continue;
+      }
+      flush();
+      o += "<code>" + html_text(md.substr(i + n, close - i - n)) + "</code>";
+      i = close + n - 1;
+    } else if (c == '*' && i + 1 < md.size() && md[i + 1] == '*') {
+      flush();
+      o += bold ? "</strong>" : "<strong>";
+      bold = !bold, ++i;
+    } else if (c == '[') {
+      const auto mid = md.find("](", i);
+      const auto end = mid == std::string::npos ? mid : md.find(')', mid);
+      if (end == std::string::npos) {
+        run += c;
+        continue;
+      }
+      flush();
+      o += "<a href=\"" + html_text(md.substr(mid + 2, end - mid - 2)) + "\">" +
+           inline_html(md.substr(i + 1, mid - i - 1)) + "</a>";
+      i = end;
+    } else if (md.compare(i, 7, "<a id=\"") == 0) {
+      const auto q = md.find('"', i + 7);
+      const std::string id = q == std::string::npos ? "" : md.substr(i + 7, q - i - 7);
+      const bool ok = !id.empty() && std::all_of(id.begin(), id.end(), [](char x) {
+        return std::isalnum(static_cast<unsigned char>(x)) || x == '-' || x == '_';
+      });
+      if (ok && md.compare(q, 7, "\"></a>") == 0) {
+        flush();
+        o += "<a id=\"" + id + "\"></a>";
+        i = q + 6;
+      } else {
+        run += c;
+      }
+    } else {
+      run += c;
+    }
+  }
+  flush();
+  if (bold) o += "</strong>";
+  return o;
+}
+
+// The heading's id as pandoc makes it: lower case, spaces as '-', punctuation but '-', '_', '.'
+// dropped.
+std::string heading_id(const std::string& text) {
+  std::string id;
+  for (char c : md_unescape(text)) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '_' || c == '.' || u >= 0x80) {
+      id += static_cast<char>(std::tolower(u));
+    } else if (c == ' ') {
+      id += '-';
+    }
+  }
+  return id;
+}
+
 std::string builtin_html(const std::string& dir, const std::string& md, const std::string& title) {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << esc(title)
-    << "</title><style>body{font-family:sans-serif;max-width:70em;margin:auto}table{border-"
-       "collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px}img{max-width:100%}"
-       "</style></head><body>\n";
+  o << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><meta name=\"viewport\" "
+       "content=\"width=device-width, initial-scale=1\"><title>"
+    << esc(title) << "</title>" << report_css() << "</head><body>\n";
   std::istringstream in(md);
   std::string line;
   bool in_table = false, header_row = false, in_list = false;
@@ -70,7 +161,9 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
     if (line.empty()) continue;
     if (line[0] == '#') {
       std::size_t n = line.find_first_not_of('#');
-      o << "<h" << n << ">" << esc(line.substr(n + 1)) << "</h" << n << ">\n";
+      const std::string text = line.substr(n + 1);
+      o << "<h" << n << " id=\"" << html_text(heading_id(text)) << "\">" << inline_html(text)
+        << "</h" << n << ">\n";
     } else if (line[0] == '|') {
       if (line.find("---|") != std::string::npos) continue;
       if (!in_table) o << "<table>\n", in_table = true, header_row = true;
@@ -81,7 +174,8 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
             std::ispunct(static_cast<unsigned char>(line[i + 1]))) {
           cellv += line[i], cellv += line[i + 1], ++i;  // kept for esc() to undo
         } else if (line[i] == '|') {
-          o << (header_row ? "<th>" : "<td>") << esc(cellv) << (header_row ? "</th>" : "</td>");
+          o << (header_row ? "<th>" : "<td>") << inline_html(cellv)
+            << (header_row ? "</th>" : "</td>");
           cellv.clear();
         } else {
           cellv += line[i];
@@ -102,9 +196,9 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
         << base64(bytes.str()) << "\"><figcaption>" << esc(cap) << "</figcaption></figure>\n";
     } else if (line.rfind("- ", 0) == 0 || line.rfind("  - ", 0) == 0) {
       if (!in_list) o << "<ul>\n", in_list = true;
-      o << "<li>" << esc(line.substr(line.find("- ") + 2)) << "</li>\n";
+      o << "<li>" << inline_html(line.substr(line.find("- ") + 2)) << "</li>\n";
     } else {
-      o << "<p>" << esc(line) << "</p>\n";
+      o << "<p>" << inline_html(line) << "</p>\n";
     }
   }
   if (in_table) o << "</table>\n";
@@ -114,6 +208,30 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
 }
 
 }  // namespace
+
+std::string report_css() {
+  // The page uses the width: text and tables at a readable size, figures at their own size up
+  // to the page's width; a table wider than the page scrolls inside itself.
+  return "<style>\n"
+         "html{font-size:16px;background:#fff;color:#1a1a1a}\n"
+         "body{max-width:none;margin:0;padding:12px 28px 40px;font-family:'DejaVu Sans',"
+         "Helvetica,Arial,sans-serif;font-size:16px;line-height:1.4;hyphens:manual}\n"
+         "h1{font-size:1.6em;margin:0.3em 0 0.5em}h2{font-size:1.3em;margin:1.2em 0 0.4em;"
+         "border-bottom:1px solid #ddd}h3{font-size:1.1em}\n"
+         "p,li{max-width:75em}\n"
+         "table{border-collapse:collapse;margin:0.4em 0 0.8em;display:block;max-width:100%;"
+         "overflow-x:auto;font-size:15px}\n"
+         "th,td{padding:2px 12px 2px 6px;border-bottom:1px solid #e4e4e4;text-align:left;"
+         "vertical-align:top}\n"
+         "th{border-bottom:1px solid #999;background:#f6f6f6}\n"
+         "td{font-variant-numeric:tabular-nums}\n"
+         "figure{margin:0.8em 0}\n"
+         "img{max-width:100%;height:auto;display:block}\n"
+         "figcaption{font-size:14px;color:#444;max-width:75em}\n"
+         "code{font-size:0.9em;overflow-wrap:anywhere}\n"
+         "a{color:#1f5fa8}\n"
+         "</style>\n";
+}
 
 std::string write_html(const std::string& dir, const std::string& title) {
   std::error_code ec;
@@ -128,9 +246,16 @@ std::string write_html(const std::string& dir, const std::string& title) {
                              shell_quote(fs::path(tmp).filename().string()) + " ";
     // --embed-resources is pandoc >= 2.19; 2.17 (Debian 12) calls it --self-contained.
     const std::string log = make_temp_file(dir + "/pandoc.log");
-    if (run_shell(base + "--embed-resources 2>/dev/null") == 0 ||
-        run_shell(base + "--self-contained 2>" + shell_quote(fs::path(log).filename().string())) ==
-            0) {
+    // The report's style, after pandoc's own (which would hold the page to 36em).
+    const std::string css = make_temp_file(dir + "/report-style.html");
+    write_text_atomic(css, report_css());
+    const std::string with_css =
+        base + "--include-in-header=" + shell_quote(fs::path(css).filename().string()) + " ";
+    const bool ok = run_shell(with_css + "--embed-resources 2>/dev/null") == 0 ||
+                    run_shell(with_css + "--self-contained 2>" +
+                              shell_quote(fs::path(log).filename().string())) == 0;
+    discard_temp_file(css);
+    if (ok) {
       commit_temp_file(tmp, html);
       discard_temp_file(log);
       fs::remove(fs::path(dir) / "pandoc.log", ec);

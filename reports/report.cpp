@@ -1,8 +1,10 @@
 #include "reports/report.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -65,10 +67,86 @@ std::vector<std::string> observable_order(const analysis::Summary& s) {
   return keys;
 }
 
+// The anchor of observable `key`'s entry in the Methods section (letters, digits, '-', '_').
+std::string method_anchor(const std::string& key) {
+  std::string a = "method-";
+  for (char c : key) a += std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? c : '-';
+  return a;
+}
+
+bool has_systematic(const analysis::Summary& s) {
+  for (const auto& [k, o] : s.observables)
+    if (o.text_with_systematic && !o.text_with_systematic->empty()) return true;
+  return false;
+}
+
+// Compact: observable, value(error), mean field, a one-word method linking to its entry in the
+// Methods section below.
 Table observables_table(const analysis::Summary& s) {
-  Table t{{"observable", "value", "mean field", "how obtained"}, {}};
+  Table t{{"observable", "value (error)", "mean field", "method"}, {}, {3}};
   for (const auto& k : observable_order(s))
-    t.rows.push_back({k, obs_text(s, k), theory_text(s, k), s.observables.at(k).method});
+    t.rows.push_back(
+        {k, obs_text_both(s, k), theory_text(s, k),
+         "[" + md_text(method_word(s.observables.at(k).method)) + "](#" + method_anchor(k) + ")"});
+  return t;
+}
+
+// A method text with its numbers in parentheses dropped: observables measured the same way
+// share one table note.
+std::string method_template(const std::string& m) {
+  static const std::regex numbers(R"( ?\([-+0-9.eE]+\))");
+  return std::regex_replace(m, numbers, "");
+}
+
+// results.tex: the values with one-letter notes; the methods (without their numbers) as notes
+// under the table, so it fits a page.
+std::string results_tex(const analysis::Summary& s, const std::string& name) {
+  Table t{{"observable", "value", "mean field"}, {}};
+  std::vector<std::string> templates, notes;
+  for (const auto& k : observable_order(s)) {
+    const std::string m = method_template(s.observables.at(k).method);
+    auto it = std::find(templates.begin(), templates.end(), m);
+    if (it == templates.end()) it = templates.insert(templates.end(), m);
+    const char letter = static_cast<char>('a' + (it - templates.begin()) % 26);
+    t.rows.push_back({k + " (" + letter + ")", obs_text_both(s, k), theory_text(s, k)});
+  }
+  for (std::size_t i = 0; i < templates.size(); ++i)
+    notes.push_back(std::string("(") + static_cast<char>('a' + i % 26) + ") " + templates[i] + ".");
+  notes.push_back(
+      "Values: ensemble mean with one standard error in the last digits (PDG "
+      "rounding). Mean field: the paper's theory for this scene.");
+  if (has_systematic(s))
+    notes.push_back(
+        "Fitted exponents: value(statistical)(fit-range systematic); the first "
+        "bracket is the bootstrap standard error over replicas, the second the "
+        "spread of the fitted exponent over fit ranges.");
+  return latex_table(t, "roughgas results: " + name, notes);
+}
+
+// The Methods section: each observable's method in full, with the anchor the table links to.
+std::string methods_markdown(const analysis::Summary& s) {
+  std::ostringstream md;
+  md << "## Methods\n\n";
+  for (const auto& k : observable_order(s)) {
+    const auto& o = s.observables.at(k);
+    md << "- <a id=\"" << method_anchor(k) << "\"></a>**" << md_text(k) << "** ("
+       << md_text(method_word(o.method)) << "): " << md_text(o.method);
+    if (o.systematic_fit_range)
+      md << ". Fit-range systematic (second bracket): " << fmt(*o.systematic_fit_range, 2)
+         << ", the spread of the exponent over the fit ranges";
+    md << ".\n";
+  }
+  return md.str() + "\n";
+}
+
+// The manifest without its methods (the Methods section has them).
+std::string manifest_without_methods(const json& m) {
+  json c = m;
+  c["methods"] = json::object();
+  std::string t = manifest_markdown(c);
+  const std::string line = "- methods:\n";
+  if (const auto p = t.find(line); p != std::string::npos)
+    t.replace(p, line.size(), "- methods: see [Methods](#methods)\n");
   return t;
 }
 
@@ -111,41 +189,48 @@ std::string source_label(const Scene& scene, const std::string& name) {
 void write_run_report(const std::string& dir, const analysis::Summary& s) {
   const std::string name = s.scene.name.empty() ? dir : s.scene.name;
   std::ostringstream md;
-  md << "# roughgas report: " << md_text(name) << "\n\n"
+  md << "# roughgas report: " << md_text(name) << "\n\n";
+  // The values first.
+  const Table t = observables_table(s);
+  md << markdown_table(t) << "\n"
+     << "Ensemble means with one standard error in the last digits (PDG rounding), from "
+     << s.replicas << " replicas";
+  if (has_systematic(s))
+    md << "; fitted exponents as value(statistical)(fit-range systematic): the first bracket "
+          "is the bootstrap standard error over replicas, the second the spread over fit ranges";
+  md << ". Mean field: the paper's theory for this scene. Methods: [below](#methods).\n\n"
      << "Scene " << md_code(source_label(s.scene, name)) << ": " << scene_line(s.scene)
      << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
      << steady_sentence(s) << "\n\n";
   if (!s.replica_failures.empty())
     md << "Failed replicas: " << md_text(replica_failures_json(s.replica_failures).dump())
        << "\n\n";
-  md << "## Results\n\nValues are ensemble means with one standard error in the last digits "
-        "(PDG rounding); the mean-field column is the theory of the paper for this scene.\n\n";
-  const Table t = observables_table(s);
-  md << markdown_table(t) << "\n";
-  write_text_atomic(dir + "/results.tex", latex_table(t, "roughgas results: " + name));
+  write_text_atomic(dir + "/results.tex", results_tex(s, name));
 
   md << "## Figures\n\n";
-  if (const auto f = snapshot_figure(dir, dir + "/snapshot.xyz", "fig1",
-                                     "Fig. 1: final configuration of replica 0, disks to scale, "
-                                     "coloured by spin ω_z")) {
-    md << figure_markdown(*f)
-       << "The same configuration as extended XYZ (opens in OVITO): [snapshot.xyz](snapshot.xyz)."
-          "\n\n";
+  if (const auto f = snapshot_figure(dir, dir, "fig1",
+                                     "Fig. 1: final configuration of replica 0, coloured by "
+                                     "spin ω_z")) {
+    md << figure_markdown(*f);
+    if (fs::exists(dir + "/snapshot.xyz"))
+      md << "The same configuration as extended XYZ (opens in OVITO): "
+            "[snapshot.xyz](snapshot.xyz).\n\n";
   }
   if (const auto f = distributions_figure(
           dir, s, dir + "/histograms.csv", "fig3",
           "Fig. 3: distributions of ω and v (scaled by each snapshot's σ), log scale, with the "
-          "fitted generalized normal and the Gaussian (Maxwellian)")) {
+          "fitted generalized normal, the paper's exponents and the Gaussian (Maxwellian)")) {
     md << figure_markdown(*f);
-    md << "Fitted exponents: α_ω = " << obs_text(s, "alpha_omega")
-       << ", α_v = " << obs_text(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
+    md << "Fitted exponents: α_ω = " << obs_text_both(s, "alpha_omega")
+       << ", α_v = " << obs_text_both(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
   }
-  md << structure_section(dir, s);  // [observe] structure and dynamics, when asked
+  md << structure_section(dir, s);   // [observe] structure and dynamics, when asked
   md << kick_cycle_section(dir, s);  // driven with f_dr below a few collision rates
+  md << methods_markdown(s);
   md << "## Files\n\n" << files_note("results.tex", "manifest.json");
   const json m = build_manifest(std::span(&s, 1), source_label(s.scene, name));
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
-  md << "## Manifest\n\n" << manifest_markdown(m);
+  md << "## Manifest\n\n" << manifest_without_methods(m);
   finish(dir, md.str(), "roughgas: " + name);
 }
 
@@ -362,14 +447,14 @@ void paper_report(const std::string& dir, const json& pj) {
     summaries.push_back(*s13);
     md << "## Fig. 1: snapshot\n\n"
        << scene_line(s13->scene) << ". " << steady_sentence(*s13) << "\n\n";
-    if (const auto f = snapshot_figure(dir, d + "/snapshot.xyz", "fig1",
-                                       "Fig. 1: steady-state configuration (replica 0), disks to "
-                                       "scale, coloured by spin ω_z"))
+    if (const auto f = snapshot_figure(dir, d, "fig1",
+                                       "Fig. 1: steady-state configuration (replica 0), "
+                                       "coloured by spin ω_z"))
       md << figure_markdown(*f);
     const std::string rel = pj["parts"]["fig1_fig3"].get<std::string>();
-    md << "Extended XYZ for OVITO: [" << rel << "/snapshot.xyz](" << rel
-       << "/snapshot.xyz); the run's own report: [" << rel << "/report.md](" << rel
-       << "/report.md).\n\n";
+    if (fs::exists(d + "/snapshot.xyz"))
+      md << "Extended XYZ for OVITO: [" << rel << "/snapshot.xyz](" << rel << "/snapshot.xyz); ";
+    md << "the run's own report: [" << rel << "/report.md](" << rel << "/report.md).\n\n";
   }
 
   // Fig. 2: against r.
@@ -513,7 +598,8 @@ void paper_report(const std::string& dir, const json& pj) {
        << "The paper calls the driven gas \"spatially homogeneous — apart from small density "
           "fluctuations not quantified here\". Here they are quantified: the r = 0.1 point beside "
           "elastic smooth disks at the same ν (equilibrium hard disks), "
-       << scene_line(runs[0].scene) << ". collision_excess is the collision rate over the "
+       << scene_line(runs[0].scene)
+       << ". collision_excess is the collision rate over the "
           "Enskog rate at the measured T_tr; it splits into g_contact / g_Henderson "
           "(collision_excess_g) and the rest, carried by velocity correlations at contact "
           "(collision_excess_velocity); un2_ratio is ⟨u_n²⟩ / 4T_tr, the dissipation per "
@@ -547,7 +633,7 @@ void paper_report(const std::string& dir, const json& pj) {
 
 std::string sweep_csv(const analysis::Sweep& sweep) {
   std::ostringstream o;
-  o << "# roughgas " << sweep.version << "; sweep of " << sweep.scene_path << "\n";
+  o << provenance_line(sweep);
   std::vector<std::string> keys;
   std::set<std::string> obs;
   for (const auto& p : sweep.points) {
@@ -566,8 +652,8 @@ std::string sweep_csv(const analysis::Sweep& sweep) {
     }
     for (const auto& k : obs) {
       if (const auto* v = p.summary.find(k)) {
-        o << v->value << ",";
-        if (v->error) o << *v->error;
+        o << g_text(v->value, 17) << ",";
+        if (v->error) o << g_text(*v->error, 17);
         o << ",";
       } else {
         o << ",,";

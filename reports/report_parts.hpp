@@ -35,10 +35,15 @@ std::string latex_escape(const std::string& s);
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  // Columns whose cells are Markdown already (links the report made), inserted as they are.
+  std::vector<std::size_t> markdown_columns = {};
 };
 std::string markdown_table(const Table& t);
 // The same table as a LaTeX tabular; value(uncertainty) cells become siunitx \num{...}.
-std::string latex_table(const Table& t, const std::string& caption);
+// `notes` follow the table as footnote-size paragraphs under it (the full width, so the
+// tabular stays narrow enough for a page).
+std::string latex_table(const Table& t, const std::string& caption,
+                        const std::vector<std::string>& notes = {});
 // One cell: "1.92(6)" -> "\num{1.92(6)}", "3.2 (error unavailable)" -> "\num{3.2} (error
 // unavailable)", anything else escaped as text.
 std::string latex_cell(const std::string& text);
@@ -46,6 +51,12 @@ std::string latex_cell(const std::string& text);
 // The observables shown first, in this order; others follow alphabetically.
 const std::vector<std::string>& headline_observables();
 // Text of observable `key` of a summary, or "—" when absent.
+// obs_text_both: fitted exponents as value(statistical)(fit-range systematic) where the
+// summary has both errors, else the same as obs_text.
+std::string obs_text_both(const analysis::Summary& summary, const std::string& key);
+// One word for how an observable was obtained ("mean", "ratio", "bootstrap", ...), from its
+// method text.
+std::string method_word(const std::string& method);
 std::string obs_text(const analysis::Summary& summary, const std::string& key);
 // Value / error of observable `key`; nullopt when absent or not finite.
 std::optional<double> obs_value(const analysis::Summary& summary, const std::string& key);
@@ -65,6 +76,13 @@ const std::string* point_value(const analysis::SweepPoint& point, const std::str
 // A sweep point's varied keys and their values as given, ordered by key (as sweep.json
 // stores them).
 std::map<std::string, std::string> point_values(const analysis::SweepPoint& point);
+// The `#` line every CSV starts with: "# roughgas VERSION; scene NAME; seed S" (VERSION is
+// the version with the git hash, e.g. 0.1.0+b123cee); csv_header (run_outputs.hpp) adds the
+// replica range and the scene as JSON for a run's own files.
+std::string provenance_line(const std::string& version, const std::string& scene,
+                            std::uint64_t seed);
+std::string provenance_line(const analysis::Summary& summary);
+std::string provenance_line(const analysis::Sweep& sweep);
 // printf's %.*g (no substitute for non-finite x): 10 digits in figure data, 17 (reads back to
 // the same double) in the run's CSV files.
 std::string g_text(double x, int significant);
@@ -79,11 +97,28 @@ nlohmann::json build_manifest(std::span<const analysis::Summary> summaries,
 std::string manifest_markdown(const nlohmann::json& manifest);
 
 // Figures (each writes its CSV + script into dir and renders them).
-std::optional<Figure> snapshot_figure(const std::string& dir, const std::string& xyz,
+// The snapshot figure's data file in a run folder (run_outputs.hpp), and the largest N it
+// draws as disks; above it the figure is a coarse-grained map of density and spin.
+inline constexpr const char* kSnapshotFigureData = "snapshot_figure.csv";
+inline constexpr std::size_t kMaxSnapshotDisks = 16384;
+// That file's text: `header` (csv_header), a "# snapshot figure:" line (kind, box, particles,
+// cells), then x,y,radius,omega_z per disk, or per cell of a G x G grid its centre, area
+// fraction and local spin temperature over the mean (<ω²>_cell / <ω²>; empty cell: NaN).
+std::string snapshot_figure_data(const std::string& header, double box,
+                                 const std::vector<double>& x, const std::vector<double>& y,
+                                 const std::vector<double>& omega);
+// Fig. 1 from SRC_DIR's snapshot_figure.csv (else its snapshot.xyz, as older run folders
+// have), drawn into DIR: a PNG whose size does not grow with N, an SVG only for few disks.
+std::optional<Figure> snapshot_figure(const std::string& dir, const std::string& src_dir,
                                       const std::string& name, const std::string& caption);
 std::optional<Figure> distributions_figure(const std::string& dir, const analysis::Summary& summary,
                                            const std::string& histograms_csv,
                                            const std::string& name, const std::string& caption);
+// The symbol of a scene key on an axis ("collision.r_t" -> "r_t"; enhanced: gnuplot's
+// "r_{t}").
+std::string axis_symbol(const std::string& key, bool enhanced);
+// One axis: T_tr, T_rot and R against it; two axes: a family of curves (one per value of the
+// second). Mean-field lines are computed densely along the axis, not joined sweep points.
 std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep& sweep,
                                    const std::string& name);
 struct FdrCheck {
@@ -105,6 +140,8 @@ std::optional<Figure> cost_figure(const std::string& dir, const nlohmann::json& 
 // "![caption](name.png)" plus links to SVG, CSV and script, or the reason there is no image.
 std::string figure_markdown(const Figure& f, const std::string& prefix = "");
 
+// The <style> block of report.html (both converters): the page uses the window's width.
+std::string report_css();
 // report.md -> report.html in dir (pandoc, else a plain built-in converter).
 std::string write_html(const std::string& dir, const std::string& title);
 

@@ -13,12 +13,6 @@
 namespace roughgas::reports {
 
 namespace {
-// A user's string on a '#' line: control characters (a newline would end the comment) as '?'.
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return s;
-}
 // Text that reads back to the same double.
 std::string num(double x) {
   return g_text(x, 17);
@@ -27,10 +21,10 @@ std::string num(double x) {
 
 std::string csv_header(const analysis::Summary& summary) {
   std::ostringstream o;
-  const auto& name = summary.scene.name;
   const auto [a, b] = summary.replica_range.value_or(std::pair{0, summary.replicas});
-  o << "# roughgas " << summary.version << "; scene " << (name.empty() ? "?" : one_line(name))
-    << "; seed " << summary.seed << "; replicas " << a << ":" << b << "\n";
+  std::string first = provenance_line(summary);
+  first.pop_back();  // the newline
+  o << first << "; replicas " << a << ":" << b << "\n";
   o << "# scene: " << scene_to_json(summary.scene).dump() << "\n";
   return o.str();
 }
@@ -109,6 +103,18 @@ std::string snapshot_xyz(const ReplicaResult& r0) {
   return o.str();
 }
 
+std::string snapshot_particles_csv(const analysis::Summary& summary, const ReplicaResult& r0) {
+  const auto& s = r0.final_state;
+  std::ostringstream o;
+  o << csv_header(summary) << "# replica 0 at t = " << num(s.time) << ", box " << num(s.box)
+    << "; lengths in units of the disk radius a\n"
+    << "x,y,radius,omega_z\n";
+  const bool spin = !s.omega.empty();
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    o << num(s.x[i]) << "," << num(s.y[i]) << ",1," << num(spin ? s.omega[i] : 0.0) << "\n";
+  return o.str();
+}
+
 void write_run_outputs(const std::string& dir, const analysis::Summary& summary,
                        std::span<const ReplicaResult> results) {
   write_text_atomic(dir + "/replicas.csv", replicas_csv(summary, results));
@@ -116,11 +122,21 @@ void write_run_outputs(const std::string& dir, const analysis::Summary& summary,
   write_text_atomic(dir + "/timeseries.csv", timeseries_csv(summary, results));
   for (const auto& r : results) {
     if (r.final_state.x.empty()) continue;
-    // A replica stopped by the collapse guard leaves its configuration for inspection.
-    const std::string name =
-        r.ok() ? "snapshot.xyz" : "collapse-replica-" + std::to_string(r.index) + ".xyz";
-    if (r.ok() && r.index != 0) continue;
-    write_text_atomic(dir + "/" + name, snapshot_xyz(r));
+    if (!r.ok()) {
+      // A replica stopped by the collapse guard leaves its configuration for inspection.
+      write_text_atomic(dir + "/collapse-replica-" + std::to_string(r.index) + ".xyz",
+                        snapshot_xyz(r));
+      continue;
+    }
+    if (r.index != 0) continue;
+    // The snapshot figure's own data: bounded whatever N (disks, or a coarse-grained map).
+    const auto& st = r.final_state;
+    write_text_atomic(dir + "/" + kSnapshotFigureData,
+                      snapshot_figure_data(csv_header(summary), st.box, st.x, st.y, st.omega));
+    if (summary.scene.observe.particle_files) {
+      write_text_atomic(dir + "/snapshot.xyz", snapshot_xyz(r));
+      write_text_atomic(dir + "/fig1_snapshot.csv", snapshot_particles_csv(summary, r));
+    }
   }
   write_trajectories(dir, results);  // [observe.trajectory] (structure_figures.hpp)
 }

@@ -6,7 +6,10 @@
 //   replicas.csv   one row per replica
 //   histograms.csv merged histograms of omega and v (scaled by each snapshot's sigma)
 //   timeseries.csv every replica's sampling instants
-//   snapshot.xyz   replica 0's final configuration (and collapse-replica-K.xyz)
+//   snapshot_figure.csv  the snapshot figure's data, bounded whatever N: replica 0's disks
+//                  (N <= kMaxSnapshotDisks) or a coarse-grained map of density and spin
+//   snapshot.xyz, fig1_snapshot.csv  replica 0's final configuration, every particle, when
+//                  observe.particle_files (and collapse-replica-K.xyz of a collapsed replica)
 // (scene.toml and replicas.bin are app/'s.)
 #include <span>
 #include <string>
@@ -26,6 +29,9 @@ std::string timeseries_csv(const analysis::Summary& summary,
                            std::span<const ReplicaResult> results);
 // Extended XYZ of replica 0's final configuration (OVITO reads it): disks to scale, spin.
 std::string snapshot_xyz(const ReplicaResult& replica0);
+
+// x, y, radius, omega_z of every particle of replica 0's final configuration.
+std::string snapshot_particles_csv(const analysis::Summary& summary, const ReplicaResult& r0);
 
 // Writes the CSV/XYZ files into dir (which must exist).
 void write_run_outputs(const std::string& dir, const analysis::Summary& summary,

@@ -108,6 +108,13 @@ std::string text_of(const json& s, const std::string& k) {
   return s["observables"][k]["text"].get<std::string>();
 }
 
+// The run report's value column: fitted exponents with both errors where the summary has them.
+std::string text_both_of(const json& s, const std::string& k) {
+  if (s["observables"].contains(k) && s["observables"][k].contains("text_with_systematic"))
+    return s["observables"][k]["text_with_systematic"].get<std::string>();
+  return text_of(s, k);
+}
+
 void expect_png(const fs::path& p) {
   SCOPED_TRACE(p.string());
   const std::string b = slurp(p);
@@ -132,12 +139,16 @@ void expect_nonempty(const fs::path& p) {
 void expect_run_report_matches(const fs::path& dir) {
   const json s = read_json(dir / "summary.json");
   const auto ts = tables(slurp(dir / "report.md"));
-  const MdTable* t = find_table(ts, "observable", "value");
+  const MdTable* t = find_table(ts, "observable", "value (error)");
   ASSERT_NE(t, nullptr) << dir;
   std::size_t seen = 0;
   for (const auto& row : t->rows) {
     ASSERT_GE(row.size(), 2u);
-    EXPECT_EQ(row[1], text_of(s, row[0])) << dir << " " << row[0];
+    EXPECT_EQ(row[1], text_both_of(s, row[0])) << dir << " " << row[0];
+    // The method is one word linking to its entry in the Methods section.
+    ASSERT_GE(row.size(), 4u);
+    EXPECT_EQ(row[3].rfind("[", 0), 0u) << row[3];
+    EXPECT_NE(row[3].find("](#method-"), std::string::npos) << row[3];
     ++seen;
   }
   EXPECT_EQ(seen, s["observables"].size());
@@ -163,8 +174,8 @@ TEST(EndToEnd, PaperTinyWritesEveryFileAndItsNumbersAreTheSummaries) {
       << slurp(work_dir() / "last.log");
   for (const char* f :
        {"report.md", "report.html", "paper.json", "manifest.json", "paper_tables.tex",
-        "fig1_snapshot.csv", "fig2_temperature_vs_r.csv", "fig3_distributions.csv",
-        "fig4_R_vs_rt.csv", "fig5_fdr.csv", "fig1-fig3/snapshot.xyz", "fig1-fig3/summary.json",
+        "fig1_data.csv", "fig2_temperature_vs_r.csv", "fig3_distributions.csv", "fig4_R_vs_rt.csv",
+        "fig5_fdr.csv", "fig1-fig3/snapshot_figure.csv", "fig1-fig3/summary.json",
         "fig2/sweep.json", "fig2/sweep.csv", "fig4/sweep.json", "fdr/sweep.json",
         "fig1-fig3/results.tex", "fig2/sweep.tex"})
     expect_nonempty(d / f);
@@ -176,10 +187,6 @@ TEST(EndToEnd, PaperTinyWritesEveryFileAndItsNumbersAreTheSummaries) {
   // The HTML is self-contained: images embedded, not linked.
   const std::string html = slurp(d / "report.html");
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
-  // Extended XYZ header OVITO reads.
-  const std::string xyz = slurp(d / "fig1-fig3/snapshot.xyz");
-  EXPECT_NE(xyz.find("Lattice=\""), std::string::npos);
-  EXPECT_NE(xyz.find("Properties=species:S:1:pos:R:3"), std::string::npos);
   // LaTeX snippet uses siunitx.
   EXPECT_NE(slurp(d / "paper_tables.tex").find("\\num{"), std::string::npos);
   // Manifest fields.
@@ -230,15 +237,38 @@ TEST(EndToEnd, RunThenReportRebuildsTheSameReport) {
                 ROUGHGAS_SOURCE_DIR
                 "/scenes/demo.toml --threads 2 --quiet "
                 "--replicas 2 --set system.N=144 --set run.sample=60 --set run.equilibrate=20 "
-                "--set run.samples=20 --set observe.bootstrap=50 --out " +
+                "--set run.samples=20 --set observe.bootstrap=50 "
+                "--set observe.particle_files=true --out " +
                 d.string()),
             0)
       << slurp(work_dir() / "last.log");
+  // Extended XYZ header OVITO reads, and the particles as CSV (asked for by particle_files).
+  const std::string xyz = slurp(d / "snapshot.xyz");
+  EXPECT_NE(xyz.find("Lattice=\""), std::string::npos);
+  EXPECT_NE(xyz.find("Properties=species:S:1:pos:R:3"), std::string::npos);
+  expect_nonempty(d / "fig1_snapshot.csv");
+  // Every CSV starts with the same provenance line.
+  const json s = read_json(d / "summary.json");
+  const std::string prov = "# roughgas " + s["version"].get<std::string>() + "; scene ";
+  for (const auto& e : fs::directory_iterator(d)) {
+    if (e.path().extension() == ".csv") {
+      EXPECT_EQ(slurp(e.path()).rfind(prov, 0), 0u) << e.path();
+    }
+  }
   const std::string first = slurp(d / "report.md");
   fs::remove(d / "report.md");
   fs::remove(d / "fig3.png");
   ASSERT_EQ(run("report " + d.string()), 0) << slurp(work_dir() / "last.log");
-  EXPECT_EQ(slurp(d / "report.md"), first);
+  // The same report, but for the manifest's wall time: the rebuild knows the first report's
+  // time too.
+  const auto without_wall = [](const std::string& md) {
+    std::istringstream in(md);
+    std::string out;
+    for (std::string l; std::getline(in, l);)
+      if (l.rfind("- wall time:", 0) != 0) out += l + "\n";
+    return out;
+  };
+  EXPECT_EQ(without_wall(slurp(d / "report.md")), without_wall(first));
   expect_png(d / "fig3.png");
   expect_png(d / "fig1.png");
   expect_run_report_matches(d);
@@ -277,4 +307,82 @@ TEST(EndToEnd, CostErrorsFallWithBudget) {
   for (std::size_t i = 0; i < 5; ++i)
     for (const char* k : {"T_rot", "R", "alpha_omega", "alpha_v"})
       EXPECT_EQ(t->rows[i][column(*t, k)], text_of(c["levels"][i], k)) << k;
+}
+
+namespace {
+
+std::string command_output(const std::string& cmd) {
+  std::string out;
+  if (FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    pclose(p);
+  }
+  return out;
+}
+
+// One number of the check line the page script writes ("key=value;").
+long check_number(const std::string& dom, const std::string& key) {
+  const auto p = dom.find(key + "=");
+  return p == std::string::npos ? -1 : std::strtol(dom.c_str() + p + key.size() + 1, nullptr, 10);
+}
+
+}  // namespace
+
+// report.html in a real browser: headless Chromium at 1200 px loads every image, nothing is
+// wider than the window, and the screenshot is saved beside the report.
+TEST(EndToEnd, ReportHtmlRendersInChromium) {
+  if (command_output("chromium --version").find("Chromium") == std::string::npos)
+    GTEST_SKIP() << "chromium is not installed (Debian: apt-get install chromium); the "
+                    "rendering check of report.html is skipped";
+  const fs::path d = work_dir() / "html";
+  ASSERT_EQ(run(std::string("run ") + ROUGHGAS_SOURCE_DIR +
+                "/scenes/demo.toml --threads 2 --quiet --replicas 2 --set system.N=256 "
+                "--set run.sample=60 --set run.equilibrate=20 --set run.samples=20 "
+                "--set observe.bootstrap=50 --out " +
+                d.string()),
+            0)
+      << slurp(work_dir() / "last.log");
+  // A copy of the page with a script that reports what the browser laid out.
+  std::string html = slurp(d / "report.html");
+  const std::string script =
+      "<script>window.addEventListener('load', function () {"
+      "  var imgs = document.images, broken = 0;"
+      "  for (var i = 0; i < imgs.length; i++)"
+      "    if (!imgs[i].complete || imgs[i].naturalWidth === 0) broken++;"
+      "  var w = window.innerWidth, wide = 0, all = document.body.getElementsByTagName('*');"
+      "  for (var j = 0; j < all.length; j++) {"
+      "    var r = all[j].getBoundingClientRect();"
+      "    if (r.right > w + 1 && !(all[j].closest && all[j].closest('table'))) wide++;"
+      "  }"
+      "  var p = document.createElement('pre'); p.id = 'roughgas-check';"
+      "  p.textContent = 'images=' + imgs.length + ';broken=' + broken + ';wide=' + wide +"
+      "    ';scroll=' + document.documentElement.scrollWidth + ';inner=' + w +"
+      "    ';height=' + document.documentElement.scrollHeight + ';';"
+      "  document.body.appendChild(p);"
+      "});</script>";
+  const auto end = html.rfind("</body>");
+  ASSERT_NE(end, std::string::npos);
+  html.insert(end, script);
+  const fs::path check = d / "report-check.html";
+  std::ofstream(check) << html;
+  const std::string chrome =
+      "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+      "--virtual-time-budget=5000 ";
+  const std::string dom =
+      command_output(chrome + "--window-size=1200,900 --dump-dom file://" + check.string());
+  fs::remove(check);
+  const auto at = dom.find("id=\"roughgas-check\">");
+  ASSERT_NE(at, std::string::npos) << "the page script did not run";
+  const std::string line = dom.substr(at, 200);
+  EXPECT_GE(check_number(line, "images"), 2) << line;  // Fig. 1 and Fig. 3
+  EXPECT_EQ(check_number(line, "broken"), 0) << line;
+  EXPECT_EQ(check_number(line, "wide"), 0) << line;
+  EXPECT_LE(check_number(line, "scroll"), check_number(line, "inner")) << line;
+  // The whole page as one screenshot beside the report.
+  const long height = std::max(900L, std::min(20000L, check_number(line, "height")));
+  const fs::path shot = d / "report-screenshot.png";
+  command_output(chrome + "--window-size=1200," + std::to_string(height) +
+                 " --screenshot=" + shot.string() + " file://" + (d / "report.html").string());
+  expect_png(shot);
 }
