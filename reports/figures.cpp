@@ -459,7 +459,7 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
   const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                             "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   std::ostringstream gp;
-  gp << kStyle << "set key below\n"
+  gp << kStyle << "set key outside right top vertical\n"
      << (log_x ? "set logscale x\n" : "") << "set xlabel " << gp_quote(esym) << "\n"
      << "set multiplot layout 1,2\n";
   if (family.empty()) {

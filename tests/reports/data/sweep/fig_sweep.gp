@@ -11,7 +11,7 @@ set style line 2 lc rgb '#d62728' pt 5 ps 0.8 lw 1.5
 set style line 3 lc rgb '#2ca02c' pt 9 ps 0.9 lw 1.5
 set style line 4 lc rgb '#555555' dt 2 lw 1.5
 set offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06
-set key below
+set key outside right top vertical
 set xlabel 'r'
 set multiplot layout 1,2
 set title '(a) temperatures'
@@ -32,7 +32,7 @@ set style line 2 lc rgb '#d62728' pt 5 ps 0.8 lw 1.5
 set style line 3 lc rgb '#2ca02c' pt 9 ps 0.9 lw 1.5
 set style line 4 lc rgb '#555555' dt 2 lw 1.5
 set offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06
-set key below
+set key outside right top vertical
 set xlabel 'r'
 set multiplot layout 1,2
 set title '(a) temperatures'
