@@ -134,6 +134,13 @@ py::dict run_scene(const std::string& path, const std::string& toml, const std::
   const SceneSource src = source(path, toml, name);
   const app::CommandLine cl = command_line(src, sets, replicas, seed, threads);
   const Scene scene = load_scene(src, cl);
+  // The growth toward target errors lives in the command line's runner (app::run_into), which
+  // this module does not drive yet (it needs a stop flag the caller owns): refused, not ignored.
+  if (!scene.run.target.empty())
+    throw InputError(
+        "run.target: growing the ensemble toward target errors is not available from Python "
+        "yet; use `roughgas run`, or drop run.target (set={\"run.target\": []}) for a fixed "
+        "ensemble of run.replicas");
   app::OutputFolder folder;
   if (!out.empty()) {
     app::ClaimOptions claim;

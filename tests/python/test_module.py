@@ -250,3 +250,8 @@ def test_structure_says_how_to_ask(small):
         pytest.skip("this build writes structure observables; tested by the structure tests")
     with pytest.raises(ValueError, match="observe.structure"):
         small.structure()
+
+
+def test_run_target_is_refused_not_ignored():
+    with pytest.raises(ValueError, match="run.target"):
+        roughgas.run(DEMO, set={**SMALL, "run.target": ["R=1%"]})
