@@ -202,11 +202,23 @@ bool ReplicaRun::plan_sampling(const std::function<bool()>& stopped) {
     kick0_ = static_cast<std::int64_t>(std::ceil(now * f));
     t0 = static_cast<double>(kick0_) / f;
     if (scene_->observe.phase == SnapshotPhase::time) {
-      // The S intervals cover n whole kick periods (at least 4, so the series sees several
-      // kick cycles), so an instant uniform in a random interval is uniform over the kick
-      // phase at any f_dr / Omega, and the interval means average whole kick cycles.
-      const double n = std::max(std::round(span / P), std::min(4.0, static_cast<double>(S)));
-      dt = std::max(n, 1.0) * P / S;
+      // Intervals commensurate with the kicks: a whole number of kick periods each, or a whole
+      // number m of intervals per period with m dividing S, so the S intervals cover whole
+      // periods (at least 4 when S allows). Then an instant uniform in a random interval is
+      // uniform over the kick phase at any f_dr / Omega, the interval means average whole
+      // cycles, and no interval's phase drifts along the series (a drifting phase would show
+      // the sawtooth as a trend).
+      if (dt >= P) {
+        dt = static_cast<double>(std::max<long long>(1, std::llround(dt / P))) * P;
+      } else {
+        const double want = std::min(P / dt, std::max(1.0, S / 4.0));
+        int m = 1;
+        for (int d = 1; d <= S; ++d)
+          if (S % d == 0 && d <= std::max(1.0, S / 4.0) &&
+              std::abs(std::log(d / want)) < std::abs(std::log(m / want)))
+            m = d;
+        dt = P / m;
+      }
     } else {
       // A snapshot at a fixed phase needs a kick in every interval: whole kick periods each.
       kicks_per_interval_ = std::max<std::int64_t>(1, std::llround(dt / P));
