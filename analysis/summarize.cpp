@@ -6,8 +6,8 @@
 
 #include "analysis/distribution_fits.hpp"
 #include "analysis/estimates.hpp"
-#include "fitting/work_context.hpp"
 #include "analysis/structure_summary.hpp"
+#include "fitting/work_context.hpp"
 #include "stats/blocking.hpp"
 #include "stats/steady_state.hpp"
 
@@ -241,9 +241,9 @@ Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
   add_means(scene, ok, s);
   add_kick_cycle(scene, ok, s);
   s.steady_state = steady_state(scene, s.theory, ok, s.replica_failures.size());
-  add_structure(scene, ok, s);  // [observe] structure and dynamics (structure_summary.hpp)
   // Bootstraps, toys and jackknives below use the thread pool and report progress.
   const fitting::WorkScope work(options.threads, options.progress);
+  add_structure(scene, ok, s);  // [observe] structure and dynamics (structure_summary.hpp)
   add_distribution_fits(scene, results, options, s);
   return s;
 }
