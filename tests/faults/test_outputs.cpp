@@ -228,7 +228,10 @@ TEST(Faults, FullDiskKeepsTheReplicasAndReportFinishesTheFolder) {
 TEST(Faults, RerunIntoAUsedFolderIsRefusedUnlessReplaced) {
   ScratchDir d("f8");
   write_text(d / "scene.toml", kTiny);
-  ASSERT_EQ(run_in(d, {"run", "scene.toml", "--quiet", "--out", "out"}).code, 0);
+  ASSERT_EQ(run_in(d, {"run", "scene.toml", "--quiet", "--out", "out", "--set",
+                       "observe.particle_files=true"})
+                .code,
+            0);
   ASSERT_TRUE(fs::exists(d / "out/snapshot.xyz"));
   write_text(d / "out/notes.txt", "mine\n");
   const auto r = run_in(
