@@ -586,8 +586,9 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
     o << "\n";
   }
   if (systematic)
-    o << "  (alpha: first bracket statistical, bootstrap over replicas; second the fit-range "
-         "systematic, the spread of alpha over fit ranges |x| <= 3..6 sigma)\n";
+    o << "  (alpha: first bracket statistical, a bootstrap over (replica, time-block) units with "
+         "a replica-jackknife floor; second the fit-range systematic, the spread of alpha over "
+         "fit ranges |x| <= 3..6 sigma)\n";
   for (const auto& f : s.replica_failures)
     o << "  replica " << f.replica << " failed: " << f.status << "\n";
   std::cout << o.str() << "  steady state: " << s.steady_state.verdict << " ("

@@ -515,12 +515,15 @@ void paper_report(const std::string& dir, const json& pj) {
       if (!o) continue;
       std::string diff = "—", v = "no error";
       if (o->error) {
-        const double z = (o->value - pv) / std::hypot(*o->error, 0.06);
+        // The fit-range systematic is part of what the simulation's α can be: include it.
+        const double sys = o->systematic_fit_range.value_or(0.0);
+        const double z =
+            (o->value - pv) / std::sqrt(*o->error * *o->error + sys * sys + 0.06 * 0.06);
         diff = fmt(z, 2);
         v = std::abs(z) < 2 ? "agrees with the paper within errors" : "**differs from the paper**";
         if (std::abs(z) >= 2)
-          differs << "- Fig. 3, " << k << " = " << o->text << " against the paper's " << paper
-                  << " (" << diff << " σ combined).\n";
+          differs << "- Fig. 3, " << k << " = " << o->text_with_systematic.value_or(o->text)
+                  << " against the paper's " << paper << " (" << diff << " σ combined).\n";
       }
       t3.rows.push_back({k, o->text, paper, diff, v});
     }
@@ -529,9 +532,11 @@ void paper_report(const std::string& dir, const json& pj) {
         t3.rows.push_back({k, obs_text(*s13, k),
                            std::string(k) == "kurtosis_omega" ? "3.085" : "3.990", "—",
                            "kurtosis the paper's α implies (Gaussian: 3)"});
-    md << "alpha_* is the Poisson-likelihood fit (error: bootstrap over replicas); "
-          "alpha_*_paper_fit is the paper's least-squares fit with A, B, α free (biased, "
-          "docs/statistics.md). The difference is (simulation − paper)/√(σ_sim² + 0.06²).\n\n"
+    md << "alpha_* is the Poisson-likelihood fit (first bracket: statistical, a bootstrap over "
+          "(replica, time-block) units with a replica-jackknife floor; second: the fit-range "
+          "systematic); alpha_*_paper_fit is the paper's least-squares fit with A, B, α free "
+          "(biased, docs/statistics.md). The difference is (simulation − paper)/√(σ_stat² + "
+          "σ_sys² + 0.06²).\n\n"
        << markdown_table(t3) << "\n";
     tex += latex_table(t3, "Fig. 3: exponents") + "\n";
   }
