@@ -118,7 +118,8 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
   if (has_systematic(s))
     notes.push_back(
         "Fitted exponents: value(statistical)(fit-range systematic); the first "
-        "bracket is the bootstrap standard error over replicas, the second the "
+        "bracket is the statistical error (bootstrap over (replica, time-block) units, "
+        "replica-jackknife floor), the second the "
         "spread of the fitted exponent over fit ranges.");
   return latex_table(t, "roughgas results: " + name, notes);
 }
@@ -197,7 +198,8 @@ void write_run_report(const std::string& dir, const analysis::Summary& s) {
      << s.replicas << " replicas";
   if (has_systematic(s))
     md << "; fitted exponents as value(statistical)(fit-range systematic): the first bracket "
-          "is the bootstrap standard error over replicas, the second the spread over fit ranges";
+          "is the statistical error (bootstrap over (replica, time-block) units, replica-jackknife "
+          "floor), the second the spread over fit ranges";
   md << ". Mean field: the paper's theory for this scene. Methods: [below](#methods).\n\n"
      << "Scene " << md_code(source_label(s.scene, name)) << ": " << scene_line(s.scene)
      << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
