@@ -34,8 +34,6 @@ case "$mode" in
     cmake --build build-fuzz -j"$jobs" --target roughgas_fuzz_scene
     (cd build-fuzz && ctest --output-on-failure -L fuzz)
     # MPI build and its tests (1, 2, 4 ranks on this machine), when Open MPI is installed.
-    # Up to 3 tries: MpiCli.StoppedRunLeavesShardsThatCompleteTheResult failed 1 run in 4 here
-    # (the stop note read empty after SIGTERM); a known race, to be fixed, not hidden.
     mpi_h=no
     for d in $(mpicxx --showme:incdirs 2>/dev/null); do [ -f "$d/mpi.h" ] && mpi_h=yes; done
     if command -v mpirun >/dev/null && [ "$mpi_h" = yes ]; then
@@ -44,7 +42,7 @@ case "$mode" in
       cmake --build build-mpi -j"$jobs" --target roughgas roughgas_mpi_tests
       (cd build-mpi && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
         OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 \
-        ctest --output-on-failure --repeat until-pass:3 -L mpi)
+        ctest --output-on-failure -L mpi)
     else
       echo "MPI tests skipped: no Open MPI (ROUGHGAS_WITH_MPI=1 scripts/install-deps.sh)" >&2
     fi
