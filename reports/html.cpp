@@ -34,27 +34,6 @@ std::string base64(const std::string& in) {
   return out;
 }
 
-// Markdown text (its backslash escapes undone) as HTML text or attribute value.
-std::string esc(const std::string& md) {
-  std::string o;
-  for (char c : md_unescape(md)) {
-    if (c == '<') {
-      o += "&lt;";
-    } else if (c == '>') {
-      o += "&gt;";
-    } else if (c == '&') {
-      o += "&amp;";
-    } else if (c == '"') {
-      o += "&quot;";
-    } else if (c == '\'') {
-      o += "&#39;";
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
 // Plain HTML text (no Markdown escapes to undo).
 std::string html_text(const std::string& s) {
   std::string o;
@@ -67,6 +46,19 @@ std::string html_text(const std::string& s) {
       o += "&amp;";
     } else if (c == '"') {
       o += "&quot;";
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+// Markdown text (its backslash escapes undone) as HTML text or attribute value.
+std::string esc(const std::string& md) {
+  std::string o;
+  for (char c : html_text(md_unescape(md))) {
+    if (c == '\'') {
+      o += "&#39;";
     } else {
       o += c;
     }

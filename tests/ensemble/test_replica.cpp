@@ -11,26 +11,14 @@
 #include "ensemble/replica.hpp"
 #include "serial/bytes.hpp"
 #include "tests/engine/physics_laws.hpp"
+#include "tests/ensemble/driven_scene.hpp"
 #include "tests/ensemble/replica_bits.hpp"
 
 namespace roughgas {
 namespace {
 
 Scene driven(int N, double f_dr, double sample, int samples) {
-  Scene s;
-  s.name = "replica";
-  s.model.N = N;
-  s.model.area_fraction = 0.3;
-  s.model.r = 0.5;
-  s.model.r_t = 1.0;
-  s.model.rotational = engine::Driving{f_dr, 1.0};
-  s.run.replicas = 1;
-  s.run.seed = 11;
-  s.run.equilibrate = 5;
-  s.run.sample = sample;
-  s.run.samples = samples;
-  s.observe.bins = 20;
-  return s;
+  return test::driven_scene(N, f_dr, sample, samples, 11, "replica");
 }
 
 ReplicaResult run_one(const Scene& s, int index = 0) {

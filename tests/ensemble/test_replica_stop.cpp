@@ -14,6 +14,7 @@
 #include "ensemble/replica.hpp"
 #include "scene/input_error.hpp"
 #include "serial/bytes.hpp"
+#include "tests/ensemble/driven_scene.hpp"
 #include "tests/ensemble/replica_bits.hpp"
 
 namespace roughgas {
@@ -22,20 +23,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 Scene scene_of(int N, double f_dr, double sample, int samples) {
-  Scene s;
-  s.name = "stop";
-  s.model.N = N;
-  s.model.area_fraction = 0.3;
-  s.model.r = 0.5;
-  s.model.r_t = 1.0;
-  s.model.rotational = engine::Driving{f_dr, 1.0};
-  s.run.replicas = 1;
-  s.run.seed = 5;
-  s.run.equilibrate = 5;
-  s.run.sample = sample;
-  s.run.samples = samples;
-  s.observe.bins = 20;
-  return s;
+  return test::driven_scene(N, f_dr, sample, samples, 5, "stop");
 }
 
 using testing::bits;
