@@ -158,37 +158,38 @@ State read(std::span<const std::byte> payload) {
 }  // namespace
 
 void save_checkpoint(const State& s, std::vector<std::byte>& out) {
-  ByteWriter w;
-  const Model& m = s.model;
-  w.put(m.N);
-  w.put(m.area_fraction);
-  w.put(m.q);
-  w.put(m.r);
-  w.put(m.r_t);
-  w.put(m.tc);
-  put_driving(w, m.rotational);
-  put_driving(w, m.translational);
-  w.put(m.T_tr0);
-  w.put(m.T_rot0);
-  w.put(s.seed);
-  w.put(s.stream);
-  w.put(s.grid.nc);
-  w.put_vector(s.p);
-  w.put_vector(s.omega);
-  w.put_vector(s.tlast);
-  w.put_vector(s.grid.slots);
-  w.put_vector(s.grid.occ);
-  w.put_vector(s.current_events());
-  for (double v :
-       {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp, s.inj_comp,
-        s.guard_t0, s.guard_eps, s.E_tr, s.E_rot, s.e_mark, s.itr, s.irot, s.itr_comp, s.irot_comp})
-    w.put(v);
-  for (std::uint64_t v : {s.events_since_rebase, s.rot_kicks, s.tr_kicks, s.events, s.stale,
-                          s.rebases, s.renumbers, s.guard_n})
-    w.put(v);
-  w.put(s.counters);
-  if (!s.id.empty()) w.put_vector(s.id);
-  out = frame(kMagic, kVersion, w.bytes());
+  const auto events = s.current_events();  // computed once for both passes
+  out = frame_written(kMagic, kVersion, [&](ByteWriter& w) {
+    const Model& m = s.model;
+    w.put(m.N);
+    w.put(m.area_fraction);
+    w.put(m.q);
+    w.put(m.r);
+    w.put(m.r_t);
+    w.put(m.tc);
+    put_driving(w, m.rotational);
+    put_driving(w, m.translational);
+    w.put(m.T_tr0);
+    w.put(m.T_rot0);
+    w.put(s.seed);
+    w.put(s.stream);
+    w.put(s.grid.nc);
+    w.put_vector(s.p);
+    w.put_vector(s.omega);
+    w.put_vector(s.tlast);
+    w.put_vector(s.grid.slots);
+    w.put_vector(s.grid.occ);
+    w.put_vector(events);
+    for (double v : {s.now, s.off_hi, s.off_lo, s.time_abs, s.next_rot, s.next_tr, s.diss_comp,
+                     s.inj_comp, s.guard_t0, s.guard_eps, s.E_tr, s.E_rot, s.e_mark, s.itr, s.irot,
+                     s.itr_comp, s.irot_comp})
+      w.put(v);
+    for (std::uint64_t v : {s.events_since_rebase, s.rot_kicks, s.tr_kicks, s.events, s.stale,
+                            s.rebases, s.renumbers, s.guard_n})
+      w.put(v);
+    w.put(s.counters);
+    if (!s.id.empty()) w.put_vector(s.id);
+  });
 }
 
 State load_checkpoint(std::span<const std::byte> in) {

@@ -168,13 +168,13 @@ EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& o,
 
 void save_results(const std::string& path, const std::string& fingerprint, int first, int last,
                   std::span<const ReplicaResult> results) {
-  ByteWriter w;
-  w.put_string(fingerprint);
-  w.put<std::int32_t>(first);
-  w.put<std::int32_t>(last);
-  w.put<std::int32_t>(static_cast<std::int32_t>(results.size()));
-  for (const auto& r : results) write_result(w, r);
-  write_file_atomic(path, frame(kResultsMagic, kFormat, w.bytes()));
+  write_file_atomic(path, frame_written(kResultsMagic, kFormat, [&](ByteWriter& w) {
+                      w.put_string(fingerprint);
+                      w.put<std::int32_t>(first);
+                      w.put<std::int32_t>(last);
+                      w.put<std::int32_t>(static_cast<std::int32_t>(results.size()));
+                      for (const auto& r : results) write_result(w, r);
+                    }));
 }
 
 SavedResults load_results(const std::string& path) {

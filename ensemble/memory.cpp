@@ -77,9 +77,6 @@ EnsembleMemory estimate_ensemble_memory(const Scene& scene, int concurrent, int 
   EnsembleMemory m;
   const std::uint64_t result = histogram_bytes(scene) + series_bytes(scene) + sizeof(ReplicaResult);
   std::uint64_t engine = std::max<std::uint64_t>(e.peak(), e.resident + 2 * e.checkpoint);
-  // With less than N collisions of equilibration the sampling interval is measured on a copy.
-  if (scene.run.equilibrate * scene.model.N / 2.0 < scene.model.N)
-    engine += e.peak() + 2 * e.checkpoint;
   m.per_replica = engine + result;
   const auto n = static_cast<std::uint64_t>(scene.model.N);
   m.results = static_cast<std::uint64_t>(std::max(replicas, 0)) * result +

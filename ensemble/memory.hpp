@@ -13,8 +13,7 @@ namespace roughgas {
 // Peak bytes of an ensemble of `scene` with `concurrent` replicas running at once (running or
 // parked for a checkpoint) and `replicas` results kept: per running replica the engine
 // (engine::estimate_memory: its peak, or its state plus two copies of its checkpoint while
-// one is written), its histograms and series and, with (almost) no equilibration, the probe
-// copy that measures the collision rate; per finished replica its histograms, series and
+// one is written), its histograms and series; per finished replica its histograms, series and
 // snapshot.
 struct EnsembleMemory {
   std::uint64_t per_replica = 0;  // one running replica

@@ -9,6 +9,7 @@
 
 #include "engine/random.hpp"
 #include "serial/bytes.hpp"
+#include "structure/hard_disks.hpp"
 
 namespace roughgas {
 
@@ -167,28 +168,18 @@ ReplicaRun::ReplicaRun(const Scene& scene, engine::Simulation sim, int index)
       static_cast<std::uint64_t>(std::llround(scene.run.equilibrate * scene.model.N / 2.0));
 }
 
-bool ReplicaRun::plan_sampling(const std::function<bool()>& stopped) {
+void ReplicaRun::plan_sampling() {
   const int N = scene_->model.N;
   const double now = sim_.time();
   // Sampling interval from the collision rate seen so far; with (almost) no equilibration,
-  // measure it on a throw-away copy so the replica itself is not disturbed.
+  // from the Enskog rate at the present T_tr. (A probe run on a copy of the replica would
+  // double the resident memory at large N for a number that only sets the interval.)
   double rate = 0.0;
   if (now > 0 && sim_.counters().collisions >= static_cast<std::uint64_t>(N)) {
     rate = 2.0 * static_cast<double>(sim_.counters().collisions) / (N * now);
   } else {
-    std::vector<std::byte> bytes;
-    sim_.save(bytes);
-    auto probe = engine::Simulation::load(bytes);
-    const auto c0 = probe.counters().collisions;
-    const double t0 = probe.time();
-    // In chunks of bounded work (kicks may come by the billion between collisions): a stop
-    // request abandons the probe, which is made again from the same state on resume.
-    while (probe.advance(std::numeric_limits<double>::infinity(), c0 + std::max(N, 16),
-                         engine::kWorkChunk) == engine::AdvanceStatus::work_limit) {
-      if (stopped()) return false;
-    }
-    const double dt = probe.time() - t0;
-    rate = dt > 0 ? 2.0 * static_cast<double>(probe.counters().collisions - c0) / (N * dt) : 0;
+    const double nu = scene_->model.area_fraction;
+    rate = structure::enskog_rate(nu, engine::henderson_g(nu), sim_.T_tr());
   }
   const int S = scene_->run.samples;
   const double span = rate > 0 ? scene_->run.sample / rate : 1.0;
@@ -232,7 +223,6 @@ bool ReplicaRun::plan_sampling(const std::function<bool()>& stopped) {
   t0_ = t0;
   dt_ = dt;
   result_.sample_interval = dt;
-  return true;
 }
 
 double ReplicaRun::snapshot_time(int k) const {
@@ -423,7 +413,7 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
         return collapse();
       report();
     }
-    if (!plan_sampling(stopped)) return pause();
+    plan_sampling();
     phase_ = Phase::sample;
   }
   while (phase_ == Phase::sample && samples_done_ < scene_->run.samples) {

@@ -100,8 +100,8 @@ class ReplicaRun {
  private:
   enum class Phase : std::uint8_t { equilibrate, sample, done };
   ReplicaRun(const Scene& scene, engine::Simulation sim, int index);
-  // False when `stopped` turned true first (nothing changed; plan again on resume).
-  bool plan_sampling(const std::function<bool()>& stopped);
+  // The sampling intervals, from the collision rate so far (or Enskog's at the present T_tr).
+  void plan_sampling();
   double snapshot_time(int k) const;  // the snapshot instant in interval k
   void take_snapshot();
   void close_interval();

@@ -14,16 +14,18 @@
 
 namespace roughgas {
 
-namespace {
 std::uint32_t crc32(std::span<const std::byte> b) {
   boost::crc_32_type crc;
   crc.process_bytes(b.data(), b.size());
   return crc.checksum();
 }
-}  // namespace
 
 // resize + memcpy rather than insert: g++ 12 warns falsely (stringop-overflow) on insert.
 void ByteWriter::append(const void* p, std::size_t n) {
+  if (counting_) {
+    counted_ += n;
+    return;
+  }
   if (n == 0) return;
   const std::size_t at = buf_.size();
   buf_.resize(at + n);

@@ -16,6 +16,14 @@ namespace roughgas {
 
 class ByteWriter {
  public:
+  // A writer that only counts what it is given: sizes a buffer before the real pass.
+  static ByteWriter counter() {
+    ByteWriter w;
+    w.counting_ = true;
+    return w;
+  }
+  std::size_t size() const { return counting_ ? counted_ : buf_.size(); }
+  void reserve(std::size_t n) { buf_.reserve(n); }
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -42,6 +50,8 @@ class ByteWriter {
   // stringop-overflow) about the copy.
   void append(const void* p, std::size_t n);
   std::vector<std::byte> buf_;
+  bool counting_ = false;
+  std::size_t counted_ = 0;
 };
 
 class ByteReader {
@@ -90,6 +100,27 @@ class ByteReader {
 // Frame a payload as magic + version + length + payload + CRC-32.
 std::vector<std::byte> frame(std::string_view magic, std::uint32_t version,
                              std::span<const std::byte> payload);
+std::uint32_t crc32(std::span<const std::byte> b);
+// frame(magic, version, payload) for the payload that write(ByteWriter&) puts, made in one
+// buffer of the exact size: write runs twice (counting, then writing), and a payload of
+// hundreds of MB (snapshots, engine states at large N) is neither regrown nor copied.
+template <class Write>
+std::vector<std::byte> frame_written(std::string_view magic, std::uint32_t version, Write&& write) {
+  ByteWriter count = ByteWriter::counter();
+  write(count);
+  const std::size_t n = count.size();
+  ByteWriter w;
+  w.reserve(sizeof(std::uint64_t) + magic.size() + sizeof version + sizeof(std::uint64_t) + n +
+            sizeof(std::uint32_t));
+  w.put_string(magic);
+  w.put(version);
+  w.put<std::uint64_t>(n);
+  const std::size_t at = w.size();
+  write(w);
+  if (w.size() - at != n) throw std::logic_error("frame_written: the payload changed size");
+  w.put(crc32(std::span<const std::byte>(w.bytes()).subspan(at, n)));
+  return std::move(w.bytes());
+}
 // Check and strip the frame; throws std::runtime_error with a reason when anything is off.
 std::span<const std::byte> unframe(std::string_view magic, std::uint32_t version,
                                    std::span<const std::byte> file);
