@@ -192,13 +192,13 @@ std::vector<double> merged_counts(const ShapeUnits& u, std::span<const int> mult
 
 // The fitted alpha with its error over units.
 Observable shape_alpha(const fitting::GennormFitResult& fit, const ShapeUnits& u, double lo,
-                       double hi, const AnalysisOptions& options, std::uint64_t seed) {
+                       double hi, const fitting::GennormFitOptions& base,
+                       const AnalysisOptions& options, std::uint64_t seed) {
   const auto statistic = [&](std::span<const int> mult) {
     const auto c = merged_counts(u, mult);
     if (c.empty()) return double(NAN);
-    fitting::GennormFitOptions fo;
+    fitting::GennormFitOptions fo = base;
     fo.compute_covariance = false;
-    fo.stop = options.interrupt;
     fo.alpha_start = fit.alpha;
     fo.sigma_start = fit.sigma;
     const auto f = fitting::fit_gennorm(fitting::HistogramView{c, lo, hi}, fo);
@@ -215,6 +215,15 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
   const fitting::HistogramView view{counts, merged->lo(), merged->hi()};
   fitting::GennormFitOptions base;
   base.stop = options.interrupt;
+  fitting::PaperFitOptions paper_options;
+  paper_options.stop = options.interrupt;
+  std::string window;
+  if (options.fit_window) {
+    base.x_min = paper_options.x_min = options.fit_window->first;
+    base.x_max = paper_options.x_max = options.fit_window->second;
+    window = "; fit window x/σ in [" + std::to_string(options.fit_window->first) + ", " +
+             std::to_string(options.fit_window->second) + "]";
+  }
   const auto stopped = [&] { return options.interrupt && options.interrupt->load(); };
   const auto fit = fitting::fit_gennorm(view, base);
   if (stopped()) return;
@@ -235,7 +244,8 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
   const bool resample = units.units.size() >= 2 && options.bootstrap_resamples > 0;
   Observable alpha;
   if (resample) {
-    alpha = shape_alpha(fit, units, merged->lo(), merged->hi(), options, summary.seed * 2 + omega);
+    alpha = shape_alpha(fit, units, merged->lo(), merged->hi(), base, options,
+                        summary.seed * 2 + omega);
   } else {
     alpha.value = fit.alpha;
     alpha.error = fit.alpha_error;
@@ -244,6 +254,26 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
                    "; error from the likelihood Hessian (fewer than 2 replicas: no bootstrap, "
                    "samples within a replica are correlated, so this error is too small)";
   }
+  // The paper's least squares as the method asked for: its alpha with the same errors.
+  if (options.fit_method == FitMethod::least_squares) {
+    const auto ls = fitting::fit_paper_least_squares(view, paper_options);
+    if (ls.converged && resample) {
+      const double lo = merged->lo(), hi = merged->hi();
+      const auto statistic = [&](std::span<const int> mult) {
+        const auto c = merged_counts(units, mult);
+        if (c.empty()) return double(NAN);
+        const auto f =
+            fitting::fit_paper_least_squares(fitting::HistogramView{c, lo, hi}, paper_options);
+        return f.converged ? f.alpha : double(NAN);
+      };
+      alpha = shape_observable(ls.alpha, ls.method + " (--fit-method least-squares; biased)", units,
+                               statistic, options, summary.seed * 2 + omega);
+    } else if (ls.converged) {
+      alpha = make_observable(ls.alpha, ls.alpha_error, ok_index.size(),
+                              ls.method + "; error from the fit covariance");
+    }
+  }
+  alpha.method += window;
   // Fit-range systematic: alpha is set mostly by the tails.
   if (stopped()) return;
   const auto sys = fitting::alpha_vs_fit_range(view, fitting::kDefaultFitRanges, base);
@@ -258,8 +288,6 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
   obs[key] = alpha;
 
   // The paper's fit (A, B, alpha free, least squares): kept for comparison, biased.
-  fitting::PaperFitOptions paper_options;
-  paper_options.stop = options.interrupt;
   const auto paper = fitting::fit_paper_least_squares(view, paper_options);
   if (paper.converged) {
     obs[key + "_paper_fit"] = make_observable(

@@ -25,6 +25,10 @@ struct AnalysisOptions {
   // The analysis' progress: a step ("bootstrap", "toys") with items done and the most that
   // may run, from the calling thread, every few hundred ms. Empty: none.
   std::function<void(std::string_view step, int done, int total)> progress;
+  // The fits of alpha_omega and alpha_v: only bins of x/σ within fit_window (empty: every bin),
+  // by fit_method (`roughgas report DIR --fit-range A:B --fit-method M`).
+  std::optional<std::pair<double, double>> fit_window;
+  FitMethod fit_method = FitMethod::likelihood;
 };
 
 // The mean-field theory of a scene: the only place that turns a scene into theory.

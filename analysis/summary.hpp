@@ -113,8 +113,19 @@ struct Theory {
   std::string note;     // e.g. what the theory leaves out for this scene
 };
 
+// How alpha_omega and alpha_v are fitted: the binned Poisson likelihood (default, unbiased) or
+// the paper's least squares (A, B, alpha free; biased, docs/statistics.md).
+enum class FitMethod { likelihood, least_squares };
+inline const char* fit_method_name(FitMethod m) {
+  return m == FitMethod::least_squares ? "least-squares" : "likelihood";
+}
+
 struct AnalysisRecord {
   int bootstrap_resamples = 0, toys = 0;
+  // A re-fit (`roughgas report DIR --fit-range/--fit-method`): the window of x/σ (empty: every
+  // bin) and the method of the fitted exponents.
+  std::optional<std::pair<double, double>> fit_window;
+  FitMethod fit_method = FitMethod::likelihood;
 };
 
 // The kick cycle (driven scenes, observe.phase = "time"): the snapshots binned by their phase
@@ -157,10 +168,10 @@ struct TargetOutcome {
     bool met = false;
   };
   std::vector<Item> targets;
-  std::vector<int> batches;      // replicas after each batch
-  std::string stopped_by;        // "every target met" or "run.max_replicas = M reached"
-  int predicted_replicas = 0;    // after the first batch, from error ∝ replicas^-1/2
-  double predicted_cpu_s = 0;    // that many replicas at the first batch's CPU s per replica
+  std::vector<int> batches;    // replicas after each batch
+  std::string stopped_by;      // "every target met" or "run.max_replicas = M reached"
+  int predicted_replicas = 0;  // after the first batch, from error ∝ replicas^-1/2
+  double predicted_cpu_s = 0;  // that many replicas at the first batch's CPU s per replica
 };
 
 struct Summary {
@@ -176,10 +187,10 @@ struct Summary {
   Theory theory;
   std::vector<ReplicaFailure> replica_failures;
   std::optional<InitialState> initial;
-  std::optional<AnalysisRecord> analysis;  // recorded when the caller chose the options
-  std::optional<TargetOutcome> target;     // a run that grew toward run.target
+  std::optional<AnalysisRecord> analysis;     // recorded when the caller chose the options
+  std::optional<TargetOutcome> target;        // a run that grew toward run.target
   std::optional<StructureSummary> structure;  // [observe] structure and dynamics, when asked
-  std::optional<KickCycle> kick_cycle;       // driven, observe.phase = "time"
+  std::optional<KickCycle> kick_cycle;        // driven, observe.phase = "time"
 
   const Observable* find(const std::string& key) const {
     const auto it = observables.find(key);

@@ -79,7 +79,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   bool version = false;
   app.add_flag("--version", version, "print the version and exit");
 
-  std::string replicas_text, threads_text, seed_text, checkpoint_text;
+  std::string replicas_text, threads_text, seed_text, checkpoint_text, fit_range_text,
+      fit_method_text;
   std::vector<std::string> vary_text, target_text;
 
   auto scene_arg = [&](CLI::App* sub) {
@@ -144,12 +145,34 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       ->take_all()
       ->required();
 
-  CLI::App* theory = app.add_subcommand("theory", "mean-field prediction as JSON on stdout");
+  CLI::App* theory = app.add_subcommand(
+      "theory", "mean-field prediction as JSON on stdout; with --vary a table in DIR");
   scene_arg(theory);
   set_option(theory);
+  theory
+      ->add_option("--vary", vary_text,
+                   "KEY=V1,V2,... (repeat for a grid): DIR/theory.csv and DIR/theory.json, one "
+                   "row per point, as sweep varies them")
+      ->type_name("KEY=V1,V2,...")
+      ->expected(1)
+      ->take_all();
+  theory->add_option("--out", cl.out, "output directory (with --vary)")->type_name("DIR");
+  theory->add_flag("--quiet", cl.quiet, "print nothing on success");
+  replace_flag(theory);
 
   CLI::App* report = app.add_subcommand("report", "rebuild the report from saved results");
   report->add_option("DIR", cl.dir, "output directory of an earlier run or sweep")->required();
+  report
+      ->add_option("--fit-range", fit_range_text,
+                   "re-fit alpha_omega and alpha_v from DIR's saved histograms, using only x/σ in "
+                   "[A, B] (e.g. -4:4; all: every bin), without rerunning the simulation")
+      ->type_name("A:B");
+  report
+      ->add_option("--fit-method", fit_method_text,
+                   "re-fit with likelihood (binned Poisson likelihood, the default) or "
+                   "least-squares (the paper's fit; biased)")
+      ->type_name("M");
+  threads_option(report);
 
   CLI::App* merge = app.add_subcommand("merge", "combine replica shards (--replicas A:B) into OUT");
   merge->add_option("OUT", cl.out, "output directory for the merged result")->required();
@@ -211,6 +234,24 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     if (!cl.seed)
       throw InputError("--seed " + seed_text +
                        ": expected an integer 0 <= S <= 18446744073709551615");
+  }
+  cl.refit = !fit_range_text.empty() || !fit_method_text.empty();
+  if (!fit_range_text.empty() && fit_range_text != "all") {
+    const auto colon = fit_range_text.find(':');
+    const auto a = to_number<double>(std::string_view(fit_range_text).substr(0, colon));
+    const auto b = colon == std::string::npos
+                       ? std::nullopt
+                       : to_number<double>(std::string_view(fit_range_text).substr(colon + 1));
+    if (!a || !b || !std::isfinite(*a) || !std::isfinite(*b) || !(*a < *b))
+      throw InputError("--fit-range " + fit_range_text +
+                       ": expected A:B, two numbers with A < B (x/σ, e.g. -4:4), or all");
+    cl.fit_window = std::pair{*a, *b};
+  }
+  if (!fit_method_text.empty()) {
+    if (fit_method_text != "likelihood" && fit_method_text != "least-squares")
+      throw InputError("--fit-method " + fit_method_text +
+                       ": expected likelihood or least-squares");
+    cl.fit_method = fit_method_text;
   }
   if (!checkpoint_text.empty()) {
     const auto s = to_number<double>(checkpoint_text);

@@ -5,8 +5,8 @@
 //                      [--set K=V]... [--quiet] [--checkpoint-every SECONDS] [--resume DIR]
 //                      [--replace] [--target KEY=ERROR[%]]...
 //   roughgas sweep SCENE --vary KEY=V1,V2,...  (repeatable: grid)  [same options as run]
-//   roughgas theory SCENE [--set K=V]...
-//   roughgas report DIR
+//   roughgas theory SCENE [--set K=V]... [--vary KEY=V1,V2,...]... [--out DIR] [--replace]
+//   roughgas report DIR [--fit-range A:B] [--fit-method likelihood|least-squares] [--threads T]
 //   roughgas merge OUT SHARD... [--replace]
 //   roughgas cost SCENE [--target KEY=VALUE]... [same options as run]
 //   roughgas paper --out DIR [--quick] [--threads T] [--replace]
@@ -47,7 +47,11 @@ struct CommandLine {
   std::vector<std::string> shards;                      // merge SHARD...
   std::vector<std::pair<std::string, double>> targets;  // cost --target KEY=VALUE
   // (run and sweep --target KEY=ERROR becomes the last of `sets`: run.target=["KEY=ERROR"])
-  bool quick = false;  // paper --quick
+  // report --fit-range A:B (x/σ, A < B) and --fit-method: re-fit from the saved histograms.
+  bool refit = false;  // either was given ("--fit-range all": every bin, no window)
+  std::optional<std::pair<double, double>> fit_window;
+  std::optional<std::string> fit_method;  // "likelihood" or "least-squares"
+  bool quick = false;                     // paper --quick
   // --replace (run, sweep, cost, merge, paper): the output folder may hold an earlier run,
   // whose files are removed first. Without it such a folder is refused.
   bool replace = false;

@@ -1,6 +1,7 @@
 #include "app/commands.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "ensemble/ensemble.hpp"
 #include "reports/report.hpp"
 #include "reports/summary_json.hpp"
+#include "reports/theory_table.hpp"
 #include "scene/input_error.hpp"
 #include "scene/parser.hpp"
 #include "serial/bytes.hpp"
@@ -93,8 +95,9 @@ int run_command(const CommandLine& cl) {
 
 namespace {
 
-// Reads replicas.bin and scene.toml of a run folder whose summary.json is missing (a full disk
-// stopped the run after its replicas were saved) and writes the rest of the folder.
+// Reads replicas.bin and scene.toml of a run folder and analyses them again: when its
+// summary.json is missing (a full disk stopped the run after its replicas were saved), or to
+// re-fit the exponents (report --fit-range/--fit-method). Writes the rest of the folder.
 void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   SavedResults saved;
   try {
@@ -121,18 +124,80 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   analysis::Cost cost;
   for (const auto& r : saved.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
   analysis::AnalysisOptions ao;
+  std::optional<analysis::Summary> before;  // the run's own summary, when there is one
+  if (fs::exists(dir + "/summary.json")) {
+    try {
+      std::ifstream sf(dir + "/summary.json");
+      before = reports::summary_from_json(json::parse(sf));
+      cost = before->cost;
+      if (before->analysis) ao.toys = before->analysis->toys;
+    } catch (const std::exception&) {
+      before.reset();  // its cost is informational only
+    }
+  }
+  const bool refit = cl.refit;
+  if (cl.fit_window) {
+    const double range = scene.observe.range;
+    if (cl.fit_window->first < -range || cl.fit_window->second > range)
+      throw InputError("--fit-range: the window must lie within the histograms' [-" +
+                       std::to_string(range) + ", " + std::to_string(range) +
+                       "] (observe.range of " + dir + "/scene.toml)");
+    ao.fit_window = cl.fit_window;
+  }
+  if (cl.fit_method)
+    ao.fit_method = *cl.fit_method == "least-squares" ? analysis::FitMethod::least_squares
+                                                      : analysis::FitMethod::likelihood;
   ao.threads = thread_count(cl);
   ao.bootstrap_resamples = scene.observe.bootstrap;
+  const auto t0 = std::chrono::steady_clock::now();
   auto summary = analysis::summarize(scene, saved.results, ao);
+  if (refit || (before && before->analysis))
+    summary.analysis =
+        analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys, ao.fit_window, ao.fit_method};
   summary.cost = cost;
+  summary.cost.analyse_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.cost.wall_s = summary.cost.simulate_s + summary.cost.analyse_s;
   write_run_files(dir, summary, saved.results);
 }
 
 }  // namespace
 
 int theory_command(const CommandLine& cl) {
-  const Scene scene = load_scene(cl);
-  std::cout << reports::theory_json(analysis::theory_for(scene)).dump(2) << "\n";
+  if (cl.vary.empty()) {
+    if (!cl.out.empty())
+      throw InputError("theory --out " + cl.out +
+                       " needs --vary KEY=V1,V2,... (without it the theory is printed as JSON)");
+    const Scene scene = load_scene(cl);
+    std::cout << reports::theory_json(analysis::theory_for(scene)).dump(2) << "\n";
+    return kExitOk;
+  }
+  // A table for theory curves: every point is checked before anything is written.
+  const SweepPlan plan = sweep_plan_of(cl);
+  reports::TheoryTable table;
+  table.scene_path = cl.scene;
+  for (const auto& a : plan.axes) table.vary.push_back(a.keys);
+  for (const auto& p : sweep_points(plan)) {
+    const Scene scene = load_scene(cl, p);
+    if (table.points.empty()) table.scene_name = scene.name, table.seed = scene.run.seed;
+    reports::TheoryPoint point;
+    for (const auto& s : p) {
+      const auto eq = s.find('=');
+      point.values.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    }
+    point.theory = analysis::theory_for(scene);
+    table.points.push_back(std::move(point));
+  }
+  const std::string dir =
+      cl.out.empty() ? "runs/theory-" + safe_stem(fs::path(cl.scene).stem().string()) : cl.out;
+  ClaimOptions claim;
+  claim.inputs = {cl.scene};
+  claim.replace = cl.replace;
+  OutputFolder folder = claim_output_folder(dir, cl, claim);
+  reports::write_theory_table(dir, table);
+  if (!cl.quiet)
+    std::cout << "mean-field theory at " << table.points.size() << " points in " << dir
+              << "/ (theory.csv, theory.json)\n";
   return kExitOk;
 }
 
@@ -207,6 +272,10 @@ int merge_command(const CommandLine& cl) {
 
 int report_command(const CommandLine& cl) {
   const std::string dir = cl.dir;
+  if (cl.refit && (!fs::exists(dir + "/replicas.bin") || !fs::exists(dir + "/scene.toml")))
+    throw InputError("report " + dir +
+                     " --fit-range/--fit-method: re-fits one run folder (its replicas.bin and "
+                     "scene.toml); for a sweep or the paper, re-fit a point's folder");
   const bool rebuild = !fs::exists(dir + "/summary.json") && fs::exists(dir + "/replicas.bin") &&
                        fs::exists(dir + "/scene.toml");
   if (!fs::exists(dir + "/summary.json") && !fs::exists(dir + "/sweep.json") &&
@@ -216,6 +285,13 @@ int report_command(const CommandLine& cl) {
   ClaimOptions claim;
   claim.check_previous = false;  // the folder's own run is what the report is made from
   OutputFolder folder = claim_output_folder(dir, cl, claim);
+  if (cl.refit) {
+    rebuild_run_folder(dir, cl);
+    std::cout << "re-fitted from the saved histograms in " << dir
+              << "/ (summary.json, report.md); `roughgas report " << dir
+              << " --fit-range all --fit-method likelihood` restores the default fit\n";
+    return kExitOk;
+  }
   if (rebuild && !fs::exists(dir + "/sweep.json") && !fs::exists(dir + "/paper.json") &&
       !fs::exists(dir + "/cost.json")) {
     rebuild_run_folder(dir, cl);
@@ -234,25 +310,7 @@ int report_command(const CommandLine& cl) {
 
 int sweep_command(const CommandLine& cl) {
   if (cl.vary.empty()) throw InputError("sweep needs --vary KEY=V1,V2,...");
-  // A key may be a comma-separated tuple varied together ("a,b=1:2,3:4" zips a and b), e.g.
-  // f_dr and T_dr at fixed H_dr = f_dr T_dr for the driving-frequency check.
-  SweepPlan plan;
-  for (const auto& [key, vals] : cl.vary) {
-    SweepAxis a;
-    std::stringstream ks(key);
-    for (std::string k; std::getline(ks, k, ',');) a.keys.push_back(k);
-    for (const auto& v : vals) {
-      std::vector<std::string> tuple;
-      std::stringstream vs(v);
-      for (std::string x; std::getline(vs, x, ':');) tuple.push_back(x);
-      if (tuple.size() != a.keys.size())
-        throw InputError("--vary " + key + ": value '" + v + "' needs " +
-                         std::to_string(a.keys.size()) + " ':'-separated parts");
-      a.values.push_back(tuple);
-    }
-    if (a.values.empty()) throw InputError("--vary " + key + " has no values");
-    plan.axes.push_back(std::move(a));
-  }
+  SweepPlan plan = sweep_plan_of(cl);
   const std::string dir =
       cl.out.empty() ? "runs/sweep-" + safe_stem(fs::path(cl.scene).stem().string()) : cl.out;
   SweepPlan checked = plan;

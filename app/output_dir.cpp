@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "scene/input_error.hpp"
@@ -29,7 +30,7 @@ const std::set<std::string>& known_names() {
       "timeseries.csv",   "snapshot.xyz",  "checkpoint.bin", "report.md",    "report.html",
       "results.tex",      "manifest.json", "sweep.json",     "sweep.csv",    "sweep.tex",
       "cost.json",        "cost.csv",      "cost.tex",       "knobs.tex",    "paper.json",
-      "paper_tables.tex", "pandoc.log",    "partial"};
+      "paper_tables.tex", "pandoc.log",    "partial",        "theory.csv",   "theory.json"};
   return s;
 }
 
@@ -77,7 +78,7 @@ std::string entry_inside(const fs::path& dir, const std::string& input) {
 
 }  // namespace
 
-bool roughgas_entry(const std::string& name, bool paper) {
+bool roughgas_entry(const std::string& name, bool paper, bool is_directory) {
   if (name == kLockName) return false;
   const std::string base = temporary_of(name);
   const std::string& n = base.empty() ? name : base;
@@ -86,7 +87,40 @@ bool roughgas_entry(const std::string& name, bool paper) {
   if (starts_with(n, ".roughgas-write-test")) return true;
   for (const char* p : {"fig", "point-", "level-", "knob-", "collapse-replica-"})
     if (starts_with(n, p)) return true;
-  return false;
+  return is_directory && n.find('=') != std::string::npos;
+}
+
+std::vector<std::string> point_directories(const std::vector<std::vector<std::string>>& points) {
+  // Last parts of the keys, and which of them more than one key has.
+  std::map<std::string, std::set<std::string>> keys_of_leaf;
+  const auto key_of = [](const std::string& kv) { return kv.substr(0, kv.find('=')); };
+  const auto leaf_of_key = [](const std::string& k) {
+    const auto dot = k.rfind('.');
+    return dot == std::string::npos ? k : k.substr(dot + 1);
+  };
+  for (const auto& p : points)
+    for (const auto& kv : p) keys_of_leaf[leaf_of_key(key_of(kv))].insert(key_of(kv));
+  std::vector<std::string> names;
+  std::set<std::string> taken;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    std::string name;
+    for (const auto& kv : points[k]) {
+      const std::string key = key_of(kv);
+      const std::string leaf = leaf_of_key(key);
+      const std::string value = kv.size() > key.size() ? kv.substr(key.size() + 1) : "";
+      name += (name.empty() ? "" : ",") + (keys_of_leaf[leaf].size() > 1 ? key : leaf) + "=";
+      for (char c : value) {
+        const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+                        (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '+' || c == '-';
+        name += ok ? c : '_';
+      }
+    }
+    if (name.empty() || name.size() > 200) name = "point-" + std::to_string(k);
+    for (std::string base = name; !taken.insert(name).second;)
+      name = base + "-" + std::to_string(k), base = name;
+    names.push_back(name);
+  }
+  return names;
 }
 
 std::string safe_stem(const std::string& name) {
@@ -163,7 +197,8 @@ OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
   // 1. No input may be a file this command writes or removes (checked before anything is made).
   for (const auto& in : opt.inputs) {
     const std::string entry = entry_inside(dir, in);
-    if (!entry.empty() && !merge_input(entry) && roughgas_entry(entry, paper))
+    if (!entry.empty() && !merge_input(entry) &&
+        roughgas_entry(entry, paper, fs::is_directory(fs::path(dir) / entry)))
       throw InputError("output directory " + dir + " holds the input " + in +
                        ", which this command would overwrite: choose another output directory");
   }
@@ -221,7 +256,7 @@ OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
       const bool paper_folder = paper || fs::exists(fs::path(dir) / "paper.json");
       for (const auto& e : fs::directory_iterator(dir)) {
         const std::string name = e.path().filename().string();
-        if (merge_input(name) || !roughgas_entry(name, paper_folder)) continue;
+        if (merge_input(name) || !roughgas_entry(name, paper_folder, e.is_directory())) continue;
         found.push_back(name);
         if (temporary_of(name).empty() && !starts_with(name, ".roughgas-write-test"))
           run_files.push_back(name);

@@ -52,8 +52,15 @@ OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
                                  const ClaimOptions& options);
 
 // True for an entry roughgas writes in an output folder (known names, fig*, point-*, level-*,
-// knob-*, collapse-replica-*, their temporaries); `paper` adds the paper's scenes/ and fdr/.
-bool roughgas_entry(const std::string& name, bool paper);
+// knob-*, collapse-replica-*, their temporaries, and a folder whose name holds '=': a sweep
+// point); `paper` adds the paper's scenes/ and fdr/.
+bool roughgas_entry(const std::string& name, bool paper, bool is_directory = false);
+
+// The folders of a sweep's points (each a list of "KEY=VALUE"), named by their values:
+// "r=0.1", "f_dr=10,T_dr=10". A key is shortened to its last part unless two varied keys share
+// it; characters other than [A-Za-z0-9._+-] become '_'; a name that would repeat gets "-K"
+// (K the point's index) appended, so every point has its own folder.
+std::vector<std::string> point_directories(const std::vector<std::vector<std::string>>& points);
 
 // A scene name as a folder name: only [A-Za-z0-9._-] (others become '_'), no leading dots,
 // never empty ("scene").

@@ -31,6 +31,7 @@ analysis::Summary run_point_into(const Scene& scene, const std::string& dir, con
   opts.analysis = &ao;
   opts.progress = false;    // paper and cost print a line per point instead
   opts.checkpoint = false;  // nothing resumes a part of paper or cost
+  opts.figures = false;     // paper's and cost's own reports draw them
   auto out = run_into(scene, dir, 0, scene.run.replicas, cl, opts);
   if (out.interrupted) throw std::runtime_error("interrupted");
   return std::move(out.summary);
@@ -43,6 +44,10 @@ struct Plan {
   int N = 1024, replicas = 8, samples = 200;
   double equilibrate = 200, sample = 1000;
   int bootstrap = 200, toys = 20;
+  // Full mode: each point starts with `replicas` and grows until these errors are met (the
+  // paper's: α to 0.06, T and R to about 1 %), at most to max_replicas.
+  std::vector<std::string> targets;
+  int max_replicas = 0;
   std::vector<std::string> r;                            // Fig. 2
   std::vector<std::string> r_t;                          // Fig. 4 (simulated)
   std::vector<std::pair<std::string, std::string>> fdr;  // (f_dr, T_dr), H_dr = 100
@@ -68,8 +73,10 @@ Plan make_plan(bool quick, bool allow_tiny = true) {
     p.mode = "quick";
   } else {
     p.mode = "full";
-    p.N = 11025, p.replicas = 16, p.equilibrate = 500, p.sample = 2000;
+    p.N = 11025, p.replicas = 8, p.equilibrate = 500, p.sample = 2000;
     p.bootstrap = 1999, p.toys = 100;
+    p.targets = {"T_tr=1%", "T_rot=1%", "R=1%", "alpha_omega=0.06", "alpha_v=0.06"};
+    p.max_replicas = 32;
   }
   return p;
 }
@@ -83,12 +90,19 @@ std::vector<std::string> plan_overrides(const Plan& p) {
     std::snprintf(buf, sizeof buf, "%.17g", x);
     return std::string(buf);
   };
-  return {"system.N=" + std::to_string(p.N),
-          "run.replicas=" + std::to_string(p.replicas),
-          "run.equilibrate=" + g17(p.equilibrate),
-          "run.sample=" + g17(p.sample),
-          "run.samples=" + std::to_string(p.samples),
-          "observe.bootstrap=" + std::to_string(p.bootstrap)};
+  std::vector<std::string> o = {"system.N=" + std::to_string(p.N),
+                                "run.replicas=" + std::to_string(p.replicas),
+                                "run.equilibrate=" + g17(p.equilibrate),
+                                "run.sample=" + g17(p.sample),
+                                "run.samples=" + std::to_string(p.samples),
+                                "observe.bootstrap=" + std::to_string(p.bootstrap)};
+  if (!p.targets.empty()) {
+    std::string list;
+    for (const auto& t : p.targets) list += (list.empty() ? "\"" : ", \"") + t + "\"";
+    o.push_back("run.target=[" + list + "]");
+    o.push_back("run.max_replicas=" + std::to_string(p.max_replicas));
+  }
+  return o;
 }
 
 // A shipped scene: ROUGHGAS_SCENES (environment) or the build's scenes folder.
@@ -146,14 +160,25 @@ int paper_command(const CommandLine& cl_in) {
   json pj = {{"version", ROUGHGAS_VERSION}, {"mode", plan.mode}, {"parts", json::object()}};
   std::ostringstream desc;
   desc << "Mode " << plan.mode << ": N = " << plan.N << ", ν = 0.34, q = 0.4, " << plan.replicas
-       << " replicas per point, " << plan.equilibrate << " collisions per particle discarded, "
-       << plan.sample << " sampled; driving f_dr = 10, T_dr = 10 (H_dr = 100; f_dr is comparable "
+       << " replicas per point"
+       << (plan.targets.empty() ? std::string()
+                                : " to start, grown until the target errors are met (at most " +
+                                      std::to_string(plan.max_replicas) + ")")
+       << ", " << plan.equilibrate << " collisions per particle discarded, " << plan.sample
+       << " sampled; driving f_dr = 10, T_dr = 10 (H_dr = 100; f_dr is comparable "
        << "to the collision rate). The paper used N = 11025; --quick uses a smaller N, so "
           "finite-size effects and larger errors are expected there. Bootstrap: "
        << plan.bootstrap << " resamples over replicas.";
   pj["description"] = desc.str();
   pj["analysis"] = "bootstrap resamples " + std::to_string(plan.bootstrap) + ", toys " +
                    std::to_string(plan.toys);
+  if (!plan.targets.empty()) {
+    std::string list;
+    for (const auto& t : plan.targets) list += (list.empty() ? "" : ", ") + t;
+    pj["targets"] = list;
+    pj["first_batch"] = plan.replicas;
+    pj["max_replicas"] = plan.max_replicas;
+  }
   double sim_wall = 0;  // wall seconds of the ensembles themselves (the rest is analysis)
   const auto run_sweep = [&](const std::vector<std::string>& keys,
                              const std::vector<std::vector<std::string>>& values,
@@ -167,6 +192,7 @@ int paper_command(const CommandLine& cl_in) {
     opts.analysis = &ao;
     opts.progress = false;
     opts.checkpoint = false;
+    opts.figures = false;
     const auto sweep = run_sweep_into(cl, sp, dir + "/" + part, opts);
     if (!sweep) throw std::runtime_error("interrupted");
     for (const auto& p : sweep->points) sim_wall += p.summary.cost.simulate_s;
@@ -237,7 +263,8 @@ int paper_command(const CommandLine& cl_in) {
   const int runs = 3 + int(plan.r.size() + plan.r_t.size() + plan.fdr.size());
   pj["planned_collisions"] = planned_collisions(plan, runs);
   if (plan.mode != "full") {
-    // Full plan: same points, N = 11025, 16 replicas, 2500 collisions per particle.
+    // Full plan: same points, N = 11025, its first batch of replicas, 2500 collisions per
+    // particle.
     Plan full = make_plan(false, false);
     full.r = plan.r, full.r_t = plan.r_t, full.fdr = plan.fdr;
     // Simulation scales with collisions, the analysis with resamples x replicas.
@@ -247,11 +274,12 @@ int paper_command(const CommandLine& cl_in) {
     const double est = ratio * sim_wall + aratio * std::max(0.0, wall - sim_wall);
     char buf[400];
     std::snprintf(buf, sizeof buf,
-                  "full mode (N = 11025, 16 replicas, 2500 collisions per particle, 1999 "
-                  "resamples): %.3g times the collisions of this run; at this run's pace "
-                  "(%.0f s simulating, %.0f s analysing) about %.2g h of wall time with the same "
-                  "threads (larger N runs somewhat slower per collision)",
-                  ratio, sim_wall, std::max(0.0, wall - sim_wall), est / 3600.0);
+                  "full mode (N = 11025, %d replicas per point unless a target error needs "
+                  "more, 2500 collisions per particle, up to 1999 resamples): %.3g times the "
+                  "collisions of this run; at this run's pace (%.0f s simulating, %.0f s "
+                  "analysing) about %.2g h of wall time with the same threads (larger N runs "
+                  "somewhat slower per collision)",
+                  full.replicas, ratio, sim_wall, std::max(0.0, wall - sim_wall), est / 3600.0);
     pj["full_run_estimate_s"] = est;
     pj["full_run_estimate"] = buf;
   }

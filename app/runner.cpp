@@ -141,22 +141,6 @@ std::string rerun_command(const CommandLine& cl, const std::vector<std::string>&
 }
 #endif
 
-// The points of a sweep plan: each a list of KEY=VALUE overrides (grid, first axis slowest).
-std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan) {
-  std::vector<std::vector<std::string>> points{{}};
-  for (const auto& a : plan.axes) {
-    std::vector<std::vector<std::string>> next;
-    for (const auto& p : points)
-      for (const auto& tuple : a.values) {
-        auto q = p;
-        for (std::size_t i = 0; i < a.keys.size(); ++i) q.push_back(a.keys[i] + "=" + tuple[i]);
-        next.push_back(std::move(q));
-      }
-    points = std::move(next);
-  }
-  return points;
-}
-
 // A shard (--replicas A:B of a larger ensemble): merge makes the report and the bootstrap.
 bool shard_of(const Scene& scene, std::span<const ReplicaResult> results) {
   const int first = results.empty() ? 0 : results.front().index;
@@ -175,6 +159,44 @@ analysis::Summary write_shard_files(const std::string& dir, const analysis::Summ
 }
 
 }  // namespace
+
+std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan) {
+  std::vector<std::vector<std::string>> points{{}};
+  for (const auto& a : plan.axes) {
+    std::vector<std::vector<std::string>> next;
+    for (const auto& p : points)
+      for (const auto& tuple : a.values) {
+        auto q = p;
+        for (std::size_t i = 0; i < a.keys.size(); ++i) q.push_back(a.keys[i] + "=" + tuple[i]);
+        next.push_back(std::move(q));
+      }
+    points = std::move(next);
+  }
+  return points;
+}
+
+SweepPlan sweep_plan_of(const CommandLine& cl) {
+  // A key may be a comma-separated tuple varied together ("a,b=1:2,3:4" zips a and b), e.g.
+  // f_dr and T_dr at fixed H_dr = f_dr T_dr for the driving-frequency check.
+  SweepPlan plan;
+  for (const auto& [key, vals] : cl.vary) {
+    SweepAxis a;
+    std::stringstream ks(key);
+    for (std::string k; std::getline(ks, k, ',');) a.keys.push_back(k);
+    for (const auto& v : vals) {
+      std::vector<std::string> tuple;
+      std::stringstream vs(v);
+      for (std::string x; std::getline(vs, x, ':');) tuple.push_back(x);
+      if (tuple.size() != a.keys.size())
+        throw InputError("--vary " + key + ": value '" + v + "' needs " +
+                         std::to_string(a.keys.size()) + " ':'-separated parts");
+      a.values.push_back(tuple);
+    }
+    if (a.values.empty()) throw InputError("--vary " + key + " has no values");
+    plan.axes.push_back(std::move(a));
+  }
+  return plan;
+}
 
 analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResult> results,
                                 const CommandLine& cl, const RunOptions& opts,
@@ -202,7 +224,9 @@ analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResul
                     std::to_string(summary.replica_range->second) +
                     ": `roughgas merge` of all shards gives the bootstrap error";
   }
-  if (opts.analysis) summary.analysis = analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys};
+  if (opts.analysis)
+    summary.analysis =
+        analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys, ao.fit_window, ao.fit_method};
   return summary;
 }
 
@@ -309,15 +333,15 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   summary.cost.wall_s = cost.wall_s + seconds_since(t_saving);
   fs::remove(dir + "/checkpoint.bin", ec);
   if (shard_of(scene, results)) return write_shard_files(dir, summary);
-  return write_run_files(dir, summary, results);
+  return write_run_files(dir, summary, results, opts.figures);
 }
 
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
-                                  std::span<const ReplicaResult> results) {
+                                  std::span<const ReplicaResult> results, bool figures) {
   try {
     const auto t0 = Clock::now();
     reports::write_run_outputs(dir, summary, results);
-    reports::write_run_report(dir, summary);
+    reports::write_run_report(dir, summary, figures);
     // The report's time joins the total, and the manifest quotes that total.
     analysis::Summary s = summary;
     s.cost.report_s = seconds_since(t0);
@@ -390,12 +414,14 @@ RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLi
         item.error = obs->error;
       }
       item.met = item.error && std::isfinite(*item.error) && *item.error <= item.wanted;
+      outcome.targets.push_back(item);
+      // An observable this scene does not measure (T_rot of smooth disks) cannot hold it up.
+      if (!obs) continue;
       all_met = all_met && item.met;
       if (!item.met)
         need = std::max(need, item.error && item.wanted > 0 && std::isfinite(*item.error)
                                   ? n * (*item.error / item.wanted) * (*item.error / item.wanted)
                                   : 2.0 * n);
-      outcome.targets.push_back(item);
     }
     if (outcome.batches.size() == 1) {
       outcome.predicted_replicas = static_cast<int>(std::min<double>(std::ceil(need), 1e9));
@@ -485,6 +511,7 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
                                               const std::string& dir, const RunOptions& opts) {
   // Validate every point before running any (bad input: nothing written).
   const auto points = sweep_points(plan);
+  const auto names = point_directories(points);
   std::vector<Scene> scenes;
   for (const auto& p : points) {
     std::vector<std::string> ov = plan.base;
@@ -515,7 +542,7 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       const auto& sc = scenes[k];
       expected += expected_collisions(sc, sc.run.replicas);
-      const std::string pdir = dir + "/point-" + std::to_string(k);
+      const std::string pdir = dir + "/" + names[k];
       if (writer_rank()) prepare_output_dir(pdir);
       jobs.push_back(
           {&sc, 0, sc.run.replicas, scene_fingerprint(sc), pdir, rerun_command(cl, points[k])});
@@ -532,7 +559,7 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
   sweep.scene_path = cl.scene;
   for (const auto& a : plan.axes) sweep.vary.push_back(a.keys);
   for (std::size_t k = 0; k < points.size(); ++k) {
-    const std::string name = "point-" + std::to_string(k);
+    const std::string& name = names[k];
     const std::string pdir = dir + "/" + name;
     prepare_output_dir(pdir);
     if (!cl.quiet) {

@@ -26,6 +26,9 @@ struct RunOptions {
   // Given: write_outputs writes this summary instead of summarising again (its cost is
   // replaced by write_outputs' argument plus the seconds spent since).
   const analysis::Summary* summarized = nullptr;
+  // false: the run's report without figures and report.html (the points of paper and cost,
+  // whose own reports draw them; `roughgas report DIR` adds them).
+  bool figures = true;
 };
 
 // A signal arrived after the simulation, during the analysis or the report (exit 4).
@@ -81,7 +84,7 @@ analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResul
 // quotes that total). A failure (a full disk) says what is kept: replicas.bin and scene.toml,
 // from which `roughgas report DIR` finishes.
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
-                                  std::span<const ReplicaResult> results);
+                                  std::span<const ReplicaResult> results, bool figures = true);
 
 // One axis of a sweep: keys varied together, one tuple of values per point.
 struct SweepAxis {
@@ -97,8 +100,13 @@ struct SweepPlan {
   // sweep; absent: it is only created (a part of `paper`, whose folder paper claims).
   std::optional<ClaimOptions> claim;
 };
-// Validates every point, then runs each into dir/point-k and writes sweep.json, sweep.csv and
-// the report. Returns nothing when interrupted (finished points stay).
+// The points of a sweep plan: each a list of KEY=VALUE overrides (grid, first axis slowest).
+std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan);
+// The axes of --vary (sweep and theory): a key may be a comma-separated tuple varied together
+// ("a,b=1:2,3:4" zips a and b). Throws InputError.
+SweepPlan sweep_plan_of(const CommandLine& cl);
+// Validates every point, then runs each into its folder (point_directories) and writes sweep.json,
+// sweep.csv and the report. Returns nothing when interrupted (finished points stay).
 std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const SweepPlan& plan,
                                               const std::string& dir, const RunOptions& opts = {});
 

@@ -91,17 +91,22 @@ struct Selection {
   double edge(std::size_t j, double lo) const { return lo + static_cast<double>(j) * w; }
 };
 
-Selection select_bins(const HistogramView& h, std::optional<double> x_max) {
+Selection select_bins(const HistogramView& h, std::optional<double> x_max,
+                      std::optional<double> x_min = {}) {
   Selection s;
   const std::size_t n = h.counts.size();
   s.w = (h.hi - h.lo) / static_cast<double>(n);
   s.i0 = 0;
   s.i1 = n;
+  const double tol = 1e-9 * s.w;
   if (x_max) {
-    require(std::isfinite(*x_max) && *x_max > 0.0, "x_max must be positive");
-    const double tol = 1e-9 * s.w;
-    while (s.i0 < n && s.edge(s.i0, h.lo) < -*x_max - tol) ++s.i0;
+    require(std::isfinite(*x_max) && (x_min || *x_max > 0.0), "x_max must be positive");
     while (s.i1 > s.i0 && s.edge(s.i1, h.lo) > *x_max + tol) --s.i1;
+  }
+  if (x_min || x_max) {
+    const double lower = x_min ? *x_min : -*x_max;
+    require(std::isfinite(lower) && (!x_max || lower < *x_max), "x_min must be below x_max");
+    while (s.i0 < s.i1 && s.edge(s.i0, h.lo) < lower - tol) ++s.i0;
   }
   return s;
 }
@@ -429,14 +434,14 @@ double alpha_from_kurtosis(double kurtosis) {
 double gennorm_chi2_lambda(const HistogramView& h, double alpha, double sigma, double location,
                            const GennormFitOptions& options) {
   validate(h);
-  const BinnedModel model(h, select_bins(h, options.x_max));
+  const BinnedModel model(h, select_bins(h, options.x_max, options.x_min));
   return 2.0 * model.half_chi2(alpha, sigma, location);
 }
 
 GennormFitResult fit_gennorm(const HistogramView& h, const GennormFitOptions& o) {
   validate(h);
   require(o.alpha_min > 0.0 && o.alpha_min < o.alpha_max, "need 0 < alpha_min < alpha_max");
-  const Selection sel = select_bins(h, o.x_max);
+  const Selection sel = select_bins(h, o.x_max, o.x_min);
   const BinnedModel model(h, sel);
   GennormFitResult r;
   const bool free_loc = o.free_location;
@@ -695,7 +700,7 @@ PaperFitResult fit_paper_least_squares(const HistogramView& h, const PaperFitOpt
   r.method = std::string("least squares on the density at bin centres, f = A exp(-B|x|^alpha), ") +
              (poisson ? "weights 1/n_i (sigma_i = sqrt(n_i)), empty bins dropped" : "unweighted") +
              ", NLopt LD_LBFGS (analytic gradient)";
-  const Selection sel = select_bins(h, o.x_max);
+  const Selection sel = select_bins(h, o.x_max, o.x_min);
   double n_total = 0.0;
   for (double c : h.counts) n_total += c;
   if (!(n_total > 0.0)) {
@@ -791,7 +796,7 @@ GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult
     return g;
   }
   if (fit.ndf > 0) g.p_asymptotic = gsl_cdf_chisq_Q(fit.chi2_lambda, fit.ndf);
-  const Selection sel = select_bins(h, options.x_max);
+  const Selection sel = select_bins(h, options.x_max, options.x_min);
   const BinnedModel model(h, sel);
   std::vector<double> prob;
   if (!model.probabilities(fit.alpha, fit.sigma, fit.location, prob)) {
@@ -805,6 +810,7 @@ GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult
   }
   GennormFitOptions toy_opt = options;
   toy_opt.x_max.reset();
+  toy_opt.x_min.reset();
   toy_opt.alpha_start = fit.alpha;
   toy_opt.sigma_start = fit.sigma;
   toy_opt.compute_covariance = false;
@@ -874,6 +880,7 @@ RangeSystematic alpha_vs_fit_range(const HistogramView& h, std::span<const doubl
   for (double xm : x_max_values) {
     GennormFitOptions opt = options;
     opt.x_max = xm;
+    opt.x_min.reset();  // symmetric ranges |x| <= xm
     const GennormFitResult f = fit_gennorm(h, opt);
     if (f.interrupted) {
       s.interrupted = true;

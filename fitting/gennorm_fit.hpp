@@ -47,8 +47,10 @@ enum class FitAlgorithm {
 
 struct GennormFitOptions {
   // Fit range [-x_max, x_max]: only bins lying wholly inside it are used (edges within
-  // 1e-9 bin widths count as inside). nullopt: all bins.
+  // 1e-9 bin widths count as inside). nullopt: all bins. x_min (< x_max) moves the lower end
+  // from -x_max to x_min (an asymmetric window, `roughgas report --fit-range`).
   std::optional<double> x_max;
+  std::optional<double> x_min;
   bool free_location = false;  // fit mu too (default: fixed at 0, the data are centred)
   FitAlgorithm algorithm = FitAlgorithm::bobyqa;
   std::optional<double> alpha_start;  // default: from the histogram's kurtosis
@@ -150,6 +152,7 @@ enum class LeastSquaresWeights {
 
 struct PaperFitOptions {
   std::optional<double> x_max;  // same bin selection as GennormFitOptions::x_max
+  std::optional<double> x_min;  // and x_min
   LeastSquaresWeights weights = LeastSquaresWeights::poisson;
   double xtol_rel = 1e-10;
   double ftol_abs = 1e-12;

@@ -292,6 +292,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("theory", &theory_of, py::arg("path"), py::arg("toml"), py::arg("name"), py::arg("sets"));
   m.def("write_sweep", &write_sweep, py::arg("dir"), py::arg("scene_path"), py::arg("vary"),
         py::arg("points"));
+  m.def("point_directories", &app::point_directories, py::arg("points"));
   m.def("check_summary", &check_summary, py::arg("text"), py::arg("file"));
   py::class_<SweepFolder>(m, "SweepFolder")
       .def(py::init<const std::string&, const std::string&, bool>(), py::arg("dir"),

@@ -175,6 +175,53 @@ std::string files_note(const std::string& tex, const std::string& manifest) {
          "). Manifest as JSON: [" + manifest + "](" + manifest + ").\n\n";
 }
 
+// A run grown toward run.target: each target beside the error reached, and the cost predicted
+// after the first batch beside the cost spent. Empty for a run of fixed size.
+std::string target_section(const analysis::Summary& s) {
+  if (!s.target) return {};
+  const auto& t = *s.target;
+  Table tt{{"target", "wanted error", "reached error", "met"}, {}};
+  for (const auto& item : t.targets)
+    tt.rows.push_back({item.key,
+                       item.wanted_text +
+                           (item.wanted_text.back() == '%' ? " (" + fmt(item.wanted, 3) + ")" : ""),
+                       item.error ? fmt(*item.error, 3) : "not measured by this scene",
+                       item.met     ? "yes"
+                       : item.error ? "**no**"
+                                    : "—"});
+  std::string batches;
+  for (const int b : t.batches) batches += (batches.empty() ? "" : ", ") + std::to_string(b);
+  std::ostringstream md;
+  md << "## Target errors (run.target)\n\n"
+     << markdown_table(tt) << "\n"
+     << "The ensemble grew in batches to " << batches << " replicas and stopped: " << t.stopped_by
+     << ".\n\n";
+  Table tc{{"", "replicas", "CPU s"}, {}};
+  tc.rows.push_back({"predicted after the first batch (error ∝ replicas^−1/2)",
+                     std::to_string(t.predicted_replicas), fmt(t.predicted_cpu_s, 3)});
+  tc.rows.push_back({"spent", std::to_string(s.replicas), fmt(s.cost.cpu_s, 3)});
+  md << markdown_table(tc) << "\n";
+  return md.str();
+}
+
+// One row of a study's cost table: what a run was asked for and what it spent.
+std::vector<std::string> cost_row(const std::string& label, const analysis::Summary& s) {
+  const auto* t = s.target ? &*s.target : nullptr;
+  return {label,
+          std::to_string(s.replicas),
+          t ? t->stopped_by : "fixed size",
+          t ? std::to_string(t->predicted_replicas) : "—",
+          t ? fmt(t->predicted_cpu_s, 3) : "—",
+          fmt(s.cost.cpu_s, 3),
+          fmt(s.cost.simulate_s, 3) + " / " + fmt(s.cost.analyse_s, 2) + " / " +
+              fmt(s.cost.report_s, 2)};
+}
+Table cost_table() {
+  return {{"run", "replicas", "stopped by", "predicted replicas", "predicted CPU s", "CPU s",
+           "wall s: simulate / analyse / report"},
+          {}};
+}
+
 void finish(const std::string& dir, const std::string& md, const std::string& title) {
   write_text_atomic(dir + "/report.md", md);
   write_html(dir, title);
@@ -187,7 +234,7 @@ std::string source_label(const Scene& scene, const std::string& name) {
 }  // namespace
 
 // ---- one run --------------------------------------------------------------------------------
-void write_run_report(const std::string& dir, const analysis::Summary& s) {
+void write_run_report(const std::string& dir, const analysis::Summary& s, bool figures) {
   const std::string name = s.scene.name.empty() ? dir : s.scene.name;
   std::ostringstream md;
   md << "# roughgas report: " << md_text(name) << "\n\n";
@@ -203,11 +250,20 @@ void write_run_report(const std::string& dir, const analysis::Summary& s) {
   md << ". Mean field: the paper's theory for this scene. Methods: [below](#methods).\n\n"
      << "Scene " << md_code(source_label(s.scene, name)) << ": " << scene_line(s.scene)
      << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
-     << steady_sentence(s) << "\n\n";
+     << steady_sentence(s) << "\n\n"
+     << target_section(s);
   if (!s.replica_failures.empty())
     md << "Failed replicas: " << md_text(replica_failures_json(s.replica_failures).dump())
        << "\n\n";
   write_text_atomic(dir + "/results.tex", results_tex(s, name));
+  if (!figures) {
+    md << "Figures, report.html and the methods: `roughgas report " << md_text(dir)
+       << "` (left out here: the report of the study this run belongs to shows its figures).\n";
+    const json m = build_manifest(std::span(&s, 1), source_label(s.scene, name));
+    write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
+    write_text_atomic(dir + "/report.md", md.str());
+    return;
+  }
 
   md << "## Figures\n\n";
   if (const auto f = snapshot_figure(dir, dir, "fig1",
@@ -437,6 +493,7 @@ void paper_report(const std::string& dir, const json& pj) {
   };
   std::vector<analysis::Summary> summaries;
   std::ostringstream md, differs;
+  Table costs = cost_table();
   md << "# roughgas: rotationally driven rough spheres, the paper reproduced ("
      << pj.value("mode", "") << " mode)\n\n"
      << pj.value("description", "") << "\n\n";
@@ -447,6 +504,7 @@ void paper_report(const std::string& dir, const json& pj) {
   if (const auto d = part("fig1_fig3"); !d.empty() && fs::exists(d + "/summary.json")) {
     s13 = read_summary(d);
     summaries.push_back(*s13);
+    costs.rows.push_back(cost_row("Figs. 1, 3", *s13));
     md << "## Fig. 1: snapshot\n\n"
        << scene_line(s13->scene) << ". " << steady_sentence(*s13) << "\n\n";
     if (const auto f = snapshot_figure(dir, d, "fig1",
@@ -466,6 +524,9 @@ void paper_report(const std::string& dir, const json& pj) {
   if (const auto d = part("fig2"); !d.empty() && fs::exists(d + "/sweep.json")) {
     const auto sw2 = read_sweep(d);
     add_summaries(sw2, summaries);
+    for (const auto& point : sw2.points)
+      costs.rows.push_back(
+          cost_row("Fig. 2, r = " + point_text(point, "collision.r"), point.summary));
     md << "## Fig. 2: T_rot and R against r (r_t = 1)\n\n";
     if (const auto f = paper_fig2(dir, sw2, "fig2")) md << figure_markdown(*f);
     const auto mf0 =
@@ -548,6 +609,9 @@ void paper_report(const std::string& dir, const json& pj) {
   if (const auto d = part("fig4"); !d.empty() && fs::exists(d + "/sweep.json")) {
     const auto sw4 = read_sweep(d);
     add_summaries(sw4, summaries);
+    for (const auto& point : sw4.points)
+      costs.rows.push_back(
+          cost_row("Fig. 4, r_t = " + point_text(point, "collision.r_t"), point.summary));
     md << "## Fig. 4: R against r_t (r = 0.1)\n\n";
     if (const auto f = paper_fig4(dir, sw4, "fig4")) md << figure_markdown(*f);
     for (const auto& ns : pj.value("not_simulated", json::array()))
@@ -584,6 +648,7 @@ void paper_report(const std::string& dir, const json& pj) {
         if (k.find("T_dr") != std::string::npos) tk = v;
       }
       const auto& p = point.summary;
+      costs.rows.push_back(cost_row("f_dr = " + fk, p));
       tf.rows.push_back({fk, tk, obs_text(p, "collision_rate"), obs_text(p, "T_tr"),
                          obs_text(p, "T_rot"), obs_text(p, "R"), steady_cell(p)});
     }
@@ -601,6 +666,8 @@ void paper_report(const std::string& dir, const json& pj) {
     const std::vector<analysis::Summary> runs{read_summary(a), read_summary(b)};
     summaries.insert(summaries.end(), runs.begin(), runs.end());
     const std::vector<std::string> labels{"r = 0.1, r_t = 1 (driven)", "elastic smooth"};
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      costs.rows.push_back(cost_row("beyond: " + labels[i], runs[i]));
     md << "## Beyond the paper: structure and dynamics\n\n"
        << "The paper calls the driven gas \"spatially homogeneous — apart from small density "
           "fluctuations not quantified here\". Here they are quantified: the r = 0.1 point beside "
@@ -621,6 +688,16 @@ void paper_report(const std::string& dir, const json& pj) {
                     : dl)
      << "\n";
   if (pj.contains("caveats")) md << pj["caveats"].get<std::string>() << "\n\n";
+  md << "## What each run cost\n\n";
+  if (pj.contains("targets"))
+    md << "Each point ran " << pj.value("first_batch", 0)
+       << " replicas, then grew in batches until every target error was met ("
+       << md_text(pj["targets"].get<std::string>()) << ") or " << pj.value("max_replicas", 0)
+       << " replicas. ";
+  md << "The prediction is made after the first batch from error ∝ replicas^−1/2. The runs and "
+        "their analyses took "
+     << fmt(pj.value("wall_s", 0.0), 3) << " s of wall time in all (this report follows).\n\n"
+     << markdown_table(costs) << "\n";
   write_text_atomic(dir + "/paper_tables.tex", tex);
   md << "## Files\n\nEach part's own results and report: ";
   for (const auto& [k, v] : pj["parts"].items())

@@ -17,8 +17,11 @@ class MalformedResult : public std::runtime_error {
 };
 
 // The report of one run (or merge) from its summary, with the CSV and XYZ files beside it in
-// DIR (write_run_outputs).
-void write_run_report(const std::string& dir, const analysis::Summary& summary);
+// DIR (write_run_outputs). Without figures: report.md, results.tex and manifest.json only, no
+// figures and no report.html (the points of `paper` and `cost`, whose own reports draw them;
+// `roughgas report DIR` makes the rest).
+void write_run_report(const std::string& dir, const analysis::Summary& summary,
+                      bool figures = true);
 
 // Rewrites DIR/manifest.json's wall_s, simulate_s, analyse_s and report_s with the summary's
 // final cost (known only once the report is written).

@@ -295,8 +295,17 @@ analysis::Summary summary_from(const In& in) {
   }
   if (in.has_value("analysis")) {
     const In a = in.at("analysis");
-    s.analysis =
-        analysis::AnalysisRecord{a.at("bootstrap_resamples").integer(), a.at("toys").integer()};
+    analysis::AnalysisRecord r;
+    r.bootstrap_resamples = a.at("bootstrap_resamples").integer();
+    r.toys = a.at("toys").integer();
+    if (a.has_value("fit_window"))
+      r.fit_window = std::pair{a.at("fit_window").at(std::size_t{0}).number(),
+                               a.at("fit_window").at(std::size_t{1}).number()};
+    if (a.has_value("fit_method"))
+      r.fit_method = a.at("fit_method").string() == "least-squares"
+                         ? analysis::FitMethod::least_squares
+                         : analysis::FitMethod::likelihood;
+    s.analysis = r;
   }
   if (in.has_value("structure")) s.structure = structure_from(in.at("structure"));
   if (in.has_value("kick_cycle")) s.kick_cycle = kick_cycle_from(in.at("kick_cycle"));
@@ -448,9 +457,14 @@ json to_json(const analysis::Summary& s) {
   if (s.initial)
     j["initial"] = {
         {"T_tr", s.initial->T_tr}, {"T_rot", s.initial->T_rot}, {"from", s.initial->from}};
-  if (s.analysis)
+  if (s.analysis) {
     j["analysis"] = {{"bootstrap_resamples", s.analysis->bootstrap_resamples},
                      {"toys", s.analysis->toys}};
+    if (s.analysis->fit_window)
+      j["analysis"]["fit_window"] = {s.analysis->fit_window->first, s.analysis->fit_window->second};
+    if (s.analysis->fit_method != analysis::FitMethod::likelihood)
+      j["analysis"]["fit_method"] = analysis::fit_method_name(s.analysis->fit_method);
+  }
   if (s.structure) {
     json st{{"reference", json::object()}, {"curves", json::object()}};
     for (const auto& [k, v] : s.structure->reference) st["reference"][k] = v;
@@ -481,8 +495,8 @@ json to_json(const analysis::Summary& s) {
   if (s.target) {
     json items = json::array();
     for (const auto& t : s.target->targets) {
-      json x = {{"key", t.key}, {"wanted_text", t.wanted_text}, {"wanted", t.wanted},
-                {"met", t.met}};
+      json x = {
+          {"key", t.key}, {"wanted_text", t.wanted_text}, {"wanted", t.wanted}, {"met", t.met}};
       x["error"] = t.error ? json(*t.error) : json(nullptr);
       items.push_back(x);
     }

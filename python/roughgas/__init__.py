@@ -369,7 +369,8 @@ def sweep(scene, vary, replicas=None, threads=None, seed=None, set=None, out=Non
     vary: {key: [values]} (several keys: a grid, the first slowest), or a list of
     (key, values) pairs; a key may be a tuple of keys varied together, its values tuples
     (e.g. {("driving.rotational.f_dr", "driving.rotational.T_dr"): [(10, 10), (100, 1)]}).
-    Every point is validated before any runs. With out, each point goes into out/point-K and
+    Every point is validated before any runs. With out, each point goes into its folder, named
+    by its values as `roughgas sweep` names them (out/r=0.1, ...), and
     sweep.json, sweep.csv and the sweep report are written as `roughgas sweep --out` does.
     """
     axes = []
@@ -393,6 +394,7 @@ def sweep(scene, vary, replicas=None, threads=None, seed=None, set=None, out=Non
     path, toml, name = _scene_args(scene)
     for p in points:  # bad input anywhere: nothing runs
         _core.resolve(path, toml, name, base + [f"{k}={v}" for k, v in p], replicas, seed)
+    names = _core.point_directories([[f"{k}={v}" for k, v in p] for p in points])
     folder = None
     if out is not None:
         out = os.fspath(out)
@@ -400,14 +402,14 @@ def sweep(scene, vary, replicas=None, threads=None, seed=None, set=None, out=Non
     results = []
     try:
         for k, p in enumerate(points):
-            pdir = None if out is None else os.path.join(out, f"point-{k}")
+            pdir = None if out is None else os.path.join(out, names[k])
             d = _core.run(path, toml, name, base + [f"{a}={v}" for a, v in p], replicas, seed,
                           threads, pdir or "", False)
             results.append((dict(p), _result_from_core(d, pdir), d["summary"]))
         summary = None
         if out is not None:
             _core.write_sweep(out, path, [keys for keys, _ in axes],
-                              [(list(p.items()), f"point-{k}", s)
+                              [(list(p.items()), names[k], s)
                                for k, (p, _, s) in enumerate(results)])
             with open(os.path.join(out, "sweep.json")) as f:
                 summary = json.load(f)

@@ -1,6 +1,8 @@
 // The runner end to end (issue 16): growth toward run.target, the cost split, shards.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -123,6 +125,84 @@ TEST(Pipeline, AShardWritesItsReplicasAndAShortSummaryAndMergeTheReport) {
   // The merge equals the whole ensemble run at once.
   ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "all").code, 0);
   EXPECT_EQ(s["observables"].dump(), summary_of(d / "all")["observables"].dump());
+}
+
+// report --fit-range/--fit-method (issue 18) re-fit from replicas.bin: the window [-3, 3]
+// gives the alpha the run's own fit-range scan found at |x| <= 3, and least squares the alpha of
+// the paper's fit, each now with the bootstrap error; the simulation is not rerun.
+TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {
+  ScratchDir d("refit");
+  const auto scene = scene_file(d, kScene);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "out").code, 0);
+  const json before = summary_of(d / "out");
+  double at3 = NAN;
+  for (const auto& p : before["fits"]["omega"]["alpha_vs_range"])
+    if (p["x_max"].get<double>() == 3.0) at3 = p["alpha"].get<double>();
+  ASSERT_TRUE(std::isfinite(at3)) << before["fits"]["omega"].dump();
+
+  const auto r = run_cli("report " + d / "out" + " --fit-range -3:3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json w = summary_of(d / "out");
+  EXPECT_NEAR(w["observables"]["alpha_omega"]["value"].get<double>(), at3, 1e-6);
+  EXPECT_TRUE(w["observables"]["alpha_omega"].contains("error"));
+  EXPECT_NE(w["observables"]["alpha_omega"]["method"].get<std::string>().find("fit window"),
+            std::string::npos);
+  EXPECT_EQ(w["analysis"]["fit_window"].dump(), "[-3.0,3.0]");
+  // Nothing was simulated again.
+  EXPECT_EQ(w["cost"]["simulate_s"], before["cost"]["simulate_s"]);
+  EXPECT_EQ(w["observables"]["T_tr"].dump(), before["observables"]["T_tr"].dump());
+  EXPECT_NE(read_text(d / "out/report.md").find("fit window"), std::string::npos);
+
+  ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method least-squares").code,
+            0);
+  const json ls = summary_of(d / "out");
+  EXPECT_NEAR(ls["observables"]["alpha_omega"]["value"].get<double>(),
+              before["observables"]["alpha_omega_paper_fit"]["value"].get<double>(), 1e-9);
+  EXPECT_EQ(ls["analysis"]["fit_method"], "least-squares");
+  EXPECT_FALSE(ls["analysis"].contains("fit_window"));
+
+  ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method likelihood").code, 0);
+  EXPECT_EQ(summary_of(d / "out")["observables"]["alpha_omega"]["value"],
+            before["observables"]["alpha_omega"]["value"]);
+
+  // Bad windows and folders without replicas are refused with one line, exit 2.
+  for (const char* bad : {" --fit-range 3:-3", " --fit-range -99:3", " --fit-method median"}) {
+    const auto b = run_cli("report " + d / "out" + bad);
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.output;
+  }
+  ASSERT_EQ(run_cli("sweep " + scene + " --quiet --vary collision.r=0.5 --out " + d / "sw").code,
+            0);
+  const auto b = run_cli("report " + d / "sw" + " --fit-range -3:3");
+  EXPECT_EQ(b.code, 2) << b.output;
+  EXPECT_NE(b.output.find("re-fit a point's folder"), std::string::npos) << b.output;
+  EXPECT_TRUE(std::filesystem::exists(d / "sw/r=0.5/summary.json"));
+}
+
+// theory --vary: one row per point, each the theory `roughgas theory --set` prints there.
+TEST(Pipeline, TheoryVaryWritesOneRowPerPointAsTheoryPrintsIt) {
+  ScratchDir d("theory");
+  const auto scene = scene_file(d, kScene);
+  const auto r = run_cli("theory " + scene +
+                         " --vary collision.r=0.1,0.9 --vary collision.r_t=-0.5,1 --out " +
+                         d / "t");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json t = json::parse(read_text(d / "t/theory.json"));
+  ASSERT_EQ(t["points"].size(), 4u);
+  const std::string csv = read_text(d / "t/theory.csv");
+  EXPECT_EQ(csv.rfind("# roughgas ", 0), 0u) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 4) << csv;
+  for (const auto& p : t["points"]) {
+    const std::string r_ = p["point"]["collision.r"], rt = p["point"]["collision.r_t"];
+    const auto one = run_cli("theory " + scene + " --set collision.r=" + r_ +
+                             " --set collision.r_t=" + rt);
+    ASSERT_EQ(one.code, 0);
+    EXPECT_EQ(json::parse(one.output).dump(), p["theory"].dump()) << r_ << " " << rt;
+  }
+  // A bad value anywhere: nothing written.
+  const auto bad = run_cli("theory " + scene + " --vary collision.r=0.5,1.5 --out " + d / "u");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("collision.r"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(d / "u/theory.json"));
 }
 
 }  // namespace

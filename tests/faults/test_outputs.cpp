@@ -258,7 +258,7 @@ TEST(Faults, SweepWithACollapsedPointExitsThreeAndNamesIt) {
                  "run.equilibrate=5", "--set", "run.sample=10", "--set", "run.seed=1", "--set",
                  "run.replicas=1", "--set", "observe.bootstrap=0", "--vary", "collision.r=0.5"});
   ASSERT_FALSE(r.timed_out);
-  const auto sw = nlohmann::json::parse(read_text(d / "sw/point-0/summary.json"));
+  const auto sw = nlohmann::json::parse(read_text(d / "sw/r=0.5/summary.json"));
   ASSERT_EQ(sw["replica_failures"].size(), 1u) << "the scene no longer collapses: " << sw.dump();
   EXPECT_EQ(r.code, 3) << describe(r);
   EXPECT_NE(r.err.find("point 0"), std::string::npos) << r.err;

@@ -70,7 +70,7 @@ TEST(MpiCli, SweepOverTwoRanksGivesTheSingleProcessBits) {
     for (auto& p : (*j)["points"]) p.erase("cost");
   }
   EXPECT_EQ(a.dump(1), b.dump(1));
-  for (const char* p : {"point-0", "point-1"})
+  for (const char* p : {"r=0.5", "r=0.7"})
     EXPECT_EQ(summary_text(d / "ref/" + std::string(p)), summary_text(d / "np2/" + std::string(p)))
         << p;
 }

@@ -229,7 +229,7 @@ def test_sweep_writes_the_cli_sweep_folder(tmp_path):
     assert len(sw) == 2
     assert [p["collision.r"] for p, _ in sw.points] == ["0.1", "0.5"]
     assert sw.points[1][1].scene["collision"]["r"] == 0.5
-    for name in ("sweep.json", "sweep.csv", "point-0/summary.json", "point-1/summary.json"):
+    for name in ("sweep.json", "sweep.csv", "r=0.1/summary.json", "r=0.5/summary.json"):
         assert (out / name).exists(), name
     table = sw.table()
     assert table[1]["collision.r"] == 0.5 and "R_error" in table[1]
