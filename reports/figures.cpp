@@ -223,8 +223,9 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
        << gp_quote("N = " + std::to_string(n) + ", disks to scale, coloured by spin") << "\n"
        << "plot '" << data
        << "' skip 1 using 1:2:3:4 with circles lc palette fs solid 0.9 noborder notitle\n";
-    // An SVG of a few thousand disks stays small (about 100 bytes each); beyond, PNG only.
-    return render_figure(dir, name, caption, data, gp.str(), 760, 700, n <= 4096);
+    // gnuplot's SVG spends about 1.8 kB per disk (1.8 MB at N = 1024) and a quarter second
+    // to draw it: an SVG only up to 512 disks, the PNG always.
+    return render_figure(dir, name, caption, data, gp.str(), 760, 700, n <= 512);
   }
   const int G = static_cast<int>(number("cells"));
   const double mean_nu = n * M_PI / (L * L);

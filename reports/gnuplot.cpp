@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -85,6 +86,14 @@ bool non_empty(const fs::path& p) {
 }
 
 }  // namespace
+
+void probe_tools() {
+  auto g = std::async(std::launch::async, [] { return png_terminal(); });
+  auto p = std::async(std::launch::async, [] { return pandoc_version(); });
+  (void)gnuplot_version();
+  g.get();
+  p.get();
+}
 
 Figure render_figure(const std::string& dir, const std::string& name, const std::string& caption,
                      const std::string& csv, const std::string& body, int width, int height,

@@ -26,6 +26,9 @@ Figure render_figure(const std::string& dir, const std::string& name, const std:
 std::string gnuplot_version();
 // "pandoc 2.17.1.1", or empty when pandoc cannot be run.
 std::string pandoc_version();
+// Asks for gnuplot, its PNG terminal and pandoc at once (three processes side by side instead
+// of one after another; each answer is kept for the process). Reports call it first.
+void probe_tools();
 
 // Quotes s for a POSIX shell command line.
 std::string shell_quote(const std::string& s);

@@ -2,6 +2,7 @@
 // (headings, pipe tables, images as data URIs, lists, paragraphs) so the HTML always exists.
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -217,6 +218,8 @@ std::string report_css() {
          "vertical-align:top}\n"
          "th{border-bottom:1px solid #999;background:#f6f6f6}\n"
          "td{font-variant-numeric:tabular-nums}\n"
+         // Numbers never break ("1e-\n4"); the last column (verdict, method) wraps.
+         "td:not(:last-child){white-space:nowrap}\n"
          "figure{margin:0.8em 0}\n"
          "img{max-width:100%;height:auto;display:block}\n"
          "figcaption{font-size:14px;color:#444;max-width:75em}\n"
@@ -232,7 +235,10 @@ std::string write_html(const std::string& dir, const std::string& title) {
     // pandoc writes a unique temporary beside report.html, renamed into place when it succeeds.
     const std::string tmp = make_temp_file(html);
     const std::string base = "cd " + shell_quote(dir) +
+                             // --columns: pipe tables keep their natural column widths
+                             // (else a long cell gives every column the same width).
                              " && pandoc report.md -f markdown -t html5 --standalone "
+                             "--columns=100000 "
                              "--metadata pagetitle=" +
                              shell_quote(title) + " -o " +
                              shell_quote(fs::path(tmp).filename().string()) + " ";
@@ -243,9 +249,15 @@ std::string write_html(const std::string& dir, const std::string& title) {
     write_text_atomic(css, report_css());
     const std::string with_css =
         base + "--include-in-header=" + shell_quote(fs::path(css).filename().string()) + " ";
-    const bool ok = run_shell(with_css + "--embed-resources 2>/dev/null") == 0 ||
-                    run_shell(with_css + "--self-contained 2>" +
-                              shell_quote(fs::path(log).filename().string())) == 0;
+    // (The flag this pandoc knows first: each attempt is a process start.)
+    int major = 0, minor = 0;
+    const bool embed = std::sscanf(pandoc_version().c_str(), "pandoc %d.%d", &major, &minor) == 2 &&
+                       (major > 2 || (major == 2 && minor >= 19));
+    const std::string first = embed ? "--embed-resources" : "--self-contained";
+    const std::string second = embed ? "--self-contained" : "--embed-resources";
+    const bool ok =
+        run_shell(with_css + first + " 2>/dev/null") == 0 ||
+        run_shell(with_css + second + " 2>" + shell_quote(fs::path(log).filename().string())) == 0;
     discard_temp_file(css);
     if (ok) {
       commit_temp_file(tmp, html);

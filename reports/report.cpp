@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -235,6 +236,7 @@ std::string source_label(const Scene& scene, const std::string& name) {
 
 // ---- one run --------------------------------------------------------------------------------
 void write_run_report(const std::string& dir, const analysis::Summary& s, bool figures) {
+  if (figures) probe_tools();
   const std::string name = s.scene.name.empty() ? dir : s.scene.name;
   std::ostringstream md;
   md << "# roughgas report: " << md_text(name) << "\n\n";
@@ -266,18 +268,26 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
   }
 
   md << "## Figures\n\n";
-  if (const auto f = snapshot_figure(dir, dir, "fig1",
-                                     "Fig. 1: final configuration of replica 0, coloured by "
-                                     "spin ω_z")) {
+  // The two figures are drawn at once (two gnuplot processes: the report's largest cost).
+  auto fig1 = std::async(std::launch::async, [&] {
+    return snapshot_figure(dir, dir, "fig1",
+                           "Fig. 1: final configuration of replica 0, coloured by spin ω_z");
+  });
+  auto fig3 = std::async(std::launch::async, [&] {
+    return distributions_figure(
+        dir, s, dir + "/histograms.csv", "fig3",
+        "Fig. 3: distributions of ω and v (scaled by each snapshot's σ), log scale, with the "
+        "fitted generalized normal, the paper's exponents and the Gaussian (Maxwellian)");
+  });
+  const auto f1 = fig1.get();
+  const auto f3 = fig3.get();
+  if (const auto& f = f1) {
     md << figure_markdown(*f);
     if (fs::exists(dir + "/snapshot.xyz"))
       md << "The same configuration as extended XYZ (opens in OVITO): "
             "[snapshot.xyz](snapshot.xyz).\n\n";
   }
-  if (const auto f = distributions_figure(
-          dir, s, dir + "/histograms.csv", "fig3",
-          "Fig. 3: distributions of ω and v (scaled by each snapshot's σ), log scale, with the "
-          "fitted generalized normal, the paper's exponents and the Gaussian (Maxwellian)")) {
+  if (const auto& f = f3) {
     md << figure_markdown(*f);
     md << "Fitted exponents: α_ω = " << obs_text_both(s, "alpha_omega")
        << ", α_v = " << obs_text_both(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
@@ -318,6 +328,7 @@ void add_summaries(const analysis::Sweep& sw, std::vector<analysis::Summary>& ou
 }
 
 void sweep_report(const std::string& dir, const analysis::Sweep& sw) {
+  probe_tools();
   std::ostringstream md;
   md << "# roughgas sweep report: " << md_text(sw.scene_path) << "\n\n";
   md << "Varied: ";
@@ -462,6 +473,18 @@ std::string verdict(const std::optional<Deviation>& d, bool paper_agrees) {
                             : ", as the paper (strong deviations)");
 }
 
+// A verdict in a table cell, without the deviation and its σ (the cells beside it hold them):
+// "T_rot within 10 %, as the paper's ...". The list of differences keeps the whole sentence.
+std::string verdict_cell(const std::string& v) {
+  const std::string by = "deviates from mean field by ";
+  const auto a = v.find(by);
+  const auto b = a == std::string::npos ? a : v.find(" σ)", a);
+  if (b == std::string::npos) return v;
+  std::size_t e = b + std::string(" σ)").size();
+  while (e < v.size() && (v[e] == ':' || v[e] == ',' || v[e] == ';' || v[e] == ' ')) ++e;
+  return v.substr(0, a) + v.substr(e);
+}
+
 std::string point_text(const analysis::SweepPoint& p, const std::string& key) {
   const auto* v = point_value(p, key);
   return v ? *v : "?";
@@ -488,6 +511,7 @@ analysis::Sweep read_sweep(const std::string& dir) {
 }
 
 void paper_report(const std::string& dir, const json& pj) {
+  probe_tools();
   const auto part = [&](const std::string& k) -> std::string {
     return pj["parts"].contains(k) ? dir + "/" + pj["parts"][k].get<std::string>() : "";
   };
@@ -547,7 +571,7 @@ void paper_report(const std::string& dir, const json& pj) {
       t2.rows.push_back({point_text(point, "collision.r"), obs_text(p, "T_rot"), ratio,
                          mf && mf0 ? fmt(mf->T_rot / mf0->T_rot) : "—", dT ? dT->text : "—",
                          obs_text(p, "R"), mf ? fmt(mf->R) : "—", dR ? dR->text : "—",
-                         obs_text(p, "tc_fraction"), v});
+                         obs_text(p, "tc_fraction"), verdict_cell(v)});
       if (v.find("differs") != std::string::npos || v.find("larger than") != std::string::npos)
         differs << "- Fig. 2, r = " << point_text(point, "collision.r") << ": " << v << ".\n";
     }
@@ -624,7 +648,7 @@ void paper_report(const std::string& dir, const json& pj) {
       const std::string v = point_verdict(verdict(dR, p.scene.model.r_t > 0), dR.has_value(), p);
       t4.rows.push_back({point_text(point, "collision.r_t"), obs_text(p, "R"),
                          mf ? fmt(mf->R) : "—", dR ? dR->text : "—", obs_text(p, "tc_fraction"),
-                         v});
+                         verdict_cell(v)});
       if (v.find("differs") != std::string::npos)
         differs << "- Fig. 4, r_t = " << point_text(point, "collision.r_t") << ": " << v << ".\n";
     }
