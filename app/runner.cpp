@@ -198,13 +198,19 @@ SweepPlan sweep_plan_of(const CommandLine& cl) {
   return plan;
 }
 
+namespace {
+const std::atomic<bool>& stop_flag(const RunOptions& opts) {
+  return opts.interrupt ? *opts.interrupt : g_interrupt;
+}
+}  // namespace
+
 analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResult> results,
                                 const CommandLine& cl, const RunOptions& opts,
                                 const std::string& dir) {
   analysis::AnalysisOptions ao = opts.analysis ? *opts.analysis : analysis::AnalysisOptions{};
   ao.threads = thread_count(cl);
   ao.bootstrap_resamples = scene.observe.bootstrap;
-  ao.interrupt = &g_interrupt;
+  ao.interrupt = &stop_flag(opts);
   const bool shard = shard_of(scene, results);
   if (shard) ao.bootstrap_resamples = ao.toys = 0;  // merge does them over all replicas
   const bool quiet = cl.quiet || !opts.progress || !writer_rank();
@@ -213,9 +219,11 @@ analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResul
   };
   auto summary = analysis::summarize(scene, results, ao);
   if (!quiet && isatty(2)) std::fprintf(stderr, "\r\033[K");  // end the progress line
-  if (g_interrupt.load())
-    throw Interrupted("interrupted during the analysis; kept: " + dir + "/replicas.bin and " + dir +
-                      "/scene.toml (`roughgas report " + dir + "` finishes the folder)");
+  if (stop_flag(opts).load())
+    throw Interrupted(dir.empty() ? std::string("interrupted during the analysis")
+                                  : "interrupted during the analysis; kept: " + dir +
+                                        "/replicas.bin and " + dir + "/scene.toml (`roughgas " +
+                                        "report " + dir + "` finishes the folder)");
   if (shard) {
     // Say why there is no bootstrap: this is a part of an ensemble, not a small one.
     for (auto& [key, o] : summary.observables)
@@ -311,10 +319,12 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   const std::string fingerprint = scene_fingerprint(scene);
   const int first = results.empty() ? 0 : results.front().index;
   std::error_code ec;
-  const bool checkpoint = fs::exists(dir + "/checkpoint.bin", ec);
+  const bool checkpoint = !dir.empty() && fs::exists(dir + "/checkpoint.bin", ec);
   try {
-    write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
-    save_results(dir + "/replicas.bin", fingerprint, first, first + int(results.size()), results);
+    if (!dir.empty()) {
+      write_text_atomic(dir + "/scene.toml", scene_to_toml(scene));
+      save_results(dir + "/replicas.bin", fingerprint, first, first + int(results.size()), results);
+    }
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; kept: " +
                              (checkpoint ? dir + "/checkpoint.bin (resume from it)"
@@ -331,6 +341,7 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   summary.cost.analyse_s += seconds_since(t_analyse);
   // The total so far: the ensemble, saving replicas.bin and the analysis; the report follows.
   summary.cost.wall_s = cost.wall_s + seconds_since(t_saving);
+  if (dir.empty()) return summary;  // no folder: the caller keeps the numbers
   fs::remove(dir + "/checkpoint.bin", ec);
   if (shard_of(scene, results)) return write_shard_files(dir, summary);
   return write_run_files(dir, summary, results, opts.figures);
@@ -374,6 +385,7 @@ RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLi
   Scene current = scene;
   for (int n = std::min(scene.run.replicas, cap);;) {
     EnsembleOptions o = ensemble_options(cl);
+    o.interrupt = &stop_flag(opts);
     o.first = static_cast<int>(all.size());
     o.last = n;
     o.fingerprint = scene_fingerprint(batch_scene);
@@ -382,7 +394,7 @@ RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLi
     if (!cl.quiet)
       std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
     EnsembleRun run = run_ensemble(batch_scene, o);
-    if (run.interrupted || g_interrupt.load()) {
+    if (run.interrupted || stop_flag(opts).load()) {
       RunOutcome out;
       out.interrupted = true;
       out.checkpoint_error = "a run growing toward run.target keeps no checkpoint";
@@ -445,6 +457,7 @@ RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLi
   summary.target = outcome;
   RunOutcome out;
   out.summary = write_outputs(current, dir, all, cost, cl, final_opts);
+  if (opts.results_out) *opts.results_out = std::move(all);
   return out;
 }
 
@@ -459,9 +472,10 @@ RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int l
 #endif
   if (grow) return grow_into(scene, dir, cl, opts);
   EnsembleOptions o = ensemble_options(cl);
+  o.interrupt = &stop_flag(opts);
   o.first = first;
   o.last = last;
-  if (opts.checkpoint) {
+  if (opts.checkpoint && !dir.empty()) {
     o.checkpoint_every_s = cl.checkpoint_every;
     o.checkpoint_path = dir + "/checkpoint.bin";
   }
@@ -487,7 +501,7 @@ RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int l
     } catch (const std::runtime_error& e) {
       // Stopped by a signal, and the checkpoint could not be written (full disk): still an
       // interruption, said as such.
-      if (g_interrupt.load() && !o.checkpoint_path.empty()) {
+      if (stop_flag(opts).load() && !o.checkpoint_path.empty()) {
         RunOutcome out;
         out.interrupted = true;
         out.checkpoint_error = e.what();
@@ -504,6 +518,7 @@ RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int l
     return out;
   }
   out.summary = write_outputs(scene, dir, run.results, cost_of(run), cl, opts);
+  if (opts.results_out) *opts.results_out = std::move(run.results);
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The one runner: a scene or a sweep into a folder, with every output written there. run,
 // sweep, merge, paper and cost all go through it.
+#include <atomic>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -29,6 +30,11 @@ struct RunOptions {
   // false: the run's report without figures and report.html (the points of paper and cost,
   // whose own reports draw them; `roughgas report DIR` adds them).
   bool figures = true;
+  // The stop flag the ensemble and the analysis poll. Null: the one SIGINT and SIGTERM set
+  // (install_signal_handlers). The Python module passes its own (Ctrl-C in the interpreter).
+  const std::atomic<bool>* interrupt = nullptr;
+  // Given: the finished replicas' results are moved here (the Python module's CSV texts).
+  std::vector<ReplicaResult>* results_out = nullptr;
 };
 
 // A signal arrived after the simulation, during the analysis or the report (exit 4).
@@ -59,10 +65,11 @@ void prepare_output_dir(const std::string& dir);
 std::string resume_command(const CommandLine& cl, const std::string& dir);
 
 // Runs replicas [first, last) of scene into dir (which must exist) and writes every result file
-// there. Interrupted (SIGINT/SIGTERM): returns with interrupted set and no result files.
-// With run.target (whole ensemble, no resume, not under MPI) the ensemble grows in batches
-// from run.replicas until every target is met or run.max_replicas; summary.target says how.
-// A shard writes scene.toml, replicas.bin and a short summary.json (no bootstrap, no report).
+// there; an empty dir writes nothing (the summary and results_out hold the numbers). Interrupted
+// (SIGINT/SIGTERM): returns with interrupted set and no result files. With run.target (whole
+// ensemble, no resume, not under MPI) the ensemble grows in batches from run.replicas until every
+// target is met or run.max_replicas; summary.target says how. A shard writes scene.toml,
+// replicas.bin and a short summary.json (no bootstrap, no report).
 RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
                     const CommandLine& cl, const RunOptions& opts = {});
 

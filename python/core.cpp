@@ -134,13 +134,6 @@ py::dict run_scene(const std::string& path, const std::string& toml, const std::
   const SceneSource src = source(path, toml, name);
   const app::CommandLine cl = command_line(src, sets, replicas, seed, threads);
   const Scene scene = load_scene(src, cl);
-  // The growth toward target errors lives in the command line's runner (app::run_into), which
-  // this module does not drive yet (it needs a stop flag the caller owns): refused, not ignored.
-  if (!scene.run.target.empty())
-    throw InputError(
-        "run.target: growing the ensemble toward target errors is not available from Python "
-        "yet; use `roughgas run`, or drop run.target (set={\"run.target\": []}) for a fixed "
-        "ensemble of run.replicas");
   app::OutputFolder folder;
   if (!out.empty()) {
     app::ClaimOptions claim;
@@ -154,39 +147,28 @@ py::dict run_scene(const std::string& path, const std::string& toml, const std::
   Texts texts;
   try {
     texts = interruptible([&](const std::atomic<bool>& stop) {
-      EnsembleOptions o;
-      o.first = 0;
-      o.last = scene.run.replicas;
-      o.threads = app::thread_count(cl);
-      o.interrupt = &stop;
-      o.fingerprint = scene_fingerprint(scene);
-      EnsembleRun run = run_ensemble(scene, o);
-      if (run.interrupted || stop.load()) throw Stopped();
-      analysis::Cost cost;
-      cost.wall_s = run.wall_s;
-      for (const auto& r : run.results)
-        cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
-      // As app::write_outputs: scene.toml and replicas.bin before the analysis, so an
-      // interrupted analysis keeps the simulation (`roughgas report DIR` finishes it).
-      if (!out.empty()) {
-        write_text_atomic(out + "/scene.toml", scene_to_toml(scene));
-        save_results(out + "/replicas.bin", o.fingerprint, 0, scene.run.replicas, run.results);
+      // The command line's runner, with this call's stop flag: the same files with out, none
+      // without; run.target grows the ensemble as `roughgas run` does.
+      app::RunOptions opts;
+      opts.interrupt = &stop;
+      opts.progress = false;
+      opts.checkpoint = false;
+      std::vector<ReplicaResult> results;
+      opts.results_out = &results;
+      app::RunOutcome outcome;
+      try {
+        outcome = app::run_into(scene, out, 0, scene.run.replicas, cl, opts);
+      } catch (const app::Interrupted&) {
+        throw Stopped();
       }
-      analysis::AnalysisOptions ao;
-      ao.threads = o.threads;
-      ao.bootstrap_resamples = scene.observe.bootstrap;
-      ao.interrupt = &stop;
-      analysis::Summary summary = analysis::summarize(scene, run.results, ao);
-      if (stop.load()) throw Stopped();
-      summary.cost = cost;
-      std::string summary_text = reports::to_json(summary).dump();
-      if (!out.empty()) {
-        app::write_run_files(out, summary, run.results);
-        summary_text = read_text(out + "/summary.json");  // as written (with the report's cost)
-      }
-      return Texts{summary_text, reports::replicas_csv(summary, run.results),
-                   reports::histograms_csv(summary, run.results),
-                   reports::timeseries_csv(summary, run.results)};
+      if (outcome.interrupted || stop.load()) throw Stopped();
+      const analysis::Summary& summary = outcome.summary;
+      // As written (with the report's cost) when there is a folder.
+      const std::string summary_text =
+          out.empty() ? reports::to_json(summary).dump() : read_text(out + "/summary.json");
+      return Texts{summary_text, reports::replicas_csv(summary, results),
+                   reports::histograms_csv(summary, results),
+                   reports::timeseries_csv(summary, results)};
     });
   } catch (const InputError&) {
     folder.abandon();  // bad input leaves nothing behind, as on the command line

@@ -252,6 +252,14 @@ def test_structure_says_how_to_ask(small):
         small.structure()
 
 
-def test_run_target_is_refused_not_ignored():
-    with pytest.raises(ValueError, match="run.target"):
-        roughgas.run(DEMO, set={**SMALL, "run.target": ["R=1%"]})
+def test_run_target_grows_the_ensemble_as_the_command_line_does(tmp_path):
+    sets = {**SMALL, "run.replicas": 2, "run.max_replicas": 6, "run.target": ["T_tr=1e-9"]}
+    grown = roughgas.run(DEMO, set=sets, threads=2)
+    target = grown.summary["target"]
+    assert target["stopped_by"] == "run.max_replicas = 6 reached"
+    assert target["batches"][0] == 2 and target["batches"][-1] == 6
+    assert len(grown.replicas) == 6
+    # The same numbers as `roughgas run` with the same scene (replica k keeps its stream).
+    cli = roughgas.run(DEMO, set=sets, threads=1, out=tmp_path / "cli")
+    assert cli.summary["observables"]["T_tr"] == grown.summary["observables"]["T_tr"]
+    assert (tmp_path / "cli" / "summary.json").exists()
