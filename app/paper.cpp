@@ -33,7 +33,9 @@ analysis::Summary run_point_into(const Scene& scene, const std::string& dir, con
   opts.checkpoint = false;  // nothing resumes a part of paper or cost
   opts.figures = false;     // paper's and cost's own reports draw them
   auto out = run_into(scene, dir, 0, scene.run.replicas, cl, opts);
-  if (out.interrupted) throw std::runtime_error("interrupted");
+  if (out.interrupted)
+    throw Interrupted("interrupted during " + dir +
+                      ": the study is incomplete (rerun it with --replace)");
   return std::move(out.summary);
 }
 
@@ -194,7 +196,9 @@ int paper_command(const CommandLine& cl_in) {
     opts.checkpoint = false;
     opts.figures = false;
     const auto sweep = run_sweep_into(cl, sp, dir + "/" + part, opts);
-    if (!sweep) throw std::runtime_error("interrupted");
+    if (!sweep)
+      throw Interrupted(
+          "interrupted: the paper is incomplete (no paper.json; rerun it with --replace)");
     for (const auto& p : sweep->points) sim_wall += p.summary.cost.simulate_s;
   };
   const auto say = [&](const std::string& s) {

@@ -148,7 +148,7 @@ json build_manifest(std::span<const analysis::Summary> summaries, const std::str
   return m;
 }
 
-std::string manifest_markdown(const json& m) {
+std::string manifest_markdown(const json& m, const std::string& methods_anchor) {
   std::ostringstream o;
   const auto list = [](const json& j) {
     std::string s;
@@ -198,6 +198,10 @@ std::string manifest_markdown(const json& m) {
                                                 "hardware_threads"};
     if (shown.count(k)) continue;
     o << "- " << k << ": " << md_text(v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+  }
+  if (!methods_anchor.empty()) {
+    o << "- methods: see [Methods](#" << methods_anchor << ")\n";
+    return o.str();
   }
   o << "- methods:\n";
   for (const auto& [k, v] : m["methods"].items())

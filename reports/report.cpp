@@ -141,17 +141,6 @@ std::string methods_markdown(const analysis::Summary& s) {
   return md.str() + "\n";
 }
 
-// The manifest without its methods (the Methods section has them).
-std::string manifest_without_methods(const json& m) {
-  json c = m;
-  c["methods"] = json::object();
-  std::string t = manifest_markdown(c);
-  const std::string line = "- methods:\n";
-  if (const auto p = t.find(line); p != std::string::npos)
-    t.replace(p, line.size(), "- methods: see [Methods](#methods)\n");
-  return t;
-}
-
 std::string steady_sentence(const analysis::Summary& s) {
   return std::string("Steady state: ") +
          (s.steady_state.reached ? "reached" : "**" + s.steady_state.verdict + "**") + " — " +
@@ -298,7 +287,7 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
   md << "## Files\n\n" << files_note("results.tex", "manifest.json");
   const json m = build_manifest(std::span(&s, 1), source_label(s.scene, name));
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
-  md << "## Manifest\n\n" << manifest_without_methods(m);
+  md << "## Manifest\n\n" << manifest_markdown(m, "methods");
   finish(dir, md.str(), "roughgas: " + name);
 }
 

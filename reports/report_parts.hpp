@@ -94,7 +94,10 @@ std::string derived_text(double value, double error, int replicas);
 // Manifest: provenance of the numbers in a report.
 nlohmann::json build_manifest(std::span<const analysis::Summary> summaries,
                               const std::string& scene_label, const nlohmann::json& extra = {});
-std::string manifest_markdown(const nlohmann::json& manifest);
+// The manifest as a Markdown list. methods_anchor given: the methods are not listed again but
+// linked there (a report whose Methods section already lists them).
+std::string manifest_markdown(const nlohmann::json& manifest,
+                              const std::string& methods_anchor = "");
 
 // Figures (each writes its CSV + script into dir and renders them).
 // The snapshot figure's data file in a run folder (run_outputs.hpp), and the largest N it

@@ -88,6 +88,20 @@ TEST(Signals, SigtermStopsTheFits) {
                      3.0);
 }
 
+// `paper` stopped between or inside its points: exit 4 (interrupted, not a failure), the
+// reason on stderr, and no paper.json (the study's completion marker).
+TEST(Signals, SigtermStopsThePaperAsAnInterruption) {
+  ScratchDir d("sig-paper");
+  Child c({"paper", "--quick", "--quiet", "--threads", "2", "--out", "out"}, d.str());
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  int st = 0;
+  ASSERT_EQ(waitpid(c.pid(), &st, WNOHANG), 0) << "finished before the signal: " << c.err();
+  c.signal_it(SIGTERM);
+  EXPECT_EQ(c.wait(10.0), 4) << c.err();
+  EXPECT_NE(c.err().find("interrupted"), std::string::npos) << c.err();
+  EXPECT_FALSE(fs::exists(d / "out/paper.json"));
+}
+
 // A FIFO as the scene blocked in open() (SIGINT restarts it): refused before opening.
 TEST(Signals, FifoSceneIsRefused) {
   ScratchDir d("sig-fifo");
