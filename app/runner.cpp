@@ -109,6 +109,10 @@ EnsembleOptions ensemble_options(const CommandLine& cl) {
   o.threads = thread_count(cl);
   o.interrupt = &g_interrupt;
   o.progress_interval_s = isatty(2) ? 0.5 : 1.0;
+  // Said even with --quiet: the run goes on, but without the safety net it was asked for.
+  o.on_warning = [](const std::string& m) {
+    std::fprintf(stderr, "%sroughgas: warning: %s\n", isatty(2) ? "\r\033[K" : "", m.c_str());
+  };
   return o;
 }
 

@@ -141,7 +141,14 @@ EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& o,
       store(o, st, pool.collect(std::chrono::milliseconds(0)));
       if (st.done == total) break;  // all finished while stopping: nothing to resume
       if (!o.checkpoint_path.empty()) {
-        write_checkpoint(o, st, pool);
+        try {
+          write_checkpoint(o, st, pool);
+        } catch (const std::runtime_error& e) {
+          if (interrupted) throw;  // the checkpoint was the point of stopping
+          if (o.on_warning)
+            o.on_warning(std::string("periodic checkpoint not written (") + e.what() +
+                         "); the run goes on, the previous checkpoint (if any) stays");
+        }
         last_checkpoint = Clock::now();
       }
       if (interrupted) {

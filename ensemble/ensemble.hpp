@@ -27,6 +27,10 @@ struct EnsembleOptions {
   std::string fingerprint;        // identifies scene + seed; a checkpoint must match it
   const std::atomic<bool>* interrupt = nullptr;      // e.g. set by SIGINT/SIGTERM
   std::function<void(const Progress&)> on_progress;  // called from the calling thread
+  // A periodic checkpoint that could not be written (a full disk): the run goes on, the
+  // previous checkpoint stays, and this is told why (from the calling thread). A checkpoint
+  // asked for by an interrupt that fails ends the run with std::runtime_error instead.
+  std::function<void(const std::string&)> on_warning;
   double progress_interval_s = 1.0;
 };
 

@@ -224,6 +224,28 @@ TEST(Faults, FullDiskKeepsTheReplicasAndReportFinishesTheFolder) {
   EXPECT_TRUE(fs::exists(d / "out/report.md"));
 }
 
+// A periodic checkpoint that cannot be written (a full disk) is a safety net lost, not a failed
+// run: a warning, and the run finishes with its results.
+TEST(Faults, PeriodicCheckpointOnAFullDiskWarnsAndTheRunFinishes) {
+  ScratchDir d("f7c");
+  // 4096 disks: a checkpoint of its two running replicas is about 1 MB, every result file
+  // (report.html the largest, about 0.7 MB) below the limit.
+  std::string scene = kTiny;
+  scene.replace(scene.find("N = 64"), 6, "N = 4096");
+  scene.replace(scene.find("sample = 10"), 11, "sample = 300");
+  write_text(d / "s.toml", scene);
+  Child run(
+      {"run", "s.toml", "--quiet", "--threads", "2", "--checkpoint-every", "0.05", "--out", "out"},
+      d.str(), 800000);
+  const int code = run.wait(120);
+  const std::string err = run.err();
+  EXPECT_EQ(code, 0) << err;
+  EXPECT_NE(err.find("warning: periodic checkpoint not written"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(d / "out/summary.json"));
+  EXPECT_FALSE(fs::exists(d / "out/checkpoint.bin"));
+  for (const auto& t : temporaries(d / "out")) ADD_FAILURE() << "left behind: " << t;
+}
+
 // ---- 8: a rerun into a used folder ---------------------------------------------------------
 TEST(Faults, RerunIntoAUsedFolderIsRefusedUnlessReplaced) {
   ScratchDir d("f8");
