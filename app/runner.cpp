@@ -348,15 +348,25 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   if (dir.empty()) return summary;  // no folder: the caller keeps the numbers
   fs::remove(dir + "/checkpoint.bin", ec);
   if (shard_of(scene, results)) return write_shard_files(dir, summary);
-  return write_run_files(dir, summary, results, opts.figures);
+  return write_run_files(dir, summary, results, opts.figures, &stop_flag(opts));
 }
 
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
-                                  std::span<const ReplicaResult> results, bool figures) {
+                                  std::span<const ReplicaResult> results, bool figures,
+                                  const std::atomic<bool>* interrupt) {
+  const std::atomic<bool>& stop = interrupt ? *interrupt : g_interrupt;
+  // A signal during the report: no completion marker over figures it may have cut short.
+  const auto check_stop = [&] {
+    if (stop.load())
+      throw Interrupted("interrupted during the report; kept: " + dir + "/replicas.bin and " + dir +
+                        "/scene.toml (`roughgas report " + dir + "` finishes the folder)");
+  };
   try {
     const auto t0 = Clock::now();
     reports::write_run_outputs(dir, summary, results);
+    check_stop();
     reports::write_run_report(dir, summary, figures);
+    check_stop();
     // The report's time joins the total, and the manifest quotes that total.
     analysis::Summary s = summary;
     s.cost.report_s = seconds_since(t0);
@@ -365,6 +375,8 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
     // The completion marker, after every other file of the folder (docs/contracts.md).
     reports::write_summary_json(dir, s);
     return s;
+  } catch (const Interrupted&) {
+    throw;
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + "; kept: " + dir + "/replicas.bin and " + dir +
                              "/scene.toml (`roughgas report " + dir +

@@ -90,8 +90,11 @@ analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResul
 // written, with the report's seconds in cost.report_s and added to cost.wall_s (manifest.json
 // quotes that total). A failure (a full disk) says what is kept: replicas.bin and scene.toml,
 // from which `roughgas report DIR` finishes.
+// A signal (or *interrupt, when given) during the report throws Interrupted before
+// summary.json is written.
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
-                                  std::span<const ReplicaResult> results, bool figures = true);
+                                  std::span<const ReplicaResult> results, bool figures = true,
+                                  const std::atomic<bool>* interrupt = nullptr);
 
 // One axis of a sweep: keys varied together, one tuple of values per point.
 struct SweepAxis {

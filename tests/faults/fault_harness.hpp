@@ -37,8 +37,10 @@ inline std::string long_scene() {
 // A roughgas started in the background, in its own process group; killed at destruction.
 class Child {
  public:
+  // path: the child's PATH (default: none, so no gnuplot or pandoc is found).
   Child(const std::vector<std::string>& args, const std::string& cwd,
-        long long file_size_limit = -1) {
+        long long file_size_limit = -1,
+        const std::string& path = "/nonexistent-roughgas-test-path") {
     pid_ = fork();
     if (pid_ == 0) {
       setpgid(0, 0);
@@ -48,7 +50,7 @@ class Child {
       err_ = cwd + "/.child-stderr";
       const int fe = open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fe >= 0) dup2(fe, 2);
-      setenv("PATH", "/nonexistent-roughgas-test-path", 1);
+      setenv("PATH", path.c_str(), 1);
       if (file_size_limit >= 0) {
         signal(SIGXFSZ, SIG_IGN);
         const rlimit lim{static_cast<rlim_t>(file_size_limit),

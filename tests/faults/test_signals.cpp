@@ -102,6 +102,28 @@ TEST(Signals, SigtermStopsThePaperAsAnInterruption) {
   EXPECT_FALSE(fs::exists(d / "out/paper.json"));
 }
 
+// A signal during the report (here a gnuplot that takes 3 s for anything): exit 4 once the
+// report step in progress ends, and no summary.json over a report it may have cut short;
+// replicas.bin stays, from which `roughgas report` finishes the folder.
+TEST(Signals, SigtermDuringTheReportLeavesNoCompletionMarker) {
+  ScratchDir d("sig-report");
+  const std::string scene = scene_file(d, kTiny);
+  fs::create_directories(d / "bin");
+  write_text(d / "bin/gnuplot", "#!/bin/sh\n/bin/sleep 3\nexit 1\n");
+  fs::permissions(d / "bin/gnuplot", fs::perms::owner_all);
+  Child c({"run", scene, "--quiet", "--out", "out"}, d.str(), -1, d / "bin");
+  // The simulation of kTiny takes a few hundred ms; then the report waits on gnuplot.
+  for (int i = 0; i < 100 && !fs::exists(d / "out/replicas.bin"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(d / "out/replicas.bin")) << c.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  c.signal_it(SIGTERM);
+  EXPECT_EQ(c.wait(15.0), 4) << c.err();
+  EXPECT_NE(c.err().find("interrupted during the report"), std::string::npos) << c.err();
+  EXPECT_FALSE(fs::exists(d / "out/summary.json"));
+  EXPECT_TRUE(fs::exists(d / "out/replicas.bin"));
+}
+
 // A FIFO as the scene blocked in open() (SIGINT restarts it): refused before opening.
 TEST(Signals, FifoSceneIsRefused) {
   ScratchDir d("sig-fifo");
