@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -118,6 +119,12 @@ struct Theory {
 enum class FitMethod { likelihood, least_squares };
 inline const char* fit_method_name(FitMethod m) {
   return m == FitMethod::least_squares ? "least-squares" : "likelihood";
+}
+// The method of a name fit_method_name gives; empty for any other text.
+inline std::optional<FitMethod> fit_method_from_name(std::string_view name) {
+  for (const FitMethod m : {FitMethod::likelihood, FitMethod::least_squares})
+    if (name == fit_method_name(m)) return m;
+  return std::nullopt;
 }
 
 struct AnalysisRecord {

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analysis/summary.hpp"
 #include "scene/parser.hpp"
 
 namespace roughgas::app {
@@ -248,7 +249,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     cl.fit_window = std::pair{*a, *b};
   }
   if (!fit_method_text.empty()) {
-    if (fit_method_text != "likelihood" && fit_method_text != "least-squares")
+    if (!analysis::fit_method_from_name(fit_method_text))
       throw InputError("--fit-method " + fit_method_text +
                        ": expected likelihood or least-squares");
     cl.fit_method = fit_method_text;

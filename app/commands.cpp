@@ -135,7 +135,6 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
       before.reset();  // its cost is informational only
     }
   }
-  const bool refit = cl.refit;
   if (cl.fit_window) {
     const double range = scene.observe.range;
     if (cl.fit_window->first < -range || cl.fit_window->second > range)
@@ -144,14 +143,12 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
                        "] (observe.range of " + dir + "/scene.toml)");
     ao.fit_window = cl.fit_window;
   }
-  if (cl.fit_method)
-    ao.fit_method = *cl.fit_method == "least-squares" ? analysis::FitMethod::least_squares
-                                                      : analysis::FitMethod::likelihood;
+  if (cl.fit_method) ao.fit_method = *analysis::fit_method_from_name(*cl.fit_method);
   ao.threads = thread_count(cl);
   ao.bootstrap_resamples = scene.observe.bootstrap;
   const auto t0 = std::chrono::steady_clock::now();
   auto summary = analysis::summarize(scene, saved.results, ao);
-  if (refit || (before && before->analysis))
+  if (cl.refit || (before && before->analysis))
     summary.analysis =
         analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys, ao.fit_window, ao.fit_method};
   summary.cost = cost;
@@ -181,10 +178,7 @@ int theory_command(const CommandLine& cl) {
     const Scene scene = load_scene(cl, p);
     if (table.points.empty()) table.scene_name = scene.name, table.seed = scene.run.seed;
     reports::TheoryPoint point;
-    for (const auto& s : p) {
-      const auto eq = s.find('=');
-      point.values.emplace_back(s.substr(0, eq), s.substr(eq + 1));
-    }
+    point.values = point_assignments(p);
     point.theory = analysis::theory_for(scene);
     table.points.push_back(std::move(point));
   }

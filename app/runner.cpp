@@ -179,6 +179,16 @@ std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan) {
   return points;
 }
 
+std::vector<std::pair<std::string, std::string>> point_assignments(
+    const std::vector<std::string>& point) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& s : point) {
+    const auto eq = s.find('=');
+    out.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+  }
+  return out;
+}
+
 SweepPlan sweep_plan_of(const CommandLine& cl) {
   // A key may be a comma-separated tuple varied together ("a,b=1:2,3:4" zips a and b), e.g.
   // f_dr and T_dr at fixed H_dr = f_dr T_dr for the driving-frequency check.
@@ -612,10 +622,7 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
       const auto& run = distributed_runs[k];
       point.summary = write_outputs(scenes[k], pdir, run.results, cost_of(run), cl, opts);
     }
-    for (const auto& s : points[k]) {
-      const auto eq = s.find('=');
-      point.values.emplace_back(s.substr(0, eq), s.substr(eq + 1));
-    }
+    point.values = point_assignments(points[k]);
     point.directory = name;
     sweep.points.push_back(std::move(point));
   }

@@ -112,6 +112,9 @@ struct SweepPlan {
 };
 // The points of a sweep plan: each a list of KEY=VALUE overrides (grid, first axis slowest).
 std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan);
+// A point's KEY=VALUE overrides as (key, value) pairs, in order (as sweep.json's "point").
+std::vector<std::pair<std::string, std::string>> point_assignments(
+    const std::vector<std::string>& point);
 // The axes of --vary (sweep and theory): a key may be a comma-separated tuple varied together
 // ("a,b=1:2,3:4" zips a and b). Throws InputError.
 SweepPlan sweep_plan_of(const CommandLine& cl);

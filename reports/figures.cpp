@@ -79,6 +79,21 @@ const char* kStyle =
     "set style line 4 lc rgb '#555555' dt 2 lw 1.5\n"
     "set offsets graph 0.04, graph 0.04, graph 0.06, graph 0.06\n";
 
+// Calls row(line) for every data row of a CSV text: `#` lines and the header row skipped.
+template <class Row>
+void for_each_csv_row(std::istream& in, Row&& row) {
+  std::string line;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      header = true;
+      continue;
+    }
+    row(line);
+  }
+}
+
 }  // namespace
 
 std::string figure_markdown(const Figure& f, const std::string& prefix) {
@@ -205,18 +220,11 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
     // Colour range ±2.5 sigma_omega, symmetric so zero spin is the middle of the palette.
     double s2 = 0;
     std::istringstream in(text);
-    std::string line;
     std::size_t rows = 0;
-    bool header = false;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      if (!header) {
-        header = true;
-        continue;
-      }
+    for_each_csv_row(in, [&](const std::string& line) {
       const double w = std::strtod(line.c_str() + line.rfind(',') + 1, nullptr);
       s2 += w * w, ++rows;
-    }
+    });
     const double cb = std::max(1e-12, 2.5 * std::sqrt(s2 / std::max<std::size_t>(rows, 1)));
     gp << "set cblabel 'ω_z'\nset palette defined (0 '#3b4cc0', 1 '#dddddd', 2 '#b40426')\n"
        << "set cbrange [" << num(-cb) << ":" << num(cb) << "]\nset title "
@@ -255,15 +263,7 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
     double lo, hi, count, density;
   };
   std::map<std::string, std::vector<Bin>> h;
-  std::map<std::string, double> totals;
-  std::string line;
-  bool header = false;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      header = true;
-      continue;
-    }
+  for_each_csv_row(in, [&](const std::string& line) {
     std::stringstream ls(line);
     std::string q, lo, hi, c, d;
     std::getline(ls, q, ',');
@@ -271,9 +271,9 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
     std::getline(ls, hi, ',');
     std::getline(ls, c, ',');
     std::getline(ls, d, ',');
-    if (lo.find("inf") != std::string::npos || hi.find("inf") != std::string::npos) continue;
+    if (lo.find("inf") != std::string::npos || hi.find("inf") != std::string::npos) return;
     h[q].push_back({std::stod(lo), std::stod(hi), std::stod(c), std::stod(d)});
-  }
+  });
   if (h.empty()) return {};
   const auto fit = [&](const std::string& q, double x) -> std::optional<double> {
     const auto it = summary.fits.find(q);

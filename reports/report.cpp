@@ -440,38 +440,36 @@ std::string sigma_text(double z) {
   return (std::abs(z) >= 10 ? fmt(std::round(std::abs(z)), 6) : fmt(std::abs(z), 2)) + " σ";
 }
 
+// A point against mean field: the deviation (empty where it agrees within errors) and the
+// judgement. A table cell shows the judgement alone (the cells beside it hold the deviation);
+// the list of differences the whole sentence.
+struct Verdict {
+  std::string by, sep, judgement;
+  std::string sentence() const { return by + sep + judgement; }
+};
+
 // Where the paper claims agreement it also says the worst deviation (r = 1e-4) is "of the
 // order of only 10 %": up to 15 % counts as that order; beyond it the result differs.
-std::string verdict(const std::optional<Deviation>& d, bool paper_agrees) {
-  if (!d || std::isnan(d->z)) return "no estimate";
+Verdict verdict(const std::optional<Deviation>& d, bool paper_agrees) {
+  if (!d || std::isnan(d->z)) return {"", "", "no estimate"};
   const std::string by = "deviates from mean field by " + d->text + " (" + sigma_text(d->z) + ")";
   if (std::abs(d->z) < 2) {
-    return paper_agrees ? "agrees with mean field within errors, as in the paper"
-                        : "agrees with mean field within errors; the paper shows strong "
-                          "deviations here: **differs from the paper**";
+    return {"", "",
+            paper_agrees ? "agrees with mean field within errors, as in the paper"
+                         : "agrees with mean field within errors; the paper shows strong "
+                           "deviations here: **differs from the paper**"};
   }
   if (std::abs(d->rel) <= 0.10)
-    return paper_agrees ? by + ": within 10 %, as the paper's \"very good agreement\""
-                        : by + "; the paper shows strong deviations here: **differs from "
-                               "the paper**";
+    return paper_agrees ? Verdict{by, ": ", "within 10 %, as the paper's \"very good agreement\""}
+                        : Verdict{by, "; ",
+                                  "the paper shows strong deviations here: **differs from the "
+                                  "paper**"};
   if (std::abs(d->rel) <= 0.15 && paper_agrees)
-    return by +
-           ": of the order of the paper's \"only 10 %\" at its lowest r, but larger than "
-           "its \"very good agreement\" elsewhere";
-  return by + (paper_agrees ? ": more than the paper's ≈10 %: **differs from the paper**"
-                            : ", as the paper (strong deviations)");
-}
-
-// A verdict in a table cell, without the deviation and its σ (the cells beside it hold them):
-// "T_rot within 10 %, as the paper's ...". The list of differences keeps the whole sentence.
-std::string verdict_cell(const std::string& v) {
-  const std::string by = "deviates from mean field by ";
-  const auto a = v.find(by);
-  const auto b = a == std::string::npos ? a : v.find(" σ)", a);
-  if (b == std::string::npos) return v;
-  std::size_t e = b + std::string(" σ)").size();
-  while (e < v.size() && (v[e] == ':' || v[e] == ',' || v[e] == ';' || v[e] == ' ')) ++e;
-  return v.substr(0, a) + v.substr(e);
+    return {by, ": ",
+            "of the order of the paper's \"only 10 %\" at its lowest r, but larger than its "
+            "\"very good agreement\" elsewhere"};
+  return paper_agrees ? Verdict{by, ": ", "more than the paper's ≈10 %: **differs from the paper**"}
+                      : Verdict{by, ", ", "as the paper (strong deviations)"};
 }
 
 std::string point_text(const analysis::SweepPoint& p, const std::string& key) {
@@ -554,13 +552,14 @@ void paper_report(const std::string& dir, const json& pj) {
       const auto dT = mf ? deviation(p, "T_rot", mf->T_rot) : std::nullopt;
       // The worse of the two sets the verdict.
       const bool t_worse = dT && (!dR || std::abs(dT->z) > std::abs(dR->z));
-      std::string v = verdict(t_worse ? dT : dR, true);
-      if (t_worse) v = "T_rot " + v;
-      v = point_verdict(v, dR || dT, p);
+      const Verdict vd = verdict(t_worse ? dT : dR, true);
+      const std::string who = t_worse ? "T_rot " : "";
+      const std::string v = point_verdict(who + vd.sentence(), dR || dT, p);
       t2.rows.push_back({point_text(point, "collision.r"), obs_text(p, "T_rot"), ratio,
                          mf && mf0 ? fmt(mf->T_rot / mf0->T_rot) : "—", dT ? dT->text : "—",
                          obs_text(p, "R"), mf ? fmt(mf->R) : "—", dR ? dR->text : "—",
-                         obs_text(p, "tc_fraction"), verdict_cell(v)});
+                         obs_text(p, "tc_fraction"),
+                         point_verdict(who + vd.judgement, dR || dT, p)});
       if (v.find("differs") != std::string::npos || v.find("larger than") != std::string::npos)
         differs << "- Fig. 2, r = " << point_text(point, "collision.r") << ": " << v << ".\n";
     }
@@ -634,10 +633,11 @@ void paper_report(const std::string& dir, const json& pj) {
       const auto& p = point.summary;
       const auto mf = mean_field_steady(p.scene);
       const auto dR = mf ? deviation(p, "R", mf->R) : std::nullopt;
-      const std::string v = point_verdict(verdict(dR, p.scene.model.r_t > 0), dR.has_value(), p);
+      const Verdict vd = verdict(dR, p.scene.model.r_t > 0);
+      const std::string v = point_verdict(vd.sentence(), dR.has_value(), p);
       t4.rows.push_back({point_text(point, "collision.r_t"), obs_text(p, "R"),
                          mf ? fmt(mf->R) : "—", dR ? dR->text : "—", obs_text(p, "tc_fraction"),
-                         verdict_cell(v)});
+                         point_verdict(vd.judgement, dR.has_value(), p)});
       if (v.find("differs") != std::string::npos)
         differs << "- Fig. 4, r_t = " << point_text(point, "collision.r_t") << ": " << v << ".\n";
     }

@@ -302,9 +302,8 @@ analysis::Summary summary_from(const In& in) {
       r.fit_window = std::pair{a.at("fit_window").at(std::size_t{0}).number(),
                                a.at("fit_window").at(std::size_t{1}).number()};
     if (a.has_value("fit_method"))
-      r.fit_method = a.at("fit_method").string() == "least-squares"
-                         ? analysis::FitMethod::least_squares
-                         : analysis::FitMethod::likelihood;
+      r.fit_method = analysis::fit_method_from_name(a.at("fit_method").string())
+                         .value_or(analysis::FitMethod::likelihood);
     s.analysis = r;
   }
   if (in.has_value("structure")) s.structure = structure_from(in.at("structure"));

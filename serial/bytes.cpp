@@ -34,12 +34,7 @@ void ByteWriter::append(const void* p, std::size_t n) {
 
 std::vector<std::byte> frame(std::string_view magic, std::uint32_t version,
                              std::span<const std::byte> payload) {
-  ByteWriter w;
-  w.put_string(magic);
-  w.put(version);
-  w.put_bytes(payload);
-  w.put(crc32(payload));
-  return std::move(w.bytes());
+  return frame_written(magic, version, [&](ByteWriter& w) { w.put_raw(payload); });
 }
 
 std::span<const std::byte> unframe(std::string_view magic, std::uint32_t version,

@@ -43,6 +43,7 @@ class ByteWriter {
     put<std::uint64_t>(b.size());
     append(b.data(), b.size());
   }
+  void put_raw(std::span<const std::byte> b) { append(b.data(), b.size()); }  // no length
   std::vector<std::byte>& bytes() { return buf_; }
 
  private:
