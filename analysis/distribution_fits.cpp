@@ -95,14 +95,14 @@ ShapeUnits shape_units(std::span<const ReplicaResult> all, const std::vector<int
 }
 
 // Replicas in at most this many contiguous groups for the delete-a-group jackknife.
-constexpr int kMaxJackknifeGroups = 32;
+constexpr int kMaxReplicaJackknifeGroups = 32;
 
 // Delete-a-group jackknife over replicas of a statistic of unit multiplicities: the
 // replica-level error, which sees correlation between the blocks of one replica.
 double replica_jackknife_se(const ShapeUnits& u,
                             const std::function<double(std::span<const int>)>& statistic,
                             const std::atomic<bool>* stop) {
-  const int G = std::min(u.replicas, kMaxJackknifeGroups);
+  const int G = std::min(u.replicas, kMaxReplicaJackknifeGroups);
   if (G < 2) return NAN;
   std::vector<double> values;
   std::vector<int> mult(u.units.size());
@@ -156,7 +156,7 @@ Observable shape_observable(double value, const std::string& what, const ShapeUn
   o.text = format::pdg_text(value, error, error_digits(static_cast<std::size_t>(u.replicas)));
   char buf[512];
   if (u.blocked) {
-    const int G = std::min(u.replicas, kMaxJackknifeGroups);
+    const int G = std::min(u.replicas, kMaxReplicaJackknifeGroups);
     std::snprintf(buf, sizeof buf,
                   "%s; error = larger of a bootstrap over %d (replica, time-block) units "
                   "(%d replicas x %d blocks; SD of %d resamples times sqrt(n/(n-1)): %.3g) and a "

@@ -152,8 +152,7 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
     summary.analysis =
         analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys, ao.fit_window, ao.fit_method};
   summary.cost = cost;
-  summary.cost.analyse_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.cost.analyse_s = seconds_since(t0);
   summary.cost.wall_s = summary.cost.simulate_s + summary.cost.analyse_s;
   write_run_files(dir, summary, saved.results);
 }

@@ -262,7 +262,7 @@ int paper_command(const CommandLine& cl_in) {
     sim_wall += run_point_into(load_scene(cl, ov), dir + "/" + part, cl, ao).cost.simulate_s;
     pj["parts"][key] = part;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = seconds_since(t0);
   pj["wall_s"] = wall;
   const int runs = 3 + int(plan.r.size() + plan.r_t.size() + plan.fdr.size());
   pj["planned_collisions"] = planned_collisions(plan, runs);

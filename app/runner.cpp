@@ -94,10 +94,6 @@ class ProgressPrinter {
   double last_ = -1e9;
 };
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 std::uint64_t expected_collisions(const Scene& scene, int replicas) {
   return static_cast<std::uint64_t>((scene.run.equilibrate + scene.run.sample) * scene.model.N /
                                     2.0) *
@@ -163,6 +159,10 @@ analysis::Summary write_shard_files(const std::string& dir, const analysis::Summ
 }
 
 }  // namespace
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan) {
   std::vector<std::vector<std::string>> points{{}};

@@ -2,6 +2,7 @@
 // The one runner: a scene or a sweep into a folder, with every output written there. run,
 // sweep, merge, paper and cost all go through it.
 #include <atomic>
+#include <chrono>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -110,6 +111,8 @@ struct SweepPlan {
   // sweep; absent: it is only created (a part of `paper`, whose folder paper claims).
   std::optional<ClaimOptions> claim;
 };
+// Wall seconds since t0 (the phases of `cost`).
+double seconds_since(std::chrono::steady_clock::time_point t0);
 // The points of a sweep plan: each a list of KEY=VALUE overrides (grid, first axis slowest).
 std::vector<std::vector<std::string>> sweep_points(const SweepPlan& plan);
 // A point's KEY=VALUE overrides as (key, value) pairs, in order (as sweep.json's "point").
