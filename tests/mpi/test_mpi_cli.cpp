@@ -77,10 +77,12 @@ TEST(MpiCli, SweepOverTwoRanksGivesTheSingleProcessBits) {
 
 TEST(MpiCli, StoppedRunLeavesShardsThatCompleteTheResult) {
   ScratchDir d("mpi-stop");
-  // Longer replicas, so the signal lands while some are done and others are not.
+  // Replicas long enough that the signal lands while some are done and others are not: Open
+  // MPI's mpirun passes a SIGTERM on to the ranks only after odls_base_sigkill_timeout (1 s),
+  // so the ranks must still have well over a second of work when the first shard appears.
   std::string text = kScene;
   text.replace(text.find("replicas = 6"), 12, "replicas = 8");
-  text.replace(text.find("sample = 200"), 12, "sample = 6000");
+  text.replace(text.find("sample = 200"), 12, "sample = 24000");
   const auto scene = scene_file(d, text);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --threads 2 --out " + d / "ref").code, 0);
 
@@ -105,7 +107,11 @@ TEST(MpiCli, StoppedRunLeavesShardsThatCompleteTheResult) {
   int st = 0;
   waitpid(pid, &st, 0);
   const std::string log = read_text(d / "cut.log");
-  if (!some_done || std::filesystem::exists(out + "/summary.json"))
+  // Caught only after the last replica (the ranks were faster than the signal), the run keeps
+  // replicas.bin for `roughgas report`, which other tests cover, and leaves no shards.
+  const bool after_simulation =
+      !std::filesystem::exists(out + "/partial") && std::filesystem::exists(out + "/replicas.bin");
+  if (!some_done || after_simulation || std::filesystem::exists(out + "/summary.json"))
     GTEST_SKIP() << "the run was not caught mid-way; log:\n" << log;
   ASSERT_TRUE(WIFEXITED(st)) << log;
   EXPECT_NE(WEXITSTATUS(st), 0) << log;
