@@ -101,25 +101,15 @@ constexpr int kMaxReplicaJackknifeGroups = 32;
 // replica-level error, which sees correlation between the blocks of one replica.
 double replica_jackknife_se(const ShapeUnits& u,
                             const std::function<double(std::span<const int>)>& statistic,
-                            const std::atomic<bool>* stop) {
+                            int threads, const std::atomic<bool>* stop) {
   const int G = std::min(u.replicas, kMaxReplicaJackknifeGroups);
   if (G < 2) return NAN;
-  std::vector<double> values;
-  std::vector<int> mult(u.units.size());
-  for (int g = 0; g < G; ++g) {
-    if (stop && stop->load()) return NAN;
-    for (std::size_t i = 0; i < u.units.size(); ++i)
-      mult[i] = (u.units[i].replica * G / u.replicas) == g ? 0 : 1;
-    const double v = statistic(mult);
-    if (!std::isfinite(v)) return NAN;
-    values.push_back(v);
-  }
-  double mean = 0;
-  for (double v : values) mean += v;
-  mean /= G;
-  double ss = 0;
-  for (double v : values) ss += (v - mean) * (v - mean);
-  return std::sqrt(ss * (G - 1.0) / G);
+  std::vector<int> group_of(u.units.size());
+  for (std::size_t i = 0; i < u.units.size(); ++i)
+    group_of[i] = u.units[i].replica * G / u.replicas;
+  const auto values = fitting::grouped_jackknife(group_of, G, statistic, threads, stop);
+  if (std::any_of(values.begin(), values.end(), [](double v) { return std::isnan(v); })) return NAN;
+  return fitting::jackknife_standard_error(values);
 }
 
 BootstrapRecord bootstrap_record(const fitting::BootstrapResult& b) {
@@ -146,7 +136,7 @@ Observable shape_observable(double value, const std::string& what, const ShapeUn
   // The bootstrap variance of a mean over n units is low by (n - 1)/n; undo that.
   const double se_units = b.standard_error * std::sqrt(U / (U - 1.0));
   const double se_replicas =
-      u.blocked ? replica_jackknife_se(u, statistic, options.interrupt) : NAN;
+      u.blocked ? replica_jackknife_se(u, statistic, options.threads, options.interrupt) : NAN;
   double error = se_units;
   if (std::isfinite(se_replicas)) error = std::max(error, se_replicas);
   if (!b.ok) error = NAN;

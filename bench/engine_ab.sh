@@ -12,15 +12,8 @@
 # runs the standard comparison: rough driven at N = 11025 and N = 10^6, TC at N = 11025.
 # The machine is shared: only ratios from one program count.
 set -eu
-if [ $# -lt 1 ]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
-  exit 2
-fi
-rev=$1
-shift
-root=$(git rev-parse --show-toplevel)
-sha=$(git -C "$root" rev-parse --short "$rev^{commit}")
-dir=${AB_DIR:-$root/build-ab}/$sha
+. "$(dirname "$0")/ab_revision.sh"
+dir=$base
 CXX=${CXX:-c++}
 # As CMAKE_BUILD_TYPE=Release (warnings aside).
 FLAGS=${CXXFLAGS:-"-O3 -DNDEBUG -std=c++20 -DBOOST_ALL_NO_LIB"}

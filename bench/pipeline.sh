@@ -13,18 +13,11 @@
 # of the process as analysis plus report). Bytes written: the output folder (du -sb).
 # The machine is shared: only ratios from one run count.
 set -eu
-if [ $# -lt 1 ]; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
-  exit 2
-fi
-rev=$1
-shift
-root=$(git rev-parse --show-toplevel)
+. "$(dirname "$0")/ab_revision.sh"
 new=${1:-$root/build/roughgas}
 [ $# -gt 0 ] && shift
 cases=${*:-demo paper-quick n1e6}
-sha=$(git -C "$root" rev-parse --short "$rev^{commit}")
-dir=${AB_DIR:-$root/build-ab}/$sha/pipeline
+dir=$base/pipeline
 old=$dir/build/roughgas
 if [ ! -x "$old" ]; then
   echo "building roughgas of $sha in $dir (once)" >&2

@@ -74,6 +74,30 @@ double sd_relative_error(std::span<const double> v) {
   return 0.5 * std::sqrt(excess / B);
 }
 
+std::vector<double> grouped_jackknife(std::span<const int> group_of, int groups,
+                                      const ReplicaStatistic& statistic, int threads,
+                                      const std::atomic<bool>* stop) {
+  std::vector<double> values(static_cast<std::size_t>(std::max(groups, 0)),
+                             std::numeric_limits<double>::quiet_NaN());
+  parallel_for(values.size(), std::max(threads, 1), [&](std::size_t g) {
+    if (stop && stop->load(std::memory_order_relaxed)) return;
+    std::vector<int> m(group_of.size());
+    for (std::size_t i = 0; i < m.size(); ++i) m[i] = group_of[i] == static_cast<int>(g) ? 0 : 1;
+    values[g] = evaluate(statistic, m);
+  });
+  return values;
+}
+
+double jackknife_standard_error(std::span<const double> values) {
+  const double G = static_cast<double>(values.size());
+  double mean = 0.0;
+  for (double v : values) mean += v;
+  mean /= G;
+  double ss = 0.0;
+  for (double v : values) ss += (v - mean) * (v - mean);
+  return std::sqrt(ss * (G - 1.0) / G);
+}
+
 BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int resamples,
                           std::uint64_t seed, int threads, const std::atomic<bool>* stop,
                           double error_of_error) {
@@ -93,7 +117,7 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
   // groups): the acceleration sum(U^3)/sum(U^2)^1.5 keeps its expectation, since third and
   // second cumulants both add over a group, and 128 units cost 32 refits instead of 128.
   const std::size_t groups = n <= kMaxJackknifeGroups ? n : kJackknifeGroupsBeyond;
-  std::vector<double> jack(do_jack ? groups : 0, 0.0);
+  std::vector<double> jack;
   const auto stopped = [&] { return stop && stop->load(std::memory_order_relaxed); };
   std::size_t nb = 0;  // resamples run so far
   // Resamples [nb, upto) (and the full sample with the first batch).
@@ -146,12 +170,11 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
     run_resamples(next);
   }
   if (do_jack && !stopped()) {
-    parallel_for(groups, n_threads, [&](std::size_t g) {
-      if (stopped()) return;
-      std::vector<int> m(n, 1);
-      for (std::size_t i = g * n / groups; i < (g + 1) * n / groups; ++i) m[i] = 0;
-      jack[g] = evaluate(statistic, m);
-    });
+    std::vector<int> group_of(n);
+    for (std::size_t g = 0; g < groups; ++g)
+      for (std::size_t i = g * n / groups; i < (g + 1) * n / groups; ++i)
+        group_of[i] = static_cast<int>(g);
+    jack = grouped_jackknife(group_of, static_cast<int>(groups), statistic, n_threads, stop);
   }
   report_progress("bootstrap", static_cast<int>(nb), static_cast<int>(nb), true);
 

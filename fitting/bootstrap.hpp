@@ -75,6 +75,17 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
                           const std::atomic<bool>* stop = nullptr,
                           double error_of_error = kDefaultErrorOfError);
 
+// Delete-a-group jackknife: value g is the statistic with every unit of group g weighted 0 and
+// the others 1 (group_of[i] in [0, groups) for each of the group_of.size() units). Groups are
+// evaluated on `threads` threads, each into its own slot (bits independent of the thread
+// count); a group whose statistic throws or is not finite, or that *stop skipped, is NaN.
+std::vector<double> grouped_jackknife(std::span<const int> group_of, int groups,
+                                      const ReplicaStatistic& statistic, int threads = 1,
+                                      const std::atomic<bool>* stop = nullptr);
+
+// The jackknife standard error of G delete-a-group values: sqrt((G - 1)/G * sum (v - mean)^2).
+double jackknife_standard_error(std::span<const double> values);
+
 // Relative standard error of the sample SD of `values` (B >= 4): sqrt((k - (B-3)/(B-1))/B)/2
 // with k the sample kurtosis; 0 when the SD is 0.
 double sd_relative_error(std::span<const double> values);

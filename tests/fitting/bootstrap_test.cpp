@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -278,4 +279,53 @@ TEST(Bootstrap, QuantileType7) {
   EXPECT_DOUBLE_EQ(rf::quantile_sorted(s, 1.0), 4.0);
   EXPECT_DOUBLE_EQ(rf::quantile_sorted(s, 0.5), 2.5);
   EXPECT_DOUBLE_EQ(rf::quantile_sorted(s, 1.0 / 3.0), 2.0);
+}
+
+// The leave-one-out jackknife of a mean is exactly the textbook s / sqrt(n); with equal groups
+// of k units it is the SD of the group means over sqrt(G), i.e. s_g / sqrt(G).
+TEST(Jackknife, OfAMeanIsTheTextbookError) {
+  const auto v = replica_values(24, 11);
+  const auto stat = weighted_mean(v);
+  double mean = 0.0;
+  for (double x : v) mean += x;
+  mean /= 24.0;
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  std::vector<int> one_each(24);
+  for (int i = 0; i < 24; ++i) one_each[i] = i;
+  const auto loo = rf::grouped_jackknife(one_each, 24, stat, 3);
+  EXPECT_NEAR(rf::jackknife_standard_error(loo), std::sqrt(ss / 23.0 / 24.0), 1e-12);
+
+  std::vector<int> in_fours(24);
+  std::vector<double> group_mean(6, 0.0);
+  for (int i = 0; i < 24; ++i) {
+    in_fours[i] = (i * 7) % 6;  // groups need not be contiguous
+    group_mean[in_fours[i]] += v[i] / 4.0;
+  }
+  double gm = 0.0, gss = 0.0;
+  for (double g : group_mean) gm += g / 6.0;
+  for (double g : group_mean) gss += (g - gm) * (g - gm);
+  const auto grouped = rf::grouped_jackknife(in_fours, 6, stat, 2);
+  EXPECT_NEAR(rf::jackknife_standard_error(grouped), std::sqrt(gss / 5.0 / 6.0), 1e-12);
+}
+
+TEST(Jackknife, BitIdenticalForAnyThreadCountAndNaNForFailures) {
+  const auto v = replica_values(40, 5);
+  std::vector<int> g(40);
+  for (int i = 0; i < 40; ++i) g[i] = i % 10;
+  const auto one = rf::grouped_jackknife(g, 10, weighted_mean(v), 1);
+  const auto four = rf::grouped_jackknife(g, 10, weighted_mean(v), 4);
+  ASSERT_EQ(one.size(), 10u);
+  for (std::size_t k = 0; k < one.size(); ++k) EXPECT_TRUE(same_bits(one[k], four[k])) << k;
+
+  const rf::ReplicaStatistic fails_without_unit_3 = [](std::span<const int> m) {
+    if (m[3] == 0) throw std::runtime_error("no fit");
+    return 1.0;
+  };
+  const auto f = rf::grouped_jackknife(g, 10, fails_without_unit_3, 2);
+  for (std::size_t k = 0; k < f.size(); ++k) EXPECT_EQ(std::isnan(f[k]), k == 3) << k;
+
+  const std::atomic<bool> stopped{true};
+  for (double x : rf::grouped_jackknife(g, 10, weighted_mean(v), 2, &stopped))
+    EXPECT_TRUE(std::isnan(x));
 }
