@@ -183,8 +183,10 @@ TEST(Scheduler, CheckpointResumesToTheUninterruptedBits) {
   o.interrupt = &interrupt;
   o.checkpoint_path = ckpt;
   o.checkpoint_every_s = 0.05;  // periodic pauses on the way too
+  // Mid-way through a run as long as the reference (its checkpoint pauses only lengthen it).
+  const auto mid_way = std::chrono::duration<double>(0.4 * ref.wall_s);
   std::jthread trigger([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    std::this_thread::sleep_for(mid_way);
     interrupt = true;
   });
   const auto cut = run_ensemble(scene, o);
