@@ -11,6 +11,7 @@
 #include "app/output_dir.hpp"
 #include "app/runner.hpp"
 #include "ensemble/ensemble.hpp"
+#include "reports/gnuplot.hpp"
 #include "reports/report.hpp"
 #include "reports/summary_json.hpp"
 #include "reports/theory_table.hpp"
@@ -60,6 +61,8 @@ int run_command(const CommandLine& cl) {
     claim.replace = cl.replace;
     folder = claim_output_folder(dir, cl, claim);
   }
+  // A whole ensemble ends in a report (a shard does not): its tools are asked for meanwhile.
+  if (writer_rank() && first == 0 && last == scene.run.replicas) reports::start_probing_tools();
   RunOutcome out;
   try {
     RunOptions opts;
@@ -311,6 +314,7 @@ int sweep_command(const CommandLine& cl) {
   claim.inputs = {cl.scene};
   claim.replace = cl.replace;
   checked.claim = claim;
+  if (writer_rank()) reports::start_probing_tools();  // for the report at the end
   const auto sweep = run_sweep_into(cl, checked, dir);
   if (!sweep) return kExitInterrupted;
   if (!writer_rank()) return kExitOk;

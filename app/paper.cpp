@@ -13,6 +13,7 @@
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/runner.hpp"
+#include "reports/gnuplot.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
 #include "scene/input_error.hpp"
@@ -144,6 +145,7 @@ int paper_command(const CommandLine& cl_in) {
   claim.replace = cl_in.replace;
   OutputFolder folder = claim_output_folder(dir, cl_in, claim);
   prepare_output_dir(dir + "/scenes");
+  reports::start_probing_tools();  // for the paper's report at the end
   analysis::AnalysisOptions ao;
   ao.bootstrap_resamples = plan.bootstrap;
   ao.toys = plan.toys;

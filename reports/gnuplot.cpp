@@ -95,6 +95,11 @@ void probe_tools() {
   p.get();
 }
 
+void start_probing_tools() {
+  // Held until exit, whose destructor waits for the probes (a few tens of ms) if still running.
+  static const auto probing = std::async(std::launch::async, probe_tools);
+}
+
 Figure render_figure(const std::string& dir, const std::string& name, const std::string& caption,
                      const std::string& csv, const std::string& body, int width, int height,
                      bool want_svg) {

@@ -29,6 +29,9 @@ std::string pandoc_version();
 // Asks for gnuplot, its PNG terminal and pandoc at once (three processes side by side instead
 // of one after another; each answer is kept for the process). Reports call it first.
 void probe_tools();
+// probe_tools() on a background thread, returning at once: a run calls it before simulating,
+// so that the report finds the answers there (probe_tools() then waits for it, if at all).
+void start_probing_tools();
 
 // Quotes s for a POSIX shell command line.
 std::string shell_quote(const std::string& s);
