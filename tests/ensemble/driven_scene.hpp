@@ -1,5 +1,6 @@
 #pragma once
-// The small spin-driven scene the replica tests run (one replica, r = 0.5, rough).
+// The small spin-driven scene the replica, scheduler, kick-cycle and structure-hook tests start
+// from (one replica, r = 0.5, rough).
 #include <cstdint>
 #include <string>
 

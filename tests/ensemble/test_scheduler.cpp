@@ -13,6 +13,7 @@
 #include "ensemble/ensemble.hpp"
 #include "ensemble/scheduler.hpp"
 #include "serial/bytes.hpp"
+#include "tests/ensemble/driven_scene.hpp"
 #include "tests/ensemble/replica_bits.hpp"
 
 namespace roughgas {
@@ -23,20 +24,9 @@ using Clock = std::chrono::steady_clock;
 // Tiny: 64 rough disks driven by spin kicks, 5 replicas of a few thousand collisions. Built
 // directly (not parsed), so the test depends on the ensemble module only.
 Scene tiny_scene() {
-  Scene s;
-  s.name = "tiny";
-  s.model.N = 64;
-  s.model.area_fraction = 0.3;
-  s.model.q = 0.4;
-  s.model.r = 0.5;
-  s.model.r_t = 1.0;
-  s.model.rotational = engine::Driving{20.0, 1.0};
+  Scene s = test::driven_scene(64, 20.0, 60, 12, 11, "tiny");
   s.run.replicas = 5;
-  s.run.seed = 11;
   s.run.equilibrate = 20;
-  s.run.sample = 60;
-  s.run.samples = 12;
-  s.observe.bins = 20;
   return s;
 }
 

@@ -13,6 +13,7 @@
 #include "ensemble/replica.hpp"
 #include "reports/kick_cycle.hpp"
 #include "reports/summary_json.hpp"
+#include "tests/ensemble/driven_scene.hpp"
 
 namespace fs = std::filesystem;
 using namespace roughgas;
@@ -20,21 +21,13 @@ using namespace roughgas;
 namespace {
 
 Scene slow_kicks() {
-  Scene s;
-  s.name = "kick-cycle";
-  s.model.N = 96;
-  s.model.area_fraction = 0.3;
-  s.model.r = 0.5;
-  s.model.r_t = 1.0;
+  Scene s = test::driven_scene(96, 0.13, 40, 80, 21, "kick-cycle");
   s.model.tc = 1e-5;
   s.model.rotational = engine::Driving{0.13, 10.0};  // Omega ~ 1.3 at these temperatures
   s.model.T_tr0 = 0.5;
   s.model.T_rot0 = 1.0;
   s.run.replicas = 4;
-  s.run.seed = 21;
   s.run.equilibrate = 20;
-  s.run.sample = 40;
-  s.run.samples = 80;
   s.observe.hist_omega = s.observe.hist_v = false;  // no fits needed here
   s.observe.snapshot = false;
   return s;

@@ -11,25 +11,15 @@
 
 #include "ensemble/replica.hpp"
 #include "serial/bytes.hpp"
+#include "tests/ensemble/driven_scene.hpp"
 
 namespace roughgas {
 namespace {
 
 Scene driven() {
-  Scene s;
-  s.name = "hooks";
-  s.model.N = 400;
-  s.model.area_fraction = 0.3;
-  s.model.r = 0.5;
-  s.model.r_t = 1.0;
+  Scene s = test::driven_scene(400, 5.0, 60, 20, 3, "hooks");
   s.model.tc = 1e-5;
-  s.model.rotational = engine::Driving{5.0, 1.0};
-  s.run.replicas = 1;
-  s.run.seed = 3;
   s.run.equilibrate = 10;
-  s.run.sample = 60;
-  s.run.samples = 20;
-  s.observe.bins = 20;
   return s;
 }
 
