@@ -597,11 +597,14 @@ std::optional<Figure> fdr_figure(const std::string& dir, const analysis::Sweep& 
        << "using 1:" << 8 + i << " with lines ls 4 title 'mean field'";
     gp << "\n";
   }
-  return render_figure(
-      dir, name,
+  std::string caption =
       "Driving-frequency check: T_rot, T_tr and R against f_dr at fixed H_dr (±1 standard "
-      "error; dashed: mean field, which does not depend on f_dr)",
-      data, gp.str(), 1300, 450);
+      "error; dashed: mean field, which does not depend on f_dr";
+  if (c.f_agree)
+    caption += "; dotted: f_dr = " + num(*c.f_agree) +
+               ", from which on T_tr, T_rot and R all agree with the highest frequency within 2 "
+               "combined standard errors";
+  return render_figure(dir, name, caption + ")", data, gp.str(), 1300, 450);
 }
 
 std::optional<Figure> paper_fig2(const std::string& dir, const analysis::Sweep& sweep,
@@ -644,7 +647,9 @@ std::optional<Figure> paper_fig2(const std::string& dir, const analysis::Sweep& 
      << "set ylabel 'T_{rot} / T_{rot}^{MF}(0)'\nset logscale y\nset format y '%g'\nplot '" << data
      << "' skip 1 using 1:2:3 with yerrorbars ls 1 title 'simulation', '' skip 1 using 1:6 with "
         "lines ls 4 title 'mean field'\nunset logscale y\n"
-     << "set title '(b) R = T_{rot}/T_{tr}'\nset ylabel 'R'\nplot '" << data
+     // R falls from about 3.5 to 1 only as r -> 1: the key goes bottom left, where no point is
+     // (top left it hid the r = 1e-4 point).
+     << "set title '(b) R = T_{rot}/T_{tr}'\nset ylabel 'R'\nset key bottom left\nplot '" << data
      << "' skip 1 using 1:4:5 with yerrorbars ls 1 title 'simulation', '' skip 1 using 1:7 with "
         "lines ls 4 title 'mean field'\n";
   return render_figure(dir, name,

@@ -49,19 +49,34 @@ std::string curve_csv(const analysis::Curve& c) {
   return o.str();
 }
 
-// Points with y > 0 only where a log axis needs it (gnuplot skips empty cells).
+// Curves with more points than this are drawn as a line in a ±1 standard error band: as
+// points with error bars they merge into a pale smear (g(r) has 400 bins).
+constexpr std::size_t kMaxPointsAsMarkers = 40;
+
+// Keys below each panel: inside, they covered the curves.
+constexpr const char* kKey = "set key below horizontal maxrows 2 font ',10'\n";
+
+// Points with y > 0 only where a log axis needs it (gnuplot skips empty cells and 1/0).
 std::string panel_plot(const Panel& p, const std::vector<std::string>& files,
-                       const std::vector<std::string>& labels, bool theory) {
+                       const std::vector<std::string>& labels, bool theory, bool dense) {
   std::ostringstream gp;
   gp << "set title " << gp_quote(p.title) << "\n"
      << (p.logx ? "set logscale x\n" : "unset logscale x\n")
      << (p.logy ? "set logscale y\n" : "unset logscale y\n") << "plot ";
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
+  const std::string y = p.logy ? "($2 > 0 ? $2 : 1/0)" : "2";
   for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string colour = colours[i % 4], data = "'" + files[i] + "' skip 2 using 1:";
     if (i) gp << ", ";
-    gp << "'" << files[i] << "' skip 2 using 1:($2" << (p.logy ? " > 0 ? $2 : 1/0" : "")
-       << "):3 with yerrorbars pt 7 ps 0.4 lc rgb '" << colours[i % 4] << "' title "
-       << gp_quote(labels[i]);
+    if (dense) {
+      const std::string lo = p.logy ? "($2 > $3 ? $2 - $3 : 1/0)" : "($2 - $3)";
+      gp << data << lo << ":($2 + $3) with filledcurves fc rgb '" << colour
+         << "' fs transparent solid 0.25 noborder notitle, " << data << y
+         << " with lines lw 1.5 lc rgb '" << colour << "' title " << gp_quote(labels[i]);
+    } else {
+      gp << data << y << ":3 with yerrorbars pt 7 ps 0.5 lc rgb '" << colour << "' title "
+         << gp_quote(labels[i]);
+    }
   }
   if (theory)
     gp << ", '" << files[0] << "' skip 2 using 1:4 with lines dt 2 lc rgb 'black' title 'theory'";
@@ -86,18 +101,17 @@ std::string structure_section(const std::string& dir, const analysis::Summary& s
     write_text_atomic(dir + "/" + file, curve_csv(it->second));
     md << (panels ? ", " : "") << "[" << file << "](" << file << ")";
     gp << panel_plot(p, {file}, {s.scene.name.empty() ? "this run" : s.scene.name},
-                     !it->second.theory.empty());
+                     !it->second.theory.empty(), it->second.points.size() > kMaxPointsAsMarkers);
     ++panels;
   }
   md << ".\n\n";
   if (panels > 0) {
     const int cols = panels >= 3 ? 3 : panels, rows = (panels + cols - 1) / cols;
     const std::string body = "set multiplot layout " + std::to_string(rows) + "," +
-                             std::to_string(cols) + "\nset key top right\n" + gp.str() +
-                             "unset multiplot\n";
+                             std::to_string(cols) + "\n" + kKey + gp.str() + "unset multiplot\n";
     const auto f =
         render_figure(dir, "fig_structure", "Structure and dynamics of the gas (±1 standard error)",
-                      "structure_g_r.csv", body, 420 * cols, 330 * rows);
+                      "structure_g_r.csv", body, 420 * cols, 360 * rows);
     md << figure_markdown(f);
   }
   Table t{{"quantity", "value", "reference"}, {}};
@@ -139,7 +153,7 @@ std::string structure_comparison(const std::string& dir, const std::string& pref
   int panels = 0;
   for (const auto& p : kPanels) {
     std::vector<std::string> files, names;
-    bool theory = false;
+    bool theory = false, dense = false;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!runs[i].structure) continue;
       const auto it = runs[i].structure->curves.find(p.curve);
@@ -147,11 +161,12 @@ std::string structure_comparison(const std::string& dir, const std::string& pref
       const std::string file = prefix + "structure_" + std::to_string(i) + "_" + p.curve + ".csv";
       write_text_atomic(dir + "/" + file, curve_csv(it->second));
       if (files.empty()) theory = !it->second.theory.empty();
+      dense = dense || it->second.points.size() > kMaxPointsAsMarkers;
       files.push_back(file);
       names.push_back(labels[i]);
     }
     if (files.empty()) continue;
-    gp << panel_plot(p, files, names, theory);
+    gp << panel_plot(p, files, names, theory, dense);
     ++panels;
   }
   if (panels == 0) return "";
@@ -160,9 +175,9 @@ std::string structure_comparison(const std::string& dir, const std::string& pref
       dir, prefix + "fig_structure_compare",
       "The runs side by side (±1 standard error; dashed: the theory of the first run's CSV)",
       prefix + "structure_0_g_r.csv",
-      "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) +
-          "\nset key top right\n" + gp.str() + "unset multiplot\n",
-      420 * cols, 330 * rows);
+      "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + "\n" + kKey +
+          gp.str() + "unset multiplot\n",
+      420 * cols, 360 * rows);
   md << figure_markdown(f);
   Table t;
   t.header.push_back("quantity");
