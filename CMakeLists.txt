@@ -50,14 +50,15 @@ if(ROUGHGAS_MPI)
 endif()
 
 # The version comes from project(VERSION); the git hash rides along as build metadata
-# ("0.1.0+d7ad033"): --version, summary.json and every CSV header show this string.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROUGHGAS_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROUGHGAS_GIT_DESCRIBE)
-  set(ROUGHGAS_GIT_DESCRIBE "unknown")
-endif()
-set(ROUGHGAS_VERSION_STRING "${PROJECT_VERSION}+${ROUGHGAS_GIT_DESCRIBE}")
+# ("0.1.0+d7ad033"): --version, summary.json and every CSV header show roughgas::version(),
+# whose definition cmake/git_version.cmake writes at every build (a hash fixed at configure
+# time would go stale with the next commit built incrementally).
+set(ROUGHGAS_VERSION_CPP ${CMAKE_BINARY_DIR}/generated/version.cpp)
+set(_git_version ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+    -DOUT=${ROUGHGAS_VERSION_CPP} -P ${CMAKE_SOURCE_DIR}/cmake/git_version.cmake)
+execute_process(COMMAND ${_git_version})
+add_custom_target(roughgas_git_version COMMAND ${_git_version} BYPRODUCTS ${ROUGHGAS_VERSION_CPP}
+                  COMMENT "" VERBATIM)
 
 include(GNUInstallDirs)
 

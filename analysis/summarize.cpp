@@ -7,6 +7,7 @@
 #include "analysis/distribution_fits.hpp"
 #include "analysis/estimates.hpp"
 #include "analysis/structure_summary.hpp"
+#include "analysis/version.hpp"
 #include "fitting/work_context.hpp"
 #include "stats/blocking.hpp"
 #include "stats/steady_state.hpp"
@@ -213,7 +214,7 @@ Theory theory_for(const Scene& scene) {
 Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
                   const AnalysisOptions& options) {
   Summary s;
-  s.version = ROUGHGAS_VERSION;
+  s.version = ::roughgas::version();
   s.scene = scene;
   s.replicas = static_cast<int>(results.size());
   const int first = results.empty() ? 0 : results.front().index;

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "analysis/summary.hpp"
+#include "analysis/version.hpp"
 #include "scene/parser.hpp"
 
 namespace roughgas::app {
@@ -64,11 +65,7 @@ std::pair<std::string, std::string> split_key_value(std::string_view option,
 }  // namespace
 
 std::string version_string() {
-#ifdef ROUGHGAS_VERSION
-  return ROUGHGAS_VERSION;
-#else
-  return "unknown";
-#endif
+  return ::roughgas::version();
 }
 
 CommandLine parse_command_line(int argc, const char* const* argv) {

@@ -63,7 +63,7 @@ struct CommandLine {
 // argv[0] is the program name. Throws InputError (one line) on bad usage.
 CommandLine parse_command_line(int argc, const char* const* argv);
 
-// The version shown by --version (ROUGHGAS_VERSION when the build defines it).
+// The version shown by --version: roughgas::version().
 std::string version_string();
 
 }  // namespace roughgas::app

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis/version.hpp"
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/paper.hpp"
@@ -122,7 +123,7 @@ int cost_command(const CommandLine& cl_in) {
                                                        {std::max(2, R / 2), S / 2},
                                                        {R, S / 2},
                                                        {R, S}};
-  json cost = {{"version", ROUGHGAS_VERSION},
+  json cost = {{"version", ::roughgas::version()},
                {"scene", cl.scene},
                {"levels", json::array()},
                {"scaling", json::object()},
@@ -265,7 +266,8 @@ int cost_command(const CommandLine& cl_in) {
   cost["advice"] = advice.str();
 
   std::ostringstream csv;
-  csv << "# roughgas " << ROUGHGAS_VERSION << "; cost of " << cl.scene << "\nlevel,replicas,sample,"
+  csv << "# roughgas " << ::roughgas::version() << "; cost of " << cl.scene
+      << "\nlevel,replicas,sample,"
       << "cpu_s,wall_s,collisions";
   for (const auto& k : kKeys) csv << "," << k << "," << k << "_error";
   csv << "\n";

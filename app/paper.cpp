@@ -10,6 +10,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "analysis/version.hpp"
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/runner.hpp"
@@ -161,7 +162,7 @@ int paper_command(const CommandLine& cl_in) {
     cl.scene = path;
   };
   const auto overrides = plan_overrides(plan);
-  json pj = {{"version", ROUGHGAS_VERSION}, {"mode", plan.mode}, {"parts", json::object()}};
+  json pj = {{"version", ::roughgas::version()}, {"mode", plan.mode}, {"parts", json::object()}};
   std::ostringstream desc;
   desc << "Mode " << plan.mode << ": N = " << plan.N << ", ν = 0.34, q = 0.4, " << plan.replicas
        << " replicas per point"

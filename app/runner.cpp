@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "analysis/estimates.hpp"
+#include "analysis/version.hpp"
 #include "ensemble/ensemble.hpp"
 #include "ensemble/memory.hpp"
 #include "format/value_error.hpp"
@@ -596,7 +597,7 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
   }
 #endif
   analysis::Sweep sweep;
-  sweep.version = ROUGHGAS_VERSION;
+  sweep.version = ::roughgas::version();
   sweep.scene_path = cl.scene;
   for (const auto& a : plan.axes) sweep.vary.push_back(a.keys);
   for (std::size_t k = 0; k < points.size(); ++k) {

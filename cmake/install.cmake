@@ -25,7 +25,7 @@ install(FILES ${CMAKE_BINARY_DIR}/roughgasConfig.cmake
 
 # pkg-config: the module libraries in link order (highest first), then the system libraries.
 set(_libs "")
-foreach(_m app reports analysis fitting ensemble scene theory format structure stats engine serial)
+foreach(_m app reports analysis version fitting ensemble scene theory format structure stats engine serial)
   string(APPEND _libs " -lroughgas_${_m}")
 endforeach()
 configure_file(${CMAKE_CURRENT_LIST_DIR}/roughgas.pc.in ${CMAKE_BINARY_DIR}/roughgas.pc @ONLY)

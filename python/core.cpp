@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "analysis/summarize.hpp"
+#include "analysis/version.hpp"
 #include "app/cli.hpp"
 #include "app/output_dir.hpp"
 #include "app/runner.hpp"
@@ -228,7 +229,7 @@ void write_sweep(const std::string& dir, const std::string& scene_path,
                  const std::vector<std::tuple<std::vector<std::pair<std::string, std::string>>,
                                               std::string, std::string>>& points) {
   analysis::Sweep sweep;
-  sweep.version = ROUGHGAS_VERSION;
+  sweep.version = ::roughgas::version();
   sweep.scene_path = scene_path;
   sweep.vary = vary;
   for (const auto& [values, directory, summary] : points) {
@@ -254,7 +255,7 @@ void check_summary(const std::string& text, const std::string& file) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "roughgas compiled core (use the roughgas package, not this module)";
-  m.attr("version") = ROUGHGAS_VERSION;
+  m.attr("version") = ::roughgas::version();
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

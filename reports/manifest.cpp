@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "analysis/version.hpp"
 #include "reports/report_parts.hpp"
 #include "serial/bytes.hpp"
 
@@ -101,8 +102,8 @@ json libraries() {
 json build_manifest(std::span<const analysis::Summary> summaries, const std::string& scene_label,
                     const json& extra) {
   json m;
-  m["version"] = summaries.empty() ? std::string(ROUGHGAS_VERSION) : summaries[0].version;
-  m["report_written_by"] = ROUGHGAS_VERSION;
+  m["version"] = summaries.empty() ? std::string(::roughgas::version()) : summaries[0].version;
+  m["report_written_by"] = ::roughgas::version();
   m["compiler"] = compiler();
   m["flags"] = flags();
   m["build_type"] = build_type();

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "analysis/version.hpp"
 #include "reports/report_parts.hpp"
 #include "reports/summary_json.hpp"
 #include "serial/bytes.hpp"
@@ -12,7 +13,7 @@ using nlohmann::json;
 
 std::string theory_csv(const TheoryTable& t) {
   std::ostringstream o;
-  o << provenance_line(ROUGHGAS_VERSION, t.scene_name, t.seed);
+  o << provenance_line(::roughgas::version(), t.scene_name, t.seed);
   std::vector<std::string> keys;
   for (const auto& axis : t.vary) keys.insert(keys.end(), axis.begin(), axis.end());
   for (const auto& k : keys) o << k << ",";
@@ -47,8 +48,10 @@ json theory_table_json(const TheoryTable& t) {
     for (const auto& [k, v] : p.values) values[k] = v;
     points.push_back({{"point", values}, {"theory", theory_json(p.theory)}});
   }
-  return {
-      {"version", ROUGHGAS_VERSION}, {"scene", t.scene_path}, {"vary", t.vary}, {"points", points}};
+  return {{"version", ::roughgas::version()},
+          {"scene", t.scene_path},
+          {"vary", t.vary},
+          {"points", points}};
 }
 
 void write_theory_table(const std::string& dir, const TheoryTable& t) {

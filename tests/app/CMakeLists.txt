@@ -4,3 +4,5 @@ roughgas_add_tests(roughgas_app_tests app
   SOURCES test_cli.cpp test_output_dir.cpp test_pipeline.cpp)
 target_compile_definitions(roughgas_app_tests PRIVATE ROUGHGAS_EXE="$<TARGET_FILE:roughgas>")
 add_dependencies(roughgas_app_tests roughgas)
+target_compile_definitions(roughgas_app_tests PRIVATE ROUGHGAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           ROUGHGAS_PROJECT_VERSION="${PROJECT_VERSION}")

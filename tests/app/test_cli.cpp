@@ -1,5 +1,6 @@
 #include "app/cli.hpp"
 
+#include <cstdio>
 #include <initializer_list>
 #include <limits>
 #include <string>
@@ -193,6 +194,21 @@ TEST(Cli, HelpAndVersionAreSignalled) {
   const auto v = parse({"--version"});
   EXPECT_EQ(v.command, "version");
   EXPECT_EQ(v.help_text, "roughgas " + version_string() + "\n");
+}
+
+// The version names the commit that was built, not the one of the last cmake configure (a
+// stale hash would mislabel every summary.json and CSV of an incremental build).
+TEST(Cli, VersionNamesTheCommitBuilt) {
+  std::string head;
+  if (FILE* p = popen("git -C '" ROUGHGAS_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null", "r")) {
+    char buf[64] = {};
+    if (fgets(buf, sizeof buf, p)) head = buf;
+    pclose(p);
+  }
+  while (!head.empty() && (head.back() == '\n' || head.back() == ' ')) head.pop_back();
+  if (head.empty()) GTEST_SKIP() << "not built from a git checkout";
+  EXPECT_TRUE(contains(version_string(), head)) << version_string() << " vs HEAD " << head;
+  EXPECT_EQ(version_string().rfind(ROUGHGAS_PROJECT_VERSION "+", 0), 0u) << version_string();
 }
 
 }  // namespace
