@@ -160,6 +160,22 @@ std::string point_verdict(std::string verdict, bool estimated, const analysis::S
   return verdict;
 }
 
+// The failed replicas, one line each (at most kListed): the status says why (the collapse
+// guard, the work limit) and what to change. Empty when none failed.
+std::string failures_markdown(const analysis::Summary& s) {
+  if (s.replica_failures.empty()) return {};
+  constexpr std::size_t kListed = 10;
+  const auto& f = s.replica_failures;
+  std::ostringstream md;
+  md << "**" << f.size() << " of " << s.replicas
+     << " replicas failed** and are left out of every estimate:\n\n";
+  for (std::size_t i = 0; i < f.size() && i < kListed; ++i)
+    md << "- replica " << f[i].replica << ": " << md_text(f[i].status) << "\n";
+  if (f.size() > kListed)
+    md << "- … and " << f.size() - kListed << " more (`replica_failures` in summary.json)\n";
+  return md.str() + "\n";
+}
+
 std::string files_note(const std::string& tex, const std::string& manifest) {
   return "The tables above as LaTeX (siunitx `\\num{}`): [" + tex + "](" + tex +
          "). Manifest as JSON: [" + manifest + "](" + manifest + ").\n\n";
@@ -243,9 +259,7 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
      << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
      << steady_sentence(s) << "\n\n"
      << target_section(s);
-  if (!s.replica_failures.empty())
-    md << "Failed replicas: " << md_text(replica_failures_json(s.replica_failures).dump())
-       << "\n\n";
+  md << failures_markdown(s);
   write_text_atomic(dir + "/results.tex", results_tex(s, name));
   if (!figures) {
     md << "Figures, report.html and the methods: `roughgas report " << md_text(dir)
@@ -326,6 +340,13 @@ void sweep_report(const std::string& dir, const analysis::Sweep& sw) {
      << "\n\n## Results\n\n";
   const Table t = sweep_table(sw);
   md << markdown_table(t) << "\n";
+  std::ostringstream failed;
+  for (const auto& p : sw.points)
+    if (!p.summary.replica_failures.empty())
+      failed << "- " << md_text(p.directory) << ": " << p.summary.replica_failures.size() << " of "
+             << p.summary.replicas << " replicas failed; the first: "
+             << md_text(p.summary.replica_failures.front().status) << "\n";
+  if (!failed.str().empty()) md << failed.str() << "\n";
   write_text_atomic(dir + "/sweep.tex", latex_table(t, "roughgas sweep of " + sw.scene_path));
   if (const auto f = sweep_figure(dir, sw, "fig_sweep")) md << figure_markdown(*f);
   const auto c = fdr_check(sw);

@@ -160,6 +160,11 @@ TEST(HardCases, CollapseGuardStopsOnlyItsReplica) {
   EXPECT_GT(val(r, "R"), 1e3);
   EXPECT_NE(r.summary["steady_state"]["detail"].get<std::string>().find("replica_failures"),
             std::string::npos);
+  // The report lists the failed replica with its reason, as a sentence, not as JSON.
+  const auto md = read_text(r.dir + "/report.md");
+  EXPECT_NE(md.find("1 of 4 replicas failed"), std::string::npos) << md;
+  EXPECT_NE(md.find("- replica 1: stopped by the inelastic-collapse guard"), std::string::npos)
+      << md;
 }
 
 // ---------------------------------------------------------------------------------------
