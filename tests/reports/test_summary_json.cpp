@@ -199,6 +199,22 @@ TEST(Reports, SweepReportFromTypedSweepIsUnchanged) {
   fs::remove_all(dir);
 }
 
+TEST(Reports, SweepReportSaysWhyAPointsReplicasFailed) {
+  const fs::path dir = scratch("sweep-failed");
+  auto sweep = sweep_from_json(read_json_file(kData / "sweep/sweep.json"));
+  ASSERT_GE(sweep.points.size(), 2u);
+  sweep.points[1].summary.replica_failures = {{0, "stopped by the inelastic-collapse guard"},
+                                              {2, "stopped by the work limit"}};
+  write_sweep_outputs(dir.string(), sweep);
+  const std::string md = read_file(dir / "report.md");
+  const std::string line = "- " + sweep.points[1].directory + ": 2 of " +
+                           std::to_string(sweep.points[1].summary.replicas) +
+                           " replicas failed; the first: stopped by the inelastic-collapse guard";
+  EXPECT_NE(md.find(line), std::string::npos) << md;
+  EXPECT_EQ(md.find("- " + sweep.points[0].directory + ":"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 TEST(Reports, SweepValuesAreShownInKeyOrder) {
   // A sweep made in memory keeps the --vary order; the files list the keys sorted, as before.
   auto sweep = sweep_from_json(read_json_file(kData / "sweep/sweep.json"));
