@@ -149,6 +149,16 @@ json build_manifest(std::span<const analysis::Summary> summaries, const std::str
   return m;
 }
 
+namespace {
+
+// Seconds and other measured numbers to 4 significant digits for reading (manifest.json keeps
+// them whole); integers and everything else as JSON.
+std::string number_text(const json& v) {
+  return v.is_number_float() ? fmt(v.get<double>(), 4) : v.dump();
+}
+
+}  // namespace
+
 std::string manifest_markdown(const json& m, const std::string& methods_anchor) {
   std::ostringstream o;
   const auto list = [](const json& j) {
@@ -169,12 +179,12 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
     << "- seeds: " << list(m["seeds"]) << " (" << m.value("seeding", "") << ")\n"
     << "- replicas per run: " << list(m["replicas"]) << "; runs: " << m["runs"].dump() << "\n"
     << "- bootstrap resamples: " << list(m["bootstrap_resamples"]) << "\n"
-    << "- wall time: " << m["wall_s"].dump() << " s";
+    << "- wall time: " << number_text(m["wall_s"]) << " s";
   if (m.value("simulate_s", 0.0) > 0)
     o << " (simulation " << fmt(m["simulate_s"].get<double>(), 3) << " s, analysis "
       << fmt(m.value("analyse_s", 0.0), 3) << " s, report " << fmt(m.value("report_s", 0.0), 3)
       << " s so far)";
-  o << "; CPU time: " << m["cpu_s"].dump()
+  o << "; CPU time: " << number_text(m["cpu_s"])
     << " s (simulation, summed over replicas); collisions: " << m["collisions"].dump() << "\n";
   for (const auto& [k, v] : m.items()) {
     static const std::set<std::string> shown = {"version",
@@ -198,7 +208,8 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
                                                 "report_written_by",
                                                 "hardware_threads"};
     if (shown.count(k)) continue;
-    o << "- " << k << ": " << md_text(v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+    o << "- " << k << ": " << md_text(v.is_string() ? v.get<std::string>() : number_text(v))
+      << "\n";
   }
   if (!methods_anchor.empty()) {
     o << "- methods: see [Methods](#" << methods_anchor << ")\n";
