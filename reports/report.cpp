@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <future>
 #include <regex>
@@ -679,12 +680,11 @@ void paper_report(const std::string& dir, const json& pj) {
       std::string fk, tk;
       for (const auto& [k, v] : point_values(point)) {
         if (k.find("f_dr") != std::string::npos) fk = v;
-        if (k.find("T_dr") != std::string::npos) tk = v;
+        // T_dr = H_dr / f_dr as the plan computed it (33.333333333333336): 6 digits to read.
+        if (k.find("T_dr") != std::string::npos) tk = fmt(std::strtod(v.c_str(), nullptr), 6);
       }
       const auto& p = point.summary;
       costs.rows.push_back(cost_row("f_dr = " + fk, p));
-      // T_dr = H_dr / f_dr as the plan computed it (33.333333333333336): 6 digits to read.
-      if (p.scene.model.rotational) tk = fmt(p.scene.model.rotational->T_dr, 6);
       tf.rows.push_back({fk, tk, obs_text(p, "collision_rate"), obs_text(p, "T_tr"),
                          obs_text(p, "T_rot"), obs_text(p, "R"), steady_cell(p)});
     }

@@ -84,6 +84,17 @@ std::string panel_plot(const Panel& p, const std::vector<std::string>& files,
   return gp.str();
 }
 
+// The panels' plot commands as one figure: a grid of at most 3 columns, each key below its
+// panel.
+Figure panel_figure(const std::string& dir, const std::string& name, const std::string& caption,
+                    const std::string& csv, const std::string& plots, int panels) {
+  const int cols = panels >= 3 ? 3 : panels, rows = (panels + cols - 1) / cols;
+  return render_figure(dir, name, caption, csv,
+                       "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) +
+                           "\n" + kKey + plots + "unset multiplot\n",
+                       420 * cols, 360 * rows);
+}
+
 }  // namespace
 
 std::string structure_section(const std::string& dir, const analysis::Summary& s) {
@@ -106,13 +117,9 @@ std::string structure_section(const std::string& dir, const analysis::Summary& s
   }
   md << ".\n\n";
   if (panels > 0) {
-    const int cols = panels >= 3 ? 3 : panels, rows = (panels + cols - 1) / cols;
-    const std::string body = "set multiplot layout " + std::to_string(rows) + "," +
-                             std::to_string(cols) + "\n" + kKey + gp.str() + "unset multiplot\n";
-    const auto f =
-        render_figure(dir, "fig_structure", "Structure and dynamics of the gas (±1 standard error)",
-                      "structure_g_r.csv", body, 420 * cols, 360 * rows);
-    md << figure_markdown(f);
+    md << figure_markdown(panel_figure(dir, "fig_structure",
+                                       "Structure and dynamics of the gas (±1 standard error)",
+                                       "structure_g_r.csv", gp.str(), panels));
   }
   Table t{{"quantity", "value", "reference"}, {}};
   const auto row = [&](const char* key, const std::string& what, const std::string& reference) {
@@ -170,15 +177,10 @@ std::string structure_comparison(const std::string& dir, const std::string& pref
     ++panels;
   }
   if (panels == 0) return "";
-  const int cols = panels >= 3 ? 3 : panels, rows = (panels + cols - 1) / cols;
-  const auto f = render_figure(
+  md << figure_markdown(panel_figure(
       dir, prefix + "fig_structure_compare",
       "The runs side by side (±1 standard error; dashed: the theory of the first run's CSV)",
-      prefix + "structure_0_g_r.csv",
-      "set multiplot layout " + std::to_string(rows) + "," + std::to_string(cols) + "\n" + kKey +
-          gp.str() + "unset multiplot\n",
-      420 * cols, 360 * rows);
-  md << figure_markdown(f);
+      prefix + "structure_0_g_r.csv", gp.str(), panels));
   Table t;
   t.header.push_back("quantity");
   for (const auto& l : labels) t.header.push_back(l);
