@@ -1,4 +1,4 @@
-// Long-run bookkeeping check (issue 6): one replica of N = 1000 driven rough disks for 1e9
+// Long-run bookkeeping check: one replica of N = 1000 driven rough disks for 1e9
 // collisions. The energy books must balance to 1e-9 relative all along:
 //     E(t) - E(0) = injected(t) - dissipated(t)
 // (E from the velocities and spins, the two sums kept by the engine), and the clock must

@@ -19,3 +19,13 @@ endforeach()
 if(ROUGHGAS_MPI)
   add_subdirectory(mpi)
 endif()
+
+# The layer order and the "depends on" column of ARCHITECTURE.md against every #include.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME Architecture.ModulesIncludeOnlyTheModulesBelowThemAsDocumented
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Architecture.ModulesIncludeOnlyTheModulesBelowThemAsDocumented
+                       PROPERTIES LABELS architecture)
+endif()
