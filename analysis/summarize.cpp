@@ -206,7 +206,15 @@ Theory theory_for(const Scene& scene) {
   const double H_tr =
       m.translational ? m.translational->f_dr * m.translational->T_dr * (m.N - 1.0) / m.N : 0.0;
   Theory t;
-  t.prediction = theory::predict(m.area_fraction, m.q, m.r, m.r_t, H_rot, m.T_tr0, H_tr);
+  theory::Inputs in;
+  in.nu = m.area_fraction;
+  in.q = m.q;
+  in.r = m.r;
+  in.r_t = m.r_t;
+  in.H_dr = H_rot;
+  in.H_tr = H_tr;
+  in.T_tr0 = m.T_tr0;
+  t.prediction = theory::predict(in);
   t.driven = m.rotational || m.translational;
   return t;
 }

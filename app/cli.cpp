@@ -1,5 +1,6 @@
 #include "app/cli.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -60,6 +61,44 @@ std::pair<std::string, std::string> split_key_value(std::string_view option,
                      std::string(option) + " " + std::string(example));
   }
   return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+// Edit distance (insertions, deletions, substitutions), for "did you mean".
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean --threads?" for the first --option of argv that `app` does not know but one
+// of its options is close to (a typo); empty otherwise.
+std::string option_suggestion(const CLI::App& app, int argc, const char* const* argv) {
+  std::vector<std::string> known;
+  for (const CLI::Option* o : app.get_options())
+    for (const auto& n : o->get_lnames()) known.push_back("--" + n);
+  for (int i = 1; i < argc; ++i) {
+    std::string word = argv[i];
+    if (word.rfind("--", 0) != 0 || word.size() < 3) continue;
+    word = word.substr(0, word.find('='));
+    if (std::find(known.begin(), known.end(), word) != known.end()) continue;
+    std::string best;
+    std::size_t best_d = 3;  // at most 2 edits
+    for (const auto& k : known) {
+      const std::size_t d = edit_distance(word, k);
+      if (d < best_d) best_d = d, best = k;
+    }
+    if (!best.empty()) return "; did you mean " + best + "?";
+  }
+  return {};
 }
 
 }  // namespace
@@ -189,7 +228,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
 
   CLI::App* paper = app.add_subcommand("paper", "reproduce the paper's figures and tables");
   paper->add_option("--out", cl.out, "output directory")->type_name("DIR")->required();
-  paper->add_flag("--quick", cl.quick, "smaller ensembles, minutes instead of hours");
+  paper->add_flag("--quick", cl.quick,
+                  "N = 1024 instead of the paper's 11025 and no target errors: about 40 s "
+                  "instead of about 10 min on 2 cores");
   threads_option(paper);
   set_option(paper);
   paper->add_flag("--quiet", cl.quiet, "no progress on stderr");
@@ -209,8 +250,11 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     return cl;
   } catch (const CLI::ParseError& e) {
     const auto subs = app.get_subcommands();
-    const std::string where = subs.empty() ? "roughgas" : "roughgas " + subs.front()->get_name();
-    throw InputError(where + ": " + e.what() + " (see " + where + " --help)");
+    const CLI::App* in = subs.empty() ? &app : subs.front();
+    const std::string where = subs.empty() ? "roughgas" : "roughgas " + in->get_name();
+    // The caller says "roughgas: " once; a subcommand's message names it.
+    throw InputError((subs.empty() ? std::string() : where + ": ") + e.what() +
+                     option_suggestion(*in, argc, argv) + " (see " + where + " --help)");
   }
   if (version) {
     cl.command = "version";
@@ -220,8 +264,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   const auto subs = app.get_subcommands();
   if (subs.empty()) {
     throw InputError(
-        "roughgas: no command given: expected one of run, sweep, theory, report, merge, cost, "
-        "paper (see roughgas --help)");
+        "no command given: expected one of run, sweep, theory, report, merge, cost, paper (see "
+        "roughgas --help)");
   }
   cl.command = subs.front()->get_name();
 

@@ -8,6 +8,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis/initial_state.hpp"
+#include "app/cli_requests.hpp"
 #include "app/output_dir.hpp"
 #include "app/runner.hpp"
 #include "ensemble/ensemble.hpp"
@@ -65,9 +67,12 @@ int run_command(const CommandLine& cl) {
   if (writer_rank() && first == 0 && last == scene.run.replicas) reports::start_probing_tools();
   RunOutcome out;
   try {
-    RunOptions opts;
-    opts.resume_from = resume_from;
-    out = run_into(scene, dir, first, last, cl, opts);
+    RunRequest req = run_request(cl, scene);
+    req.dir = dir;
+    req.first = first;
+    req.last = last;
+    req.resume_from = resume_from;
+    out = run_into(req);
   } catch (const InputError&) {
     // Bad input leaves nothing behind, not even the folder this call made.
     folder.abandon();
@@ -123,7 +128,7 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
       name = saved.fingerprint.substr(a + 1, b - a - 1);
   Scene scene = parse_scene_string(saved.fingerprint, {}, name);
   scene.source_path = dir + "/scene.toml";
-  resolve_initial_state(scene);
+  analysis::resolve_initial_state(scene);
   analysis::Cost cost;
   for (const auto& r : saved.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
   analysis::AnalysisOptions ao;
@@ -147,7 +152,7 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
     ao.fit_window = cl.fit_window;
   }
   if (cl.fit_method) ao.fit_method = *analysis::fit_method_from_name(*cl.fit_method);
-  ao.threads = thread_count(cl);
+  ao.threads = cl.threads ? *cl.threads : default_threads();
   ao.bootstrap_resamples = scene.observe.bootstrap;
   const auto t0 = std::chrono::steady_clock::now();
   auto summary = analysis::summarize(scene, saved.results, ao);
@@ -189,6 +194,9 @@ int theory_command(const CommandLine& cl) {
   ClaimOptions claim;
   claim.inputs = {cl.scene};
   claim.replace = cl.replace;
+  // A table of the theory is cheap to make again and was asked for: an earlier one is replaced
+  // (another run in the folder still needs --replace).
+  claim.own_files = {"theory.csv", "theory.json"};
   OutputFolder folder = claim_output_folder(dir, cl, claim);
   reports::write_theory_table(dir, table);
   if (!cl.quiet)
@@ -256,12 +264,14 @@ int merge_command(const CommandLine& cl) {
   claim.replace = cl.replace;
   OutputFolder folder = claim_output_folder(dir, cl, claim);
   for (const auto& r : all) cost.collisions += r.collisions_total;
-  resolve_initial_state(scene);
+  analysis::resolve_initial_state(scene);
   if (recorded) {
     scene.name = recorded->name;
     scene.source_path = recorded->source_path;
   }
-  const auto summary = write_outputs(scene, dir, all, cost, cl);
+  RunRequest req = run_request(cl, scene);
+  req.dir = dir;
+  const auto summary = write_outputs(req, all, cost);
   if (!cl.quiet) print_summary_line(summary, dir);
   return kExitOk;
 }
@@ -313,9 +323,10 @@ int sweep_command(const CommandLine& cl) {
   ClaimOptions claim;
   claim.inputs = {cl.scene};
   claim.replace = cl.replace;
+  claim.holder = cl.argv;
   checked.claim = claim;
   if (writer_rank()) reports::start_probing_tools();  // for the report at the end
-  const auto sweep = run_sweep_into(cl, checked, dir);
+  const auto sweep = run_sweep_into(sweep_request(cl, checked, dir));
   if (!sweep) return kExitInterrupted;
   if (!writer_rank()) return kExitOk;
   if (!cl.quiet)

@@ -6,7 +6,11 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis/estimates.hpp"
+#include "analysis/power_law.hpp"
+#include "analysis/target.hpp"
 #include "analysis/version.hpp"
+#include "app/cli_requests.hpp"
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/paper.hpp"
@@ -38,31 +42,6 @@ std::optional<std::pair<double, double>> value_error(const json& s, const std::s
   return std::make_pair(o["value"].get<double>(), o["error"].get<double>());
 }
 
-// Least squares y = a + b x with the standard error of b from the residuals.
-struct Line {
-  double a = 0, b = 0, b_error = NAN;
-  int n = 0;
-};
-Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
-  Line l;
-  l.n = static_cast<int>(x.size());
-  if (l.n < 2) return l;
-  double mx = 0, my = 0;
-  for (int i = 0; i < l.n; ++i) mx += x[i], my += y[i];
-  mx /= l.n, my /= l.n;
-  double sxx = 0, sxy = 0;
-  for (int i = 0; i < l.n; ++i) sxx += (x[i] - mx) * (x[i] - mx), sxy += (x[i] - mx) * (y[i] - my);
-  if (sxx <= 0) return l;
-  l.b = sxy / sxx;
-  l.a = my - l.b * mx;
-  if (l.n > 2) {
-    double ssr = 0;
-    for (int i = 0; i < l.n; ++i) ssr += std::pow(y[i] - l.a - l.b * x[i], 2);
-    l.b_error = std::sqrt(ssr / (l.n - 2) / sxx);
-  }
-  return l;
-}
-
 json level_entry(const json& s, int level, int replicas, double sample) {
   json l = {{"level", level},
             {"replicas", replicas},
@@ -89,7 +68,7 @@ std::string change_text(const json& base, const json& alt, const std::string& k,
   const double d = b->first - a->first, e = std::hypot(a->second, b->second);
   const double z = e > 0 ? d / e : 0;
   if (z_out) *z_out = z;
-  return format::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(z, 2) + ")";
+  return format::pdg_text(d, e, analysis::error_digits(reps)) + " (" + g(z, 2) + ")";
 }
 
 }  // namespace
@@ -114,6 +93,12 @@ int cost_command(const CommandLine& cl_in) {
   analysis::AnalysisOptions ao;
   ao.bootstrap_resamples = scene0.observe.bootstrap;
   ao.toys = 0;  // the goodness-of-fit p-value is not priced here
+  const auto point = [&](Scene scene, const std::string& pdir) {
+    RunRequest req = run_request(cl, std::move(scene));
+    req.dir = pdir;
+    req.analysis = ao;
+    return run_point_into(std::move(req));
+  };
 
   // Budgets: replicas and sampled span double alternately, the top level being the scene.
   const int R = scene0.run.replicas;
@@ -146,31 +131,32 @@ int cost_command(const CommandLine& cl_in) {
     const Scene sc =
         load_scene(cl, {"run.replicas=" + std::to_string(reps), "run.sample=" + g(sample, 17)});
     summaries.push_back(
-        reports::to_json(run_point_into(sc, dir + "/level-" + std::to_string(i), cl, ao)));
+        reports::to_json(point(sc, dir + "/level-" + std::to_string(i))));
     cost["levels"].push_back(level_entry(summaries.back(), int(i), reps, sample));
   }
 
-  // error ∝ cost^b: log-log least squares over the budgets.
+  // error ∝ cost^b: log-log least squares over the budgets (analysis/power_law.hpp).
   for (const auto& k : kKeys) {
-    std::vector<double> x, y;
+    std::vector<double> cpu, err;
     for (const auto& l : cost["levels"]) {
       const auto ve = value_error(l, k);
       if (!ve || !(ve->second > 0)) continue;
-      x.push_back(std::log(l["cpu_s"].get<double>()));
-      y.push_back(std::log(ve->second));
+      cpu.push_back(l["cpu_s"].get<double>());
+      err.push_back(ve->second);
     }
-    if (x.size() < 2) continue;
-    const Line line = fit_line(x, y);
-    json s = {{"exponent", line.b}, {"log_prefactor", line.a}, {"points", line.n}};
-    if (std::isfinite(line.b_error)) s["exponent_error"] = line.b_error;
-    s["exponent_text"] = format::pdg_text(line.b, line.b_error, 2);
-    s["first_error_text"] = g(std::exp(y.front()));
-    s["last_error_text"] = g(std::exp(y.back()));
+    if (cpu.size() < 2) continue;
+    const auto law = analysis::fit_power_law(cpu, err);
+    json s = {{"exponent", law.exponent}, {"log_prefactor", law.log_prefactor},
+              {"points", law.points}};
+    if (std::isfinite(law.exponent_error)) s["exponent_error"] = law.exponent_error;
+    s["exponent_text"] = format::pdg_text(law.exponent, law.exponent_error, 2);
+    s["first_error_text"] = g(err.front());
+    s["last_error_text"] = g(err.back());
     for (const auto& [tk, tv] : cl.targets) {
       if (tk != k) continue;
       // error ∝ cost^(−1/2) from the largest budget (the fitted b is noisy with 5 points).
-      const double cpu_last = std::exp(x.back());
-      const double need = cpu_last * std::pow(std::exp(y.back()) / tv, 2.0);
+      const double cpu_last = cpu.back();
+      const double need = analysis::cost_for_error(cpu_last, err.back(), tv);
       s["target"] = tv;
       s["target_cpu_s"] = need;
       s["target_text"] = "error " + g(tv) + ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) +
@@ -200,7 +186,7 @@ int cost_command(const CommandLine& cl_in) {
     std::vector<std::string> all = budget_ov;
     all.insert(all.end(), ov.begin(), ov.end());
     const json alt = reports::to_json(
-        run_point_into(load_scene(cl, all), dir + "/knob-" + std::to_string(i), cl, ao));
+        point(load_scene(cl, all), dir + "/knob-" + std::to_string(i)));
     const double cpu = alt["cost"]["cpu_s"].get<double>();
     json row = {{"knob", name},
                 {"setting", ov[0]},
@@ -229,7 +215,7 @@ int cost_command(const CommandLine& cl_in) {
       const double d = p["value"].get<double>() - o["value"].get<double>();
       const double e = o.value("error", 0.0);
       row["changes"][k] =
-          format::pdg_text(d, e, reps < 10 ? 1 : 2) + " (" + g(e > 0 ? d / e : 0, 2) + ")";
+          format::pdg_text(d, e, analysis::error_digits(reps)) + " (" + g(e > 0 ? d / e : 0, 2) + ")";
       if (e > 0 && std::abs(d / e) >= 2)
         shifted.push_back("the fit method shifts " + k + " by " + g(d / e, 2) + " σ");
     }

@@ -187,12 +187,19 @@ void OutputFolder::abandon() {
 }
 
 OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
-                                 const ClaimOptions& opt) {
-  const bool paper = cl.command == "paper";
+                                 ClaimOptions options) {
+  options.holder = cl.argv;
+  options.paper = cl.command == "paper";
+  options.merge = cl.command == "merge";
+  return claim_output_folder(dir, options);
+}
+
+OutputFolder claim_output_folder(const std::string& dir, const ClaimOptions& opt) {
+  const bool paper = opt.paper;
   // A stopped MPI run leaves its shards in DIR/partial for `merge DIR DIR/partial/*`: merge
   // reads them there and neither writes nor removes that folder.
   const auto merge_input = [&](const std::string& entry) {
-    return cl.command == "merge" && entry == "partial";
+    return opt.merge && entry == "partial";
   };
   // 1. No input may be a file this command writes or removes (checked before anything is made).
   for (const auto& in : opt.inputs) {
@@ -239,7 +246,7 @@ OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
       ::close(fd);  // released and removed meanwhile: take the new one
       if (attempt > 20) throw InputError(file_mode_error(dir, EAGAIN));
     }
-    std::vector<std::string> words = cl.argv;
+    std::vector<std::string> words = opt.holder;
     if (words.empty()) words.push_back("roughgas");
     const std::string holder = "pid " + std::to_string(::getpid()) + ": " + shell_words(words);
     if (::ftruncate(f.fd_, 0) != 0 ||
@@ -258,7 +265,9 @@ OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
         const std::string name = e.path().filename().string();
         if (merge_input(name) || !roughgas_entry(name, paper_folder, e.is_directory())) continue;
         found.push_back(name);
-        if (temporary_of(name).empty() && !starts_with(name, ".roughgas-write-test"))
+        const bool own_file =
+            std::find(opt.own_files.begin(), opt.own_files.end(), name) != opt.own_files.end();
+        if (temporary_of(name).empty() && !starts_with(name, ".roughgas-write-test") && !own_file)
           run_files.push_back(name);
       }
       // The files that say most (summary.json, replicas.bin, ...) first.

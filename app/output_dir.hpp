@@ -21,6 +21,13 @@ struct ClaimOptions {
   // Refuse a DIR that holds files of another run unless --replace (then remove them first).
   bool check_previous = true;
   bool replace = false;
+  // Entries this command rewrites whatever it finds (theory.csv, theory.json of `theory
+  // --vary`: cheap to make again, and asked for): a folder holding only these is no other run.
+  std::vector<std::string> own_files;
+  // The holder named in the lock: the command as invoked (argv); empty: "roughgas".
+  std::vector<std::string> holder;
+  bool paper = false;  // `paper`: its scenes/ and fdr/ are its own entries too
+  bool merge = false;  // `merge`: DIR/partial holds its input shards (never written or removed)
 };
 
 class OutputFolder {
@@ -39,8 +46,7 @@ class OutputFolder {
   bool created() const { return created_; }
 
  private:
-  friend OutputFolder claim_output_folder(const std::string&, const CommandLine&,
-                                          const ClaimOptions&);
+  friend OutputFolder claim_output_folder(const std::string&, const ClaimOptions&);
   std::string dir_;
   int fd_ = -1;
   bool created_ = false;
@@ -48,8 +54,10 @@ class OutputFolder {
 
 // Creates DIR, proves it writable, locks it and checks it (ClaimOptions). Throws InputError
 // (leaving nothing behind that it made) when any step refuses.
+OutputFolder claim_output_folder(const std::string& dir, const ClaimOptions& options);
+// The same for a command line: holder its argv, paper and merge from its command.
 OutputFolder claim_output_folder(const std::string& dir, const CommandLine& cl,
-                                 const ClaimOptions& options);
+                                 ClaimOptions options);
 
 // True for an entry roughgas writes in an output folder (known names, fig*, point-*, level-*,
 // knob-*, collapse-replica-*, their temporaries, and a folder whose name holds '=': a sweep

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "analysis/version.hpp"
+#include "app/cli_requests.hpp"
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/runner.hpp"
@@ -26,17 +27,17 @@ namespace roughgas::app {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-analysis::Summary run_point_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
-                                 const analysis::AnalysisOptions& ao) {
-  prepare_output_dir(dir);
-  RunOptions opts;
-  opts.analysis = &ao;
-  opts.progress = false;    // paper and cost print a line per point instead
-  opts.checkpoint = false;  // nothing resumes a part of paper or cost
-  opts.figures = false;     // paper's and cost's own reports draw them
-  auto out = run_into(scene, dir, 0, scene.run.replicas, cl, opts);
+analysis::Summary run_point_into(RunRequest req) {
+  prepare_output_dir(req.dir);
+  req.first = 0;
+  req.last = -1;
+  req.progress = false;              // paper and cost print a line per point instead
+  req.checkpoint.on_signal = false;  // nothing resumes a part of paper or cost
+  req.checkpoint.every_s = 0;
+  req.figures = false;  // paper's and cost's own reports draw them
+  auto out = run_into(req);
   if (out.interrupted)
-    throw Interrupted("interrupted during " + dir +
+    throw Interrupted("interrupted during " + req.dir +
                       ": the study is incomplete (rerun it with --replace)");
   return std::move(out.summary);
 }
@@ -152,6 +153,12 @@ int paper_command(const CommandLine& cl_in) {
   ao.toys = plan.toys;
 
   CommandLine cl = cl_in;
+  const auto point = [&](Scene scene, const std::string& pdir) {
+    RunRequest req = run_request(cl, std::move(scene));
+    req.dir = pdir;
+    req.analysis = ao;
+    return run_point_into(std::move(req));
+  };
   // Each part starts from its shipped scene, copied into DIR/scenes for the record.
   const auto scene_file = [&](const std::string& name) {
     const std::string path = dir + "/scenes/" + name;
@@ -191,14 +198,15 @@ int paper_command(const CommandLine& cl_in) {
     SweepPlan sp;
     sp.axes = {{keys, values}};
     sp.base = overrides;
-    sp.command_line_wins = true;
+    sp.sets_win = true;
     sp.label = "  " + dir + "/" + part + " ";
-    RunOptions opts;
-    opts.analysis = &ao;
-    opts.progress = false;
-    opts.checkpoint = false;
-    opts.figures = false;
-    const auto sweep = run_sweep_into(cl, sp, dir + "/" + part, opts);
+    SweepRequest sr = sweep_request(cl, sp, dir + "/" + part);
+    sr.point.analysis = ao;
+    sr.point.progress = false;
+    sr.point.checkpoint.on_signal = false;
+    sr.point.checkpoint.every_s = 0;
+    sr.point.figures = false;
+    const auto sweep = run_sweep_into(sr);
     if (!sweep)
       throw Interrupted(
           "interrupted: the paper is incomplete (no paper.json; rerun it with --replace)");
@@ -214,7 +222,7 @@ int paper_command(const CommandLine& cl_in) {
   {
     std::vector<std::string> ov = overrides;
     ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
-    sim_wall += run_point_into(load_scene(cl, ov), dir + "/fig1-fig3", cl, ao).cost.simulate_s;
+    sim_wall += point(load_scene(cl, ov), dir + "/fig1-fig3").cost.simulate_s;
     pj["parts"]["fig1_fig3"] = "fig1-fig3";
   }
   // Fig. 2: r from 0.99 to 1e-4 at r_t = 1 (t_c varied with r).
@@ -262,7 +270,7 @@ int paper_command(const CommandLine& cl_in) {
     scene_file(file);
     std::vector<std::string> ov = overrides;
     ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
-    sim_wall += run_point_into(load_scene(cl, ov), dir + "/" + part, cl, ao).cost.simulate_s;
+    sim_wall += point(load_scene(cl, ov), dir + "/" + part).cost.simulate_s;
     pj["parts"][key] = part;
   }
   const double wall = seconds_since(t0);

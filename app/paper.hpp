@@ -6,14 +6,15 @@
 
 #include "analysis/summarize.hpp"
 #include "app/cli.hpp"
+#include "app/runner.hpp"
 #include "scene/scene.hpp"
 
 namespace roughgas::app {
 
-// Runs all replicas of scene into dir (created) with explicit analysis options, as `run` does,
-// without progress or checkpoints. Returns the summary. Throws on interruption.
-analysis::Summary run_point_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
-                                 const analysis::AnalysisOptions& ao);
+// Runs all replicas of req.scene into req.dir (created) as `run` does, without progress,
+// checkpoints or figures (a part of paper or cost: req.analysis is the study's). Returns the
+// summary. Throws on interruption.
+analysis::Summary run_point_into(RunRequest req);
 
 // The plan: --quick (N = 1024), full (N = 11025) or, with the environment variable
 // ROUGHGAS_PAPER_PLAN=tiny, a seconds-long plan for the tests. cl.sets (if given) apply to

@@ -16,9 +16,12 @@
 #include <thread>
 
 #include "analysis/estimates.hpp"
+#include "analysis/initial_state.hpp"
+#include "analysis/target.hpp"
 #include "analysis/version.hpp"
 #include "ensemble/ensemble.hpp"
 #include "ensemble/memory.hpp"
+#include "fitting/work_context.hpp"
 #include "format/value_error.hpp"
 #include "scene/input_error.hpp"
 #include "scene/keys.hpp"
@@ -101,10 +104,14 @@ std::uint64_t expected_collisions(const Scene& scene, int replicas) {
          replicas;
 }
 
-EnsembleOptions ensemble_options(const CommandLine& cl) {
+const std::atomic<bool>& stop_flag(const RunRequest& req) {
+  return req.stop ? *req.stop : g_interrupt;
+}
+
+EnsembleOptions ensemble_options(const RunRequest& req) {
   EnsembleOptions o;
-  o.threads = thread_count(cl);
-  o.interrupt = &g_interrupt;
+  o.threads = thread_count(req);
+  o.interrupt = &stop_flag(req);
   o.progress_interval_s = isatty(2) ? 0.5 : 1.0;
   // Said even with --quiet: the run goes on, but without the safety net it was asked for.
   o.on_warning = [](const std::string& m) {
@@ -121,26 +128,6 @@ analysis::Cost cost_of(const EnsembleRun& run) {
   return cost;
 }
 
-#ifdef ROUGHGAS_MPI
-// The `roughgas run` command that recreates the scene exactly (same fingerprint, name and
-// source; overrides in load_scene's order), for the note listing what a stopped MPI run misses.
-std::string rerun_command(const CommandLine& cl, const std::vector<std::string>& extra) {
-  const auto quote = [](const std::string& s) {
-    if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                          "0123456789_./=:,+-") == std::string::npos)
-      return s;
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-  };
-  std::string c = "roughgas run " + quote(cl.scene);
-  for (const auto& s : cl.sets) c += " --set " + quote(s);
-  if (cl.replicas) c += " --set run.replicas=" + std::to_string(*cl.replicas);
-  if (cl.seed) c += " --set run.seed=" + std::to_string(*cl.seed);
-  for (const auto& s : extra) c += " --set " + quote(s);
-  return c;
-}
-#endif
 
 // A shard (--replicas A:B of a larger ensemble): merge makes the report and the bootstrap.
 bool shard_of(const Scene& scene, std::span<const ReplicaResult> results) {
@@ -190,11 +177,11 @@ std::vector<std::pair<std::string, std::string>> point_assignments(
   return out;
 }
 
-SweepPlan sweep_plan_of(const CommandLine& cl) {
+SweepPlan sweep_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& vary) {
   // A key may be a comma-separated tuple varied together ("a,b=1:2,3:4" zips a and b), e.g.
   // f_dr and T_dr at fixed H_dr = f_dr T_dr for the driving-frequency check.
   SweepPlan plan;
-  for (const auto& [key, vals] : cl.vary) {
+  for (const auto& [key, vals] : vary) {
     SweepAxis a;
     std::stringstream ks(key);
     for (std::string k; std::getline(ks, k, ',');) a.keys.push_back(k);
@@ -213,28 +200,22 @@ SweepPlan sweep_plan_of(const CommandLine& cl) {
   return plan;
 }
 
-namespace {
-const std::atomic<bool>& stop_flag(const RunOptions& opts) {
-  return opts.interrupt ? *opts.interrupt : g_interrupt;
-}
-}  // namespace
-
-analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResult> results,
-                                const CommandLine& cl, const RunOptions& opts,
-                                const std::string& dir) {
-  analysis::AnalysisOptions ao = opts.analysis ? *opts.analysis : analysis::AnalysisOptions{};
-  ao.threads = thread_count(cl);
+analysis::Summary summarize_run(const RunRequest& req, std::span<const ReplicaResult> results) {
+  const Scene& scene = req.scene;
+  const std::string& dir = req.dir;
+  analysis::AnalysisOptions ao = req.analysis ? *req.analysis : analysis::AnalysisOptions{};
+  ao.threads = thread_count(req);
   ao.bootstrap_resamples = scene.observe.bootstrap;
-  ao.interrupt = &stop_flag(opts);
+  ao.interrupt = &stop_flag(req);
   const bool shard = shard_of(scene, results);
   if (shard) ao.bootstrap_resamples = ao.toys = 0;  // merge does them over all replicas
-  const bool quiet = cl.quiet || !opts.progress || !writer_rank();
+  const bool quiet = req.quiet || !req.progress || !writer_rank();
   ao.progress = [quiet](std::string_view step, int done, int total) {
     ProgressPrinter::analysis_step(quiet, step, done, total);
   };
   auto summary = analysis::summarize(scene, results, ao);
   if (!quiet && isatty(2)) std::fprintf(stderr, "\r\033[K");  // end the progress line
-  if (stop_flag(opts).load())
+  if (stop_flag(req).load())
     throw Interrupted(dir.empty() ? std::string("interrupted during the analysis")
                                   : "interrupted during the analysis; kept: " + dir +
                                         "/replicas.bin and " + dir + "/scene.toml (`roughgas " +
@@ -247,24 +228,10 @@ analysis::Summary summarize_run(const Scene& scene, std::span<const ReplicaResul
                     std::to_string(summary.replica_range->second) +
                     ": `roughgas merge` of all shards gives the bootstrap error";
   }
-  if (opts.analysis)
+  if (req.analysis)
     summary.analysis =
         analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys, ao.fit_window, ao.fit_method};
   return summary;
-}
-
-void resolve_initial_state(Scene& scene) {
-  if (scene.initial_given) return;
-  auto& m = scene.model;
-  m.T_tr0 = 1.0;
-  m.T_rot0 = 1.0;
-  const auto p = analysis::theory_for(scene).prediction;
-  if ((m.rotational || m.translational) && p.steady.exists) {
-    m.T_tr0 = p.steady.T_tr;
-    if (p.steady.T_rot > 0) m.T_rot0 = p.steady.T_rot;  // 0: rotation decoupled (r_t = -1)
-  } else if (!m.rotational && !m.translational && p.cooling.exists && p.cooling.R) {
-    m.T_rot0 = *p.cooling.R;
-  }
 }
 
 bool writer_rank() {
@@ -275,22 +242,26 @@ bool writer_rank() {
 #endif
 }
 
-Scene load_scene(const CommandLine& cl, std::vector<std::string> extra) {
-  std::vector<std::string> overrides = cl.sets;
-  if (cl.replicas) overrides.push_back("run.replicas=" + std::to_string(*cl.replicas));
-  if (cl.seed) overrides.push_back("run.seed=" + std::to_string(*cl.seed));
+Scene load_scene(const SceneSource& src, const std::vector<std::string>& extra) {
+  std::vector<std::string> overrides = src.sets;
+  if (src.replicas) overrides.push_back("run.replicas=" + std::to_string(*src.replicas));
+  if (src.seed) overrides.push_back("run.seed=" + std::to_string(*src.seed));
   overrides.insert(overrides.end(), extra.begin(), extra.end());
-  Scene scene = parse_scene_file(cl.scene, overrides);
-  resolve_initial_state(scene);
+  Scene scene = src.path.empty() ? parse_scene_string(src.toml, overrides, src.name)
+                                 : parse_scene_file(src.path, overrides);
+  analysis::resolve_initial_state(scene);
   return scene;
 }
 
-int thread_count(const CommandLine& cl) {
-  if (cl.threads) return *cl.threads;
+int default_threads() {
 #ifdef ROUGHGAS_MPI
   if (distributed()) return mpi::default_threads();  // the node's cores shared by its ranks
 #endif
-  return std::max(1u, std::thread::hardware_concurrency());
+  return fitting::default_thread_count();
+}
+
+int thread_count(const RunRequest& req) {
+  return req.threads > 0 ? req.threads : default_threads();
 }
 
 void prepare_output_dir(const std::string& dir) {
@@ -304,29 +275,10 @@ void prepare_output_dir(const std::string& dir) {
   }
 }
 
-std::string resume_command(const CommandLine& cl, const std::string& dir) {
-  std::vector<std::string> w = {cl.argv.empty() ? std::string("roughgas") : cl.argv[0], "run",
-                                cl.scene};
-  for (const auto& s : cl.sets) w.insert(w.end(), {"--set", s});
-  if (cl.replica_range)
-    w.insert(w.end(), {"--replicas", std::to_string(cl.replica_range->first) + ":" +
-                                         std::to_string(cl.replica_range->second)});
-  if (cl.replicas) w.insert(w.end(), {"--replicas", std::to_string(*cl.replicas)});
-  if (cl.seed) w.insert(w.end(), {"--seed", std::to_string(*cl.seed)});
-  if (cl.threads) w.insert(w.end(), {"--threads", std::to_string(*cl.threads)});
-  if (cl.checkpoint_every > 0) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", cl.checkpoint_every);
-    w.insert(w.end(), {"--checkpoint-every", buf});
-  }
-  if (cl.quiet) w.push_back("--quiet");
-  w.insert(w.end(), {"--resume", dir});
-  return shell_words(w);
-}
-
-analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
-                                std::span<const ReplicaResult> results, const analysis::Cost& cost,
-                                const CommandLine& cl, const RunOptions& opts) {
+analysis::Summary write_outputs(const RunRequest& req, std::span<const ReplicaResult> results,
+                                const analysis::Cost& cost) {
+  const Scene& scene = req.scene;
+  const std::string& dir = req.dir;
   // The replica results first: once replicas.bin and scene.toml are there, `roughgas report
   // DIR` rebuilds everything else, so a full disk or a signal during the analysis loses no
   // simulation.
@@ -347,10 +299,10 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   }
   const auto t_analyse = Clock::now();
   analysis::Summary summary;
-  if (opts.summarized) {
-    summary = *opts.summarized;
+  if (req.summarized) {
+    summary = *req.summarized;
   } else {
-    summary = summarize_run(scene, results, cl, opts, dir);
+    summary = summarize_run(req, results);
   }
   summary.cost = cost;
   summary.cost.analyse_s += seconds_since(t_analyse);
@@ -359,7 +311,7 @@ analysis::Summary write_outputs(const Scene& scene, const std::string& dir,
   if (dir.empty()) return summary;  // no folder: the caller keeps the numbers
   fs::remove(dir + "/checkpoint.bin", ec);
   if (shard_of(scene, results)) return write_shard_files(dir, summary);
-  return write_run_files(dir, summary, results, opts.figures, &stop_flag(opts));
+  return write_run_files(dir, summary, results, req.figures, &stop_flag(req));
 }
 
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
@@ -399,29 +351,29 @@ namespace {
 
 // run.target: replicas [0, n) in batches, each batch continuing where the last stopped (replica
 // k keeps its stream), summarised after each until every target is met or run.max_replicas.
-RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLine& cl,
-                     const RunOptions& opts) {
+RunOutcome grow_into(const RunRequest& req) {
+  const Scene& scene = req.scene;
   const int cap = std::max(scene.run.max_replicas, scene.run.replicas);
-  const int threads = thread_count(cl);
+  const int threads = thread_count(req);
   Scene batch_scene = scene;
   batch_scene.run.replicas = cap;
   std::vector<ReplicaResult> all;
   analysis::Cost cost;
   analysis::TargetOutcome outcome;
   analysis::Summary summary;
-  Scene current = scene;
+  RunRequest current = req;  // the ensemble so far (run.replicas = n)
+  current.summarized = nullptr;
   for (int n = std::min(scene.run.replicas, cap);;) {
-    EnsembleOptions o = ensemble_options(cl);
-    o.interrupt = &stop_flag(opts);
+    EnsembleOptions o = ensemble_options(req);
     o.first = static_cast<int>(all.size());
     o.last = n;
     o.fingerprint = scene_fingerprint(batch_scene);
-    if (opts.progress)
-      o.on_progress = ProgressPrinter(cl.quiet, expected_collisions(scene, n - o.first));
-    if (!cl.quiet)
+    if (req.progress)
+      o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, n - o.first));
+    if (!req.quiet)
       std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
     EnsembleRun run = run_ensemble(batch_scene, o);
-    if (run.interrupted || stop_flag(opts).load()) {
+    if (run.interrupted || stop_flag(req).load()) {
       RunOutcome out;
       out.interrupted = true;
       out.checkpoint_error = "a run growing toward run.target keeps no checkpoint";
@@ -434,39 +386,21 @@ RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLi
     cost.collisions += c.collisions;
     for (auto& r : run.results) all.push_back(std::move(r));
     outcome.batches.push_back(n);
-    current.run.replicas = n;
+    current.scene.run.replicas = n;
+    current.first = 0;
+    current.last = n;
     const auto t0 = Clock::now();
-    summary = summarize_run(current, all, cl, opts, dir);
+    summary = summarize_run(current, all);
     cost.analyse_s += seconds_since(t0);
     cost.wall_s += seconds_since(t0);
     // Each target at the current ensemble; the replicas it needs if error ∝ replicas^-1/2.
-    outcome.targets.clear();
-    double need = n;
-    bool all_met = true;
-    for (const auto& t : scene.run.target) {
-      analysis::TargetOutcome::Item item;
-      item.key = t.key;
-      item.wanted_text = target_text(t).substr(t.key.size() + 1);
-      const auto* obs = summary.find(t.key);
-      if (obs) {
-        item.wanted = t.absolute(obs->value);
-        item.error = obs->error;
-      }
-      item.met = item.error && std::isfinite(*item.error) && *item.error <= item.wanted;
-      outcome.targets.push_back(item);
-      // An observable this scene does not measure (T_rot of smooth disks) cannot hold it up.
-      if (!obs) continue;
-      all_met = all_met && item.met;
-      if (!item.met)
-        need = std::max(need, item.error && item.wanted > 0 && std::isfinite(*item.error)
-                                  ? n * (*item.error / item.wanted) * (*item.error / item.wanted)
-                                  : 2.0 * n);
-    }
+    const auto check = analysis::check_targets(scene.run.target, summary, n);
+    outcome.targets = check.items;
     if (outcome.batches.size() == 1) {
-      outcome.predicted_replicas = static_cast<int>(std::min<double>(std::ceil(need), 1e9));
+      outcome.predicted_replicas = static_cast<int>(std::min<double>(std::ceil(check.need), 1e9));
       outcome.predicted_cpu_s = cost.cpu_s / n * outcome.predicted_replicas;
     }
-    if (all_met) {
+    if (check.all_met) {
       outcome.stopped_by = "every target met";
       break;
     }
@@ -474,47 +408,45 @@ RunOutcome grow_into(const Scene& scene, const std::string& dir, const CommandLi
       outcome.stopped_by = "run.max_replicas = " + std::to_string(cap) + " reached";
       break;
     }
-    // The next batch: 10 % beyond the prediction, at most 4x, whole rounds of the threads.
-    double next = std::min(std::ceil(need * 1.1), 4.0 * n);
-    next = std::ceil(next / threads) * threads;
-    n = static_cast<int>(std::clamp<double>(next, n + 1, cap));
+    n = analysis::next_batch(check.need, n, threads, cap);
   }
-  RunOptions final_opts = opts;
-  final_opts.summarized = &summary;
+  current.summarized = &summary;
   summary.target = outcome;
   RunOutcome out;
-  out.summary = write_outputs(current, dir, all, cost, cl, final_opts);
-  if (opts.results_out) *opts.results_out = std::move(all);
+  out.summary = write_outputs(current, all, cost);
+  if (req.results_out) *req.results_out = std::move(all);
   return out;
 }
 
 }  // namespace
 
-RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int last,
-                    const CommandLine& cl, const RunOptions& opts) {
-  bool grow = !scene.run.target.empty() && first == 0 && last == scene.run.replicas &&
-              opts.resume_from.empty();
+RunOutcome run_into(const RunRequest& req) {
+  const Scene& scene = req.scene;
+  const std::string& dir = req.dir;
+  const int first = req.first, last = req.last_replica();
+  bool grow = req.grow && !scene.run.target.empty() && first == 0 &&
+              last == scene.run.replicas && req.resume_from.empty();
 #ifdef ROUGHGAS_MPI
   grow = grow && !distributed();
 #endif
-  if (grow) return grow_into(scene, dir, cl, opts);
-  EnsembleOptions o = ensemble_options(cl);
-  o.interrupt = &stop_flag(opts);
+  if (grow) return grow_into(req);
+  EnsembleOptions o = ensemble_options(req);
   o.first = first;
   o.last = last;
-  if (opts.checkpoint && !dir.empty()) {
-    o.checkpoint_every_s = cl.checkpoint_every;
-    o.checkpoint_path = dir + "/checkpoint.bin";
+  const auto& cp = req.checkpoint;
+  if ((cp.on_signal || cp.every_s > 0) && (!dir.empty() || !cp.path.empty())) {
+    o.checkpoint_every_s = cp.every_s;
+    o.checkpoint_path = cp.path.empty() ? dir + "/checkpoint.bin" : cp.path;
   }
   o.fingerprint = scene_fingerprint(scene);
-  if (opts.progress)
-    o.on_progress = ProgressPrinter(cl.quiet, expected_collisions(scene, last - first));
+  if (req.progress)
+    o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, last - first));
 
   EnsembleRun run;
 #ifdef ROUGHGAS_MPI
   if (distributed()) {
     auto d =
-        mpi::run_distributed({{&scene, first, last, o.fingerprint, dir, rerun_command(cl, {})}}, o);
+        mpi::run_distributed({{&scene, first, last, o.fingerprint, dir, req.rerun_command}}, o);
     if (!d.writer) return {};
     if (!d.complete) throw std::runtime_error(d.failure);
     run = std::move(d.runs[0]);
@@ -522,20 +454,20 @@ RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int l
 #endif
   {
     try {
-      run = run_ensemble(scene, o, opts.resume_from);
+      run = run_ensemble(scene, o, req.resume_from);
     } catch (const InputError&) {
       throw;
     } catch (const std::runtime_error& e) {
       // Stopped by a signal, and the checkpoint could not be written (full disk): still an
       // interruption, said as such.
-      if (stop_flag(opts).load() && !o.checkpoint_path.empty()) {
+      if (stop_flag(req).load() && !o.checkpoint_path.empty()) {
         RunOutcome out;
         out.interrupted = true;
         out.checkpoint_error = e.what();
         return out;
       }
-      if (!opts.resume_from.empty())
-        throw InputError("cannot resume from " + opts.resume_from + ": " + e.what());
+      if (!req.resume_from.empty())
+        throw InputError("cannot resume from " + req.resume_from + ": " + e.what());
       throw;
     }
   }
@@ -544,13 +476,15 @@ RunOutcome run_into(const Scene& scene, const std::string& dir, int first, int l
     out.interrupted = true;
     return out;
   }
-  out.summary = write_outputs(scene, dir, run.results, cost_of(run), cl, opts);
-  if (opts.results_out) *opts.results_out = std::move(run.results);
+  out.summary = write_outputs(req, run.results, cost_of(run));
+  if (req.results_out) *req.results_out = std::move(run.results);
   return out;
 }
 
-std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const SweepPlan& plan,
-                                              const std::string& dir, const RunOptions& opts) {
+std::optional<analysis::Sweep> run_sweep_into(const SweepRequest& req) {
+  const SweepPlan& plan = req.plan;
+  const std::string& dir = req.dir;
+  const RunRequest& base = req.point;
   // Validate every point before running any (bad input: nothing written).
   const auto points = sweep_points(plan);
   const auto names = point_directories(points);
@@ -558,17 +492,17 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
   for (const auto& p : points) {
     std::vector<std::string> ov = plan.base;
     ov.insert(ov.end(), p.begin(), p.end());
-    // --set applies first in load_scene; applied again after the point, it wins.
-    if (plan.command_line_wins) ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
-    scenes.push_back(load_scene(cl, ov));
+    // The sets apply first in load_scene; applied again after the point, they win.
+    if (plan.sets_win) ov.insert(ov.end(), req.source.sets.begin(), req.source.sets.end());
+    scenes.push_back(load_scene(req.source, ov));
   }
   // Every point must fit in memory before any runs (bad input otherwise: nothing written).
   for (const auto& sc : scenes)
-    check_memory(sc, std::min(thread_count(cl), sc.run.replicas), sc.run.replicas);
+    check_memory(sc, std::min(thread_count(base), sc.run.replicas), sc.run.replicas);
   OutputFolder folder;
   if (writer_rank()) {
     if (plan.claim) {
-      folder = claim_output_folder(dir, cl, *plan.claim);
+      folder = claim_output_folder(dir, *plan.claim);
     } else {
       prepare_output_dir(dir);
     }
@@ -577,8 +511,8 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
 #ifdef ROUGHGAS_MPI
   // Under mpirun all points x replicas form one pool, so no rank idles between points.
   if (distributed()) {
-    EnsembleOptions o = ensemble_options(cl);
-    o.checkpoint_every_s = cl.checkpoint_every;
+    EnsembleOptions o = ensemble_options(base);
+    o.checkpoint_every_s = base.checkpoint.every_s;
     std::uint64_t expected = 0;
     std::vector<mpi::Job> jobs;
     for (std::size_t k = 0; k < scenes.size(); ++k) {
@@ -586,10 +520,10 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
       expected += expected_collisions(sc, sc.run.replicas);
       const std::string pdir = dir + "/" + names[k];
       if (writer_rank()) prepare_output_dir(pdir);
-      jobs.push_back(
-          {&sc, 0, sc.run.replicas, scene_fingerprint(sc), pdir, rerun_command(cl, points[k])});
+      jobs.push_back({&sc, 0, sc.run.replicas, scene_fingerprint(sc), pdir,
+                      req.rerun_command ? req.rerun_command(points[k]) : std::string()});
     }
-    o.on_progress = ProgressPrinter(cl.quiet, expected);
+    o.on_progress = ProgressPrinter(base.quiet, expected);
     auto d = mpi::run_distributed(jobs, o);
     if (!d.writer) return analysis::Sweep{};
     if (!d.complete) throw std::runtime_error(d.failure);
@@ -598,21 +532,26 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
 #endif
   analysis::Sweep sweep;
   sweep.version = ::roughgas::version();
-  sweep.scene_path = cl.scene;
+  sweep.scene_path = req.source.label();
   for (const auto& a : plan.axes) sweep.vary.push_back(a.keys);
   for (std::size_t k = 0; k < points.size(); ++k) {
     const std::string& name = names[k];
     const std::string pdir = dir + "/" + name;
     prepare_output_dir(pdir);
-    if (!cl.quiet) {
+    if (!base.quiet) {
       std::string label;
       for (const auto& s : points[k]) label += (label.empty() ? "" : " ") + s;
       std::fprintf(stderr, "%spoint %zu/%zu: %s\n", plan.label.c_str(), k + 1, points.size(),
                    label.c_str());
     }
     analysis::SweepPoint point;
+    RunRequest preq = base;
+    preq.scene = scenes[k];
+    preq.dir = pdir;
+    preq.first = 0;
+    preq.last = -1;
     if (distributed_runs.empty()) {
-      auto out = run_into(scenes[k], pdir, 0, scenes[k].run.replicas, cl, opts);
+      auto out = run_into(preq);
       if (out.interrupted) {
         std::fprintf(stderr, "roughgas: interrupted during point %zu; finished points are in %s\n",
                      k, dir.c_str());
@@ -621,7 +560,7 @@ std::optional<analysis::Sweep> run_sweep_into(const CommandLine& cl, const Sweep
       point.summary = std::move(out.summary);
     } else {
       const auto& run = distributed_runs[k];
-      point.summary = write_outputs(scenes[k], pdir, run.results, cost_of(run), cl, opts);
+      point.summary = write_outputs(preq, run.results, cost_of(run));
     }
     point.values = point_assignments(points[k]);
     point.directory = name;
@@ -638,18 +577,11 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
   for (const char* k : {"T_tr", "T_rot", "R", "collision_rate", "alpha_omega", "alpha_v"}) {
     const auto* obs = s.find(k);
     if (!obs) continue;
-    o << "  " << k << " = " << obs->text;
-    // A fitted exponent shows its fit-range systematic as a second bracket, in the same digits.
-    if (obs->error && obs->systematic_fit_range) {
-      const auto parts = format::pdg_parts(
-          obs->value, *obs->error, analysis::error_digits(s.replicas - s.replica_failures.size()));
-      if (parts.ok) {
-        o << "(" << std::llround(*obs->systematic_fit_range * std::pow(10.0, -parts.last_place))
-          << ")";
-        systematic = true;
-      }
-    }
-    o << "\n";
+    // A fitted exponent shows its fit-range systematic as a second bracket, in the same digits
+    // (analysis::text_with_systematic, as summary.json's text_with_systematic).
+    const bool with_systematic = obs->text_with_systematic && !obs->text_with_systematic->empty();
+    o << "  " << k << " = " << (with_systematic ? *obs->text_with_systematic : obs->text) << "\n";
+    systematic = systematic || with_systematic;
   }
   if (systematic)
     o << "  (alpha: first bracket statistical, a bootstrap over (replica, time-block) units with "

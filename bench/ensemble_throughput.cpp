@@ -23,7 +23,7 @@ Scene paper_scene(int N, double sample) {
   s.model.r = 0.1;
   s.model.r_t = 1.0;
   s.model.rotational = engine::Driving{6.0, 1.0};  // f_dr ~ collision rate at T_tr ~ 1
-  const auto p = theory::predict(0.34, 0.4, 0.1, 1.0, 6.0);
+  const auto p = theory::predict({.nu = 0.34, .q = 0.4, .r = 0.1, .r_t = 1.0, .H_dr = 6.0});
   s.model.T_tr0 = p.steady.T_tr;
   s.model.T_rot0 = p.steady.T_rot;
   s.run.replicas = 2;

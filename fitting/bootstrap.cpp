@@ -108,8 +108,7 @@ BootstrapResult bootstrap(int n_replicas, const ReplicaStatistic& statistic, int
   const auto max_nb = static_cast<std::size_t>(resamples);
   const bool do_jack = n_replicas >= 2;
   const bool adaptive = error_of_error > 0.0;
-  const int n_threads =
-      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n_threads = threads > 0 ? threads : default_thread_count();
 
   // values[0]: full sample; values[k], k >= 1: resample k - 1. Each task writes its own slot.
   std::vector<double> values(1, 0.0);

@@ -66,7 +66,7 @@ inline constexpr std::size_t kJackknifeGroupsBeyond = 32;
 // error_of_error <= 0: exactly `resamples`.
 // Progress ("bootstrap", done, resamples) goes to the calling thread's WorkScope. Quantiles are
 // linear interpolation between order statistics (type 7); z0 counts ties with the estimate as half.
-// threads <= 0 means std::thread::hardware_concurrency().
+// threads <= 0 means default_thread_count() (fitting/work_context.hpp).
 // stop: once *stop is true no further statistic is evaluated (one running on each thread
 // finishes; give the statistic the same flag, e.g. GennormFitOptions::stop, to end it too) and
 // the result comes back with ok = false and interrupted = true. nullptr: never.

@@ -16,10 +16,13 @@ thread_local std::chrono::steady_clock::time_point t_last{};
 
 }  // namespace
 
+int default_thread_count() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 WorkScope::WorkScope(int threads, ProgressFn progress)
     : previous_(t_scope),
-      threads_(threads > 0 ? threads
-                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      threads_(threads > 0 ? threads : default_thread_count()),
       progress_(std::move(progress)) {
   t_scope = this;
 }

@@ -10,6 +10,10 @@
 
 namespace roughgas::fitting {
 
+// The default number of worker threads everywhere (simulation, bootstrap, toys, MPI ranks
+// share it per node): one per core, at least 1.
+int default_thread_count();
+
 // Called with the step ("bootstrap", "toys"), items done and the most that may run; from the
 // thread that opened the scope, at most every few hundred ms plus once at the end of a step.
 using ProgressFn = std::function<void(std::string_view step, int done, int total)>;

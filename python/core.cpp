@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -27,7 +28,6 @@
 
 #include "analysis/summarize.hpp"
 #include "analysis/version.hpp"
-#include "app/cli.hpp"
 #include "app/output_dir.hpp"
 #include "app/runner.hpp"
 #include "ensemble/ensemble.hpp"
@@ -77,40 +77,48 @@ auto interruptible(Fn fn) -> decltype(fn(std::declval<const std::atomic<bool>&>(
   return result.get();  // rethrows the worker's exception (InputError -> ValueError)
 }
 
-// Where a scene comes from: a file, or TOML text (a dict turned into TOML by the package).
-struct SceneSource {
-  std::string path, toml, name;
-};
-
-app::CommandLine command_line(const SceneSource& src, const std::vector<std::string>& sets,
-                              std::optional<int> replicas, std::optional<std::uint64_t> seed,
-                              std::optional<int> threads) {
-  app::CommandLine cl;
-  cl.command = "run";
-  cl.scene = src.path.empty() ? "<" + src.name + ">" : src.path;
-  cl.sets = sets;
-  cl.replicas = replicas;
-  cl.seed = seed;
-  if (threads && *threads < 1)
-    throw InputError("threads = " + std::to_string(*threads) + ": must be >= 1 (None: all cores)");
-  if (replicas && *replicas < 1)
-    throw InputError("replicas = " + std::to_string(*replicas) + ": must be >= 1");
-  cl.threads = threads;
-  cl.quiet = true;
-  cl.argv = {"python -m roughgas"};
-  return cl;
+// The lock's holder for a folder the module writes.
+app::ClaimOptions claim_options(const std::string& scene_path, bool replace) {
+  app::ClaimOptions claim;
+  if (!scene_path.empty()) claim.inputs = {scene_path};
+  claim.replace = replace;
+  claim.holder = {"python -m roughgas"};
+  return claim;
 }
 
-// The scene with the overrides in the command line's order (--set, then --replicas, --seed)
-// and its initial state resolved: app::load_scene for TOML text as well as for a file.
-Scene load_scene(const SceneSource& src, const app::CommandLine& cl) {
-  if (!src.path.empty()) return app::load_scene(cl);
-  std::vector<std::string> overrides = cl.sets;
-  if (cl.replicas) overrides.push_back("run.replicas=" + std::to_string(*cl.replicas));
-  if (cl.seed) overrides.push_back("run.seed=" + std::to_string(*cl.seed));
-  Scene scene = parse_scene_string(src.toml, overrides, src.name);
-  app::resolve_initial_state(scene);
-  return scene;
+// An integer argument in [lo, hi]; None: absent. Anything else is a ValueError naming the key
+// and the range (not pybind's TypeError about C++ types).
+template <class T>
+std::optional<T> int_arg(const py::object& v, const char* key, T lo, T hi, const char* none) {
+  if (v.is_none()) return std::nullopt;
+  const std::string range = std::string(key) + " must be an integer " + std::to_string(lo) +
+                            " <= " + key + " <= " + std::to_string(hi) + " (None: " + none + ")";
+  if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
+    throw InputError(std::string(key) + " = " + std::string(py::repr(v)) + ": " + range);
+  // Compared as Python ints, so no value (however large) wraps around.
+  const py::int_ x(v);
+  if (x < py::int_(lo) || x > py::int_(hi))
+    throw InputError(std::string(key) + " = " + std::string(py::str(x)) + ": " + range);
+  return x.cast<T>();
+}
+
+// The scene of a call: a file or TOML text, with its overrides (as the CLI's --set, --replicas,
+// --seed), checked before anything loads.
+app::SceneSource scene_source(const std::string& path, const std::string& toml,
+                              const std::string& name, const std::vector<std::string>& sets,
+                              const py::object& replicas, const py::object& seed) {
+  if (!path.empty() && !std::filesystem::exists(path))
+    throw InputError("scene " + path + ": no such file");
+  app::SceneSource src;
+  src.path = path;
+  src.toml = toml;
+  src.name = name.empty() ? "scene" : name;
+  src.sets = sets;
+  src.replicas = int_arg<int>(replicas, "replicas", 1, std::numeric_limits<int>::max(),
+                              "the scene's run.replicas");
+  src.seed = int_arg<std::uint64_t>(seed, "seed", 0, std::numeric_limits<std::uint64_t>::max(),
+                                    "the scene's run.seed");
+  return src;
 }
 
 std::string read_text(const std::string& path) {
@@ -121,27 +129,20 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-SceneSource source(const std::string& path, const std::string& toml, const std::string& name) {
-  SceneSource s{path, toml, name.empty() ? "scene" : name};
-  if (!path.empty() && !std::filesystem::exists(path))
-    throw InputError("scene " + path + ": no such file");
-  return s;
-}
-
 py::dict run_scene(const std::string& path, const std::string& toml, const std::string& name,
-                   const std::vector<std::string>& sets, std::optional<int> replicas,
-                   std::optional<std::uint64_t> seed, std::optional<int> threads,
-                   const std::string& out, bool replace) {
-  const SceneSource src = source(path, toml, name);
-  const app::CommandLine cl = command_line(src, sets, replicas, seed, threads);
-  const Scene scene = load_scene(src, cl);
+                   const std::vector<std::string>& sets, const py::object& replicas,
+                   const py::object& seed, const py::object& threads, const std::string& out,
+                   bool replace) {
+  const auto src = scene_source(path, toml, name, sets, replicas, seed);
+  app::RunRequest req;
+  req.threads = int_arg<int>(threads, "threads", 1, 1 << 20, "all cores").value_or(0);
+  req.scene = app::load_scene(src);
+  req.dir = out;
+  req.quiet = true;
+  req.progress = false;
+  req.checkpoint.on_signal = false;  // nothing resumes a Python call
   app::OutputFolder folder;
-  if (!out.empty()) {
-    app::ClaimOptions claim;
-    if (!path.empty()) claim.inputs = {path};
-    claim.replace = replace;
-    folder = app::claim_output_folder(out, cl, claim);
-  }
+  if (!out.empty()) folder = app::claim_output_folder(out, claim_options(path, replace));
   struct Texts {
     std::string summary, replicas, histograms, timeseries;
   };
@@ -150,15 +151,13 @@ py::dict run_scene(const std::string& path, const std::string& toml, const std::
     texts = interruptible([&](const std::atomic<bool>& stop) {
       // The command line's runner, with this call's stop flag: the same files with out, none
       // without; run.target grows the ensemble as `roughgas run` does.
-      app::RunOptions opts;
-      opts.interrupt = &stop;
-      opts.progress = false;
-      opts.checkpoint = false;
+      app::RunRequest call = req;
+      call.stop = &stop;
       std::vector<ReplicaResult> results;
-      opts.results_out = &results;
+      call.results_out = &results;
       app::RunOutcome outcome;
       try {
-        outcome = app::run_into(scene, out, 0, scene.run.replicas, cl, opts);
+        outcome = app::run_into(call);
       } catch (const app::Interrupted&) {
         throw Stopped();
       }
@@ -188,32 +187,25 @@ py::dict run_scene(const std::string& path, const std::string& toml, const std::
 
 // The resolved scene as summary.json's "scene" (JSON text): validation without running.
 std::string resolve(const std::string& path, const std::string& toml, const std::string& name,
-                    const std::vector<std::string>& sets, std::optional<int> replicas,
-                    std::optional<std::uint64_t> seed) {
-  const SceneSource src = source(path, toml, name);
-  return scene_to_json(load_scene(src, command_line(src, sets, replicas, seed, {}))).dump();
+                    const std::vector<std::string>& sets, const py::object& replicas,
+                    const py::object& seed) {
+  return scene_to_json(app::load_scene(scene_source(path, toml, name, sets, replicas, seed)))
+      .dump();
 }
 
 // `roughgas theory SCENE --set ...`: the same JSON text.
 std::string theory_of(const std::string& path, const std::string& toml, const std::string& name,
                       const std::vector<std::string>& sets) {
-  const SceneSource src = source(path, toml, name);
-  const Scene scene = load_scene(src, command_line(src, sets, {}, {}, {}));
+  const Scene scene =
+      app::load_scene(scene_source(path, toml, name, sets, py::none(), py::none()));
   return reports::theory_json(analysis::theory_for(scene)).dump();
 }
 
 // Claims a sweep's folder for the whole sweep (locked until release()).
 class SweepFolder {
  public:
-  SweepFolder(const std::string& dir, const std::string& scene_path, bool replace) : dir_(dir) {
-    app::CommandLine cl;
-    cl.command = "sweep";
-    cl.argv = {"python -m roughgas"};
-    app::ClaimOptions claim;
-    if (!scene_path.empty()) claim.inputs = {scene_path};
-    claim.replace = replace;
-    folder_ = app::claim_output_folder(dir, cl, claim);
-  }
+  SweepFolder(const std::string& dir, const std::string& scene_path, bool replace)
+      : dir_(dir), folder_(app::claim_output_folder(dir, claim_options(scene_path, replace))) {}
   void release() { folder_.release(); }
   void abandon() { folder_.abandon(); }
 
@@ -251,6 +243,28 @@ void check_summary(const std::string& text, const std::string& file) {
   }
 }
 
+// A message of the scene parser in Python terms: `--set KEY=VALUE: ...` names the key as the
+// call's set={...} does, set["KEY"] = VALUE.
+std::string python_terms(std::string m) {
+  const auto example = m.find("e.g. --set ");
+  if (example != std::string::npos) {
+    const auto b = example + 11, eq = m.find('=', b);
+    const auto e = m.find_first_of(" ,;)", b);
+    if (eq != std::string::npos && (e == std::string::npos || eq < e))
+      m = m.substr(0, example) + "e.g. set={\"" + m.substr(b, eq - b) + "\": " +
+          m.substr(eq + 1, (e == std::string::npos ? m.size() : e) - eq - 1) + "}" +
+          (e == std::string::npos ? "" : m.substr(e));
+  }
+  if (m.rfind("--set ", 0) != 0) return m;
+  const auto colon = m.find(": ", 6);
+  const std::string text = m.substr(6, colon == std::string::npos ? std::string::npos : colon - 6);
+  const auto eq = text.find('=');
+  const std::string head = eq == std::string::npos
+                               ? "set[\"" + text + "\"]"
+                               : "set[\"" + text.substr(0, eq) + "\"] = " + text.substr(eq + 1);
+  return head + (colon == std::string::npos ? "" : m.substr(colon));
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -260,7 +274,7 @@ PYBIND11_MODULE(_core, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, python_terms(e.what()).c_str());
     } catch (const reports::MalformedResult& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const Stopped&) {

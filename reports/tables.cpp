@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "analysis/estimates.hpp"
 #include "analysis/summarize.hpp"
 #include "format/value_error.hpp"
 #include "reports/report_parts.hpp"
@@ -300,7 +301,7 @@ std::string fmt(double x, int significant) {
 }
 
 std::string derived_text(double value, double error, int replicas) {
-  return format::pdg_text(value, error, replicas < 10 ? 1 : 2);
+  return format::pdg_text(value, error, analysis::error_digits(std::max(replicas, 0)));
 }
 
 }  // namespace roughgas::reports

@@ -175,12 +175,11 @@ Cooling cooling(const Coefficients& c, double T_tr0) {
   return k;
 }
 
-TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr, double T_tr0,
-                         double H_tr) {
+TheoryPrediction predict(const Inputs& in) {
   TheoryPrediction p;
-  p.c = coefficients(nu, q, r, r_t);
-  p.steady = steady_state(p.c, H_dr, H_tr);
-  p.cooling = cooling(p.c, T_tr0);
+  p.c = coefficients(in.nu, in.q, in.r, in.r_t);
+  p.steady = steady_state(p.c, in.H_dr, in.H_tr);
+  p.cooling = cooling(p.c, in.T_tr0);
   return p;
 }
 

@@ -68,10 +68,20 @@ struct TheoryPrediction {
   Cooling cooling;
 };
 
-// All of the above at once; H_dr = f_dr T_dr (0: undriven). T_tr0 only sets the cooling
-// time tau.
-TheoryPrediction predict(double nu, double q, double r, double r_t, double H_dr, double T_tr0 = 1.0,
-                         double H_tr = 0.0);
+// What the theory needs of a scene, by name: the packing and the collision rule, the driving
+// rates, and the initial translational temperature (it only sets the cooling time tau).
+struct Inputs {
+  double nu = 0.0;     // area fraction
+  double q = 0.0;      // reduced moment of inertia
+  double r = 1.0;      // normal restitution
+  double r_t = -1.0;   // tangential restitution (-1 smooth, 1 perfectly rough)
+  double H_dr = 0.0;   // spin driving f_dr T_dr (0: undriven)
+  double H_tr = 0.0;   // translational driving (0: none)
+  double T_tr0 = 1.0;  // initial translational temperature (for tau)
+};
+
+// All of the above at once.
+TheoryPrediction predict(const Inputs& in);
 
 // The ODE pair integrated with GSL odeiv2 (rk8pd, adaptive). `times` must be finite,
 // non-negative and non-decreasing; the state is reported at each of them (t = 0 is the start).

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "ensemble/scheduler.hpp"
+#include "fitting/work_context.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas::mpi {
@@ -518,7 +519,7 @@ Session::Session(int& argc, char**& argv) {
     MPI_Comm_size(node, &local);
     MPI_Comm_free(&node);
   }
-  g_threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / local);
+  g_threads = std::max(1, fitting::default_thread_count() / local);
 }
 
 Session::~Session() {

@@ -61,10 +61,10 @@ TEST(MeanField, ReferenceTableRoughVsR) {
                                  {0.3, 3.2295, 0.9968},  {0.1, 3.4255, 0.9996},
                                  {0.01, 3.4498, 1.0000}, {1e-4, 3.4500, 1.0000}};
   const double H = 2.5;
-  const auto ref = rf::predict(kNu, kQ, 0.0, 1.0, H);
+  const auto ref = rf::predict({.nu = kNu, .q = kQ, .r = 0.0, .r_t = 1.0, .H_dr = H});
   ASSERT_TRUE(ref.steady.exists);
   for (const Row& row : rows) {
-    const auto p = rf::predict(kNu, kQ, row.r, 1.0, H);
+    const auto p = rf::predict({.nu = kNu, .q = kQ, .r = row.r, .r_t = 1.0, .H_dr = H});
     ASSERT_TRUE(p.steady.exists) << row.r;
     EXPECT_NEAR(p.steady.R, row.R, 5.01e-5) << "r = " << row.r;
     EXPECT_NEAR(p.steady.T_rot / ref.steady.T_rot, row.ratio, 5.01e-5) << "r = " << row.r;
@@ -81,13 +81,13 @@ TEST(MeanField, ReferenceTableRVsRt) {
   const std::vector<Row> rows = {{-0.8, 256.15, 5e-3}, {-0.5, 44.008, 5e-4}, {0.0, 12.102, 5e-4},
                                  {0.4, 6.550, 5e-4},   {0.8, 4.150, 5e-4},   {1.0, 3.4255, 5e-5}};
   for (const Row& row : rows) {
-    const auto p = rf::predict(kNu, kQ, 0.1, row.r_t, 1.0);
+    const auto p = rf::predict({.nu = kNu, .q = kQ, .r = 0.1, .r_t = row.r_t, .H_dr = 1.0});
     ASSERT_TRUE(p.steady.exists) << row.r_t;
     EXPECT_NEAR(p.steady.R, row.R, row.tol * 1.001) << "r_t = " << row.r_t;
     expect_all_finite(p);
   }
   // r_t = -1: R = infinity in the table: no steady state.
-  const auto p = rf::predict(kNu, kQ, 0.1, -1.0, 1.0);
+  const auto p = rf::predict({.nu = kNu, .q = kQ, .r = 0.1, .r_t = -1.0, .H_dr = 1.0});
   EXPECT_FALSE(p.steady.exists);
 }
 
@@ -130,7 +130,7 @@ TEST(MeanField, HaffLawFromTheHomogeneousCoolingState) {
 
 TEST(MeanField, SmoothLimitRotationDecouples) {
   const double H = 0.8;
-  const auto p = rf::predict(kNu, kQ, 0.3, -1.0, H, 1.5);
+  const auto p = rf::predict({.nu = kNu, .q = kQ, .r = 0.3, .r_t = -1.0, .H_dr = H, .T_tr0 = 1.5});
   EXPECT_EQ(p.c.B, 0.0);
   EXPECT_EQ(p.c.C, 0.0);
   EXPECT_EQ(p.c.Gamma, 0.0);
@@ -157,7 +157,7 @@ TEST(MeanField, SmoothLimitRotationDecouples) {
 
 TEST(MeanField, ElasticRoughHasNoSteadyStateAndNoCooling) {
   const double H = 1.2;
-  const auto p = rf::predict(kNu, kQ, 1.0, 1.0, H);
+  const auto p = rf::predict({.nu = kNu, .q = kQ, .r = 1.0, .r_t = 1.0, .H_dr = H});
   EXPECT_NEAR(p.c.Gamma, 0.0, 1e-15);
   EXPECT_FALSE(p.steady.exists);
   EXPECT_NE(p.steady.reason.find("r = 1, r_t = 1"), std::string::npos);
@@ -171,14 +171,14 @@ TEST(MeanField, ElasticRoughHasNoSteadyStateAndNoCooling) {
   EXPECT_NEAR(tr.T_tr[0] / (H * 2000.0 / 3.0), 1.0, 1e-3);
   EXPECT_NEAR(tr.T_rot[0] / (H * 2000.0 / 3.0), 1.0, 1e-3);
   // Smooth elastic disks: neither.
-  const auto s = rf::predict(kNu, kQ, 1.0, -1.0, H);
+  const auto s = rf::predict({.nu = kNu, .q = kQ, .r = 1.0, .r_t = -1.0, .H_dr = H});
   EXPECT_FALSE(s.steady.exists);
   EXPECT_FALSE(s.cooling.exists);
   expect_all_finite(s);
 }
 
 TEST(MeanField, UndrivenHasNoSteadyStateButCools) {
-  const auto p = rf::predict(kNu, kQ, 0.1, 1.0, 0.0);
+  const auto p = rf::predict({.nu = kNu, .q = kQ, .r = 0.1, .r_t = 1.0, .H_dr = 0.0});
   EXPECT_FALSE(p.steady.exists);
   EXPECT_NE(p.steady.reason.find("undriven"), std::string::npos);
   ASSERT_TRUE(p.cooling.exists);
@@ -190,7 +190,7 @@ TEST(MeanField, UndrivenHasNoSteadyStateButCools) {
 TEST(MeanField, NearSingularParametersStayFinite) {
   for (double r_t : {-1.0 + 1e-12, -1.0 + 1e-6, 1.0 - 1e-12}) {
     for (double r : {0.0, 1.0 - 1e-12, 1.0}) {
-      const auto p = rf::predict(kNu, kQ, r, r_t, 1.0);
+      const auto p = rf::predict({.nu = kNu, .q = kQ, .r = r, .r_t = r_t, .H_dr = 1.0});
       expect_all_finite(p);
     }
   }
@@ -234,11 +234,11 @@ std::pair<double, double> rates(const rf::Coefficients& c, double H_rot, double 
 TEST(MeanField, TranslationalDrivingAloneGivesRatioBOverC) {
   // R = B/C: 1 at r_t = 1 for any r; 0.4 at r = 0.5, r_t = 0.4.
   for (double r : {0.1, 0.5, 0.9}) {
-    const auto p = rf::predict(kNu, kQ, r, 1.0, 0.0, 1.0, 100.0);
+    const auto p = rf::predict({.nu = kNu, .q = kQ, .r = r, .r_t = 1.0, .H_dr = 0.0, .H_tr = 100.0, .T_tr0 = 1.0});
     ASSERT_TRUE(p.steady.exists) << p.steady.reason;
     EXPECT_NEAR(p.steady.R, 1.0, 1e-12);
   }
-  const auto p = rf::predict(kNu, kQ, 0.5, 0.4, 0.0, 1.0, 100.0);
+  const auto p = rf::predict({.nu = kNu, .q = kQ, .r = 0.5, .r_t = 0.4, .H_dr = 0.0, .H_tr = 100.0, .T_tr0 = 1.0});
   ASSERT_TRUE(p.steady.exists);
   EXPECT_NEAR(p.steady.R, 0.4, 1e-12);
   // T_tr^{3/2} = H_tr / (G (A - B^2/C)), and the state is a fixed point of the ODE pair.
@@ -254,7 +254,7 @@ TEST(MeanField, TranslationalDrivingAloneGivesRatioBOverC) {
 TEST(MeanField, BothDrivesSteadyStateIsTheFixedPointAndTheOdeLimit) {
   for (const auto& [r, r_t] : {std::pair{0.1, 1.0}, {0.5, 0.4}, {0.9, -0.5}}) {
     const double H_rot = 60.0, H_tr = 40.0;
-    const auto p = rf::predict(kNu, kQ, r, r_t, H_rot, 1.0, H_tr);
+    const auto p = rf::predict({.nu = kNu, .q = kQ, .r = r, .r_t = r_t, .H_dr = H_rot, .H_tr = H_tr, .T_tr0 = 1.0});
     ASSERT_TRUE(p.steady.exists) << p.steady.reason;
     const auto [dtr, drot] = rates(p.c, H_rot, H_tr, p.steady.T_tr, p.steady.T_rot);
     EXPECT_NEAR(dtr, 0.0, 1e-9 * (H_rot + H_tr));
@@ -268,24 +268,24 @@ TEST(MeanField, BothDrivesSteadyStateIsTheFixedPointAndTheOdeLimit) {
     expect_all_finite(p);
   }
   // Spin driving alone is unchanged by the translational branch.
-  const auto a = rf::predict(kNu, kQ, 0.1, 1.0, 100.0);
-  const auto b = rf::predict(kNu, kQ, 0.1, 1.0, 100.0, 1.0, 0.0);
+  const auto a = rf::predict({.nu = kNu, .q = kQ, .r = 0.1, .r_t = 1.0, .H_dr = 100.0});
+  const auto b = rf::predict({.nu = kNu, .q = kQ, .r = 0.1, .r_t = 1.0, .H_dr = 100.0, .H_tr = 0.0, .T_tr0 = 1.0});
   EXPECT_EQ(a.steady.T_tr, b.steady.T_tr);
   EXPECT_EQ(a.steady.R, 3.4254999999999995);
 }
 
 TEST(MeanField, TranslationalSingularLimits) {
   // Elastic rough: nothing dissipates, no steady state.
-  auto p = rf::predict(kNu, kQ, 1.0, 1.0, 0.0, 1.0, 10.0);
+  auto p = rf::predict({.nu = kNu, .q = kQ, .r = 1.0, .r_t = 1.0, .H_dr = 0.0, .H_tr = 10.0, .T_tr0 = 1.0});
   EXPECT_FALSE(p.steady.exists);
   expect_all_finite(p);
   // Smooth inelastic disks driven translationally: Haff balance T_tr = (H_tr/(G A))^{2/3}.
-  p = rf::predict(kNu, kQ, 0.5, -1.0, 0.0, 1.0, 10.0);
+  p = rf::predict({.nu = kNu, .q = kQ, .r = 0.5, .r_t = -1.0, .H_dr = 0.0, .H_tr = 10.0, .T_tr0 = 1.0});
   ASSERT_TRUE(p.steady.exists) << p.steady.reason;
   EXPECT_NEAR(p.steady.T_tr, std::cbrt(std::pow(10.0 / (p.c.G * (1 - 0.25) / 4.0), 2.0)), 1e-12);
   expect_all_finite(p);
   // Smooth with spin driving: rotation decouples and grows.
-  p = rf::predict(kNu, kQ, 0.5, -1.0, 5.0, 1.0, 10.0);
+  p = rf::predict({.nu = kNu, .q = kQ, .r = 0.5, .r_t = -1.0, .H_dr = 5.0, .H_tr = 10.0, .T_tr0 = 1.0});
   EXPECT_FALSE(p.steady.exists);
   expect_all_finite(p);
 }
