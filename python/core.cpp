@@ -98,7 +98,7 @@ std::optional<T> int_arg(const py::object& v, const char* key, T lo, T hi, const
   // Compared as Python ints, so no value (however large) wraps around.
   const py::int_ x(v);
   if (x < py::int_(lo) || x > py::int_(hi))
-    throw InputError(std::string(key) + " = " + std::string(py::str(x)) + ": " + range);
+    throw InputError(std::string(key) + " = " + std::string(py::repr(v)) + ": " + range);
   return x.cast<T>();
 }
 
