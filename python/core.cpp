@@ -1,6 +1,6 @@
-// roughgas._core: the compiled part of the Python module. It runs scenes through the same
-// pieces as the command line (scene parsing and --set overrides, run_ensemble, summarize, the
-// run folder's files) and hands back what the CLI would write: summary.json's text and the
+// roughgas._core: the compiled part of the Python module. It builds the runner's typed requests
+// (app::SceneSource, app::RunRequest) as the command line does, so a scene loads, runs and
+// writes its folder through the same code, and hands back what the CLI would write: summary.json's text and the
 // replicas/histograms/timeseries CSVs. The pure-Python package (roughgas/__init__.py) turns
 // those into dicts and numpy arrays, so a result read back from a folder (roughgas.load) and one
 // made in memory are parsed by the same code.
@@ -9,7 +9,8 @@
 // calling thread wakes every 50 ms, takes the GIL and lets Python run its signal handlers. A
 // KeyboardInterrupt (Ctrl-C) raises the stop flag of the ensemble and of the fits, and is
 // re-raised once the worker has stopped. Bad input (InputError) becomes ValueError with the
-// command line's own one-line message.
+// command line's one-line message, its `--set KEY=VALUE` said as set["KEY"] = VALUE; an
+// argument out of range (seed=-1) is a ValueError naming it and its range.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -243,26 +244,33 @@ void check_summary(const std::string& text, const std::string& file) {
   }
 }
 
-// A message of the scene parser in Python terms: `--set KEY=VALUE: ...` names the key as the
-// call's set={...} does, set["KEY"] = VALUE.
-std::string python_terms(std::string m) {
-  const auto example = m.find("e.g. --set ");
-  if (example != std::string::npos) {
-    const auto b = example + 11, eq = m.find('=', b);
-    const auto e = m.find_first_of(" ,;)", b);
-    if (eq != std::string::npos && (e == std::string::npos || eq < e))
-      m = m.substr(0, example) + "e.g. set={\"" + m.substr(b, eq - b) + "\": " +
-          m.substr(eq + 1, (e == std::string::npos ? m.size() : e) - eq - 1) + "}" +
-          (e == std::string::npos ? "" : m.substr(e));
-  }
-  if (m.rfind("--set ", 0) != 0) return m;
-  const auto colon = m.find(": ", 6);
-  const std::string text = m.substr(6, colon == std::string::npos ? std::string::npos : colon - 6);
+// `KEY=VALUE` as the call's set={...} names it: set["KEY"] = VALUE.
+std::string set_item(const std::string& text) {
   const auto eq = text.find('=');
-  const std::string head = eq == std::string::npos
-                               ? "set[\"" + text + "\"]"
-                               : "set[\"" + text.substr(0, eq) + "\"] = " + text.substr(eq + 1);
-  return head + (colon == std::string::npos ? "" : m.substr(colon));
+  if (eq == std::string::npos) return "set[\"" + text + "\"]";
+  return "set[\"" + text.substr(0, eq) + "\"] = " + text.substr(eq + 1);
+}
+
+// A message of the scene parser in Python terms: the `--set KEY=VALUE` it quotes (at the start,
+// in "(from --set ...)" at the end, in "e.g. --set ...") becomes set["KEY"] = VALUE.
+std::string python_terms(std::string m) {
+  if (m.rfind("--set ", 0) == 0) {
+    const auto colon = m.find(": ", 6);
+    m = set_item(m.substr(6, colon == std::string::npos ? std::string::npos : colon - 6)) +
+        (colon == std::string::npos ? "" : m.substr(colon));
+  }
+  const std::string from = "(from --set ";
+  if (const auto f = m.rfind(from); f != std::string::npos && m.back() == ')')
+    m = m.substr(0, f) + "(from " +
+        set_item(m.substr(f + from.size(), m.size() - 1 - f - from.size())) + ")";
+  const std::string eg = "e.g. --set ";
+  if (const auto e = m.find(eg); e != std::string::npos) {
+    const auto end = m.find_first_of(" ,;)", e + eg.size());
+    const auto n = end == std::string::npos ? std::string::npos : end - e - eg.size();
+    m = m.substr(0, e) + "e.g. " + set_item(m.substr(e + eg.size(), n)) +
+        (end == std::string::npos ? "" : m.substr(end));
+  }
+  return m;
 }
 
 }  // namespace

@@ -127,6 +127,25 @@ TEST(Cli, BadUsage) {
   EXPECT_EQ(error_of({"run", "a.toml", "--bogus"}).rfind("roughgas run: ", 0), 0u);
 }
 
+// main() prefixes "roughgas: " once: the message of a bare `roughgas` does not say it again,
+// and lists the commands.
+TEST(Cli, NoCommandIsSaidOnceWithTheCommands) {
+  const auto e = error_of({});
+  EXPECT_EQ(e.rfind("no command given", 0), 0u) << e;
+  for (const char* c : {"run", "sweep", "theory", "report", "merge", "cost", "paper"})
+    EXPECT_TRUE(contains(e, c)) << e;
+  EXPECT_EQ(error_of({"fly"}).find("roughgas: "), std::string::npos);
+}
+
+// A typo of an option (at most two edits) is answered with the option meant.
+TEST(Cli, AnOptionTypoSuggestsTheOption) {
+  EXPECT_TRUE(contains(error_of({"run", "a.toml", "--thread", "2"}), "did you mean --threads?"));
+  EXPECT_TRUE(contains(error_of({"run", "a.toml", "--replicsa", "2"}), "did you mean --replicas?"));
+  EXPECT_TRUE(contains(error_of({"sweep", "a.toml", "--vary", "collision.r=1", "--qiet"}),
+                       "did you mean --quiet?"));
+  EXPECT_FALSE(contains(error_of({"run", "a.toml", "--frobnicate"}), "did you mean"));
+}
+
 TEST(Cli, Sweep) {
   const auto cl = parse({"sweep", "a.toml", "--vary", "collision.r=0.1,0.5,0.9", "--vary",
                          "observe.histograms=[\"v\"],[\"omega\",\"v\"]", "--threads", "3"});

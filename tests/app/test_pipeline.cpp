@@ -205,5 +205,24 @@ TEST(Pipeline, TheoryVaryWritesOneRowPerPointAsTheoryPrintsIt) {
   EXPECT_FALSE(std::filesystem::exists(d / "u/theory.json"));
 }
 
+// A second theory table into the same folder replaces the first (a 0.1 s calculation the user
+// asked for); the user's other files stay, and a run in the folder still needs --replace.
+TEST(Pipeline, TheoryVaryAgainReplacesItsTableAndKeepsOtherFiles) {
+  ScratchDir d("theory-again");
+  const auto scene = scene_file(d, kScene);
+  ASSERT_EQ(run_cli("theory " + scene + " --quiet --vary collision.r=0.1,0.5 --out " + d / "t").code,
+            0);
+  write_text(d / "t/notes.txt", "mine\n");
+  const auto again = run_cli("theory " + scene + " --quiet --vary collision.r=0.2 --out " + d / "t");
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_EQ(json::parse(read_text(d / "t/theory.json"))["points"].size(), 1u);
+  EXPECT_EQ(read_text(d / "t/notes.txt"), "mine\n");
+  write_text(d / "t/summary.json", "{}\n");
+  const auto run_there =
+      run_cli("theory " + scene + " --quiet --vary collision.r=0.3 --out " + d / "t");
+  EXPECT_EQ(run_there.code, 2) << run_there.output;
+  EXPECT_NE(run_there.output.find("--replace"), std::string::npos) << run_there.output;
+}
+
 }  // namespace
 }  // namespace roughgas::testing

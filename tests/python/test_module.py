@@ -143,6 +143,10 @@ def test_bad_input_raises_value_error_with_the_cli_message():
         p = cli("theory", scene, *sets_args([f"{k}={v}" for k, v in sets.items()]), check=False)
         assert p.returncode == 2
         message = p.stderr.strip().removeprefix("roughgas: ")
+        # The same message, with the override said as the call gives it: set["KEY"] = VALUE.
+        (key, value), = sets.items()
+        message = message.replace(f"--set {key}={value}", f'set["{key}"] = {value}')
+        assert "--set" not in message
         with pytest.raises(ValueError) as e:
             roughgas.run(scene, set=sets)
         assert str(e.value) == message
@@ -155,6 +159,20 @@ def test_bad_input_raises_value_error_with_the_cli_message():
         roughgas.run({"system": {"bogus": 1}})
     with pytest.raises(ValueError, match="threads"):
         roughgas.run(DEMO, threads=0)
+
+
+def test_an_argument_out_of_range_is_a_value_error_naming_it_and_its_range():
+    for kwargs, key in [({"seed": -1}, "seed"), ({"seed": 2**64}, "seed"),
+                        ({"seed": 1.5}, "seed"), ({"replicas": 0}, "replicas"),
+                        ({"threads": -2}, "threads")]:
+        with pytest.raises(ValueError) as e:
+            roughgas.resolve(DEMO, **kwargs) if "threads" not in kwargs else \
+                roughgas.run(DEMO, **kwargs)
+        text = str(e.value)
+        assert text.startswith(f"{key} = "), text
+        assert f"<= {key} <=" in text, text
+    # The largest seed is a seed.
+    assert roughgas.resolve(DEMO, seed=2**64 - 1)["run"]["seed"] == 2**64 - 1
 
 
 def test_theory_is_the_command_lines():
