@@ -5,9 +5,9 @@
 namespace roughgas::analysis {
 
 struct PowerLaw {
-  double exponent = 0;       // b
-  double log_prefactor = 0;  // ln A
-  double exponent_error = 0; // standard error of b from the residuals; NaN below 3 points
+  double exponent = 0;        // b
+  double log_prefactor = 0;   // ln A
+  double exponent_error = 0;  // standard error of b from the residuals; NaN below 3 points
   int points = 0;
 };
 

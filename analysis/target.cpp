@@ -33,8 +33,8 @@ TargetCheck check_targets(const std::vector<Target>& targets, const Summary& sum
     if (!obs) continue;
     c.all_met = c.all_met && item.met;
     if (!item.met)
-      c.need = std::max(c.need, item.error ? replicas_for_error(n, *item.error, item.wanted)
-                                           : 2.0 * n);
+      c.need =
+          std::max(c.need, item.error ? replicas_for_error(n, *item.error, item.wanted) : 2.0 * n);
   }
   return c;
 }

@@ -17,8 +17,8 @@ double cost_for_error(double cost, double error, double wanted);
 
 struct TargetCheck {
   std::vector<TargetOutcome::Item> items;  // one per target, in order
-  bool all_met = true;  // every target of an observable the summary has is met
-  double need = 0;      // replicas that meet them all (>= n)
+  bool all_met = true;                     // every target of an observable the summary has is met
+  double need = 0;                         // replicas that meet them all (>= n)
 };
 
 // Each target against summary (n replicas). An observable the scene does not measure (T_rot of

@@ -130,8 +130,7 @@ int cost_command(const CommandLine& cl_in) {
                    i + 1, budgets.size(), reps, sample);
     const Scene sc =
         load_scene(cl, {"run.replicas=" + std::to_string(reps), "run.sample=" + g(sample, 17)});
-    summaries.push_back(
-        reports::to_json(point(sc, dir + "/level-" + std::to_string(i))));
+    summaries.push_back(reports::to_json(point(sc, dir + "/level-" + std::to_string(i))));
     cost["levels"].push_back(level_entry(summaries.back(), int(i), reps, sample));
   }
 
@@ -146,8 +145,8 @@ int cost_command(const CommandLine& cl_in) {
     }
     if (cpu.size() < 2) continue;
     const auto law = analysis::fit_power_law(cpu, err);
-    json s = {{"exponent", law.exponent}, {"log_prefactor", law.log_prefactor},
-              {"points", law.points}};
+    json s = {
+        {"exponent", law.exponent}, {"log_prefactor", law.log_prefactor}, {"points", law.points}};
     if (std::isfinite(law.exponent_error)) s["exponent_error"] = law.exponent_error;
     s["exponent_text"] = format::pdg_text(law.exponent, law.exponent_error, 2);
     s["first_error_text"] = g(err.front());
@@ -185,8 +184,8 @@ int cost_command(const CommandLine& cl_in) {
     if (!cl.quiet) std::fprintf(stderr, "cost: knob %s (%s)\n", name.c_str(), ov[0].c_str());
     std::vector<std::string> all = budget_ov;
     all.insert(all.end(), ov.begin(), ov.end());
-    const json alt = reports::to_json(
-        point(load_scene(cl, all), dir + "/knob-" + std::to_string(i)));
+    const json alt =
+        reports::to_json(point(load_scene(cl, all), dir + "/knob-" + std::to_string(i)));
     const double cpu = alt["cost"]["cpu_s"].get<double>();
     json row = {{"knob", name},
                 {"setting", ov[0]},
@@ -214,8 +213,8 @@ int cost_command(const CommandLine& cl_in) {
       const auto& p = base["observables"][k + "_paper_fit"];
       const double d = p["value"].get<double>() - o["value"].get<double>();
       const double e = o.value("error", 0.0);
-      row["changes"][k] =
-          format::pdg_text(d, e, analysis::error_digits(reps)) + " (" + g(e > 0 ? d / e : 0, 2) + ")";
+      row["changes"][k] = format::pdg_text(d, e, analysis::error_digits(reps)) + " (" +
+                          g(e > 0 ? d / e : 0, 2) + ")";
       if (e > 0 && std::abs(d / e) >= 2)
         shifted.push_back("the fit method shifts " + k + " by " + g(d / e, 2) + " σ");
     }

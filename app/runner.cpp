@@ -128,7 +128,6 @@ analysis::Cost cost_of(const EnsembleRun& run) {
   return cost;
 }
 
-
 // A shard (--replicas A:B of a larger ensemble): merge makes the report and the bootstrap.
 bool shard_of(const Scene& scene, std::span<const ReplicaResult> results) {
   const int first = results.empty() ? 0 : results.front().index;
@@ -424,8 +423,8 @@ RunOutcome run_into(const RunRequest& req) {
   const Scene& scene = req.scene;
   const std::string& dir = req.dir;
   const int first = req.first, last = req.last_replica();
-  bool grow = req.grow && !scene.run.target.empty() && first == 0 &&
-              last == scene.run.replicas && req.resume_from.empty();
+  bool grow = req.grow && !scene.run.target.empty() && first == 0 && last == scene.run.replicas &&
+              req.resume_from.empty();
 #ifdef ROUGHGAS_MPI
   grow = grow && !distributed();
 #endif

@@ -61,8 +61,8 @@ struct RunRequest {
   // run.target grows a whole ensemble in batches (not when resuming, not under MPI); false:
   // exactly run.replicas.
   bool grow = true;
-  bool quiet = false;     // nothing on stderr but warnings
-  bool progress = true;   // per-replica and analysis progress on stderr (never when quiet)
+  bool quiet = false;    // nothing on stderr but warnings
+  bool progress = true;  // per-replica and analysis progress on stderr (never when quiet)
   // The stop flag the ensemble and the analysis poll. Null: the one SIGINT and SIGTERM set
   // (install_signal_handlers). The Python module passes its own (Ctrl-C in the interpreter).
   const std::atomic<bool>* stop = nullptr;
@@ -140,10 +140,10 @@ struct SweepAxis {
   std::vector<std::vector<std::string>> values;
 };
 struct SweepPlan {
-  std::vector<SweepAxis> axes;     // a grid, first axis slowest
-  std::vector<std::string> base;   // overrides before each point's own
-  bool sets_win = false;           // the source's sets applied after the point's values (paper)
-  std::string label;               // progress label prefix
+  std::vector<SweepAxis> axes;    // a grid, first axis slowest
+  std::vector<std::string> base;  // overrides before each point's own
+  bool sets_win = false;          // the source's sets applied after the point's values (paper)
+  std::string label;              // progress label prefix
   // Given: the sweep's folder is claimed (locked and checked, app/output_dir.hpp) for the
   // sweep; absent: it is only created (a part of `paper`, whose folder paper claims).
   std::optional<ClaimOptions> claim;

@@ -1,9 +1,9 @@
 // roughgas._core: the compiled part of the Python module. It builds the runner's typed requests
 // (app::SceneSource, app::RunRequest) as the command line does, so a scene loads, runs and
-// writes its folder through the same code, and hands back what the CLI would write: summary.json's text and the
-// replicas/histograms/timeseries CSVs. The pure-Python package (roughgas/__init__.py) turns
-// those into dicts and numpy arrays, so a result read back from a folder (roughgas.load) and one
-// made in memory are parsed by the same code.
+// writes its folder through the same code, and hands back what the CLI would write: summary.json's
+// text and the replicas/histograms/timeseries CSVs. The pure-Python package (roughgas/__init__.py)
+// turns those into dicts and numpy arrays, so a result read back from a folder (roughgas.load) and
+// one made in memory are parsed by the same code.
 //
 // Threads: the simulation and the analysis run on a worker thread with the GIL released; the
 // calling thread wakes every 50 ms, takes the GIL and lets Python run its signal handlers. A
@@ -197,8 +197,7 @@ std::string resolve(const std::string& path, const std::string& toml, const std:
 // `roughgas theory SCENE --set ...`: the same JSON text.
 std::string theory_of(const std::string& path, const std::string& toml, const std::string& name,
                       const std::vector<std::string>& sets) {
-  const Scene scene =
-      app::load_scene(scene_source(path, toml, name, sets, py::none(), py::none()));
+  const Scene scene = app::load_scene(scene_source(path, toml, name, sets, py::none(), py::none()));
   return reports::theory_json(analysis::theory_for(scene)).dump();
 }
 

@@ -49,8 +49,9 @@ TEST(InitialState, CoolingSceneStartsAtTheHomogeneousCoolingRatio) {
 }
 
 TEST(InitialState, AGivenInitialStateIsKept) {
-  Scene s = scene_of("[driving.rotational]\nf_dr = 10.0\nT_dr = 3.0\n[initial]\nT_tr = 2.5\n"
-                     "T_rot = 0.5\n");
+  Scene s = scene_of(
+      "[driving.rotational]\nf_dr = 10.0\nT_dr = 3.0\n[initial]\nT_tr = 2.5\n"
+      "T_rot = 0.5\n");
   analysis::resolve_initial_state(s);
   EXPECT_EQ(s.model.T_tr0, 2.5);
   EXPECT_EQ(s.model.T_rot0, 0.5);

@@ -15,8 +15,7 @@ TEST(TargetExtrapolation, AnExactInverseSqrtErrorGivesTheExactReplicaCount) {
   const double c = 0.37;
   for (int n : {2, 8, 30})
     for (int m : {4, 50, 1000})
-      EXPECT_NEAR(analysis::replicas_for_error(n, c / std::sqrt(n), c / std::sqrt(m)), m,
-                  1e-9 * m);
+      EXPECT_NEAR(analysis::replicas_for_error(n, c / std::sqrt(n), c / std::sqrt(m)), m, 1e-9 * m);
 }
 
 TEST(TargetExtrapolation, HalvingTheErrorCostsFourTimesTheCpu) {

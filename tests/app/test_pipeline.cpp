@@ -153,8 +153,7 @@ TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {
   EXPECT_EQ(w["observables"]["T_tr"].dump(), before["observables"]["T_tr"].dump());
   EXPECT_NE(read_text(d / "out/report.md").find("fit window"), std::string::npos);
 
-  ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method least-squares").code,
-            0);
+  ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method least-squares").code, 0);
   const json ls = summary_of(d / "out");
   EXPECT_NEAR(ls["observables"]["alpha_omega"]["value"].get<double>(),
               before["observables"]["alpha_omega_paper_fit"]["value"].get<double>(), 1e-9);
@@ -182,9 +181,9 @@ TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {
 TEST(Pipeline, TheoryVaryWritesOneRowPerPointAsTheoryPrintsIt) {
   ScratchDir d("theory");
   const auto scene = scene_file(d, kScene);
-  const auto r = run_cli("theory " + scene +
-                         " --vary collision.r=0.1,0.9 --vary collision.r_t=-0.5,1 --out " +
-                         d / "t");
+  const auto r =
+      run_cli("theory " + scene + " --vary collision.r=0.1,0.9 --vary collision.r_t=-0.5,1 --out " +
+              d / "t");
   ASSERT_EQ(r.code, 0) << r.output;
   const json t = json::parse(read_text(d / "t/theory.json"));
   ASSERT_EQ(t["points"].size(), 4u);
@@ -193,8 +192,8 @@ TEST(Pipeline, TheoryVaryWritesOneRowPerPointAsTheoryPrintsIt) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 + 4) << csv;
   for (const auto& p : t["points"]) {
     const std::string r_ = p["point"]["collision.r"], rt = p["point"]["collision.r_t"];
-    const auto one = run_cli("theory " + scene + " --set collision.r=" + r_ +
-                             " --set collision.r_t=" + rt);
+    const auto one =
+        run_cli("theory " + scene + " --set collision.r=" + r_ + " --set collision.r_t=" + rt);
     ASSERT_EQ(one.code, 0);
     EXPECT_EQ(json::parse(one.output).dump(), p["theory"].dump()) << r_ << " " << rt;
   }
@@ -210,10 +209,11 @@ TEST(Pipeline, TheoryVaryWritesOneRowPerPointAsTheoryPrintsIt) {
 TEST(Pipeline, TheoryVaryAgainReplacesItsTableAndKeepsOtherFiles) {
   ScratchDir d("theory-again");
   const auto scene = scene_file(d, kScene);
-  ASSERT_EQ(run_cli("theory " + scene + " --quiet --vary collision.r=0.1,0.5 --out " + d / "t").code,
-            0);
+  ASSERT_EQ(
+      run_cli("theory " + scene + " --quiet --vary collision.r=0.1,0.5 --out " + d / "t").code, 0);
   write_text(d / "t/notes.txt", "mine\n");
-  const auto again = run_cli("theory " + scene + " --quiet --vary collision.r=0.2 --out " + d / "t");
+  const auto again =
+      run_cli("theory " + scene + " --quiet --vary collision.r=0.2 --out " + d / "t");
   ASSERT_EQ(again.code, 0) << again.output;
   EXPECT_EQ(json::parse(read_text(d / "t/theory.json"))["points"].size(), 1u);
   EXPECT_EQ(read_text(d / "t/notes.txt"), "mine\n");

@@ -234,11 +234,13 @@ std::pair<double, double> rates(const rf::Coefficients& c, double H_rot, double 
 TEST(MeanField, TranslationalDrivingAloneGivesRatioBOverC) {
   // R = B/C: 1 at r_t = 1 for any r; 0.4 at r = 0.5, r_t = 0.4.
   for (double r : {0.1, 0.5, 0.9}) {
-    const auto p = rf::predict({.nu = kNu, .q = kQ, .r = r, .r_t = 1.0, .H_dr = 0.0, .H_tr = 100.0, .T_tr0 = 1.0});
+    const auto p = rf::predict(
+        {.nu = kNu, .q = kQ, .r = r, .r_t = 1.0, .H_dr = 0.0, .H_tr = 100.0, .T_tr0 = 1.0});
     ASSERT_TRUE(p.steady.exists) << p.steady.reason;
     EXPECT_NEAR(p.steady.R, 1.0, 1e-12);
   }
-  const auto p = rf::predict({.nu = kNu, .q = kQ, .r = 0.5, .r_t = 0.4, .H_dr = 0.0, .H_tr = 100.0, .T_tr0 = 1.0});
+  const auto p = rf::predict(
+      {.nu = kNu, .q = kQ, .r = 0.5, .r_t = 0.4, .H_dr = 0.0, .H_tr = 100.0, .T_tr0 = 1.0});
   ASSERT_TRUE(p.steady.exists);
   EXPECT_NEAR(p.steady.R, 0.4, 1e-12);
   // T_tr^{3/2} = H_tr / (G (A - B^2/C)), and the state is a fixed point of the ODE pair.
@@ -254,7 +256,8 @@ TEST(MeanField, TranslationalDrivingAloneGivesRatioBOverC) {
 TEST(MeanField, BothDrivesSteadyStateIsTheFixedPointAndTheOdeLimit) {
   for (const auto& [r, r_t] : {std::pair{0.1, 1.0}, {0.5, 0.4}, {0.9, -0.5}}) {
     const double H_rot = 60.0, H_tr = 40.0;
-    const auto p = rf::predict({.nu = kNu, .q = kQ, .r = r, .r_t = r_t, .H_dr = H_rot, .H_tr = H_tr, .T_tr0 = 1.0});
+    const auto p = rf::predict(
+        {.nu = kNu, .q = kQ, .r = r, .r_t = r_t, .H_dr = H_rot, .H_tr = H_tr, .T_tr0 = 1.0});
     ASSERT_TRUE(p.steady.exists) << p.steady.reason;
     const auto [dtr, drot] = rates(p.c, H_rot, H_tr, p.steady.T_tr, p.steady.T_rot);
     EXPECT_NEAR(dtr, 0.0, 1e-9 * (H_rot + H_tr));
@@ -269,23 +272,27 @@ TEST(MeanField, BothDrivesSteadyStateIsTheFixedPointAndTheOdeLimit) {
   }
   // Spin driving alone is unchanged by the translational branch.
   const auto a = rf::predict({.nu = kNu, .q = kQ, .r = 0.1, .r_t = 1.0, .H_dr = 100.0});
-  const auto b = rf::predict({.nu = kNu, .q = kQ, .r = 0.1, .r_t = 1.0, .H_dr = 100.0, .H_tr = 0.0, .T_tr0 = 1.0});
+  const auto b = rf::predict(
+      {.nu = kNu, .q = kQ, .r = 0.1, .r_t = 1.0, .H_dr = 100.0, .H_tr = 0.0, .T_tr0 = 1.0});
   EXPECT_EQ(a.steady.T_tr, b.steady.T_tr);
   EXPECT_EQ(a.steady.R, 3.4254999999999995);
 }
 
 TEST(MeanField, TranslationalSingularLimits) {
   // Elastic rough: nothing dissipates, no steady state.
-  auto p = rf::predict({.nu = kNu, .q = kQ, .r = 1.0, .r_t = 1.0, .H_dr = 0.0, .H_tr = 10.0, .T_tr0 = 1.0});
+  auto p = rf::predict(
+      {.nu = kNu, .q = kQ, .r = 1.0, .r_t = 1.0, .H_dr = 0.0, .H_tr = 10.0, .T_tr0 = 1.0});
   EXPECT_FALSE(p.steady.exists);
   expect_all_finite(p);
   // Smooth inelastic disks driven translationally: Haff balance T_tr = (H_tr/(G A))^{2/3}.
-  p = rf::predict({.nu = kNu, .q = kQ, .r = 0.5, .r_t = -1.0, .H_dr = 0.0, .H_tr = 10.0, .T_tr0 = 1.0});
+  p = rf::predict(
+      {.nu = kNu, .q = kQ, .r = 0.5, .r_t = -1.0, .H_dr = 0.0, .H_tr = 10.0, .T_tr0 = 1.0});
   ASSERT_TRUE(p.steady.exists) << p.steady.reason;
   EXPECT_NEAR(p.steady.T_tr, std::cbrt(std::pow(10.0 / (p.c.G * (1 - 0.25) / 4.0), 2.0)), 1e-12);
   expect_all_finite(p);
   // Smooth with spin driving: rotation decouples and grows.
-  p = rf::predict({.nu = kNu, .q = kQ, .r = 0.5, .r_t = -1.0, .H_dr = 5.0, .H_tr = 10.0, .T_tr0 = 1.0});
+  p = rf::predict(
+      {.nu = kNu, .q = kQ, .r = 0.5, .r_t = -1.0, .H_dr = 5.0, .H_tr = 10.0, .T_tr0 = 1.0});
   EXPECT_FALSE(p.steady.exists);
   expect_all_finite(p);
 }
