@@ -172,8 +172,7 @@ SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
   if (failures > 0)
     reasons.push_back(std::to_string(failures) + " replica(s) failed (see replica_failures)");
   SteadyStateVerdict v;
-  v.reached = verdict == stats::Verdict::reached;
-  v.verdict = stats::verdict_text(verdict);
+  v.verdict = verdict;
   for (const auto& r : reasons) v.detail += (v.detail.empty() ? "" : "; ") + r;
   return v;
 }
@@ -236,7 +235,7 @@ Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
   }
   s.theory = theory_for(scene);
   if (ok.empty()) {
-    s.steady_state = {false, "inconclusive", "no replica finished its sampled span"};
+    s.steady_state = {stats::Verdict::inconclusive, "no replica finished its sampled span"};
     return s;
   }
   add_means(scene, ok, s);

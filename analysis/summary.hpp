@@ -1,7 +1,7 @@
 #pragma once
 // The numbers of one ensemble, typed: what summarize() makes from replica results and what
-// reports/ renders. summary.json is this struct written out by reports/summary_json.cpp, the
-// only file that spells its keys (docs/summary-json.md).
+// reports/ renders. summary.json is this struct written out by the field tables of
+// reports/summary_json.cpp, the only file that spells its keys (docs/contracts.md).
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "stats/steady_state.hpp"
 #include "theory/mean_field.hpp"
 
 namespace roughgas::analysis {
@@ -84,9 +85,10 @@ struct DistributionFits {
 };
 
 struct SteadyStateVerdict {
-  bool reached = false;
-  std::string verdict = "not reached";  // "reached", "not reached" or "inconclusive"
-  std::string detail;                   // the reasons, test by test
+  stats::Verdict verdict = stats::Verdict::not_reached;  // written as stats::verdict_text
+  std::string detail;                                    // the reasons, test by test
+  bool reached() const { return verdict == stats::Verdict::reached; }
+  const char* text() const { return stats::verdict_text(verdict); }
 };
 
 struct ReplicaFailure {

@@ -657,7 +657,7 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
          "fit ranges |x| <= 3..6 sigma)\n";
   for (const auto& f : s.replica_failures)
     o << "  replica " << f.replica << " failed: " << f.status << "\n";
-  std::cout << o.str() << "  steady state: " << s.steady_state.verdict << " ("
+  std::cout << o.str() << "  steady state: " << s.steady_state.text() << " ("
             << s.steady_state.detail << ")\n"
             << "results in " << dir << "/ (summary.json, report.md, report.html)\n";
 }

@@ -144,12 +144,12 @@ std::string methods_markdown(const analysis::Summary& s) {
 
 std::string steady_sentence(const analysis::Summary& s) {
   return std::string("Steady state: ") +
-         (s.steady_state.reached ? "reached" : "**" + s.steady_state.verdict + "**") + " — " +
+         (s.steady_state.reached() ? "reached" : "**" + std::string(s.steady_state.text()) + "**") + " — " +
          s.steady_state.detail;
 }
 
 std::string steady_cell(const analysis::Summary& s) {
-  return s.steady_state.verdict;
+  return s.steady_state.text();
 }
 
 // A paper point's verdict, completed: the first failed replica's status where there is no
@@ -157,7 +157,7 @@ std::string steady_cell(const analysis::Summary& s) {
 std::string point_verdict(std::string verdict, bool estimated, const analysis::Summary& s) {
   if (!estimated && !s.replica_failures.empty())
     verdict = "no estimate: " + s.replica_failures[0].status;
-  if (!s.steady_state.reached) verdict += "; steady state " + s.steady_state.verdict;
+  if (!s.steady_state.reached()) verdict += "; steady state " + std::string(s.steady_state.text());
   return verdict;
 }
 

@@ -214,4 +214,10 @@ const char* verdict_text(Verdict v) {
   return "inconclusive";
 }
 
+std::optional<Verdict> verdict_from_text(std::string_view text) {
+  for (const Verdict v : {Verdict::reached, Verdict::inconclusive, Verdict::not_reached})
+    if (text == verdict_text(v)) return v;
+  return std::nullopt;
+}
+
 }  // namespace roughgas::stats

@@ -16,6 +16,7 @@
 // should come from pooled_steady_state(), which compares the replica-averaged halves with an
 // error from the spread between replicas (the independent units).
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -55,6 +56,8 @@ struct SteadyStateCheck {
 enum class Verdict { reached, inconclusive, not_reached };
 Verdict verdict_of(const SteadyStateCheck& c);
 const char* verdict_text(Verdict v);  // "reached", "not reached", "inconclusive"
+// The verdict of a text verdict_text gives; empty for any other text.
+std::optional<Verdict> verdict_from_text(std::string_view text);
 
 // Single series: both tests take the noise level τσ² from blocking the second half (an uncut
 // transient in the first half would otherwise inflate its own error and hide itself); the

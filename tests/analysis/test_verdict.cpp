@@ -59,8 +59,8 @@ T_rot = 0.5
                         "\n");
   scene.run.equilibrate = 0;
   const auto s = run(scene);
-  EXPECT_FALSE(s.steady_state.reached) << s.steady_state.detail;
-  EXPECT_EQ(s.steady_state.verdict, "not reached") << s.steady_state.detail;
+  EXPECT_FALSE(s.steady_state.reached()) << s.steady_state.detail;
+  EXPECT_EQ(s.steady_state.verdict, stats::Verdict::not_reached) << s.steady_state.detail;
 }
 
 // The same two replicas started at the mean-field steady state and equilibrated: no test
@@ -69,7 +69,7 @@ TEST(SteadyStateVerdict, TwoEquilibratedReplicasDoNotFail) {
   auto scene = demo_gas("");
   scene.run.equilibrate = 200;
   const auto s = run(scene);
-  EXPECT_NE(s.steady_state.verdict, "not reached") << s.steady_state.detail;
+  EXPECT_NE(s.steady_state.verdict, stats::Verdict::not_reached) << s.steady_state.detail;
 }
 
 }  // namespace
