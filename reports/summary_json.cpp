@@ -4,6 +4,8 @@
 // else (docs/contracts.md).
 #include "reports/summary_json.hpp"
 
+#include <cmath>
+
 #include "analysis/summarize.hpp"
 #include "reports/json_fields.hpp"
 #include "scene/input_error.hpp"
@@ -205,11 +207,22 @@ struct Table<Cost> {
   }
 };
 
+// The resolved start, which becomes the scene's (after_read): a temperature.
+void check_temperature(const In& in, double T) {
+  if (!(T > 0) || !std::isfinite(T)) in.fail("expected a finite positive temperature");
+}
+
 template <>
 struct Table<InitialState> {
   static auto fields() {
-    return std::tuple{field("T_tr", &InitialState::T_tr), field("T_rot", &InitialState::T_rot),
-                      field("from", &InitialState::from)};
+    using I = InitialState;
+    return std::tuple{field("T_tr", &I::T_tr).checked([](const In& in, const I& i) {
+                        check_temperature(in, i.T_tr);
+                      }),
+                      field("T_rot", &I::T_rot).checked([](const In& in, const I& i) {
+                        check_temperature(in, i.T_rot);
+                      }),
+                      field("from", &I::from)};
   }
 };
 
@@ -385,13 +398,17 @@ struct Table<Summary> {
         field("analysis", &S::analysis), field("structure", &S::structure),
         field("kick_cycle", &S::kick_cycle), field("target", &S::target)};
   }
-  static void after_read(const In&, Summary& s) {
+  static void after_read(const In& in, Summary& s) {
     // The scene the summary was made from started there (the resolved start).
     if (s.initial) {
       s.scene.model.T_tr0 = s.initial->T_tr;
       s.scene.model.T_rot0 = s.initial->T_rot;
     }
-    s.theory = theory_for(s.scene);
+    try {
+      s.theory = theory_for(s.scene);
+    } catch (const std::exception& e) {  // a valid scene has one; never let a file abort
+      in.fail(std::string("the mean-field theory of its scene: ") + e.what());
+    }
   }
 };
 

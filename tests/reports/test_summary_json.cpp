@@ -4,6 +4,7 @@
 // with report files from the code before the typed redesign).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -222,4 +223,145 @@ TEST(Reports, SweepValuesAreShownInKeyOrder) {
   const std::string csv = sweep_csv(sweep);
   EXPECT_NE(csv.find("\ncollision.r,run.samples,"), std::string::npos) << csv;
   EXPECT_EQ(point_values(sweep.points[0]).begin()->first, "collision.r");
+}
+
+// Files written by roughgas before the field tables (tests/reports/data/written: `run` of
+// scenes/demo.toml; a sweep over collision.r at 4 replicas; a run with observe.structure and
+// run.target): reading and writing again gives the file's bytes, and doing it twice changes
+// nothing.
+TEST(SummaryJson, WrittenFilesRoundTripToTheirBytes) {
+  for (const char* name : {"summary.json", "structure_target.json"}) {
+    const std::string bytes = read_file(kData / "written" / name);
+    const std::string once = to_json(summary_from_json(json::parse(bytes))).dump(2) + "\n";
+    EXPECT_EQ(once, bytes) << name;
+    EXPECT_EQ(to_json(summary_from_json(json::parse(once))).dump(2) + "\n", bytes) << name;
+  }
+  const std::string bytes = read_file(kData / "written/sweep.json");
+  const auto sweep = sweep_from_json(json::parse(bytes));
+  EXPECT_EQ(sweep.points.size(), 2u);
+  EXPECT_EQ(to_json(sweep).dump(2) + "\n", bytes);
+  const auto s = summary_from_json(json::parse(read_file(kData / "written/structure_target.json")));
+  ASSERT_TRUE(s.structure && s.target);
+  EXPECT_FALSE(s.structure->curves.empty());
+  EXPECT_EQ(s.target->stopped_by, "every target met");
+}
+
+TEST(SummaryJson, VerdictIsTheEnumAndItsTextOnFile) {
+  json j = read_json_file(kData / "written/summary.json");
+  EXPECT_EQ(summary_from_json(j).steady_state.verdict, stats::Verdict::reached);
+  j["steady_state"]["verdict"] = "inconclusive";
+  j["steady_state"]["reached"] = false;
+  const auto s = summary_from_json(j);
+  EXPECT_EQ(s.steady_state.verdict, stats::Verdict::inconclusive);
+  EXPECT_FALSE(s.steady_state.reached());
+  EXPECT_EQ(to_json(s)["steady_state"], j["steady_state"]);
+  // Before schema 2 a summary had `reached` only: two outcomes.
+  j["steady_state"].erase("verdict");
+  EXPECT_EQ(summary_from_json(j).steady_state.verdict, stats::Verdict::not_reached);
+  j["steady_state"]["reached"] = true;
+  EXPECT_EQ(summary_from_json(j).steady_state.verdict, stats::Verdict::reached);
+}
+
+namespace {
+
+std::string read_error(const json& j) {
+  try {
+    summary_from_json(j);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// Every value of `j`, as a JSON pointer and its dotted key ("a.b[1]"); of an array only the
+// first two elements (the rest are alike).
+void leaves(const json& j, const json::json_pointer& at, const std::string& dotted,
+            std::vector<std::pair<json::json_pointer, std::string>>& out) {
+  out.emplace_back(at, dotted);
+  if (j.is_object())
+    for (const auto& [k, v] : j.items())
+      leaves(v, at / k, dotted.empty() ? k : dotted + "." + k, out);
+  if (j.is_array())
+    for (std::size_t i = 0; i < std::min<std::size_t>(j.size(), 2); ++i)
+      leaves(j[i], at / i, dotted + "[" + std::to_string(i) + "]", out);
+}
+
+}  // namespace
+
+TEST(SummaryJson, MalformedValuesGiveOneLineNamingTheKey) {
+  const json good = read_json_file(kData / "written/summary.json");
+  const auto message = [&](const char* pointer, json value) {
+    json j = good;
+    j[json::json_pointer(pointer)] = std::move(value);
+    return read_error(j);
+  };
+  // An int beyond int, NaN (written as null) or a float where an integer is expected.
+  EXPECT_EQ(message("/replicas", 10000000000000LL),
+            "summary: key replicas: expected an integer of at most 10 digits, got 10000000000000");
+  EXPECT_EQ(message("/fits/v/default/ndf", nullptr),
+            "summary: key fits.v.default.ndf: expected an integer, got null");
+  EXPECT_EQ(message("/observables/alpha_omega/resamples", 1999.5),
+            "summary: key observables.alpha_omega.resamples: expected an integer, got number");
+  EXPECT_EQ(message("/seed", -1), "summary: key seed: expected a non-negative integer, got number");
+  EXPECT_EQ(message("/steady_state/verdict", "maybe"),
+            "summary: key steady_state.verdict: expected one of \"reached\", \"inconclusive\", "
+            "\"not reached\"");
+  EXPECT_EQ(message("/kick_cycle/bins/0/phase", json::array({0.0})),
+            "summary: key kick_cycle.bins[0].phase: expected [lo, hi]");
+  EXPECT_EQ(message("/observables", json::array()),
+            "summary: key observables: expected an object, got array");
+  json j = good;
+  j["analysis"] = {{"bootstrap_resamples", 1}, {"toys", 0}, {"fit_method", "eyeball"}};
+  EXPECT_EQ(read_error(j),
+            "summary: key analysis.fit_method: expected \"likelihood\" or \"least-squares\"");
+  EXPECT_EQ(read_error(json::array()), "summary: key (top level): expected an object, got array");
+  const json sweep = read_json_file(kData / "written/sweep.json");
+  j = sweep;
+  j["points"][1]["observables"]["R"].erase("text");
+  try {
+    sweep_from_json(j);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "sweep: missing key points[1].observables.R.text");
+  }
+}
+
+// A colleague's folder must never crash the reader: every value of a real summary replaced by
+// each kind of wrong value either still reads or gives one line naming that key.
+TEST(SummaryJson, EveryCorruptedValueReadsOrNamesItsKey) {
+  const json good = read_json_file(kData / "written/structure_target.json");
+  std::vector<std::pair<json::json_pointer, std::string>> all;
+  leaves(good, json::json_pointer(), "", all);
+  const json wrong[] = {nullptr, "x", 1e300, -1, json::array(), json::object(), 4294967296LL};
+  int errors = 0;
+  for (std::size_t n = 1; n < all.size(); ++n) {
+    const auto& [pointer, dotted] = all[n];
+    // The scene names its own keys (scene/json.cpp), without the "scene." prefix.
+    const bool in_scene = dotted.rfind("scene.", 0) == 0;
+    const std::string leaf = dotted.substr(dotted.find_last_of('.') + 1);
+    for (const json& w : wrong) {
+      json j = good;
+      j[pointer] = w;
+      std::string e;
+      try {
+        summary_from_json(j);
+        continue;
+      } catch (const std::runtime_error& x) {
+        e = x.what();
+      } catch (const std::exception& x) {
+        ADD_FAILURE() << dotted << " = " << w.dump() << ": " << x.what();
+        continue;
+      }
+      ++errors;
+      EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+      EXPECT_EQ(e.rfind("summary: ", 0), 0u) << e;
+      // An inconsistency between siblings (points and theory) names the sibling.
+      const std::string parent = dotted.substr(0, dotted.find_last_of('.'));
+      const bool named = in_scene ? e.find(leaf.substr(0, leaf.find('['))) != std::string::npos
+                                  : e.find(dotted) != std::string::npos ||
+                                        e.find(parent + ".") != std::string::npos;
+      EXPECT_TRUE(named) << dotted << " = " << w.dump() << ": " << e;
+    }
+  }
+  EXPECT_GT(errors, 1000);
 }
