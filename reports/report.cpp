@@ -144,8 +144,8 @@ std::string methods_markdown(const analysis::Summary& s) {
 
 std::string steady_sentence(const analysis::Summary& s) {
   return std::string("Steady state: ") +
-         (s.steady_state.reached() ? "reached" : "**" + std::string(s.steady_state.text()) + "**") + " — " +
-         s.steady_state.detail;
+         (s.steady_state.reached() ? "reached" : "**" + std::string(s.steady_state.text()) + "**") +
+         " — " + s.steady_state.detail;
 }
 
 std::string steady_cell(const analysis::Summary& s) {

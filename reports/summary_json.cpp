@@ -8,7 +8,6 @@
 
 #include "analysis/summarize.hpp"
 #include "reports/json_fields.hpp"
-#include "scene/input_error.hpp"
 #include "scene/json.hpp"
 
 namespace roughgas::reports {
@@ -25,7 +24,7 @@ struct Codec<Scene> {  // validated like a scene file; its errors name the scene
   static Scene read(const In& in) {
     try {
       return scene_from_json(in.raw());
-    } catch (const InputError& e) {
+    } catch (const std::exception& e) {  // InputError names the key; anything else too
       in.fail(e.what());
     }
   }
