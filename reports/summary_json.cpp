@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "analysis/cost_study.hpp"
 #include "analysis/summarize.hpp"
 #include "reports/json_fields.hpp"
 #include "scene/json.hpp"
@@ -429,6 +430,70 @@ struct Table<Sweep> {
   }
 };
 
+// ---- cost.json ----------------------------------------------------------------------------
+
+template <>
+struct Table<CostLevel> {
+  static auto fields() {
+    using L = CostLevel;
+    return std::tuple{field("level", &L::level),
+                      field("replicas", &L::replicas),
+                      field("sample", &L::sample),
+                      field("cpu_s", &L::cpu_s),
+                      field("wall_s", &L::wall_s),
+                      field("cpu_s_text", &L::cpu_s_text),
+                      field("wall_s_text", &L::wall_s_text),
+                      field("collisions", &L::collisions),
+                      field("seed", &L::seed),
+                      field("version", &L::version),
+                      field("cost", &L::cost),
+                      field("observables", &L::observables)};
+  }
+};
+
+template <>
+struct Table<CostScaling> {
+  static auto fields() {
+    using S = CostScaling;
+    return std::tuple{field("exponent", &S::exponent),
+                      field("log_prefactor", &S::log_prefactor),
+                      field("points", &S::points),
+                      field("exponent_error", &S::exponent_error),
+                      field("exponent_text", &S::exponent_text),
+                      field("first_error_text", &S::first_error_text),
+                      field("last_error_text", &S::last_error_text),
+                      field("target", &S::target),
+                      field("target_cpu_s", &S::target_cpu_s),
+                      field("target_text", &S::target_text)};
+  }
+};
+
+template <>
+struct Table<CostKnob> {
+  static auto fields() {
+    using K = CostKnob;
+    return std::tuple{field("knob", &K::knob), field("setting", &K::setting),
+                      field("cpu_s", &K::cpu_s), field("cost_text", &K::cost_text),
+                      field("changes", &K::changes)};
+  }
+};
+
+template <>
+struct Table<CostStudy> {
+  static auto fields() {
+    using C = CostStudy;
+    return std::tuple{field("version", &C::version),
+                      field("scene", &C::scene),
+                      field("levels", &C::levels),
+                      field("scaling", &C::scaling),
+                      field("knobs", &C::knobs),
+                      field("analysis", &C::analysis),
+                      field("description", &C::description),
+                      field("knob_note", &C::knob_note),
+                      field("advice", &C::advice)};
+  }
+};
+
 }  // namespace json_fields
 
 using json_fields::In;
@@ -458,6 +523,14 @@ json to_json(const analysis::Sweep& sweep) {
 
 analysis::Sweep sweep_from_json(const json& j) {
   return read_object<analysis::Sweep>(In(j, "sweep"));
+}
+
+json to_json(const analysis::CostStudy& cost) {
+  return write_object(cost);
+}
+
+analysis::CostStudy cost_study_from_json(const json& j) {
+  return read_object<analysis::CostStudy>(In(j, "cost"));
 }
 
 json theory_json(const analysis::Theory& theory) {

@@ -1,10 +1,11 @@
 #pragma once
-// The one file that spells the keys of summary.json, sweep.json and the `roughgas theory`
-// output (docs/contracts.md). Readers throw std::runtime_error naming the first missing or
-// malformed key.
+// The one file that spells the keys of summary.json, sweep.json, cost.json and the `roughgas
+// theory` output (docs/contracts.md), by field tables (json_fields.hpp). Readers throw
+// std::runtime_error naming the first missing or malformed key.
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "analysis/cost_study.hpp"
 #include "analysis/summary.hpp"
 
 namespace roughgas::reports {
@@ -19,6 +20,10 @@ nlohmann::json replica_failures_json(const std::vector<analysis::ReplicaFailure>
 
 nlohmann::json to_json(const analysis::Sweep& sweep);
 analysis::Sweep sweep_from_json(const nlohmann::json& j);
+
+// cost.json (not yet used by app/cost.cpp, which builds its JSON by hand: the same bytes).
+nlohmann::json to_json(const analysis::CostStudy& cost);
+analysis::CostStudy cost_study_from_json(const nlohmann::json& j);
 
 // `roughgas theory`: coefficients, steady_state, cooling (and a note where one applies).
 nlohmann::json theory_json(const analysis::Theory& theory);

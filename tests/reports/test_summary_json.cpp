@@ -246,6 +246,19 @@ TEST(SummaryJson, WrittenFilesRoundTripToTheirBytes) {
   EXPECT_EQ(s.target->stopped_by, "every target met");
 }
 
+// cost.json of a `roughgas cost` study (tests/reports/data/written/cost.json: 8 replicas of a
+// 144-disk scene, --target alpha_v=0.01), written by hand-built JSON before the typed CostStudy.
+TEST(SummaryJson, CostStudyRoundTripsToItsBytes) {
+  const std::string bytes = read_file(kData / "written/cost.json");
+  const auto cost = cost_study_from_json(json::parse(bytes));
+  ASSERT_EQ(cost.levels.size(), 5u);
+  EXPECT_EQ(cost.levels[0].replicas, 2);
+  ASSERT_EQ(cost.scaling.count("alpha_v"), 1u);
+  EXPECT_TRUE(cost.scaling.at("alpha_v").target_cpu_s);
+  EXPECT_GE(cost.knobs.size(), 5u);
+  EXPECT_EQ(to_json(cost).dump(2) + "\n", bytes);
+}
+
 TEST(SummaryJson, VerdictIsTheEnumAndItsTextOnFile) {
   json j = read_json_file(kData / "written/summary.json");
   EXPECT_EQ(summary_from_json(j).steady_state.verdict, stats::Verdict::reached);
