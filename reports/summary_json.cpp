@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "analysis/cost_study.hpp"
+#include "analysis/paper_record.hpp"
 #include "analysis/summarize.hpp"
 #include "reports/json_fields.hpp"
 #include "scene/json.hpp"
@@ -494,6 +495,38 @@ struct Table<CostStudy> {
   }
 };
 
+// ---- paper.json ---------------------------------------------------------------------------
+
+template <>
+struct Table<PaperNotSimulated> {
+  static auto fields() {
+    return std::tuple{field("r_t", &PaperNotSimulated::r_t),
+                      field("reason", &PaperNotSimulated::reason)};
+  }
+};
+
+template <>
+struct Table<PaperRecord> {
+  static auto fields() {
+    using P = PaperRecord;
+    return std::tuple{field("version", &P::version),
+                      field("mode", &P::mode),
+                      field("parts", &P::parts),
+                      field("description", &P::description),
+                      field("analysis", &P::analysis),
+                      field("targets", &P::targets),
+                      field("first_batch", &P::first_batch),
+                      field("max_replicas", &P::max_replicas),
+                      field("fig2_note", &P::fig2_note),
+                      field("not_simulated", &P::not_simulated).omitted_when_empty(),
+                      field("wall_s", &P::wall_s),
+                      field("planned_collisions", &P::planned_collisions),
+                      field("full_run_estimate_s", &P::full_run_estimate_s),
+                      field("full_run_estimate", &P::full_run_estimate),
+                      field("caveats", &P::caveats)};
+  }
+};
+
 }  // namespace json_fields
 
 using json_fields::In;
@@ -531,6 +564,14 @@ json to_json(const analysis::CostStudy& cost) {
 
 analysis::CostStudy cost_study_from_json(const json& j) {
   return read_object<analysis::CostStudy>(In(j, "cost"));
+}
+
+json to_json(const analysis::PaperRecord& paper) {
+  return write_object(paper);
+}
+
+analysis::PaperRecord paper_record_from_json(const json& j) {
+  return read_object<analysis::PaperRecord>(In(j, "paper"));
 }
 
 json theory_json(const analysis::Theory& theory) {

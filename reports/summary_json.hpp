@@ -1,11 +1,12 @@
 #pragma once
-// The one file that spells the keys of summary.json, sweep.json, cost.json and the `roughgas
-// theory` output (docs/contracts.md), by field tables (json_fields.hpp). Readers throw
+// The one file that spells the keys of summary.json, sweep.json, cost.json, paper.json and the
+// `roughgas theory` output (docs/contracts.md), by field tables (json_fields.hpp). Readers throw
 // std::runtime_error naming the first missing or malformed key.
 #include <nlohmann/json.hpp>
 #include <vector>
 
 #include "analysis/cost_study.hpp"
+#include "analysis/paper_record.hpp"
 #include "analysis/summary.hpp"
 
 namespace roughgas::reports {
@@ -21,9 +22,12 @@ nlohmann::json replica_failures_json(const std::vector<analysis::ReplicaFailure>
 nlohmann::json to_json(const analysis::Sweep& sweep);
 analysis::Sweep sweep_from_json(const nlohmann::json& j);
 
-// cost.json (not yet used by app/cost.cpp, which builds its JSON by hand: the same bytes).
+// cost.json and paper.json (not yet used by app/cost.cpp and app/paper.cpp, which build the
+// same bytes by hand).
 nlohmann::json to_json(const analysis::CostStudy& cost);
 analysis::CostStudy cost_study_from_json(const nlohmann::json& j);
+nlohmann::json to_json(const analysis::PaperRecord& paper);
+analysis::PaperRecord paper_record_from_json(const nlohmann::json& j);
 
 // `roughgas theory`: coefficients, steady_state, cooling (and a note where one applies).
 nlohmann::json theory_json(const analysis::Theory& theory);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -259,6 +260,19 @@ TEST(SummaryJson, CostStudyRoundTripsToItsBytes) {
   EXPECT_EQ(to_json(cost).dump(2) + "\n", bytes);
 }
 
+// paper.json of `ROUGHGAS_PAPER_PLAN=tiny roughgas paper`, written by hand-built JSON before
+// the typed PaperRecord.
+TEST(SummaryJson, PaperRecordRoundTripsToItsBytes) {
+  const std::string bytes = read_file(kData / "written/paper.json");
+  const auto paper = paper_record_from_json(json::parse(bytes));
+  EXPECT_EQ(paper.parts.at("fig2"), "fig2");
+  ASSERT_EQ(paper.not_simulated.size(), 1u);
+  EXPECT_EQ(paper.not_simulated[0].r_t, -1);
+  EXPECT_FALSE(paper.targets);
+  EXPECT_TRUE(paper.full_run_estimate_s);
+  EXPECT_EQ(to_json(paper).dump(2) + "\n", bytes);
+}
+
 TEST(SummaryJson, VerdictIsTheEnumAndItsTextOnFile) {
   json j = read_json_file(kData / "written/summary.json");
   EXPECT_EQ(summary_from_json(j).steady_state.verdict, stats::Verdict::reached);
@@ -341,8 +355,10 @@ TEST(SummaryJson, MalformedValuesGiveOneLineNamingTheKey) {
 
 // A colleague's folder must never crash the reader: every value of a real summary replaced by
 // each kind of wrong value either still reads or gives one line naming that key.
-TEST(SummaryJson, EveryCorruptedValueReadsOrNamesItsKey) {
-  const json good = read_json_file(kData / "written/structure_target.json");
+// Each value of `good` replaced by each kind of wrong value; `read` must succeed or throw a
+// std::runtime_error of one line starting with `what` and naming that key. Returns the errors.
+int corrupt_each_value(const json& good, const std::function<void(const json&)>& read,
+                       const std::string& what) {
   std::vector<std::pair<json::json_pointer, std::string>> all;
   leaves(good, json::json_pointer(), "", all);
   const json wrong[] = {nullptr, "x", 1e300, -1, json::array(), json::object(), 4294967296LL};
@@ -350,14 +366,14 @@ TEST(SummaryJson, EveryCorruptedValueReadsOrNamesItsKey) {
   for (std::size_t n = 1; n < all.size(); ++n) {
     const auto& [pointer, dotted] = all[n];
     // The scene names its own keys (scene/json.cpp), without the "scene." prefix.
-    const bool in_scene = dotted.rfind("scene.", 0) == 0;
+    const bool in_scene = dotted.find("scene.") != std::string::npos;
     const std::string leaf = dotted.substr(dotted.find_last_of('.') + 1);
     for (const json& w : wrong) {
       json j = good;
       j[pointer] = w;
       std::string e;
       try {
-        summary_from_json(j);
+        read(j);
         continue;
       } catch (const std::runtime_error& x) {
         e = x.what();
@@ -367,7 +383,7 @@ TEST(SummaryJson, EveryCorruptedValueReadsOrNamesItsKey) {
       }
       ++errors;
       EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-      EXPECT_EQ(e.rfind("summary: ", 0), 0u) << e;
+      EXPECT_EQ(e.rfind(what + ": ", 0), 0u) << e;
       // An inconsistency between siblings (points and theory) names the sibling.
       const std::string parent = dotted.substr(0, dotted.find_last_of('.'));
       const bool named = in_scene ? e.find(leaf.substr(0, leaf.find('['))) != std::string::npos
@@ -376,5 +392,22 @@ TEST(SummaryJson, EveryCorruptedValueReadsOrNamesItsKey) {
       EXPECT_TRUE(named) << dotted << " = " << w.dump() << ": " << e;
     }
   }
-  EXPECT_GT(errors, 1000);
+  return errors;
+}
+
+TEST(SummaryJson, EveryCorruptedValueReadsOrNamesItsKey) {
+  const auto file = [](const char* name) { return read_json_file(kData / "written" / name); };
+  EXPECT_GT(
+      corrupt_each_value(
+          file("structure_target.json"), [](const json& j) { summary_from_json(j); }, "summary"),
+      1000);
+  EXPECT_GT(corrupt_each_value(
+                file("sweep.json"), [](const json& j) { sweep_from_json(j); }, "sweep"),
+            1000);
+  EXPECT_GT(corrupt_each_value(
+                file("cost.json"), [](const json& j) { cost_study_from_json(j); }, "cost"),
+            500);
+  EXPECT_GT(corrupt_each_value(
+                file("paper.json"), [](const json& j) { paper_record_from_json(j); }, "paper"),
+            50);
 }
