@@ -78,9 +78,18 @@ function(roughgas_module name)
   add_library(roughgas_${name} STATIC ${_sources})
   add_library(roughgas::${name} ALIAS roughgas_${name})
   set_target_properties(roughgas_${name} PROPERTIES EXPORT_NAME ${name})
+  # Users include <roughgas/MODULE/HEADER.hpp>; the headers include each other as
+  # "MODULE/HEADER.hpp". Both resolve installed (include/ and include/roughgas/) and in a build
+  # tree (build/include/roughgas/MODULE links to the sources, and the source root).
   target_include_directories(roughgas_${name} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/roughgas> ${RANDOM123_INCLUDE_DIR})
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/include/roughgas)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/include/roughgas/${name}
+       SYMBOLIC)
+  # The headers use C++20 (std::numbers, concepts): whoever links a module compiles as C++20.
+  target_compile_features(roughgas_${name} PUBLIC cxx_std_20)
   target_link_libraries(roughgas_${name} PUBLIC ${ARGN})
   install(TARGETS roughgas_${name} EXPORT roughgasTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -107,4 +116,30 @@ if(ROUGHGAS_TESTS)
 endif()
 if(ROUGHGAS_BENCH)
   add_subdirectory(bench)
+endif()
+
+# Build targets for scripts/quickstart.sh, so that each step compiles only what it runs:
+#   roughgas_quickstart  the command and the Python module (`quickstart.sh run`)
+#   roughgas_tests       every executable the default test suite runs (ctest -LE 'long|fuzz'):
+#                        the test executables but the *_long_tests ones, and those benchmarks a
+#                        default test runs (none today).
+add_custom_target(roughgas_quickstart)
+add_dependencies(roughgas_quickstart roughgas)
+if(TARGET roughgas_python)
+  add_dependencies(roughgas_quickstart roughgas_python)
+endif()
+if(ROUGHGAS_TESTS)
+  function(_roughgas_test_targets dir out)
+    get_property(_t DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    get_property(_subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    foreach(_d ${_subdirs})
+      _roughgas_test_targets(${_d} _sub)
+      list(APPEND _t ${_sub})
+    endforeach()
+    set(${out} ${_t} PARENT_SCOPE)
+  endfunction()
+  _roughgas_test_targets(${CMAKE_SOURCE_DIR}/tests _targets)
+  list(FILTER _targets EXCLUDE REGEX "_long_tests$")
+  add_custom_target(roughgas_tests)
+  add_dependencies(roughgas_tests roughgas_quickstart ${_targets})
 endif()

@@ -9,6 +9,7 @@ foreach(_m ${_modules})
   target_link_libraries(roughgas_all INTERFACE roughgas_${_m})
 endforeach()
 add_library(roughgas::roughgas ALIAS roughgas_all)
+target_compile_features(roughgas_all INTERFACE cxx_std_20)  # as each module: the headers are C++20
 
 install(TARGETS roughgas_all EXPORT roughgasTargets)
 install(TARGETS roughgas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -34,4 +35,5 @@ install(FILES ${CMAKE_BINARY_DIR}/roughgas.pc DESTINATION ${CMAKE_INSTALL_LIBDIR
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/roughgas/scenes)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/roughgas/docs)
 install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/ARCHITECTURE.md
+              ${CMAKE_SOURCE_DIR}/LICENSE ${CMAKE_SOURCE_DIR}/CITATION.cff
         DESTINATION ${CMAKE_INSTALL_DATADIR}/roughgas)

@@ -1,27 +1,34 @@
 #!/usr/bin/env bash
 # The README's two set-up commands:
-#   scripts/quickstart.sh run    install what is missing, build (Release), run the demo scene
-#   scripts/quickstart.sh test   install what is missing, build, run the whole default test suite
-#                                (Release suite, then engine + hard cases under ASan/UBSan,
-#                                then a bounded libFuzzer run of the scene parser, then the
-#                                MPI build's tests with 1, 2 and 4 ranks)
+#   scripts/quickstart.sh run    install what is missing, build (Release) the command and the
+#                                Python module only (target roughgas_quickstart), run the demo
+#   scripts/quickstart.sh test   install what is missing, build what the default test suite
+#                                runs (target roughgas_tests: not the opt-in `long` tests nor
+#                                the benchmarks), run it (Release suite, then engine + hard
+#                                cases under ASan/UBSan, then a bounded libFuzzer run of the
+#                                scene parser, then the MPI build's tests with 1, 2 and 4 ranks)
+# `cmake --build build` builds everything, the long tests and the benchmarks included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-run}
+case "$mode" in run | test) ;; *) echo "usage: scripts/quickstart.sh run|test" >&2; exit 2 ;; esac
 jobs=$(nproc)
 
 # The test suite includes the MPI build (about 6 extra minutes); ROUGHGAS_WITH_MPI=0 skips it.
 if [ "$mode" = test ]; then export ROUGHGAS_WITH_MPI=${ROUGHGAS_WITH_MPI:-1}; fi
 scripts/install-deps.sh
+installed=$SECONDS
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$jobs"
 
 case "$mode" in
   run)
+    cmake --build build -j"$jobs" --target roughgas_quickstart
+    echo "packages checked in $installed s, configured and built in $((SECONDS - installed)) s" >&2
     build/roughgas run scenes/demo.toml --out runs/demo
     echo "results: runs/demo/summary.json, runs/demo/report.md, runs/demo/report.html"
     ;;
   test)
+    cmake --build build -j"$jobs" --target roughgas_tests
     (cd build && ctest --output-on-failure -j"$jobs" -LE 'long|fuzz')
     # Sanitizer configuration: engine tests and the hard-case suite under ASan + UBSan.
     cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DROUGHGAS_SANITIZE=ON \
@@ -46,9 +53,5 @@ case "$mode" in
     else
       echo "MPI tests skipped: no Open MPI (ROUGHGAS_WITH_MPI=1 scripts/install-deps.sh)" >&2
     fi
-    ;;
-  *)
-    echo "usage: scripts/quickstart.sh run|test" >&2
-    exit 2
     ;;
 esac

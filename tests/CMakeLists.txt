@@ -7,8 +7,16 @@ function(roughgas_add_tests name label)
   cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 120
-                       WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  if(label STREQUAL "long")
+    # One ctest test, not discovered: scripts/quickstart.sh test does not build the long
+    # executables (target roughgas_tests), and an unbuilt discovered one would leave an
+    # unlabelled "_NOT_BUILT" test in the default suite.
+    add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties(${name} PROPERTIES LABELS long TIMEOUT 7200)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 120
+                         WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  endif()
 endfunction()
 
 foreach(m serial engine stats structure format theory scene ensemble fitting analysis reports app e2e faults package python)

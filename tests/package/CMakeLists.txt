@@ -8,3 +8,20 @@ if(TARGET roughgas_python)  # and the Python module, installed and imported from
   set_tests_properties(package_consumer PROPERTIES ENVIRONMENT
     "ROUGHGAS_PYTHON=${ROUGHGAS_PYTHON_EXECUTABLE};ROUGHGAS_PYTHON_INSTALL_DIR=${ROUGHGAS_PYTHON_INSTALL_DIR}")
 endif()
+
+# docs/cpp.md's example built in this tree as well (no install): its <roughgas/...> includes
+# resolve from a build tree, and it compiles warning-free; its output is the page's.
+set(_doc ${CMAKE_SOURCE_DIR}/docs/cpp.md)
+set(_block ${CMAKE_CURRENT_SOURCE_DIR}/doc_block.sh)
+set(_example ${CMAKE_CURRENT_BINARY_DIR}/cpp_example.cpp)
+set(_expected ${CMAKE_CURRENT_BINARY_DIR}/cpp_example.expected)
+add_custom_command(OUTPUT ${_example} ${_expected}
+  COMMAND ${_block} ${_doc} cpp > ${_example}
+  COMMAND ${_block} ${_doc} "" "Its output" > ${_expected}
+  DEPENDS ${_doc} ${_block} COMMENT "docs/cpp.md: the example and its output" VERBATIM)
+add_executable(roughgas_cpp_example ${_example})
+target_link_libraries(roughgas_cpp_example PRIVATE roughgas::roughgas)
+add_test(NAME cpp_example_in_tree
+  COMMAND sh -c "\"$1\" | diff -u \"$2\" - || { echo 'docs/cpp.md: the output differs from the page (page -, run +)'; exit 1; }"
+          sh $<TARGET_FILE:roughgas_cpp_example> ${_expected})
+set_tests_properties(cpp_example_in_tree PROPERTIES LABELS package TIMEOUT 300)

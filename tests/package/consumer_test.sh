@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the build into a fresh prefix, then builds and runs a consumer project against it
-# with find_package(roughgas) and with pkg-config; checks the installed files.
+# Installs the build into a fresh prefix, checks the installed files, then builds and runs
+# docs/cpp.md's example project against it (with find_package(roughgas) as the README says,
+# and with pkg-config) and compares its output with the page's.
 set -euo pipefail
 build=$1 source=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
@@ -8,17 +9,52 @@ cmake --install "$build" --prefix "$work/prefix" >/dev/null
 p=$work/prefix
 for f in bin/roughgas lib/cmake/roughgas/roughgasConfig.cmake \
          lib/cmake/roughgas/roughgasConfigVersion.cmake lib/pkgconfig/roughgas.pc \
-         include/roughgas/engine/simulation.hpp share/roughgas/scenes/demo.toml \
+         include/roughgas/engine/simulation.hpp include/roughgas/engine/model.hpp \
+         share/roughgas/scenes/demo.toml share/roughgas/docs/cpp.md share/roughgas/LICENSE share/roughgas/CITATION.cff \
          share/roughgas/docs/contracts.md; do
   [ -e "$p/$f" ] || { echo "not installed: $f"; exit 1; }
 done
 "$p/bin/roughgas" --version
-cmake -S "$source/tests/package/consumer" -B "$work/consumer" -G Ninja \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$p" >/dev/null
-cmake --build "$work/consumer" >/dev/null
-"$work/consumer/consumer"
-PKG_CONFIG_PATH="$p/lib/pkgconfig" c++ -O1 -o "$work/consumer-pc" \
-  "$source/tests/package/consumer/main.cpp" $(PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config --cflags --libs roughgas)
+
+# docs/cpp.md's project, exactly as written there: its CMakeLists.txt (which must hold the
+# README's recipe line for line and leave the C++ standard to the package), its main.cpp, its
+# build command and its output.
+block() { "$source/tests/package/doc_block.sh" "$@"; }
+doc=$source/docs/cpp.md
+ex=$work/my_app && mkdir -p "$ex"
+block "$doc" cmake >"$ex/CMakeLists.txt"
+block "$doc" cpp >"$ex/main.cpp"
+block "$doc" "" "Its output" >"$work/expected.txt"
+block "$source/README.md" cmake >"$work/readme_recipe.txt"
+while IFS= read -r line; do
+  grep -qxF -- "$line" "$ex/CMakeLists.txt" ||
+    { echo "docs/cpp.md's CMakeLists.txt lacks the README's line: $line"; exit 1; }
+done <"$work/readme_recipe.txt"
+if grep -q CMAKE_CXX_STANDARD "$ex/CMakeLists.txt"; then
+  echo "docs/cpp.md's CMakeLists.txt sets CMAKE_CXX_STANDARD: the package must carry C++20"
+  exit 1
+fi
+(cd "$ex" && cmake -S . -B build -DCMAKE_PREFIX_PATH="$p" >/dev/null && cmake --build build >/dev/null &&
+   build/my_app) >"$work/output.txt"
+cat "$work/output.txt"
+diff -u "$work/expected.txt" "$work/output.txt" ||
+  { echo "docs/cpp.md: the example's output differs from the page (above: page -, run +)"; exit 1; }
+
+# The same CMakeLists.txt with another program: the engine alone (consumer/main.cpp).
+mkdir -p "$work/consumer"
+cp "$ex/CMakeLists.txt" "$work/consumer/"
+cp "$source/tests/package/consumer/main.cpp" "$work/consumer/main.cpp"
+cmake -S "$work/consumer" -B "$work/consumer/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$p" >/dev/null
+cmake --build "$work/consumer/build" >/dev/null
+"$work/consumer/build/my_app"
+
+# pkg-config: both programs.
+pc() { PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config "$@" roughgas; }
+c++ -O1 -o "$work/my_app-pc" "$ex/main.cpp" $(pc --cflags --libs)
+"$work/my_app-pc" | diff -u "$work/expected.txt" - ||
+  { echo "the pkg-config build of docs/cpp.md's example prints something else"; exit 1; }
+c++ -O1 -o "$work/consumer-pc" "$source/tests/package/consumer/main.cpp" $(pc --cflags --libs)
 "$work/consumer-pc"
 # The Python module (when built): installed under the prefix, imported from there (not from
 # the build tree), and in a directory that interpreter searches for prefix /usr/local.
@@ -42,4 +78,4 @@ print("python: roughgas", roughgas.__version__, "imported from", site)
 PY
   )
 fi
-echo "package: installed, found by CMake and pkg-config, consumer ran"
+echo "package: installed, found by CMake and pkg-config, docs/cpp.md's example ran as documented"

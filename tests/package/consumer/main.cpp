@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "analysis/summarize.hpp"
-#include "engine/simulation.hpp"
-#include "scene/parser.hpp"
+#include <roughgas/analysis/summarize.hpp>
+#include <roughgas/engine/simulation.hpp>
+#include <roughgas/scene/parser.hpp>
 
 int main() {
   roughgas::engine::Model m;
