@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's two set-up commands:
-#   scripts/quickstart.sh run    install what is missing, build (Release) the command and the
-#                                Python module only (target roughgas_quickstart), run the demo
+#   scripts/quickstart.sh run    install what is missing, build (Release) the command only,
+#                                run the demo scene, then build the Python module (together
+#                                target roughgas_quickstart)
 #   scripts/quickstart.sh test   install what is missing, build what the default test suite
 #                                runs (target roughgas_tests: not the opt-in `long` tests nor
 #                                the benchmarks), run it (Release suite, then engine + hard
@@ -22,10 +23,15 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 
 case "$mode" in
   run)
-    cmake --build build -j"$jobs" --target roughgas_quickstart
-    echo "packages checked in $installed s, configured and built in $((SECONDS - installed)) s" >&2
+    # The command first and the demo's result as soon as it exists; then the Python module.
+    cmake --build build -j"$jobs" --target roughgas
+    built=$SECONDS
     build/roughgas run scenes/demo.toml --out runs/demo
     echo "results: runs/demo/summary.json, runs/demo/report.md, runs/demo/report.html"
+    demo=$SECONDS
+    cmake --build build -j"$jobs" --target roughgas_quickstart
+    echo "quickstart: packages $installed s, configure and build $((built - installed)) s," \
+      "demo $((demo - built)) s, Python module $((SECONDS - demo)) s" >&2
     ;;
   test)
     cmake --build build -j"$jobs" --target roughgas_tests
