@@ -5,11 +5,17 @@ generalized normal A exp(-B |x|^alpha), the Gaussian (Maxwellian), and unit-vari
 generalized normals with the paper's exponents (alpha_omega = 1.92, alpha_v = 1.41) for
 comparison.
 
-    /usr/bin/python3 examples/fig3.py                     # scenes/paper-fig3.toml, ~3 min
-    /usr/bin/python3 examples/fig3.py --quick             # a smaller system, ~10 s
+    /usr/bin/python3 examples/fig3.py                     # scenes/paper-fig3.toml
+    /usr/bin/python3 examples/fig3.py --quick             # N = 1024, 8 replicas
     /usr/bin/python3 examples/fig3.py --from runs/fig3    # a folder `roughgas run` wrote
 
 (with PYTHONPATH=build/python before `cmake --install`). Writes fig3.png (--png PATH).
+
+Cost, measured 2026-12-20 with --threads 2: --quick simulates 3.0 million collisions and takes
+3.6 CPU-seconds in all (imports 0.7, simulation 1.4, analysis and figure the rest); its wall
+time was 10-19 s while other builds loaded the two cores (not measured on idle cores). The
+full scene is 16 replicas of N = 11025, 220 million collisions: at --quick's 2.1 million
+collisions per CPU-second, about 105 CPU-seconds of simulation.
 """
 import argparse
 import math
