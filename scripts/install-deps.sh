@@ -18,9 +18,13 @@ mpi_packages=(openmpi-bin libopenmpi-dev)
 if [ "${ROUGHGAS_WITH_MPI:-0}" = 1 ]; then
   packages+=("${mpi_packages[@]}")
 fi
+# One dpkg-query for all (one per package took 8 s on a loaded machine); it fails when a
+# package is unknown to dpkg, which is then missing too.
+present=" $({ dpkg-query -W -f='${db:Status-Abbrev} ${Package}\n' "${packages[@]}" 2>/dev/null ||
+  true; } | awk '$1 == "ii" { printf "%s ", $2 }') "
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  [[ "$present" == *" $p "* ]] || missing+=("$p")
 done
 if ((${#missing[@]})); then
   echo "installing: ${missing[*]}" >&2
