@@ -51,7 +51,7 @@ cmake --build "$work/consumer/build" >/dev/null
 
 # pkg-config: both programs.
 pc() { PKG_CONFIG_PATH="$p/lib/pkgconfig" pkg-config "$@" roughgas; }
-c++ -O1 -o "$work/my_app-pc" "$ex/main.cpp" $(pc --cflags --libs)
+c++ -O2 -o "$work/my_app-pc" "$ex/main.cpp" $(pc --cflags --libs)
 "$work/my_app-pc" | diff -u "$work/expected.txt" - ||
   { echo "the pkg-config build of docs/cpp.md's example prints something else"; exit 1; }
 c++ -O1 -o "$work/consumer-pc" "$source/tests/package/consumer/main.cpp" $(pc --cflags --libs)
