@@ -110,10 +110,12 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
                      "/replicas.bin cannot be read: " + e.what());
   }
   // replicas.bin records the resolved scene as scene.toml's text: the two must agree.
-  std::ifstream in(dir + "/scene.toml", std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in || text.str() != saved.fingerprint)
+  std::string text;
+  try {
+    text = read_text_file(dir + "/scene.toml", std::size_t{1} << 26);
+  } catch (const std::exception&) {
+  }
+  if (text != saved.fingerprint)
     throw InputError("report " + dir + ": " + dir + "/scene.toml is not the scene of " + dir +
                      "/replicas.bin");
   // The name, as the header line of scene.toml gives it: # roughgas scene "NAME", ...
@@ -130,8 +132,7 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   std::optional<analysis::Summary> before;  // the run's own summary, when there is one
   if (fs::exists(dir + "/summary.json")) {
     try {
-      std::ifstream sf(dir + "/summary.json");
-      before = reports::summary_from_json(json::parse(sf));
+      before = reports::summary_from_json(json::parse(read_text_file(dir + "/summary.json")));
       cost = before->cost;
       if (before->analysis) ao.toys = before->analysis->toys;
     } catch (const std::exception&) {
@@ -213,8 +214,7 @@ int merge_command(const CommandLine& cl) {
     if (shards.back().first.fingerprint != fingerprint)
       throw InputError("shard " + d + " was run with another scene or seed than " + cl.shards[0]);
     try {
-      std::ifstream sf(d + "/summary.json");
-      const auto s = reports::summary_from_json(json::parse(sf));
+      const auto s = reports::summary_from_json(json::parse(read_text_file(d + "/summary.json")));
       if (!recorded) recorded = s.scene;
       cost.wall_s += s.cost.wall_s;
       cost.cpu_s += s.cost.cpu_s;
@@ -299,7 +299,14 @@ int report_command(const CommandLine& cl) {
     reports::write_report(dir);
   } catch (const reports::MalformedResult& e) {
     throw InputError("report " + dir + ": " + e.what());
+  } catch (const reports::ToolInterrupted& e) {
+    throw Interrupted(std::string(e.what()) + "; " + dir + " is as it was before");
   }
+  if (const auto failed = reports::take_figure_failures(); !failed.empty())
+    throw std::runtime_error("report " + dir + ": figure " + failed[0] +
+                             (failed.size() > 1 ? " (and " + std::to_string(failed.size() - 1) +
+                                                      " more)"
+                                                : std::string()));
   std::cout << "report rebuilt in " << dir << "/report.md\n";
   return kExitOk;
 }

@@ -28,6 +28,7 @@
 #include "ensemble/mpi/mpi_ensemble.hpp"
 #endif
 #include "reports/report.hpp"
+#include "reports/process.hpp"
 #include "reports/run_outputs.hpp"
 
 namespace roughgas::app {
@@ -389,6 +390,7 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& e) {
+    check_stop();  // a tool ended by the signal (reports::ToolInterrupted) is an interruption
     throw std::runtime_error(std::string(e.what()) + "; kept: " + dir + "/replicas.bin and " + dir +
                              "/scene.toml (`roughgas report " + dir +
                              "` finishes the folder once there is space)");
@@ -665,6 +667,7 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  reports::set_tool_interrupt(&g_interrupt);  // gnuplot and pandoc are ended on a signal
 }
 
 }  // namespace roughgas::app

@@ -192,8 +192,26 @@ SavedResults load_results(const std::string& path) {
   s.first = r.get<std::int32_t>();
   s.last = r.get<std::int32_t>();
   const int n = r.get<std::int32_t>();
+  if (s.first < 0 || s.last < s.first) throw std::runtime_error("bad replica range in the header");
   if (n != s.last - s.first || n < 0) throw std::runtime_error("replica count mismatch");
-  for (int i = 0; i < n; ++i) s.results.push_back(read_result(r));
+  // Every replica takes well over 64 bytes: a count beyond that is a lie, refused before any
+  // allocation.
+  if (static_cast<std::size_t>(n) > file.size() / 64)
+    throw std::runtime_error("replica count larger than the file holds");
+  // A folder may come from elsewhere (docs/bad-input.md): each replica's own index must be one
+  // of the header's range, each once, so that merge and report never count a replica twice or
+  // attribute it to another shard. (With n == last - first, unique and in range is all present.)
+  std::vector<bool> seen(static_cast<std::size_t>(n), false);
+  for (int i = 0; i < n; ++i) {
+    s.results.push_back(read_result(r));
+    const int idx = s.results.back().index;
+    if (idx < s.first || idx >= s.last)
+      throw std::runtime_error("replica index " + std::to_string(idx) + " outside the header's " +
+                               std::to_string(s.first) + ":" + std::to_string(s.last));
+    if (seen[static_cast<std::size_t>(idx - s.first)])
+      throw std::runtime_error("replica index " + std::to_string(idx) + " appears twice");
+    seen[static_cast<std::size_t>(idx - s.first)] = true;
+  }
   if (!r.done()) throw std::runtime_error("trailing data");
   return s;
 }

@@ -160,6 +160,7 @@ namespace {
 // The snapshot figure data of an extended XYZ file (an older run folder), or "" when it cannot
 // be read.
 std::string snapshot_data_from_xyz(const std::string& xyz) {
+  if (!is_regular_file(xyz)) return {};  // (a FIFO would hang the report)
   std::ifstream in(xyz);
   if (!in) return {};
   std::string line;
@@ -187,10 +188,8 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
                                       const std::string& name, const std::string& caption) {
   const std::string src = src_dir + "/" + kSnapshotFigureData;
   std::string text;
-  if (std::ifstream in(src); in) {
-    std::stringstream b;
-    b << in.rdbuf();
-    text = b.str();
+  if (is_regular_file(src)) {
+    text = read_text_file(src);
   } else {
     text = snapshot_data_from_xyz(src_dir + "/snapshot.xyz");
   }
@@ -257,6 +256,7 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
 std::optional<Figure> distributions_figure(const std::string& dir, const analysis::Summary& summary,
                                            const std::string& histograms_csv,
                                            const std::string& name, const std::string& caption) {
+  if (!is_regular_file(histograms_csv)) return {};
   std::ifstream in(histograms_csv);
   if (!in) return {};
   struct Bin {

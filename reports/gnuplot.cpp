@@ -2,12 +2,14 @@
 
 #include <sys/wait.h>
 
-#include <array>
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <future>
-#include <memory>
+#include <mutex>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,56 +19,25 @@ namespace roughgas::reports {
 
 namespace fs = std::filesystem;
 
-std::string shell_quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      o += "'\\''";
-    } else {
-      o += c;
-    }
-  }
-  return o + "'";
-}
-
-int run_shell(const std::string& command) {
-  const int st = std::system(command.c_str());
-  if (st == -1 || !WIFEXITED(st)) return -1;
-  return WEXITSTATUS(st);
-}
-
-std::string first_output_line(const std::string& command) {
-  std::unique_ptr<FILE, int (*)(FILE*)> p(popen((command + " 2>/dev/null").c_str(), "r"), pclose);
-  if (!p) return {};
-  std::array<char, 512> buf{};
-  std::string line;
-  if (std::fgets(buf.data(), buf.size(), p.get())) line = buf.data();
-  while (std::fgets(buf.data(), buf.size(), p.get())) {
-  }
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+std::string first_output_line(const std::vector<std::string>& argv) {
+  ToolCall c;
+  c.argv = argv;
+  c.capture_stdout = true;
+  const ToolOutcome r = run_tool(c);
+  if (r.status != 0) return {};
+  std::string line = r.out.substr(0, r.out.find('\n'));
+  while (!line.empty() && line.back() == '\r') line.pop_back();
   return line;
 }
 
 std::string gnuplot_version() {
-  static const std::string v = first_output_line("gnuplot --version");
+  static const std::string v = first_output_line({"gnuplot", "--version"});
   return v;
 }
 
 std::string pandoc_version() {
-  static const std::string v = first_output_line("pandoc --version");
+  static const std::string v = first_output_line({"pandoc", "--version"});
   return v;
-}
-
-std::string gp_quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      o += "''";  // gnuplot doubles a single quote inside single quotes
-    } else {
-      o += c;
-    }
-  }
-  return o + "'";
 }
 
 namespace {
@@ -74,18 +45,55 @@ namespace {
 // pngcairo draws antialiased text; the libgd png terminal is the fallback.
 const std::string& png_terminal() {
   static const std::string t = [] {
-    return run_shell("gnuplot -e \"set terminal pngcairo\" >/dev/null 2>&1") == 0 ? "pngcairo"
-                                                                                  : "png";
+    ToolCall c;
+    c.argv = {"gnuplot", "-e", "set terminal pngcairo"};
+    return run_tool(c).status == 0 ? "pngcairo" : "png";
   }();
   return t;
 }
 
-bool non_empty(const fs::path& p) {
-  std::error_code ec;
-  return fs::exists(p, ec) && fs::file_size(p, ec) > 0;
+std::mutex g_failures_mutex;
+std::vector<std::string> g_failures;
+
+// The last `n` bytes of a regular file (fewer when it is shorter), and its first `n`.
+bool ends_and_starts(const std::string& path, std::string& head, std::string& tail,
+                     std::size_t n) {
+  if (!is_regular_file(path)) return false;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::size_t>(in.tellg());
+  head.assign(std::min(n, size), '\0');
+  tail.assign(std::min(n, size), '\0');
+  in.seekg(0);
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  in.seekg(static_cast<std::streamoff>(size - tail.size()));
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  return static_cast<bool>(in);
 }
 
 }  // namespace
+
+bool complete_png(const std::string& path) {
+  static const std::string sig("\x89PNG\r\n\x1a\n", 8);
+  // The IEND chunk: zero length, type, its fixed CRC.
+  static const std::string iend("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  std::string head, tail;
+  return ends_and_starts(path, head, tail, 12) && head.size() == 12 &&
+         head.compare(0, 8, sig) == 0 && tail == iend;
+}
+
+bool complete_svg(const std::string& path) {
+  std::string head, tail;
+  if (!ends_and_starts(path, head, tail, 64)) return false;
+  while (!tail.empty() && std::isspace(static_cast<unsigned char>(tail.back()))) tail.pop_back();
+  return tail.size() >= 6 && tail.compare(tail.size() - 6, 6, "</svg>") == 0;
+}
+
+std::vector<std::string> take_figure_failures() {
+  std::lock_guard lock(g_failures_mutex);
+  return std::exchange(g_failures, {});
+}
 
 void probe_tools() {
   auto g = std::async(std::launch::async, [] { return png_terminal(); });
@@ -141,27 +149,47 @@ Figure render_figure(const std::string& dir, const std::string& name, const std:
       out << script(leaf(tsvg), leaf(tpng));
       if (!out.flush()) throw std::runtime_error("cannot write " + tgp);
     }
-    const int st = run_shell("cd " + shell_quote(dir) + " && gnuplot " + shell_quote(leaf(tgp)) +
-                             " > " + shell_quote(leaf(tlog)) + " 2>&1");
-    f.svg = want_svg && non_empty(tsvg);
-    f.png = non_empty(tpng);
+    ToolCall call;
+    call.argv = {"gnuplot", leaf(tgp)};
+    call.cwd = dir;
+    call.stdout_path = call.stderr_path = tlog;
+    int st = -1;
+    try {
+      st = run_tool(call).status;
+    } catch (const ToolInterrupted&) {
+      for (const auto* t : {&tsvg, &tpng, &tgp, &tlog}) discard_temp_file(*t);
+      throw;  // the old images stay; the caller reports an interruption
+    }
+    // Only a complete image replaces the previous one (a full disk leaves a truncated file
+    // that gnuplot may not even notice).
+    f.svg = want_svg && complete_svg(tsvg);
+    f.png = complete_png(tpng);
     if (st != 0) {
       f.note = "gnuplot exited with status " + std::to_string(st) + " (see " + name + ".log)";
     } else if ((want_svg && !f.svg) || !f.png) {
-      f.note = "gnuplot wrote no image (see " + name + ".log)";
+      f.note = "gnuplot wrote no complete image (see " + name + ".log)";
     }
     std::error_code ec;
     if (f.svg) {
       commit_temp_file(tsvg, svg);
     } else {
       discard_temp_file(tsvg);
-      fs::remove(d / (name + ".svg"), ec);
+      if (!want_svg) fs::remove(d / (name + ".svg"), ec);  // a figure that has no SVG now
     }
     if (f.png) {
       commit_temp_file(tpng, pngf);
     } else {
       discard_temp_file(tpng);
-      fs::remove(d / (name + ".png"), ec);
+    }
+    if ((want_svg && !f.svg) || !f.png) {
+      f.failed = true;
+      const bool kept = (want_svg && !f.svg && fs::exists(d / (name + ".svg"), ec)) ||
+                        (!f.png && fs::exists(d / (name + ".png"), ec));
+      if (kept) f.note += "; the previous image is kept and is not of this run";
+      std::fprintf(stderr, "roughgas: warning: figure %s failed: %s\n", name.c_str(),
+                   f.note.c_str());
+      std::lock_guard lock(g_failures_mutex);
+      g_failures.push_back(name + ": " + f.note);
     }
     discard_temp_file(tgp);
     if (f.note.empty()) {

@@ -3,6 +3,10 @@
 // executable. A missing or failing gnuplot never fails a run: the script and data stay, and
 // the figure records why there is no image (the report says so).
 #include <string>
+#include <vector>
+
+#include "reports/escape.hpp"
+#include "reports/process.hpp"
 
 namespace roughgas::reports {
 
@@ -12,7 +16,18 @@ struct Figure {
   std::string csv;      // the data file the script reads (beside it)
   bool svg = false, png = false;
   std::string note;  // why an image is missing (empty when both exist)
+  // gnuplot ran but left no complete image (full disk, crash): the previous image, if any,
+  // was kept, and the caller must not call the figure rebuilt. (A missing gnuplot is no
+  // failure: the script is the figure's rebuild recipe.)
+  bool failed = false;
 };
+
+// Names of the figures that failed (Figure::failed) since the last call, which clears them:
+// `report` exits non-zero when any did, `run` warns.
+std::vector<std::string> take_figure_failures();
+// A complete image: a PNG from its signature to its IEND chunk, an SVG ending in </svg>.
+bool complete_png(const std::string& path);
+bool complete_svg(const std::string& path);
 
 // Writes DIR/NAME.gp, whose `body` (plot commands reading files in DIR) is rendered once to
 // NAME.svg and once to NAME.png, then runs gnuplot in DIR and checks its exit status and the
@@ -33,14 +48,7 @@ void probe_tools();
 // so that the report finds the answers there (probe_tools() then waits for it, if at all).
 void start_probing_tools();
 
-// Quotes s for a POSIX shell command line.
-std::string shell_quote(const std::string& s);
-// Runs a shell command, returns its exit status (-1 when it could not run or was signalled).
-int run_shell(const std::string& command);
-// First line of a command's stdout ("" when it fails).
-std::string first_output_line(const std::string& command);
-
-// A string as a gnuplot single-quoted literal.
-std::string gp_quote(const std::string& s);
+// First line of a tool's stdout ("" when it cannot run or fails); argv without a shell.
+std::string first_output_line(const std::vector<std::string>& argv);
 
 }  // namespace roughgas::reports

@@ -35,40 +35,19 @@ std::string base64(const std::string& in) {
   return out;
 }
 
-// Plain HTML text (no Markdown escapes to undo).
-std::string html_text(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') {
-      o += "&lt;";
-    } else if (c == '>') {
-      o += "&gt;";
-    } else if (c == '&') {
-      o += "&amp;";
-    } else if (c == '"') {
-      o += "&quot;";
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
 // Markdown text (its backslash escapes undone) as HTML text or attribute value.
 std::string esc(const std::string& md) {
-  std::string o;
-  for (char c : html_text(md_unescape(md))) {
-    if (c == '\'') {
-      o += "&#39;";
-    } else {
-      o += c;
-    }
-  }
-  return o;
+  return html_text(md_unescape(md));
+}
+
+// A relative path inside the folder (or #anchor): no ':', no leading '/', no "..".
+bool local_target(const std::string& t) {
+  return !t.empty() && t.find(':') == std::string::npos && t[0] != '/' &&
+         t.find("..") == std::string::npos && t.find('\\') == std::string::npos;
 }
 
 // Inline Markdown of the reports: backslash escapes, `code`, **bold**, [text](link) and the
-// anchors the report writes (<a id="NAME"></a>, NAME of letters, digits, '-' and '_').
+// anchors the report writes ([]{#NAME}, NAME of letters, digits, '-' and '_').
 std::string inline_html(const std::string& md) {
   std::string o, run;
   const auto flush = [&] { o += html_text(run), run.clear(); };
@@ -91,6 +70,21 @@ std::string inline_html(const std::string& md) {
       flush();
       o += bold ? "</strong>" : "<strong>";
       bold = !bold, ++i;
+    } else if (md.compare(i, 4, "[]{#") == 0) {
+      // An anchor the report wrote (pandoc's empty bracketed span): NAME of letters, digits,
+      // '-' and '_'.
+      const auto q = md.find('}', i + 4);
+      const std::string id = q == std::string::npos ? "" : md.substr(i + 4, q - i - 4);
+      const bool ok = !id.empty() && std::all_of(id.begin(), id.end(), [](char x) {
+        return std::isalnum(static_cast<unsigned char>(x)) || x == '-' || x == '_';
+      });
+      if (ok) {
+        flush();
+        o += "<span id=\"" + id + "\"></span>";
+        i = q;
+      } else {
+        run += c;
+      }
     } else if (c == '[') {
       const auto mid = md.find("](", i);
       const auto end = mid == std::string::npos ? mid : md.find(')', mid);
@@ -99,22 +93,16 @@ std::string inline_html(const std::string& md) {
         continue;
       }
       flush();
-      o += "<a href=\"" + html_text(md.substr(mid + 2, end - mid - 2)) + "\">" +
-           inline_html(md.substr(i + 1, mid - i - 1)) + "</a>";
-      i = end;
-    } else if (md.compare(i, 7, "<a id=\"") == 0) {
-      const auto q = md.find('"', i + 7);
-      const std::string id = q == std::string::npos ? "" : md.substr(i + 7, q - i - 7);
-      const bool ok = !id.empty() && std::all_of(id.begin(), id.end(), [](char x) {
-        return std::isalnum(static_cast<unsigned char>(x)) || x == '-' || x == '_';
-      });
-      if (ok && md.compare(q, 7, "\"></a>") == 0) {
-        flush();
-        o += "<a id=\"" + id + "\"></a>";
-        i = q + 6;
+      const std::string href = md.substr(mid + 2, end - mid - 2);
+      // Links only to the folder's own files and anchors: no scheme (javascript:, file:), no
+      // absolute path, no way out of the folder.
+      if (local_target(href)) {
+        o += "<a href=\"" + html_text(href) + "\">" + inline_html(md.substr(i + 1, mid - i - 1)) +
+             "</a>";
       } else {
-        run += c;
+        o += inline_html(md.substr(i + 1, mid - i - 1));
       }
+      i = end;
     } else {
       run += c;
     }
@@ -181,12 +169,15 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
       const auto b = line.find(')', a);
       const std::string cap = line.substr(2, a - 2), src = line.substr(a + 2, b - a - 2);
       // Only the report's own figures (NAME.png beside it or in a part's folder) are embedded.
-      if (src.find("..") != std::string::npos || src.empty() || src[0] == '/') continue;
-      std::ifstream f(dir + "/" + src, std::ios::binary);
-      std::stringstream bytes;
-      bytes << f.rdbuf();
+      if (!local_target(src) || !is_regular_file(dir + "/" + src)) continue;
+      std::string bytes;
+      try {
+        bytes = read_text_file(dir + "/" + src, std::size_t{1} << 28);
+      } catch (const std::exception&) {
+        continue;  // (an image that cannot be read is left out, as one that is missing)
+      }
       o << "<figure><img alt=\"" << esc(cap) << "\" src=\"data:image/png;base64,"
-        << base64(bytes.str()) << "\"><figcaption>" << esc(cap) << "</figcaption></figure>\n";
+        << base64(bytes) << "\"><figcaption>" << esc(cap) << "</figcaption></figure>\n";
     } else if (line.rfind("- ", 0) == 0 || line.rfind("  - ", 0) == 0) {
       if (!in_list) o << "<ul>\n", in_list = true;
       o << "<li>" << inline_html(line.substr(line.find("- ") + 2)) << "</li>\n";
@@ -234,31 +225,60 @@ std::string write_html(const std::string& dir, const std::string& title) {
   if (!pandoc_version().empty()) {
     // pandoc writes a unique temporary beside report.html, renamed into place when it succeeds.
     const std::string tmp = make_temp_file(html);
-    const std::string base = "cd " + shell_quote(dir) +
-                             // --columns: pipe tables keep their natural column widths
-                             // (else a long cell gives every column the same width).
-                             " && pandoc report.md -f markdown -t html5 --standalone "
-                             "--columns=100000 "
-                             "--metadata pagetitle=" +
-                             shell_quote(title) + " -o " +
-                             shell_quote(fs::path(tmp).filename().string()) + " ";
-    // --embed-resources is pandoc >= 2.19; 2.17 (Debian 12) calls it --self-contained.
-    const std::string log = make_temp_file(dir + "/pandoc.log");
     // The report's style, after pandoc's own (which would hold the page to 36em).
+    const std::string log = make_temp_file(dir + "/pandoc.log");
     const std::string css = make_temp_file(dir + "/report-style.html");
     write_text_atomic(css, report_css());
-    const std::string with_css =
-        base + "--include-in-header=" + shell_quote(fs::path(css).filename().string()) + " ";
+    // Links and images only to the folder's own files and anchors (no scheme such as
+    // javascript: or file:, no absolute path, no ".."): others keep their text only.
+    const std::string filter = make_temp_file(dir + "/report-links.lua");
+    write_text_atomic(filter,
+                      "local function here(t)\n"
+                      "  return t ~= '' and not t:find(':') and t:sub(1, 1) ~= '/' and\n"
+                      "    not t:find('..', 1, true) and not t:find('\\\\', 1, true)\n"
+                      "end\n"
+                      "function Link(el) if here(el.target) then return el end return el.content end\n"
+                      "function Image(el) if here(el.src) then return el end return el.caption end\n");
+    const auto leaf = [](const std::string& p) { return fs::path(p).filename().string(); };
+    // --embed-resources is pandoc >= 2.19; 2.17 (Debian 12) calls it --self-contained.
     // (The flag this pandoc knows first: each attempt is a process start.)
     int major = 0, minor = 0;
     const bool embed = std::sscanf(pandoc_version().c_str(), "pandoc %d.%d", &major, &minor) == 2 &&
                        (major > 2 || (major == 2 && minor >= 19));
-    const std::string first = embed ? "--embed-resources" : "--self-contained";
-    const std::string second = embed ? "--self-contained" : "--embed-resources";
-    const bool ok =
-        run_shell(with_css + first + " 2>/dev/null") == 0 ||
-        run_shell(with_css + second + " 2>" + shell_quote(fs::path(log).filename().string())) == 0;
+    const auto attempt = [&](const std::string& flag, bool keep_log) {
+      ToolCall c;
+      // Without raw HTML, raw attributes or raw TeX: text of a folder from elsewhere that
+      // slipped past md_text could not become markup (<img src=../secret> would otherwise be
+      // embedded by --self-contained). --columns: pipe tables keep their natural widths.
+      c.argv = {"pandoc",
+                "report.md",
+                "-f",
+                "markdown-raw_html-raw_attribute-raw_tex",
+                "-t",
+                "html5",
+                "--standalone",
+                "--columns=100000",
+                "--metadata",
+                "pagetitle=" + title,
+                "-o",
+                leaf(tmp),
+                "--include-in-header=" + leaf(css),
+                "--lua-filter=" + leaf(filter),
+                flag};
+      c.cwd = dir;
+      if (keep_log) c.stderr_path = log;
+      return run_tool(c).status == 0;
+    };
+    bool ok = false;
+    try {
+      ok = attempt(embed ? "--embed-resources" : "--self-contained", false) ||
+           attempt(embed ? "--self-contained" : "--embed-resources", true);
+    } catch (const ToolInterrupted&) {
+      for (const auto* t : {&css, &filter, &tmp, &log}) discard_temp_file(*t);
+      throw;
+    }
     discard_temp_file(css);
+    discard_temp_file(filter);
     if (ok) {
       commit_temp_file(tmp, html);
       discard_temp_file(log);
@@ -268,10 +288,8 @@ std::string write_html(const std::string& dir, const std::string& title) {
     discard_temp_file(tmp);
     commit_temp_file(log, dir + "/pandoc.log");
   }
-  std::ifstream in(dir + "/report.md");
-  std::stringstream md;
-  md << in.rdbuf();
-  write_text_atomic(dir + "/report.html", builtin_html(dir, md.str(), title));
+  write_text_atomic(dir + "/report.html",
+                    builtin_html(dir, read_text_file(dir + "/report.md"), title));
   return pandoc_version().empty() ? "built-in converter (pandoc not found)"
                                   : "built-in converter (pandoc failed, see pandoc.log)";
 }

@@ -165,18 +165,20 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
     std::string s;
     for (const auto& x : j)
       s += (s.empty() ? "" : ", ") + (x.is_string() ? x.get<std::string>() : x.dump());
-    return s.empty() ? std::string("—") : s;
+    return s.empty() ? std::string("—") : md_inline(s);
   };
-  o << "- version (git describe): " << m.value("version", "") << "\n"
-    << "- compiler: " << m.value("compiler", "") << "; flags: " << m.value("flags", "")
-    << "; build: " << m.value("build_type", "") << "\n- libraries: ";
+  // Every string here may come from a folder made elsewhere (summary.json's version).
+  o << "- version (git describe): " << md_inline(m.value("version", "")) << "\n"
+    << "- compiler: " << md_inline(m.value("compiler", ""))
+    << "; flags: " << md_inline(m.value("flags", ""))
+    << "; build: " << md_inline(m.value("build_type", "")) << "\n- libraries: ";
   bool first = true;
   for (const auto& [k, v] : m["libraries"].items()) {
-    o << (first ? "" : ", ") << k << " " << v.get<std::string>();
+    o << (first ? "" : ", ") << md_inline(k) << " " << md_inline(v.get<std::string>());
     first = false;
   }
   o << "\n- scene: " << md_text(m.value("scene", "")) << "\n"
-    << "- seeds: " << list(m["seeds"]) << " (" << m.value("seeding", "") << ")\n"
+    << "- seeds: " << list(m["seeds"]) << " (" << md_inline(m.value("seeding", "")) << ")\n"
     << "- replicas per run: " << list(m["replicas"]) << "; runs: " << m["runs"].dump() << "\n"
     << "- bootstrap resamples: " << list(m["bootstrap_resamples"]) << "\n"
     << "- wall time: " << number_text(m["wall_s"]) << " s";
@@ -208,7 +210,7 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
                                                 "report_written_by",
                                                 "hardware_threads"};
     if (shown.count(k)) continue;
-    o << "- " << k << ": " << md_text(v.is_string() ? v.get<std::string>() : number_text(v))
+    o << "- " << md_inline(k) << ": " << md_text(v.is_string() ? v.get<std::string>() : number_text(v))
       << "\n";
   }
   if (!methods_anchor.empty()) {
@@ -217,7 +219,7 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
   }
   o << "- methods:\n";
   for (const auto& [k, v] : m["methods"].items())
-    o << "  - " << k << ": " << md_text(v.get<std::string>()) << "\n";
+    o << "  - " << md_inline(k) << ": " << md_text(v.get<std::string>()) << "\n";
   return o.str();
 }
 

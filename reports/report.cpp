@@ -31,6 +31,18 @@ std::string dump_value(const json& j) {
 }
 
 // "N = 1024, ν = 0.34, ..." from the resolved scene, numbers as summary.json stores them.
+// A link to a subfolder's file, as paper.json names the subfolder; a name that is not a plain
+// folder name (a folder from elsewhere may say anything) is shown as text, not linked.
+std::string folder_link(const std::string& sub, const std::string& file) {
+  const bool plain = !sub.empty() && sub != "." && sub != ".." &&
+                     std::all_of(sub.begin(), sub.end(), [](char c) {
+                       return std::isalnum(static_cast<unsigned char>(c)) || c == '-' ||
+                              c == '_' || c == '.';
+                     });
+  if (!plain) return md_text(sub);
+  return "[" + sub + "](" + sub + file + ")";
+}
+
 std::string scene_line(const Scene& scene) {
   const json sc = scene_to_json(scene);
   std::ostringstream o;
@@ -132,7 +144,7 @@ std::string methods_markdown(const analysis::Summary& s) {
   md << "## Methods\n\n";
   for (const auto& k : observable_order(s)) {
     const auto& o = s.observables.at(k);
-    md << "- <a id=\"" << method_anchor(k) << "\"></a>**" << md_text(k) << "** ("
+    md << "- []{#" << method_anchor(k) << "}**" << md_text(k) << "** ("
        << md_text(method_word(o.method)) << "): " << md_text(o.method);
     if (o.systematic_fit_range)
       md << ". Fit-range systematic (second bracket): " << fmt(*o.systematic_fit_range, 2)
@@ -144,8 +156,8 @@ std::string methods_markdown(const analysis::Summary& s) {
 
 std::string steady_sentence(const analysis::Summary& s) {
   return std::string("Steady state: ") +
-         (s.steady_state.reached ? "reached" : "**" + s.steady_state.verdict + "**") + " — " +
-         s.steady_state.detail;
+         (s.steady_state.reached ? "reached" : "**" + md_inline(s.steady_state.verdict) + "**") +
+         " — " + md_inline(s.steady_state.detail);
 }
 
 std::string steady_cell(const analysis::Summary& s) {
@@ -201,7 +213,7 @@ std::string target_section(const analysis::Summary& s) {
   std::ostringstream md;
   md << "## Target errors (run.target)\n\n"
      << markdown_table(tt) << "\n"
-     << "The ensemble grew in batches to " << batches << " replicas and stopped: " << t.stopped_by
+     << "The ensemble grew in batches to " << batches << " replicas and stopped: " << md_inline(t.stopped_by)
      << ".\n\n";
   Table tc{{"", "replicas", "CPU s"}, {}};
   tc.rows.push_back({"predicted after the first batch (error ∝ replicas^−1/2)",
@@ -293,8 +305,8 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
   }
   if (const auto& f = f3) {
     md << figure_markdown(*f);
-    md << "Fitted exponents: α_ω = " << obs_text_both(s, "alpha_omega")
-       << ", α_v = " << obs_text_both(s, "alpha_v") << " (paper: 1.92(6) and 1.41(6)).\n\n";
+    md << "Fitted exponents: α_ω = " << md_inline(obs_text_both(s, "alpha_omega"))
+       << ", α_v = " << md_inline(obs_text_both(s, "alpha_v")) << " (paper: 1.92(6) and 1.41(6)).\n\n";
   }
   md << structure_section(dir, s);   // [observe] structure and dynamics, when asked
   md << kick_cycle_section(dir, s);  // driven with f_dr below a few collision rates
@@ -619,7 +631,8 @@ void paper_report(const std::string& dir, const json& pj) {
         diff = fmt(z, 2);
         v = std::abs(z) < 2 ? "agrees with the paper within errors" : "**differs from the paper**";
         if (std::abs(z) >= 2)
-          differs << "- Fig. 3, " << k << " = " << o->text_with_systematic.value_or(o->text)
+          differs << "- Fig. 3, " << k << " = "
+                  << md_inline(o->text_with_systematic.value_or(o->text))
                   << " against the paper's " << paper << " (" << diff << " σ combined).\n";
       }
       t3.rows.push_back({k, o->text, paper, diff, v});
@@ -723,7 +736,7 @@ void paper_report(const std::string& dir, const json& pj) {
                       "where the paper claims agreement).\n"
                     : dl)
      << "\n";
-  if (pj.contains("caveats")) md << pj["caveats"].get<std::string>() << "\n\n";
+  if (pj.contains("caveats")) md << md_inline(pj["caveats"].get<std::string>()) << "\n\n";
   md << "## What each run cost\n\n";
   if (pj.contains("targets"))
     md << "Each point ran " << pj.value("first_batch", 0)
@@ -737,7 +750,7 @@ void paper_report(const std::string& dir, const json& pj) {
   write_text_atomic(dir + "/paper_tables.tex", tex);
   md << "## Files\n\nEach part's own results and report: ";
   for (const auto& [k, v] : pj["parts"].items())
-    md << "[" << v.get<std::string>() << "](" << v.get<std::string>() << "/report.md) ";
+    md << folder_link(v.get<std::string>(), "/report.md") << " ";
   md << "\n\n" << files_note("paper_tables.tex", "manifest.json");
   json extra = {{"mode", pj.value("mode", "")}, {"paper_command_wall_s", pj.value("wall_s", 0.0)}};
   if (pj.contains("analysis")) extra["analysis"] = pj["analysis"];

@@ -20,17 +20,6 @@ namespace roughgas::reports {
 // Throws MalformedResult when the file cannot be read or is not JSON.
 nlohmann::json read_json(const std::string& path);
 
-// Text from the user (scene names, paths, --set and --vary values) for report.md: every
-// character Markdown or HTML would read as markup is backslash-escaped (so pandoc and the
-// built-in converter show it literally: no raw HTML, links or images), control characters
-// become spaces.
-std::string md_text(const std::string& s);
-// The same inside a code span: `s` with a fence longer than any run of backticks in it.
-std::string md_code(const std::string& s);
-// Undoes md_text's backslash escapes (the built-in HTML converter, which escapes for HTML).
-std::string md_unescape(const std::string& s);
-// Text for LaTeX: specials escaped, control characters (which would end a % comment) as spaces.
-std::string latex_escape(const std::string& s);
 
 struct Table {
   std::vector<std::string> header;

@@ -11,16 +11,23 @@
 #include "analysis/summarize.hpp"
 #include "format/value_error.hpp"
 #include "reports/report_parts.hpp"
+#include "serial/bytes.hpp"
 
 namespace roughgas::reports {
 
 using nlohmann::json;
 
 json read_json(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw MalformedResult("cannot read " + path);
+  // A regular file of at most 1 GiB: a FIFO or device in a folder from elsewhere is refused
+  // instead of hanging or filling memory.
+  std::string text;
   try {
-    return json::parse(f);
+    text = read_text_file(path, std::size_t{1} << 30);
+  } catch (const std::exception& e) {
+    throw MalformedResult(e.what());
+  }
+  try {
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     throw MalformedResult(path + " is not valid JSON (byte " + std::to_string(e.byte) + ")");
   }
@@ -48,91 +55,6 @@ std::string md_cell(const std::string& s) {
   return o;
 }
 }  // namespace
-
-std::string md_text(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (control(c)) {
-      o += ' ';
-    } else if (std::string_view("\\`*_{}[]<>()#!|&~^$@\"'").find(c) != std::string_view::npos) {
-      o += '\\';
-      o += c;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
-std::string md_code(const std::string& s) {
-  std::string t;
-  for (char c : s) t += control(c) ? ' ' : c;
-  std::size_t longest = 0, run = 0;
-  for (char c : t) {
-    run = c == '`' ? run + 1 : 0;
-    longest = std::max(longest, run);
-  }
-  const std::string fence(longest + 1, '`');
-  const bool pad = !t.empty() && (t.front() == '`' || t.back() == '`');
-  return fence + (pad ? " " : "") + t + (pad ? " " : "") + fence;
-}
-
-std::string md_unescape(const std::string& s) {
-  std::string o;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char n = i + 1 < s.size() ? s[i + 1] : '\0';
-    if (s[i] == '\\' && n != '\0' && std::ispunct(static_cast<unsigned char>(n))) {
-      o += n;
-      ++i;
-    } else {
-      o += s[i];
-    }
-  }
-  return o;
-}
-
-std::string latex_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (control(c)) {
-      o += ' ';
-      continue;
-    }
-    switch (c) {
-      case '&':
-      case '%':
-      case '$':
-      case '#':
-      case '_':
-      case '{':
-      case '}':
-        o += '\\';
-        o += c;
-        break;
-      case '~':
-        o += "\\textasciitilde{}";
-        break;
-      case '^':
-        o += "\\textasciicircum{}";
-        break;
-      case '\\':
-        o += "\\textbackslash{}";
-        break;
-      case '<':
-        o += "\\textless{}";
-        break;
-      case '>':
-        o += "\\textgreater{}";
-        break;
-      case '|':
-        o += "\\textbar{}";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
 
 std::string markdown_table(const Table& t) {
   std::ostringstream o;

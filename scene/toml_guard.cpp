@@ -48,6 +48,11 @@ void guard_toml(std::string_view s, const std::string& source) {
   enum class State { normal, comment, basic, literal, ml_basic, ml_literal };
   State state = State::normal;
   std::size_t line = 1, col = 1;
+  // toml++ descends once per part of a dotted key or table header and per nesting level of
+  // arrays and inline tables: tens of thousands of them overflow the stack (a segfault), so
+  // they are counted here first. No scene needs more than a few.
+  std::size_t dots = 0, depth = 0;
+  constexpr std::size_t kMaxParts = 64, kMaxDepth = 64;
   auto run_of = [&](std::size_t i, char q) {
     std::size_t n = 0;
     while (i + n < s.size() && s[i + n] == q) ++n;
@@ -66,6 +71,7 @@ void guard_toml(std::string_view s, const std::string& source) {
     std::size_t step = len;
     if (c == '\n') {
       if (state != State::ml_basic && state != State::ml_literal) state = State::normal;
+      dots = 0;
       ++line;
       col = 1;
       ++i;
@@ -73,6 +79,21 @@ void guard_toml(std::string_view s, const std::string& source) {
     }
     switch (state) {
       case State::normal:
+        if (c == '.') {
+          if (++dots >= kMaxParts)
+            fail_lexical(source, line, col,
+                         "a dotted key or table header of more than " +
+                             std::to_string(kMaxParts) + " parts");
+        } else if (c == '=' || c == ',' || c == '{' || c == '}' || c == '[' || c == ']') {
+          dots = 0;
+          if (c == '{' || c == '[') {
+            if (++depth > kMaxDepth)
+              fail_lexical(source, line, col,
+                           "brackets nested more than " + std::to_string(kMaxDepth) + " deep");
+          } else if ((c == '}' || c == ']') && depth > 0) {
+            --depth;
+          }
+        }
         if (c == '#') {
           state = State::comment;
         } else if (c == '"' || c == '\'') {

@@ -58,13 +58,55 @@ std::span<const std::byte> unframe(std::string_view magic, std::uint32_t version
   return payload;
 }
 
-std::vector<std::byte> read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
-  std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::byte> out(raw.size());
-  std::memcpy(out.data(), raw.data(), raw.size());
+namespace {
+
+template <class Buffer>
+Buffer read_regular(const std::string& path, std::size_t max_bytes) {
+  const auto fail_read = [&](const std::string& why) -> Buffer {
+    throw std::runtime_error("cannot read " + path + ": " + why);
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+  if (fd < 0) return fail_read(std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return fail_read(std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) return fail_read("not a regular file");
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (st.st_size < 0 || size > max_bytes)
+    return fail_read("larger than " + std::to_string(max_bytes) + " bytes");
+  // Back to blocking reads (a regular file never blocks, but O_NONBLOCK is not needed).
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  Buffer out(size, typename Buffer::value_type{});
+  std::size_t got = 0;
+  while (got < size) {
+    const ssize_t n = ::read(fd, reinterpret_cast<char*>(out.data()) + got, size - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return fail_read(std::strerror(errno));
+    }
+    if (n == 0) break;  // shrank while read: what is there
+    got += static_cast<std::size_t>(n);
+  }
+  out.resize(got);
   return out;
+}
+
+}  // namespace
+
+std::vector<std::byte> read_file_bytes(const std::string& path, std::size_t max_bytes) {
+  return read_regular<std::vector<std::byte>>(path, max_bytes);
+}
+
+std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+  return read_regular<std::string>(path, max_bytes);
+}
+
+bool is_regular_file(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
 namespace {

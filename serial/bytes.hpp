@@ -126,7 +126,16 @@ std::vector<std::byte> frame_written(std::string_view magic, std::uint32_t versi
 std::span<const std::byte> unframe(std::string_view magic, std::uint32_t version,
                                    std::span<const std::byte> file);
 
-std::vector<std::byte> read_file_bytes(const std::string& path);  // throws std::runtime_error
+// Untrusted folders (docs/bad-input.md): a file is read only when it is a regular file (a FIFO,
+// device or socket would hang or never end; opened with O_NONBLOCK so that the check itself
+// cannot block) of at most max_bytes, and exactly its size is read. Throws std::runtime_error
+// "cannot read PATH: <reason>".
+inline constexpr std::size_t kDefaultReadLimit = std::size_t{1} << 34;  // 16 GiB
+std::vector<std::byte> read_file_bytes(const std::string& path,
+                                       std::size_t max_bytes = kDefaultReadLimit);
+std::string read_text_file(const std::string& path, std::size_t max_bytes = kDefaultReadLimit);
+// True when PATH names a regular file (following symbolic links), false for anything else.
+bool is_regular_file(const std::string& path);
 // Writes a unique temporary beside PATH (DIR/.NAME.tmp-XXXXXX, created with O_CREAT | O_EXCL |
 // O_NOFOLLOW, so a planted link is never followed), fsyncs it, renames it over PATH and fsyncs
 // the folder: readers never see a half-written file. On any failure the temporary is removed
