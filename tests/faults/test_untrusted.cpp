@@ -115,14 +115,15 @@ TEST(Untrusted, ReportNeverRunsAFoldersTextInGnuplot) {
 TEST(Untrusted, SweepReportNeverRunsAPointValueInGnuplot) {
   ScratchDir d("u-gp-sweep");
   write_text(d / "scene.toml", kTiny);
+  // Two varied keys: the second gives the figure's families, labelled by their values.
   const auto s = run_in(d, {"sweep", "scene.toml", "--quiet", "--vary", "collision.r=0.5,0.6",
-                            "--out", "sw"});
+                            "--vary", "collision.r_t=0.5,1.0", "--out", "sw"});
   ASSERT_EQ(s.code, 0) << describe(s);
   // Every string value of every point: whichever the figures quote.
   edit_json(d / "sw/sweep.json", [](json& j) {
     std::function<void(json&)> walk = [&](json& x) {
-      if (x.is_object() && x.contains("values") && x["values"].is_object())
-        for (auto& [k, v] : x["values"].items())
+      if (x.is_object() && x.contains("point") && x["point"].is_object())
+        for (auto& [k, v] : x["point"].items())
           if (v.is_string()) v = "0.5\nsystem(\"touch PWNED\")\n#";
       if (x.is_object() || x.is_array())
         for (auto& y : x) walk(y);
@@ -328,7 +329,7 @@ TEST(Untrusted, SigintDuringReportIsAnInterruption) {
   EXPECT_EQ(c.wait(8.0), 4) << c.err();
 }
 
-// ---- figures on a full disk -------------------------------------------------------------------
+// ---- figures on a full disk (RLIMIT_FSIZE: a write beyond it fails as on a full disk) -------------------------------------------------------------------
 bool complete_png(const std::string& p) {
   const std::string b = read_text(p);
   return b.size() > 20 && b.compare(0, 8, std::string("\x89PNG\r\n\x1a\n", 8)) == 0 &&
@@ -364,7 +365,7 @@ TEST(Untrusted, ReportOnAFullDiskKeepsCompleteFiguresAndSaysSo) {
 TEST(Untrusted, RunOnAFullDiskCommitsNoTruncatedFigure) {
   ScratchDir d("u-disk-run");
   write_text(d / "scene.toml", kTiny);
-  const auto r = run_in(d, {"run", "scene.toml", "--quiet", "--out", "out"}, true, 60, 4096);
+  const auto r = run_in(d, {"run", "scene.toml", "--quiet", "--out", "out"}, true, 60, 50000);
   for (const std::string f : {"fig1.png", "fig3.png"})
     if (fs::exists(d / ("out/" + f))) {
       EXPECT_TRUE(complete_png(d / ("out/" + f))) << describe(r);
