@@ -229,68 +229,90 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
     obs[key] = o;
     return;
   }
-
-  const auto units = shape_units(all, ok_index, omega);
-  const bool resample = units.units.size() >= 2 && options.bootstrap_resamples > 0;
-  Observable alpha;
-  if (resample) {
-    alpha = shape_alpha(fit, units, merged->lo(), merged->hi(), base, options,
-                        summary.seed * 2 + omega);
-  } else {
-    alpha.value = fit.alpha;
-    alpha.error = fit.alpha_error;
-    alpha.text = format::pdg_text(fit.alpha, fit.alpha_error, 1);
-    alpha.method = fit.method +
-                   "; error from the likelihood Hessian (fewer than 2 replicas: no bootstrap, "
-                   "samples within a replica are correlated, so this error is too small)";
+  // A fit that converged on nothing to fit: the counts in fewer than 3 bins (observe.range far
+  // wider than the distribution, or N = 2), alpha ended on its bound, or no covariance. Its
+  // alpha is not a measurement: no error is quoted (a bootstrap of the same few bins would
+  // give a spread of ~1e-15 and 15 digits), and the record says it failed.
+  std::size_t occupied = 0;
+  for (double c : counts) occupied += c > 0;
+  const std::string degenerate =
+      occupied < 3         ? "the counts fill " + std::to_string(occupied) + " bin(s) of the range"
+      : fit.at_bound       ? std::string("a parameter ended on its bound")
+      : !fit.covariance_ok ? std::string("no covariance (the likelihood is flat)")
+                           : std::string();
+  if (!degenerate.empty()) {
+    Observable o;
+    o.value = fit.alpha;
+    o.text = "fit failed: " + degenerate + " (no error)";
+    o.method = fit.method + "; failed: " + degenerate + window;
+    obs[key] = o;
+    fits.fit.converged = false;
+    fits.fit.message = "failed: " + degenerate + " (" + fit.message + ")";
   }
-  // The paper's least squares as the method asked for: its alpha with the same errors.
-  if (options.fit_method == FitMethod::least_squares) {
-    const auto ls = fitting::fit_paper_least_squares(view, paper_options);
-    if (ls.converged && resample) {
-      const double lo = merged->lo(), hi = merged->hi();
-      const auto statistic = [&](std::span<const int> mult) {
-        const auto c = merged_counts(units, mult);
-        if (c.empty()) return double(NAN);
-        const auto f =
-            fitting::fit_paper_least_squares(fitting::HistogramView{c, lo, hi}, paper_options);
-        return f.converged ? f.alpha : double(NAN);
-      };
-      alpha = shape_observable(ls.alpha, ls.method + " (--fit-method least-squares; biased)", units,
-                               statistic, options, summary.seed * 2 + omega);
-    } else if (ls.converged) {
-      alpha = make_observable(ls.alpha, ls.alpha_error, ok_index.size(),
-                              ls.method + "; error from the fit covariance");
+
+  if (degenerate.empty()) {
+    const auto units = shape_units(all, ok_index, omega);
+    const bool resample = units.units.size() >= 2 && options.bootstrap_resamples > 0;
+    Observable alpha;
+    if (resample) {
+      alpha = shape_alpha(fit, units, merged->lo(), merged->hi(), base, options,
+                          summary.seed * 2 + omega);
+    } else {
+      alpha.value = fit.alpha;
+      alpha.error = fit.alpha_error;
+      alpha.text = format::pdg_text(fit.alpha, fit.alpha_error, 1);
+      alpha.method = fit.method +
+                     "; error from the likelihood Hessian (fewer than 2 replicas: no bootstrap, "
+                     "samples within a replica are correlated, so this error is too small)";
     }
-  }
-  alpha.method += window;
-  // Fit-range systematic: alpha is set mostly by the tails.
-  if (stopped()) return;
-  const auto sys = fitting::alpha_vs_fit_range(view, fitting::kDefaultFitRanges, base);
-  for (const auto& p : sys.points)
-    fits.alpha_vs_range.push_back({p.x_max, p.alpha, p.alpha_error, p.converged});
-  alpha.systematic_fit_range = sys.spread;
-  if (alpha.error && sys.n_converged >= 2) {
-    const auto t =
-        text_with_systematic(alpha.value, *alpha.error, sys.spread, error_digits(ok_index.size()));
-    if (!t.empty()) alpha.text_with_systematic = t;
-  }
-  obs[key] = alpha;
+    // The paper's least squares as the method asked for: its alpha with the same errors.
+    if (options.fit_method == FitMethod::least_squares) {
+      const auto ls = fitting::fit_paper_least_squares(view, paper_options);
+      if (ls.converged && resample) {
+        const double lo = merged->lo(), hi = merged->hi();
+        const auto statistic = [&](std::span<const int> mult) {
+          const auto c = merged_counts(units, mult);
+          if (c.empty()) return double(NAN);
+          const auto f =
+              fitting::fit_paper_least_squares(fitting::HistogramView{c, lo, hi}, paper_options);
+          return f.converged ? f.alpha : double(NAN);
+        };
+        alpha = shape_observable(ls.alpha, ls.method + " (--fit-method least-squares; biased)",
+                                 units, statistic, options, summary.seed * 2 + omega);
+      } else if (ls.converged) {
+        alpha = make_observable(ls.alpha, ls.alpha_error, ok_index.size(),
+                                ls.method + "; error from the fit covariance");
+      }
+    }
+    alpha.method += window;
+    // Fit-range systematic: alpha is set mostly by the tails.
+    if (stopped()) return;
+    const auto sys = fitting::alpha_vs_fit_range(view, fitting::kDefaultFitRanges, base);
+    for (const auto& p : sys.points)
+      fits.alpha_vs_range.push_back({p.x_max, p.alpha, p.alpha_error, p.converged});
+    alpha.systematic_fit_range = sys.spread;
+    if (alpha.error && sys.n_converged >= 2) {
+      const auto t = text_with_systematic(alpha.value, *alpha.error, sys.spread,
+                                          error_digits(ok_index.size()));
+      if (!t.empty()) alpha.text_with_systematic = t;
+    }
+    obs[key] = alpha;
 
-  // The paper's fit (A, B, alpha free, least squares): kept for comparison, biased.
-  const auto paper = fitting::fit_paper_least_squares(view, paper_options);
-  if (paper.converged) {
-    obs[key + "_paper_fit"] = make_observable(
-        paper.alpha, paper.alpha_error, ok_index.size(),
-        paper.method + "; error from the fit covariance; biased (see docs/statistics.md)");
-  }
-  fits.paper = PaperFitRecord{paper.A,   paper.B,         paper.alpha, paper.chi2,
-                              paper.ndf, paper.converged, paper.method};
-  if (options.toys > 0) {
-    const auto g = fitting::toy_goodness_of_fit(view, fit, base, options.toys, summary.seed + 7);
-    fits.fit.p_value_toys = g.p_value;
-    fits.fit.toys = g.n_valid;
-  }
+    // The paper's fit (A, B, alpha free, least squares): kept for comparison, biased.
+    const auto paper = fitting::fit_paper_least_squares(view, paper_options);
+    if (paper.converged) {
+      obs[key + "_paper_fit"] = make_observable(
+          paper.alpha, paper.alpha_error, ok_index.size(),
+          paper.method + "; error from the fit covariance; biased (see docs/statistics.md)");
+    }
+    fits.paper = PaperFitRecord{paper.A,   paper.B,         paper.alpha, paper.chi2,
+                                paper.ndf, paper.converged, paper.method};
+    if (options.toys > 0) {
+      const auto g = fitting::toy_goodness_of_fit(view, fit, base, options.toys, summary.seed + 7);
+      fits.fit.p_value_toys = g.p_value;
+      fits.fit.toys = g.n_valid;
+    }
+  }  // degenerate.empty()
 
   // Kurtosis of the scaled component, merged over replicas; error over the same units.
   stats::Moments merged_m;

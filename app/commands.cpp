@@ -132,7 +132,8 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   std::optional<analysis::Summary> before;  // the run's own summary, when there is one
   if (fs::exists(dir + "/summary.json")) {
     try {
-      before = reports::summary_from_json(json::parse(read_text_file(dir + "/summary.json")));
+      before = reports::summary_from_json(
+          json::parse(read_text_file(dir + "/summary.json", std::size_t{1} << 30)));
       cost = before->cost;
       if (before->analysis) ao.toys = before->analysis->toys;
     } catch (const std::exception&) {
@@ -214,7 +215,8 @@ int merge_command(const CommandLine& cl) {
     if (shards.back().first.fingerprint != fingerprint)
       throw InputError("shard " + d + " was run with another scene or seed than " + cl.shards[0]);
     try {
-      const auto s = reports::summary_from_json(json::parse(read_text_file(d + "/summary.json")));
+      const auto s = reports::summary_from_json(
+          json::parse(read_text_file(d + "/summary.json", std::size_t{1} << 30)));
       if (!recorded) recorded = s.scene;
       cost.wall_s += s.cost.wall_s;
       cost.cpu_s += s.cost.cpu_s;
@@ -304,9 +306,9 @@ int report_command(const CommandLine& cl) {
   }
   if (const auto failed = reports::take_figure_failures(); !failed.empty())
     throw std::runtime_error("report " + dir + ": figure " + failed[0] +
-                             (failed.size() > 1 ? " (and " + std::to_string(failed.size() - 1) +
-                                                      " more)"
-                                                : std::string()));
+                             (failed.size() > 1
+                                  ? " (and " + std::to_string(failed.size() - 1) + " more)"
+                                  : std::string()));
   std::cout << "report rebuilt in " << dir << "/report.md\n";
   return kExitOk;
 }

@@ -27,8 +27,8 @@
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"
 #endif
-#include "reports/report.hpp"
 #include "reports/process.hpp"
+#include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
 
 namespace roughgas::app {

@@ -185,7 +185,10 @@ void save_results(const std::string& path, const std::string& fingerprint, int f
 }
 
 SavedResults load_results(const std::string& path) {
-  const auto file = read_file_bytes(path);
+  return parse_results(read_file_bytes(path));
+}
+
+SavedResults parse_results(std::span<const std::byte> file) {
   ByteReader r(unframe(kResultsMagic, kFormat, file));
   SavedResults s;
   s.fingerprint = r.get_string();

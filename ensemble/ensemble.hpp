@@ -55,5 +55,7 @@ struct SavedResults {
   std::vector<ReplicaResult> results;
 };
 SavedResults load_results(const std::string& path);  // throws std::runtime_error
+// load_results on the file's bytes (the fuzz target reports/fuzz_results.cpp feeds it).
+SavedResults parse_results(std::span<const std::byte> file);
 
 }  // namespace roughgas

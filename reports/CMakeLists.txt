@@ -7,3 +7,4 @@ list(JOIN _opts " " _opts)
 target_compile_definitions(roughgas_reports PRIVATE
   ROUGHGAS_CXX_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} ${_opts}"
   ROUGHGAS_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz.cmake)

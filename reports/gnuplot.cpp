@@ -9,9 +9,9 @@
 #include <fstream>
 #include <future>
 #include <mutex>
-#include <utility>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "serial/bytes.hpp"
 
@@ -56,8 +56,7 @@ std::mutex g_failures_mutex;
 std::vector<std::string> g_failures;
 
 // The last `n` bytes of a regular file (fewer when it is shorter), and its first `n`.
-bool ends_and_starts(const std::string& path, std::string& head, std::string& tail,
-                     std::size_t n) {
+bool ends_and_starts(const std::string& path, std::string& head, std::string& tail, std::size_t n) {
   if (!is_regular_file(path)) return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;

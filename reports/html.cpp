@@ -176,8 +176,8 @@ std::string builtin_html(const std::string& dir, const std::string& md, const st
       } catch (const std::exception&) {
         continue;  // (an image that cannot be read is left out, as one that is missing)
       }
-      o << "<figure><img alt=\"" << esc(cap) << "\" src=\"data:image/png;base64,"
-        << base64(bytes) << "\"><figcaption>" << esc(cap) << "</figcaption></figure>\n";
+      o << "<figure><img alt=\"" << esc(cap) << "\" src=\"data:image/png;base64," << base64(bytes)
+        << "\"><figcaption>" << esc(cap) << "</figcaption></figure>\n";
     } else if (line.rfind("- ", 0) == 0 || line.rfind("  - ", 0) == 0) {
       if (!in_list) o << "<ul>\n", in_list = true;
       o << "<li>" << inline_html(line.substr(line.find("- ") + 2)) << "</li>\n";
@@ -232,13 +232,14 @@ std::string write_html(const std::string& dir, const std::string& title) {
     // Links and images only to the folder's own files and anchors (no scheme such as
     // javascript: or file:, no absolute path, no ".."): others keep their text only.
     const std::string filter = make_temp_file(dir + "/report-links.lua");
-    write_text_atomic(filter,
-                      "local function here(t)\n"
-                      "  return t ~= '' and not t:find(':') and t:sub(1, 1) ~= '/' and\n"
-                      "    not t:find('..', 1, true) and not t:find('\\\\', 1, true)\n"
-                      "end\n"
-                      "function Link(el) if here(el.target) then return el end return el.content end\n"
-                      "function Image(el) if here(el.src) then return el end return el.caption end\n");
+    write_text_atomic(
+        filter,
+        "local function here(t)\n"
+        "  return t ~= '' and not t:find(':') and t:sub(1, 1) ~= '/' and\n"
+        "    not t:find('..', 1, true) and not t:find('\\\\', 1, true)\n"
+        "end\n"
+        "function Link(el) if here(el.target) then return el end return el.content end\n"
+        "function Image(el) if here(el.src) then return el end return el.caption end\n");
     const auto leaf = [](const std::string& p) { return fs::path(p).filename().string(); };
     // --embed-resources is pandoc >= 2.19; 2.17 (Debian 12) calls it --self-contained.
     // (The flag this pandoc knows first: each attempt is a process start.)

@@ -210,8 +210,8 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
                                                 "report_written_by",
                                                 "hardware_threads"};
     if (shown.count(k)) continue;
-    o << "- " << md_inline(k) << ": " << md_text(v.is_string() ? v.get<std::string>() : number_text(v))
-      << "\n";
+    o << "- " << md_inline(k) << ": "
+      << md_text(v.is_string() ? v.get<std::string>() : number_text(v)) << "\n";
   }
   if (!methods_anchor.empty()) {
     o << "- methods: see [Methods](#" << methods_anchor << ")\n";

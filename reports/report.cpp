@@ -34,11 +34,10 @@ std::string dump_value(const json& j) {
 // A link to a subfolder's file, as paper.json names the subfolder; a name that is not a plain
 // folder name (a folder from elsewhere may say anything) is shown as text, not linked.
 std::string folder_link(const std::string& sub, const std::string& file) {
-  const bool plain = !sub.empty() && sub != "." && sub != ".." &&
-                     std::all_of(sub.begin(), sub.end(), [](char c) {
-                       return std::isalnum(static_cast<unsigned char>(c)) || c == '-' ||
-                              c == '_' || c == '.';
-                     });
+  const bool plain =
+      !sub.empty() && sub != "." && sub != ".." && std::all_of(sub.begin(), sub.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+      });
   if (!plain) return md_text(sub);
   return "[" + sub + "](" + sub + file + ")";
 }
@@ -213,8 +212,8 @@ std::string target_section(const analysis::Summary& s) {
   std::ostringstream md;
   md << "## Target errors (run.target)\n\n"
      << markdown_table(tt) << "\n"
-     << "The ensemble grew in batches to " << batches << " replicas and stopped: " << md_inline(t.stopped_by)
-     << ".\n\n";
+     << "The ensemble grew in batches to " << batches
+     << " replicas and stopped: " << md_inline(t.stopped_by) << ".\n\n";
   Table tc{{"", "replicas", "CPU s"}, {}};
   tc.rows.push_back({"predicted after the first batch (error ∝ replicas^−1/2)",
                      std::to_string(t.predicted_replicas), fmt(t.predicted_cpu_s, 3)});
@@ -306,7 +305,8 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
   if (const auto& f = f3) {
     md << figure_markdown(*f);
     md << "Fitted exponents: α_ω = " << md_inline(obs_text_both(s, "alpha_omega"))
-       << ", α_v = " << md_inline(obs_text_both(s, "alpha_v")) << " (paper: 1.92(6) and 1.41(6)).\n\n";
+       << ", α_v = " << md_inline(obs_text_both(s, "alpha_v"))
+       << " (paper: 1.92(6) and 1.41(6)).\n\n";
   }
   md << structure_section(dir, s);   // [observe] structure and dynamics, when asked
   md << kick_cycle_section(dir, s);  // driven with f_dr below a few collision rates
@@ -632,8 +632,8 @@ void paper_report(const std::string& dir, const json& pj) {
         v = std::abs(z) < 2 ? "agrees with the paper within errors" : "**differs from the paper**";
         if (std::abs(z) >= 2)
           differs << "- Fig. 3, " << k << " = "
-                  << md_inline(o->text_with_systematic.value_or(o->text))
-                  << " against the paper's " << paper << " (" << diff << " σ combined).\n";
+                  << md_inline(o->text_with_systematic.value_or(o->text)) << " against the paper's "
+                  << paper << " (" << diff << " σ combined).\n";
       }
       t3.rows.push_back({k, o->text, paper, diff, v});
     }

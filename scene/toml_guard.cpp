@@ -82,8 +82,8 @@ void guard_toml(std::string_view s, const std::string& source) {
         if (c == '.') {
           if (++dots >= kMaxParts)
             fail_lexical(source, line, col,
-                         "a dotted key or table header of more than " +
-                             std::to_string(kMaxParts) + " parts");
+                         "a dotted key or table header of more than " + std::to_string(kMaxParts) +
+                             " parts");
         } else if (c == '=' || c == ',' || c == '{' || c == '}' || c == '[' || c == ']') {
           dots = 0;
           if (c == '{' || c == '[') {

@@ -31,7 +31,7 @@ case "$mode" in
     # Fuzzing the scene parser for a bounded time (clang's libFuzzer).
     CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DROUGHGAS_FUZZ=ON \
       -DROUGHGAS_TESTS=ON -DROUGHGAS_BENCH=OFF -DROUGHGAS_WERROR=OFF >/dev/null
-    cmake --build build-fuzz -j"$jobs" --target roughgas_fuzz_scene
+    cmake --build build-fuzz -j"$jobs" --target roughgas_fuzz_scene roughgas_fuzz_results
     (cd build-fuzz && ctest --output-on-failure -L fuzz)
     # MPI build and its tests (1, 2, 4 ranks on this machine), when Open MPI is installed.
     mpi_h=no

@@ -66,7 +66,7 @@ Buffer read_regular(const std::string& path, std::size_t max_bytes) {
     throw std::runtime_error("cannot read " + path + ": " + why);
   };
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-  if (fd < 0) return fail_read(std::strerror(errno));
+  if (fd < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }

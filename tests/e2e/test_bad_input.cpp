@@ -548,7 +548,8 @@ std::string render_table() {
       "row says what its file contains. Failures *inside* a run (a replica stopped by the\n"
       "inelastic-collapse guard, a fit that does not converge) are not bad input: they are\n"
       "listed per replica in `summary.json` → `replica_failures`, the other replicas finish,\n"
-      "and the exit code is 3.\n\n"
+      "and the exit code is 3. A result folder given to `report` or `merge` is untrusted\n"
+      "input too: [untrusted-input.md](untrusted-input.md) states what is checked there.\n\n"
       "| refused | example | stderr (exit 2) |\n"
       "|---|---|---|\n";
   for (const auto& row : rows()) {

@@ -102,8 +102,7 @@ TEST(Untrusted, ReportNeverRunsAFoldersTextInGnuplot) {
   ScratchDir d("u-gp");
   make_run(d, "out", false);
   edit_json(d / "out/summary.json", [](json& j) {
-    j["observables"]["alpha_omega"]["text_with_systematic"] =
-        "1.7\nsystem(\"touch PWNED\")\n#";
+    j["observables"]["alpha_omega"]["text_with_systematic"] = "1.7\nsystem(\"touch PWNED\")\n#";
     j["observables"]["alpha_omega"]["text"] = "1.7'\nsystem(\"touch PWNED2\")\n#";
   });
   const auto r = run_in(d, {"report", "out"}, true);
@@ -329,7 +328,8 @@ TEST(Untrusted, SigintDuringReportIsAnInterruption) {
   EXPECT_EQ(c.wait(8.0), 4) << c.err();
 }
 
-// ---- figures on a full disk (RLIMIT_FSIZE: a write beyond it fails as on a full disk) -------------------------------------------------------------------
+// ---- figures on a full disk (RLIMIT_FSIZE: a write beyond it fails as on a full disk)
+// -------------------------------------------------------------------
 bool complete_png(const std::string& p) {
   const std::string b = read_text(p);
   return b.size() > 20 && b.compare(0, 8, std::string("\x89PNG\r\n\x1a\n", 8)) == 0 &&
@@ -349,10 +349,10 @@ TEST(Untrusted, ReportOnAFullDiskKeepsCompleteFiguresAndSaysSo) {
   for (const long long limit : {2000LL, 9000LL, 20000LL, 40000LL}) {
     const auto r = run_in(d, {"report", "out"}, true, 60, limit);
     for (const auto& f : figs) {
-      ASSERT_TRUE(fs::exists(d / ("out/" + f))) << "limit " << limit << ": " << f
-                                                << " deleted; " << describe(r);
-      const bool ok = f.ends_with(".png") ? complete_png(d / ("out/" + f))
-                                          : complete_svg(d / ("out/" + f));
+      ASSERT_TRUE(fs::exists(d / ("out/" + f)))
+          << "limit " << limit << ": " << f << " deleted; " << describe(r);
+      const bool ok =
+          f.ends_with(".png") ? complete_png(d / ("out/" + f)) : complete_svg(d / ("out/" + f));
       EXPECT_TRUE(ok) << "limit " << limit << ": " << f << " incomplete; " << describe(r);
     }
     if (r.code == 0) {

@@ -237,6 +237,24 @@ TEST(SceneParser, SyntaxErrorGivesLineAndColumn) {
             std::string::npos);
 }
 
+// toml++ recurses once per dotted-key part, header part and bracket level: tens of thousands
+// overflowed the stack. Refused first, with the line and what is too deep; a handful is fine.
+TEST(SceneParser, DeepKeysHeadersAndNestingAreRefusedNotACrash) {
+  std::string key = "a", header = "a";
+  for (int i = 1; i < 35000; ++i) key += ".a";
+  for (int i = 1; i < 50000; ++i) header += ".a";
+  const std::string base = render(kBase);
+  const std::string k = error_of(base + key + " = 1\n");
+  EXPECT_NE(k.find("more than 64 parts"), std::string::npos) << k;
+  const std::string h = error_of(base + "[" + header + "]\n");
+  EXPECT_NE(h.find("more than 64 parts"), std::string::npos) << h;
+  const std::string n = error_of(base + "[extra]\nx = " + std::string(50000, '[') + "\n");
+  EXPECT_NE(n.find("nested more than 64"), std::string::npos) << n;
+  // Floats in an array and a few dotted parts are not counted as deep keys.
+  const std::string ok = error_of(base + "[extra]\nx = [1.5, 2.5, 3.5, 4.5]\na.b.c = 1\n");
+  EXPECT_EQ(ok.find("parts"), std::string::npos) << ok;
+}
+
 class SceneFile : public ::testing::Test {
  protected:
   std::filesystem::path dir =
