@@ -250,9 +250,9 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
     fits.fit.message = "failed: " + degenerate + " (" + fit.message + ")";
   }
 
+  const auto units = shape_units(all, ok_index, omega);
+  const bool resample = units.units.size() >= 2 && options.bootstrap_resamples > 0;
   if (degenerate.empty()) {
-    const auto units = shape_units(all, ok_index, omega);
-    const bool resample = units.units.size() >= 2 && options.bootstrap_resamples > 0;
     Observable alpha;
     if (resample) {
       alpha = shape_alpha(fit, units, merged->lo(), merged->hi(), base, options,

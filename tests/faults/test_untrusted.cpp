@@ -378,3 +378,46 @@ TEST(Untrusted, RunOnAFullDiskCommitsNoTruncatedFigure) {
 
 }  // namespace
 }  // namespace roughgas::testing
+
+namespace roughgas::testing {
+namespace {
+
+// ---- degenerate exponent fits -------------------------------------------------------------------
+// observe.range = 1e6 puts every count into one bin, N = 2 leaves a histogram of a few bins:
+// the fit "converges" on a bound and a bootstrap of identical refits gave an error of 1e-15,
+// quoted as alpha = 18.818721466760200(7). Such a fit is a failure without an error.
+TEST(Untrusted, DegenerateFitsAreFailuresWithoutAnError) {
+  ScratchDir d("u-fit");
+  write_text(d / "scene.toml", kTiny);
+  for (const std::string set : {"observe.range=1e6", "system.N=2"}) {
+    const std::string out = set.substr(0, set.find('.'));
+    const auto r = run_in(d, {"run", "scene.toml", "--quiet", "--set", set, "--set",
+                              "observe.bootstrap=50", "--out", out});
+    ASSERT_TRUE(r.code == 0 || r.code == 3) << set << ": " << describe(r);
+    const json j = json::parse(read_text(d / (out + "/summary.json")));
+    for (const std::string k : {"alpha_omega", "alpha_v"}) {
+      if (!j["observables"].contains(k)) continue;
+      const json& o = j["observables"][k];
+      const std::string text = o.value("text", "");
+      EXPECT_TRUE(text.find("no error") != std::string::npos ||
+                  text.find("fail") != std::string::npos)
+          << set << " " << k << ": " << o.dump();
+      EXPECT_FALSE(o.contains("error") && o["error"].is_number() && o["error"].get<double>() > 0)
+          << set << " " << k << ": " << o.dump();
+      // Never a number quoted to 10 or more digits.
+      std::size_t run = 0, longest = 0;
+      for (char c : text) {
+        run = std::isdigit(static_cast<unsigned char>(c)) ? run + 1 : 0;
+        longest = std::max(longest, run);
+      }
+      EXPECT_LT(longest, 10u) << set << " " << k << ": " << text;
+      const std::string q = k == "alpha_omega" ? "omega" : "v";
+      if (j.contains("fits") && j["fits"].contains(q)) {
+        EXPECT_FALSE(j["fits"][q]["default"].value("converged", true)) << set << " " << k;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace roughgas::testing
