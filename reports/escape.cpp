@@ -48,9 +48,11 @@ std::string md_text(const std::string& s) {
 
 std::string md_inline(const std::string& s) {
   // Without [ ] no link or image, without < > & no HTML or entity, without ` no code, without
-  // $ no TeX math, without \ no escape of our own escapes; * _ ~ ^ | # ! @ { } would be
+  // $ no TeX math, without \ no escape of our own escapes; * ~ ^ | # ! @ { } would be
   // emphasis, sub/superscript, table cells, headings, images, citations and attributes.
-  return backslash_escaped(s, "\\`*_{}[]<>#!|&~^$@");
+  // '_' stays: inside a word (T_tr) pandoc never reads it as emphasis, and elsewhere it can
+  // only italicise.
+  return backslash_escaped(s, "\\`*{}[]<>#!|&~^$@");
 }
 
 std::string md_code(const std::string& s) {

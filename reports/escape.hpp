@@ -20,7 +20,7 @@ std::string gp_quote(const std::string& s);
 std::string md_text(const std::string& s);
 // Inline text that should read as itself in report.md too (numbers such as "1.92(6)(3)",
 // verdict sentences, version strings): the same guarantee as md_text, but the punctuation
-// that cannot start markup on its own ( ( ) . , : ; ' " = + - % / ) stays as it is.
+// that cannot start markup on its own ( ( ) . , : ; ' " = + - % / ) and '_' (T_tr) stay.
 std::string md_inline(const std::string& s);
 // The same inside a code span: `s` with a fence longer than any run of backticks in it.
 std::string md_code(const std::string& s);
