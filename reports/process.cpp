@@ -133,6 +133,8 @@ ToolOutcome run_tool(const ToolCall& call) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   close_pipe();
+  // A Ctrl-C reaches the tool with the process group, so it may be gone before the flag is seen.
+  if (stop_requested()) throw ToolInterrupted("interrupted while " + call.argv[0] + " ran");
   if (WIFEXITED(st)) r.status = WEXITSTATUS(st);
   return r;
 }
