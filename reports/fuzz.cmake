@@ -5,7 +5,7 @@
 #   CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DROUGHGAS_FUZZ=ON -DCMAKE_BUILD_TYPE=Release
 #   ninja -C build-fuzz roughgas_fuzz_results
 #   build-fuzz/reports/roughgas_fuzz_results -max_len=65536 -max_total_time=300 CORPUS \
-#       tests/reports/data/run
+#       tests/reports/data/fuzz
 if(ROUGHGAS_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ROUGHGAS_FUZZ=ON needs clang++ (libFuzzer): configure with CXX=clang++")
