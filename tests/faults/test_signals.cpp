@@ -112,11 +112,12 @@ TEST(Signals, SigtermDuringTheReportLeavesNoCompletionMarker) {
   write_text(d / "bin/gnuplot", "#!/bin/sh\n/bin/sleep 3\nexit 1\n");
   fs::permissions(d / "bin/gnuplot", fs::perms::owner_all);
   Child c({"run", scene, "--quiet", "--out", "out"}, d.str(), -1, d / "bin");
-  // The simulation of kTiny takes a few hundred ms; then the report waits on gnuplot.
-  for (int i = 0; i < 100 && !fs::exists(d / "out/replicas.bin"); ++i)
+  // The simulation of kTiny takes a few hundred ms, the analysis as long again on a loaded
+  // machine; replicas.csv is written after both, then the report waits on gnuplot.
+  for (int i = 0; i < 200 && !fs::exists(d / "out/replicas.csv"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(fs::exists(d / "out/replicas.bin")) << c.err();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(fs::exists(d / "out/replicas.csv")) << c.err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   c.signal_it(SIGTERM);
   EXPECT_EQ(c.wait(15.0), 4) << c.err();
   EXPECT_NE(c.err().find("interrupted during the report"), std::string::npos) << c.err();
