@@ -30,6 +30,7 @@
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"
 #endif
+#include "reports/process.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
 
@@ -340,6 +341,7 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& e) {
+    check_stop();  // a tool ended by the signal (reports::ToolInterrupted) is an interruption
     throw std::runtime_error(std::string(e.what()) + "; kept: " + dir + "/replicas.bin and " + dir +
                              "/scene.toml (`roughgas report " + dir +
                              "` finishes the folder once there is space)");
@@ -596,6 +598,7 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
 void install_signal_handlers() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  reports::set_tool_interrupt(&g_interrupt);  // gnuplot and pandoc are ended on a signal
 }
 
 }  // namespace roughgas::app
