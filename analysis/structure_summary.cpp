@@ -1,6 +1,8 @@
 #include "analysis/structure_summary.hpp"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -90,216 +92,331 @@ Observable ratio(const Observable& a, double b, double b_rel_error, std::size_t 
   return make_observable(v, std::abs(v) * std::hypot(ea, b_rel_error), replicas, std::move(method));
 }
 
+// What every observable's summary part reads and writes.
+struct Context {
+  const Scene& scene;
+  const std::vector<const ReplicaResult*>& ok;
+  const structure::StructureData& d0;  // the first replica's (which parts exist)
+  double nu, L, T_tr, T_rel;           // T_rel: relative error of T_tr
+  std::size_t R;
+  const Observable* rate;  // collision_rate
+  std::map<std::string, Observable>& obs;
+  StructureSummary& st;
+};
+
+// A replica's per-snapshot series of one StructureData part.
+constexpr auto series = [](auto f) {
+  return [f](const ReplicaResult& r) -> std::vector<double> { return f(r.structure); };
+};
+
+// observe.structure: g(r), S(k), number fluctuations, contact clusters.
+void add_pair_structure(Context& c) {
+  [[maybe_unused]] const Scene& scene = c.scene;
+  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
+  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
+  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
+  [[maybe_unused]] const std::size_t R = c.R;
+  [[maybe_unused]] const Observable* rate = c.rate;
+  [[maybe_unused]] auto& obs = c.obs;
+  [[maybe_unused]] StructureSummary& st = c.st;
+  [[maybe_unused]] auto& ref = c.st.reference;
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
+  };
+  put("g_contact", estimate(ok, series([](const structure::StructureData& d) {
+                              return d.g->contact_series();
+                            })),
+      "pair correlation at contact: quadratic fit to g(r) over [2a, 2.16a] (8 bins of 0.02a) "
+      "extrapolated to r = 2a, per snapshot");
+  const auto& g = obs["g_contact"];
+  st.curves["g_r"] = combine(
+      ok, [](const ReplicaResult& r) { return &r.structure.g->curve(); },
+      iota_x(structure::PairCorrelation::bins(), 2.0, structure::PairCorrelation::kDr),
+      "r / a (bin centre; contact at 2)", "g(r)");
+  obs["collision_excess_g"] =
+      ratio(g, *ref.g_contact_henderson, 0, R,
+            "g_contact over Henderson's (1 - 7 nu/16)/(1 - nu)^2: the part of the collision "
+            "excess that the pair correlation at contact explains");
+  const double enskog_g = structure::enskog_rate(nu, g.value, T_tr);
+  const double g_rel = g.error ? *g.error / g.value : NAN;
+  ref.collision_rate_enskog_measured_g = enskog_g;
+  obs["collision_excess_velocity"] =
+      ratio(*rate, enskog_g, std::hypot(g_rel, 0.5 * T_rel), R,
+            "collision_rate over the Enskog rate with the measured g_contact and T_tr: the "
+            "part of the excess that velocity correlations at contact carry (1 under "
+            "molecular chaos); errors in quadrature");
+
+  put("S_k_min",
+      estimate(ok, series([](const structure::StructureData& d) { return d.S->kmin_series(); })),
+      "static structure factor at |k| = 2 pi / L, averaged over its two directions, per "
+      "snapshot");
+  std::vector<double> kx;
+  for (int m2 : d0.S->shell_m2()) kx.push_back(2 * std::numbers::pi * std::sqrt(m2) / L);
+  auto& Sk = st.curves["S_k"] = combine(
+      ok, [](const ReplicaResult& r) { return &r.structure.S->curve(); }, kx,
+      "|k| a (every lattice vector of the box with |m| <= 16, shell averages)", "S(k)");
+  Sk.theory.assign(Sk.points.size(), *ref.S0_henderson);
+  Sk.theory_label = "equilibrium hard disks at the same nu: S(0) = 1/(Z + nu dZ/dnu), Henderson";
+
+  std::vector<double> lx;
+  for (int m : d0.nf->divisions()) lx.push_back(L / m / 2.0);
+  auto& nf = st.curves["number_fluctuations"] = combine(
+      ok, [](const ReplicaResult& r) { return &r.structure.nf->curve(); }, lx,
+      "sub-box side l / (2a) (the box cut into m x m squares)", "var(n) / <n>");
+  for (int m : d0.nf->divisions())
+    nf.theory.push_back(*ref.S0_henderson * (1.0 - 1.0 / (double(m) * m)));
+  nf.theory_label =
+      "equilibrium hard disks, large sub-boxes: S(0) (1 - l^2/L^2) (surface terms left out)";
+  if (!nf.points.empty()) {
+    const auto& p = nf.points.front();
+    obs["number_fluctuations_largest"] = make_observable(
+        p.y, p.error, R, "var(n)/<n> in the largest sub-boxes (l = L/2); " + nf.method);
+  }
+
+  put("cluster_mean_size", estimate(ok, series([](const structure::StructureData& d) {
+                                      return d.clusters->mean_size_series();
+                                    })),
+      "particle-weighted mean size sum s^2 / N of contact clusters (gap < 0.1a), per "
+      "snapshot");
+  put("cluster_largest_fraction", estimate(ok, series([](const structure::StructureData& d) {
+                                             return d.clusters->largest_series();
+                                           })),
+      "largest contact cluster (gap < 0.1a) over N, per snapshot");
+  Curve cs;
+  cs.x = "cluster size s (disks with gap < 0.1a joined)";
+  cs.y = "clusters of size s per snapshot";
+  cs.method = "pooled over the replicas' snapshots; error sqrt(count) (Poisson) per snapshot";
+  std::vector<double> counts(structure::ContactClusters::kSizes + 1, 0.0);
+  double snaps = 0;
+  for (const auto* r : ok) {
+    const auto& c = r->structure.clusters->counts();
+    for (std::size_t k = 0; k < counts.size(); ++k) counts[k] += static_cast<double>(c[k]);
+    snaps += static_cast<double>(r->structure.clusters->mean_size_series().size());
+  }
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    if (counts[k] > 0 && snaps > 0)
+      cs.points.push_back(
+          {static_cast<double>(k + 1), counts[k] / snaps, std::sqrt(counts[k]) / snaps});
+  st.curves["cluster_sizes"] = std::move(cs);
+}
+
+// observe.velocity_correlations: C_L, C_T, C_omega in space.
+void add_velocity_correlations(Context& c) {
+  [[maybe_unused]] const Scene& scene = c.scene;
+  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
+  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
+  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
+  [[maybe_unused]] const std::size_t R = c.R;
+  [[maybe_unused]] const Observable* rate = c.rate;
+  [[maybe_unused]] auto& obs = c.obs;
+  [[maybe_unused]] StructureSummary& st = c.st;
+  [[maybe_unused]] auto& ref = c.st.reference;
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
+  };
+  const auto xs =
+      iota_x(structure::VelocityCorrelations::bins(), 2.0, structure::VelocityCorrelations::kDr);
+  const double offset = -1.0 / (scene.model.N - 1.0);
+  const auto add = [&](const char* key, const char* y, const char* okey, auto get) {
+    auto& c = st.curves[key] = combine(ok, get, xs, "r / a (bin centre)", y);
+    if (c.points.empty()) {
+      st.curves.erase(key);
+      return;
+    }
+    c.theory.assign(c.points.size(), offset);
+    c.theory_label = "uncorrelated disks at fixed total momentum: -1/(N - 1)";
+    obs[okey] = point_observable(c, 0, R, std::string(y) + " of disks within 2.25a");
+  };
+  add("C_L", "longitudinal velocity correlation <v_i.r v_j.r>/<v_x^2>", "C_L_contact",
+      [](const ReplicaResult& r) { return &r.structure.vcorr->longitudinal(); });
+  add("C_T", "transverse velocity correlation <v_i.t v_j.t>/<v_x^2>", "C_T_contact",
+      [](const ReplicaResult& r) { return &r.structure.vcorr->transverse(); });
+  add("C_omega", "spin correlation <w_i w_j>/<w^2>", "C_omega_contact",
+      [](const ReplicaResult& r) { return &r.structure.vcorr->spin(); });
+}
+
+// observe.autocorrelation: velocity and spin autocorrelation in time.
+void add_autocorrelation(Context& c) {
+  [[maybe_unused]] const Scene& scene = c.scene;
+  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
+  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
+  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
+  [[maybe_unused]] const std::size_t R = c.R;
+  [[maybe_unused]] const Observable* rate = c.rate;
+  [[maybe_unused]] auto& obs = c.obs;
+  [[maybe_unused]] StructureSummary& st = c.st;
+  [[maybe_unused]] auto& ref = c.st.reference;
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
+  };
+  const auto& lags = d0.acf->lags();
+  auto& v = st.curves["vacf"] = combine(
+      ok, [](const ReplicaResult& r) { return &r.structure.acf->velocity(); }, lags,
+      "lag tau (time units; tau_free = " + std::to_string(d0.acf->tau_free()) + ")",
+      "velocity autocorrelation <v_i(0).v_i(tau)>/2 (T_tr/M at 0)");
+  if (!v.points.empty()) {
+    obs["vacf_0"] = point_observable(v, 0, R, "velocity autocorrelation at lag 0");
+    std::vector<double> rates;
+    for (const auto* r : ok)
+      if (r->structure.acf->velocity().n > 0)
+        rates.push_back(initial_decay_rate(r->structure.acf->velocity(), lags, 5));
+    obs["vacf_decay_rate"] = replica_mean(
+        rates,
+        "initial decay rate of the velocity autocorrelation: least-squares slope of "
+        "-ln(C(tau)/C(0)) over tau <= tau_free/4, per replica (Enskog, elastic: the "
+        "collision rate; smooth inelastic: (1 + r)/2 of it); mean of replicas, error from "
+        "their spread");
+  } else {
+    st.curves.erase("vacf");
+  }
+  auto& w = st.curves["spin_acf"] = combine(
+      ok, [](const ReplicaResult& r) { return &r.structure.acf->spin(); }, lags, v.x,
+      "spin autocorrelation <w_i(0) w_i(tau)>");
+  if (!w.points.empty()) {
+    std::vector<double> taus;
+    for (const auto* r : ok)
+      if (r->structure.acf->spin().n > 0) {
+        const double t = one_over_e_time(r->structure.acf->spin(), lags);
+        if (std::isfinite(t)) taus.push_back(t);
+      }
+    if (!taus.empty())
+      obs["spin_decorrelation_time"] = replica_mean(
+          taus,
+          "time at which the spin autocorrelation falls to 1/e of its value at 0 (linear "
+          "interpolation between lags), per replica; mean of replicas, error from their "
+          "spread");
+  } else {
+    st.curves.erase("spin_acf");
+  }
+}
+
+// observe.collisions: the pre-collision normal velocity u_n.
+void add_collisions(Context& c) {
+  [[maybe_unused]] const Scene& scene = c.scene;
+  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
+  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
+  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
+  [[maybe_unused]] const std::size_t R = c.R;
+  [[maybe_unused]] const Observable* rate = c.rate;
+  [[maybe_unused]] auto& obs = c.obs;
+  [[maybe_unused]] StructureSummary& st = c.st;
+  [[maybe_unused]] auto& ref = c.st.reference;
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
+  };
+  put("un_mean",
+      estimate(ok, series([](const structure::StructureData& d) { return d.coll->un_mean_; })),
+      "mean pre-collision normal relative velocity u_n over the collisions of each interval "
+      "between snapshots");
+  const auto un2 =
+      estimate(ok, series([](const structure::StructureData& d) { return d.coll->un2_mean_; }));
+  ref.un_mean_chaos = structure::chaos_un_mean(T_tr);
+  obs["un_mean_ratio"] = ratio(obs["un_mean"], *ref.un_mean_chaos, 0.5 * T_rel, R,
+                               "un_mean over its molecular-chaos value sqrt(pi T_tr) at the "
+                               "measured T_tr (errors in quadrature)");
+  obs["un2_ratio"] =
+      ratio(make_observable(un2.value, un2.error, un2.replicas, un2.method),
+            structure::chaos_un2_mean(T_tr), T_rel, R,
+            "mean u_n^2 over its molecular-chaos value 4 T_tr: the normal-dissipation per "
+            "collision, (1 - r^2)/4 <u_n^2>, relative to what mean field assumes");
+  Curve u;
+  u.x = "u_n / sqrt(T_tr) (pre-collision normal relative velocity)";
+  u.y = "collision-weighted density of u_n / sqrt(T_tr)";
+  u.method = "pooled histogram over replicas; error sqrt(count) (Poisson)";
+  const auto& log0 = d0.coll->log();
+  std::vector<double> cnt(log0.counts.size(), 0.0);
+  double total = 0;
+  for (const auto* r : ok) {
+    const auto& lg = r->structure.coll->log();
+    if (lg.counts.size() != cnt.size() || lg.bin_width != log0.bin_width) continue;
+    for (std::size_t k = 0; k < cnt.size(); ++k) cnt[k] += static_cast<double>(lg.counts[k]);
+    total += static_cast<double>(lg.n);
+  }
+  const double sT = std::sqrt(T_tr), w0 = log0.bin_width / sT;
+  for (std::size_t k = 0; k < cnt.size() && total > 0; ++k) {
+    const double x = (static_cast<double>(k) + 0.5) * w0;
+    u.points.push_back({x, cnt[k] / (total * w0), std::sqrt(cnt[k]) / (total * w0)});
+    u.theory.push_back(0.5 * x * std::exp(-0.25 * x * x));
+  }
+  u.theory_label = "molecular chaos at T_tr: x exp(-x^2/4) / 2";
+  st.curves["u_n"] = std::move(u);
+}
+
+// observe.msd: MSD(t) and the self-diffusion coefficient from the Einstein relation.
+void add_msd(Context& c) {
+  const auto& m0 = *c.d0.msd;
+  const auto& lags = m0.lags();
+  const double tau = m0.tau_free();
+  auto& curve = c.st.curves["msd"] = combine(
+      c.ok, [](const ReplicaResult& r) { return &r.structure.msd->curve(); }, lags,
+      "lag t (time units; tau_free = " + std::to_string(tau) + ")",
+      "mean squared displacement <|r_i(t) - r_i(0)|^2> (unwrapped, a^2)");
+  if (curve.points.empty()) {
+    c.st.curves.erase("msd");
+    return;
+  }
+  // Ballistic law at the shortest nonzero lag: MSD = <v^2> t^2 = 2 T_tr t^2 (M = 1, 2D).
+  const auto& p1 = curve.points[1];
+  c.obs["msd_ballistic_ratio"] = ratio(
+      make_observable(p1.y, p1.error, c.R, curve.method), 2.0 * c.T_tr * p1.x * p1.x, c.T_rel,
+      c.R,
+      "MSD at the shortest lag (tau_free/64) over the ballistic 2 T_tr t^2 (1 - t/(3 tau_v) "
+      "for an exponential velocity memory tau_v); errors in quadrature");
+  std::vector<double> Ds;
+  for (const auto* r : c.ok) {
+    const auto& b = r->structure.msd->curve();
+    if (b.n == 0) continue;
+    std::vector<double> mean(b.bins());
+    for (std::size_t k = 0; k < b.bins(); ++k) mean[k] = b.mean(k);
+    const double D = structure::einstein_D(lags, mean, structure::MeanSquaredDisplacement::kFitFrom * tau,
+                                           structure::MeanSquaredDisplacement::kFitTo * tau);
+    if (std::isfinite(D)) Ds.push_back(D);
+  }
+  if (Ds.empty()) return;
+  auto& D = c.obs["D_self"] = replica_mean(
+      Ds,
+      "self-diffusion coefficient: least-squares slope of MSD(t) = 4 D t + c over t in [16, 64] "
+      "tau_free, per replica; mean of replicas, error from their spread");
+  const double D_th = structure::self_diffusion_first_order(c.scene.model, c.nu, engine::henderson_g(c.nu), c.T_tr);
+  c.st.reference.D_enskog = D_th;
+  c.obs["D_self_ratio"] =
+      ratio(D, D_th, 0.5 * c.T_rel, c.R,
+            "D_self over the first-order Enskog value sqrt(pi T_tr)/(4 nu g_H) / (eta_n + "
+            "eta_t/2), eta_n = (1 + r)/2, eta_t = q (1 + r_t)/(2 (1 + q)) (docs/physics.md); "
+            "errors in quadrature");
+}
+
+// The summary part of each registry observable, in enumerator order (structure/registry.hpp).
+constexpr std::array<void (*)(Context&), structure::kObservableCount> kParts = {
+    add_pair_structure, add_velocity_correlations, add_autocorrelation, add_collisions, add_msd};
+
 }  // namespace
 
 void add_structure(const Scene& scene, const std::vector<const ReplicaResult*>& ok, Summary& s) {
   if (ok.empty()) return;
   const auto& d0 = ok.front()->structure;
-  if (!d0.g && !d0.vcorr && !d0.acf && !d0.coll) return;  // nothing (or a trajectory only)
-  const double nu = scene.model.area_fraction, L = scene.model.box_length();
-  const std::size_t R = ok.size();
+  const structure::ObservableSet on = d0.on();
+  if (!on.any()) return;  // nothing (or a trajectory only)
+  const double nu = scene.model.area_fraction;
   const Observable* T = s.find("T_tr");
   const Observable* rate = s.find("collision_rate");
   if (!T || !rate) return;
   const double T_tr = T->value, T_rel = T->error ? *T->error / T_tr : NAN;
   StructureSummary st;
-  auto& obs = s.observables;
   auto& ref = st.reference;
-  ref["g_contact_henderson"] = engine::henderson_g(nu);
-  ref["S0_henderson"] = structure::henderson_S0(nu);
-  ref["collision_rate_enskog"] = structure::enskog_rate(nu, engine::henderson_g(nu), T_tr);
-  const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
-    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
-  };
-  const auto series = [](auto f) {
-    return [f](const ReplicaResult& r) -> std::vector<double> { return f(r.structure); };
-  };
+  ref.g_contact_henderson = engine::henderson_g(nu);
+  ref.S0_henderson = structure::henderson_S0(nu);
+  ref.collision_rate_enskog = structure::enskog_rate(nu, engine::henderson_g(nu), T_tr);
   // Rate over the Enskog rate at the measured T_tr with Henderson's g: the excess to explain.
-  obs["collision_excess"] = ratio(*rate, ref["collision_rate_enskog"], 0.5 * T_rel, R,
-                                  "collision_rate over the Enskog rate 4/sqrt(pi) nu g_H "
-                                  "sqrt(T_tr) (Henderson's g, measured T_tr); errors of both "
-                                  "in quadrature");
-
-  if (d0.g) {
-    put("g_contact", estimate(ok, series([](const structure::StructureData& d) {
-                                return d.g->contact_series();
-                              })),
-        "pair correlation at contact: quadratic fit to g(r) over [2a, 2.16a] (8 bins of 0.02a) "
-        "extrapolated to r = 2a, per snapshot");
-    const auto& g = obs["g_contact"];
-    st.curves["g_r"] = combine(
-        ok, [](const ReplicaResult& r) { return &r.structure.g->curve(); },
-        iota_x(structure::PairCorrelation::bins(), 2.0, structure::PairCorrelation::kDr),
-        "r / a (bin centre; contact at 2)", "g(r)");
-    obs["collision_excess_g"] =
-        ratio(g, ref["g_contact_henderson"], 0, R,
-              "g_contact over Henderson's (1 - 7 nu/16)/(1 - nu)^2: the part of the collision "
-              "excess that the pair correlation at contact explains");
-    const double enskog_g = structure::enskog_rate(nu, g.value, T_tr);
-    const double g_rel = g.error ? *g.error / g.value : NAN;
-    ref["collision_rate_enskog_measured_g"] = enskog_g;
-    obs["collision_excess_velocity"] =
-        ratio(*rate, enskog_g, std::hypot(g_rel, 0.5 * T_rel), R,
-              "collision_rate over the Enskog rate with the measured g_contact and T_tr: the "
-              "part of the excess that velocity correlations at contact carry (1 under "
-              "molecular chaos); errors in quadrature");
-
-    put("S_k_min",
-        estimate(ok, series([](const structure::StructureData& d) { return d.S->kmin_series(); })),
-        "static structure factor at |k| = 2 pi / L, averaged over its two directions, per "
-        "snapshot");
-    std::vector<double> kx;
-    for (int m2 : d0.S->shell_m2()) kx.push_back(2 * std::numbers::pi * std::sqrt(m2) / L);
-    auto& Sk = st.curves["S_k"] = combine(
-        ok, [](const ReplicaResult& r) { return &r.structure.S->curve(); }, kx,
-        "|k| a (every lattice vector of the box with |m| <= 16, shell averages)", "S(k)");
-    Sk.theory.assign(Sk.points.size(), ref["S0_henderson"]);
-    Sk.theory_label = "equilibrium hard disks at the same nu: S(0) = 1/(Z + nu dZ/dnu), Henderson";
-
-    std::vector<double> lx;
-    for (int m : d0.nf->divisions()) lx.push_back(L / m / 2.0);
-    auto& nf = st.curves["number_fluctuations"] = combine(
-        ok, [](const ReplicaResult& r) { return &r.structure.nf->curve(); }, lx,
-        "sub-box side l / (2a) (the box cut into m x m squares)", "var(n) / <n>");
-    for (int m : d0.nf->divisions())
-      nf.theory.push_back(ref["S0_henderson"] * (1.0 - 1.0 / (double(m) * m)));
-    nf.theory_label =
-        "equilibrium hard disks, large sub-boxes: S(0) (1 - l^2/L^2) (surface terms left out)";
-    if (!nf.points.empty()) {
-      const auto& p = nf.points.front();
-      obs["number_fluctuations_largest"] = make_observable(
-          p.y, p.error, R, "var(n)/<n> in the largest sub-boxes (l = L/2); " + nf.method);
-    }
-
-    put("cluster_mean_size", estimate(ok, series([](const structure::StructureData& d) {
-                                        return d.clusters->mean_size_series();
-                                      })),
-        "particle-weighted mean size sum s^2 / N of contact clusters (gap < 0.1a), per "
-        "snapshot");
-    put("cluster_largest_fraction", estimate(ok, series([](const structure::StructureData& d) {
-                                               return d.clusters->largest_series();
-                                             })),
-        "largest contact cluster (gap < 0.1a) over N, per snapshot");
-    Curve cs;
-    cs.x = "cluster size s (disks with gap < 0.1a joined)";
-    cs.y = "clusters of size s per snapshot";
-    cs.method = "pooled over the replicas' snapshots; error sqrt(count) (Poisson) per snapshot";
-    std::vector<double> counts(structure::ContactClusters::kSizes + 1, 0.0);
-    double snaps = 0;
-    for (const auto* r : ok) {
-      const auto& c = r->structure.clusters->counts();
-      for (std::size_t k = 0; k < counts.size(); ++k) counts[k] += static_cast<double>(c[k]);
-      snaps += static_cast<double>(r->structure.clusters->mean_size_series().size());
-    }
-    for (std::size_t k = 0; k < counts.size(); ++k)
-      if (counts[k] > 0 && snaps > 0)
-        cs.points.push_back(
-            {static_cast<double>(k + 1), counts[k] / snaps, std::sqrt(counts[k]) / snaps});
-    st.curves["cluster_sizes"] = std::move(cs);
-  }
-
-  if (d0.vcorr) {
-    const auto xs =
-        iota_x(structure::VelocityCorrelations::bins(), 2.0, structure::VelocityCorrelations::kDr);
-    const double offset = -1.0 / (scene.model.N - 1.0);
-    const auto add = [&](const char* key, const char* y, const char* okey, auto get) {
-      auto& c = st.curves[key] = combine(ok, get, xs, "r / a (bin centre)", y);
-      if (c.points.empty()) {
-        st.curves.erase(key);
-        return;
-      }
-      c.theory.assign(c.points.size(), offset);
-      c.theory_label = "uncorrelated disks at fixed total momentum: -1/(N - 1)";
-      obs[okey] = point_observable(c, 0, R, std::string(y) + " of disks within 2.25a");
-    };
-    add("C_L", "longitudinal velocity correlation <v_i.r v_j.r>/<v_x^2>", "C_L_contact",
-        [](const ReplicaResult& r) { return &r.structure.vcorr->longitudinal(); });
-    add("C_T", "transverse velocity correlation <v_i.t v_j.t>/<v_x^2>", "C_T_contact",
-        [](const ReplicaResult& r) { return &r.structure.vcorr->transverse(); });
-    add("C_omega", "spin correlation <w_i w_j>/<w^2>", "C_omega_contact",
-        [](const ReplicaResult& r) { return &r.structure.vcorr->spin(); });
-  }
-
-  if (d0.acf) {
-    const auto& lags = d0.acf->lags();
-    auto& v = st.curves["vacf"] = combine(
-        ok, [](const ReplicaResult& r) { return &r.structure.acf->velocity(); }, lags,
-        "lag tau (time units; tau_free = " + std::to_string(d0.acf->tau_free()) + ")",
-        "velocity autocorrelation <v_i(0).v_i(tau)>/2 (T_tr/M at 0)");
-    if (!v.points.empty()) {
-      obs["vacf_0"] = point_observable(v, 0, R, "velocity autocorrelation at lag 0");
-      std::vector<double> rates;
-      for (const auto* r : ok)
-        if (r->structure.acf->velocity().n > 0)
-          rates.push_back(initial_decay_rate(r->structure.acf->velocity(), lags, 5));
-      obs["vacf_decay_rate"] = replica_mean(
-          rates,
-          "initial decay rate of the velocity autocorrelation: least-squares slope of "
-          "-ln(C(tau)/C(0)) over tau <= tau_free/4, per replica (Enskog, elastic: the "
-          "collision rate; smooth inelastic: (1 + r)/2 of it); mean of replicas, error from "
-          "their spread");
-    } else {
-      st.curves.erase("vacf");
-    }
-    auto& w = st.curves["spin_acf"] = combine(
-        ok, [](const ReplicaResult& r) { return &r.structure.acf->spin(); }, lags, v.x,
-        "spin autocorrelation <w_i(0) w_i(tau)>");
-    if (!w.points.empty()) {
-      std::vector<double> taus;
-      for (const auto* r : ok)
-        if (r->structure.acf->spin().n > 0) {
-          const double t = one_over_e_time(r->structure.acf->spin(), lags);
-          if (std::isfinite(t)) taus.push_back(t);
-        }
-      if (!taus.empty())
-        obs["spin_decorrelation_time"] = replica_mean(
-            taus,
-            "time at which the spin autocorrelation falls to 1/e of its value at 0 (linear "
-            "interpolation between lags), per replica; mean of replicas, error from their "
-            "spread");
-    } else {
-      st.curves.erase("spin_acf");
-    }
-  }
-
-  if (d0.coll) {
-    put("un_mean",
-        estimate(ok, series([](const structure::StructureData& d) { return d.coll->un_mean_; })),
-        "mean pre-collision normal relative velocity u_n over the collisions of each interval "
-        "between snapshots");
-    const auto un2 =
-        estimate(ok, series([](const structure::StructureData& d) { return d.coll->un2_mean_; }));
-    ref["un_mean_chaos"] = structure::chaos_un_mean(T_tr);
-    obs["un_mean_ratio"] = ratio(obs["un_mean"], ref["un_mean_chaos"], 0.5 * T_rel, R,
-                                 "un_mean over its molecular-chaos value sqrt(pi T_tr) at the "
-                                 "measured T_tr (errors in quadrature)");
-    obs["un2_ratio"] =
-        ratio(make_observable(un2.value, un2.error, un2.replicas, un2.method),
-              structure::chaos_un2_mean(T_tr), T_rel, R,
-              "mean u_n^2 over its molecular-chaos value 4 T_tr: the normal-dissipation per "
-              "collision, (1 - r^2)/4 <u_n^2>, relative to what mean field assumes");
-    Curve u;
-    u.x = "u_n / sqrt(T_tr) (pre-collision normal relative velocity)";
-    u.y = "collision-weighted density of u_n / sqrt(T_tr)";
-    u.method = "pooled histogram over replicas; error sqrt(count) (Poisson)";
-    const auto& log0 = d0.coll->log();
-    std::vector<double> cnt(log0.counts.size(), 0.0);
-    double total = 0;
-    for (const auto* r : ok) {
-      const auto& lg = r->structure.coll->log();
-      if (lg.counts.size() != cnt.size() || lg.bin_width != log0.bin_width) continue;
-      for (std::size_t k = 0; k < cnt.size(); ++k) cnt[k] += static_cast<double>(lg.counts[k]);
-      total += static_cast<double>(lg.n);
-    }
-    const double sT = std::sqrt(T_tr), w0 = log0.bin_width / sT;
-    for (std::size_t k = 0; k < cnt.size() && total > 0; ++k) {
-      const double x = (static_cast<double>(k) + 0.5) * w0;
-      u.points.push_back({x, cnt[k] / (total * w0), std::sqrt(cnt[k]) / (total * w0)});
-      u.theory.push_back(0.5 * x * std::exp(-0.25 * x * x));
-    }
-    u.theory_label = "molecular chaos at T_tr: x exp(-x^2/4) / 2";
-    st.curves["u_n"] = std::move(u);
-  }
+  s.observables["collision_excess"] = ratio(*rate, *ref.collision_rate_enskog, 0.5 * T_rel,
+                                            ok.size(),
+                                            "collision_rate over the Enskog rate 4/sqrt(pi) nu g_H "
+                                            "sqrt(T_tr) (Henderson's g, measured T_tr); errors of "
+                                            "both in quadrature");
+  Context c{scene, ok, d0, nu, scene.model.box_length(), T_tr, T_rel, ok.size(), rate,
+            s.observables, st};
+  for (const auto& o : structure::kObservables)
+    if (on.has(o.id)) kParts[static_cast<std::size_t>(o.id)](c);
   s.structure = std::move(st);
 }
 

@@ -161,9 +161,42 @@ struct Curve {
   std::vector<double> theory;  // one per point, or empty
   std::string theory_label;    // what `theory` is
 };
+// The theory values the structure observables are compared with, at the scene's nu and the
+// measured T_tr; each present only when its observable ran (analysis/structure_summary.cpp).
+struct StructureReference {
+  std::optional<double> D_enskog;                          // first-order self-diffusion
+  std::optional<double> S0_henderson;                      // S(k -> 0) of equilibrium disks
+  std::optional<double> collision_rate_enskog;             // with Henderson's g
+  std::optional<double> collision_rate_enskog_measured_g;  // with the measured g_contact
+  std::optional<double> g_contact_henderson;
+  std::optional<double> un_mean_chaos;  // sqrt(pi T_tr)
+
+  // The names (summary.json's keys), in name order: the one list for_each and set walk.
+  using Field = std::optional<double> StructureReference::*;
+  static constexpr std::pair<std::string_view, Field> kFields[] = {
+      {"D_enskog", &StructureReference::D_enskog},
+      {"S0_henderson", &StructureReference::S0_henderson},
+      {"collision_rate_enskog", &StructureReference::collision_rate_enskog},
+      {"collision_rate_enskog_measured_g", &StructureReference::collision_rate_enskog_measured_g},
+      {"g_contact_henderson", &StructureReference::g_contact_henderson},
+      {"un_mean_chaos", &StructureReference::un_mean_chaos},
+  };
+  // f(name, value) for every present value, in name order.
+  template <class F>
+  void for_each(F&& f) const {
+    for (const auto& [name, field] : kFields)
+      if (const auto& v = this->*field) f(name, *v);
+  }
+  // Sets the value called `name`; false when no value has that name.
+  bool set(std::string_view name, double v) {
+    for (const auto& [n, field] : kFields)
+      if (n == name) return (this->*field = v), true;
+    return false;
+  }
+};
 struct StructureSummary {
-  std::map<std::string, Curve> curves;      // g_r, S_k, number_fluctuations, cluster_sizes, ...
-  std::map<std::string, double> reference;  // theory at the scene's nu and the measured T_tr
+  std::map<std::string, Curve> curves;  // g_r, S_k, number_fluctuations, cluster_sizes, ...
+  StructureReference reference;         // theory at the scene's nu and the measured T_tr
 };
 
 // run.target: how the ensemble grew toward its target errors (batches of replicas).

@@ -105,15 +105,19 @@ State read(std::span<const std::byte> payload) {
                            &s.rebases, &s.renumbers, &s.guard_n})
     *v = r.get<std::uint64_t>();
   s.counters = r.get<Counters>();
-  // The stable ids, written only once the engine has renumbered (absent: identity).
+  // Optional tails, absent when unused (so a checkpoint of a run without them has the bytes
+  // it had before they existed): the stable ids, once the engine has renumbered (empty:
+  // identity), then the periodic images when tracked (engine/state.hpp, Image).
   if (!r.done()) {
-    get_array(r, s.id, n);
+    s.id = r.get_vector<std::int32_t>();
+    if (!s.id.empty() && s.id.size() != n) fail("array size mismatch");
     std::vector<std::uint8_t> hit(n, 0);
     for (std::int32_t v : s.id) {
       if (v < 0 || static_cast<std::size_t>(v) >= n || hit[static_cast<std::size_t>(v)]++)
         fail("bad id list");
     }
   }
+  if (!r.done()) get_array(r, s.image, n);
   if (!r.done()) fail("trailing bytes");
 
   // Structural validation so a corrupt-but-checksummed file cannot cause out-of-range access.
@@ -188,7 +192,8 @@ void save_checkpoint(const State& s, std::vector<std::byte>& out) {
                             s.rebases, s.renumbers, s.guard_n})
       w.put(v);
     w.put(s.counters);
-    if (!s.id.empty()) w.put_vector(s.id);
+    if (!s.id.empty() || !s.image.empty()) w.put_vector(s.id);
+    if (!s.image.empty()) w.put_vector(s.image);
   });
 }
 

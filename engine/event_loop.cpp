@@ -11,13 +11,9 @@
 #include <string>
 #include <utility>
 
+#include "engine/periodic.hpp"
 #include "engine/prefetch.hpp"
 #include "engine/random.hpp"
-
-// Renumber particles by cell at each re-basing from this N on (measured: see the bench).
-#ifndef ROUGHGAS_RENUMBER_MIN_N
-#define ROUGHGAS_RENUMBER_MIN_N 20000
-#endif
 
 // Prefetch along the calendar from this N on (below it, everything is in cache and the
 // prefetching costs more than it saves; measured: docs/performance.md).
@@ -235,18 +231,31 @@ inline void EventLoop::cross(int i, std::int32_t what) {
   Particle& q = s_.p[k];
   const std::uint32_t c = q.cell;
   int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
+  // The periodic wrap of a particle: at the box edges only (the image count, when tracked).
   switch (what) {
     case kCrossXp:
-      if (++cx == s_.grid.nc) cx = 0, q.x -= s_.grid.L;
+      if (++cx == s_.grid.nc) {
+        cx = 0, q.x -= s_.grid.L;
+        if (!s_.image.empty()) ++s_.image[k].x;
+      }
       break;
     case kCrossXm:
-      if (--cx < 0) cx = s_.grid.nc - 1, q.x += s_.grid.L;
+      if (--cx < 0) {
+        cx = s_.grid.nc - 1, q.x += s_.grid.L;
+        if (!s_.image.empty()) --s_.image[k].x;
+      }
       break;
     case kCrossYp:
-      if (++cy == s_.grid.nc) cy = 0, q.y -= s_.grid.L;
+      if (++cy == s_.grid.nc) {
+        cy = 0, q.y -= s_.grid.L;
+        if (!s_.image.empty()) ++s_.image[k].y;
+      }
       break;
     default:
-      if (--cy < 0) cy = s_.grid.nc - 1, q.y += s_.grid.L;
+      if (--cy < 0) {
+        cy = s_.grid.nc - 1, q.y += s_.grid.L;
+        if (!s_.image.empty()) --s_.image[k].y;
+      }
       break;
   }
   s_.grid.remove(s_.grid.lin(c), i);
@@ -379,12 +388,7 @@ inline void EventLoop::collide_pair(int i, int j) {
   advance_particle(j);
   Particle& a = s_.p[ki];
   Particle& b = s_.p[kj];
-  double dx = a.x - b.x, dy = a.y - b.y;
-  const double half = 0.5 * s_.grid.L;
-  if (dx > half) dx -= s_.grid.L;
-  if (dx < -half) dx += s_.grid.L;
-  if (dy > half) dy -= s_.grid.L;
-  if (dy < -half) dy += s_.grid.L;
+  const double dx = min_image(a.x - b.x, s_.grid.L), dy = min_image(a.y - b.y, s_.grid.L);
   const double inv = 1.0 / std::sqrt(dx * dx + dy * dy);
   const double nx = dx * inv, ny = dy * inv;
   const CollisionCoeffs* cf = &coeff_;
@@ -532,10 +536,9 @@ inline void EventLoop::tr_kick() {
 
 // Collapse threshold: a fraction of the current Enskog mean free time.
 inline void EventLoop::refresh_guard() {
-  const double rate = 4.0 / std::sqrt(std::numbers::pi) * s_.model.area_fraction *
-                      henderson_g(s_.model.area_fraction);
+  const double nu = s_.model.area_fraction;
   const double T = s_.T_tr();
-  s_.guard_eps = T > 0 ? kGuardFraction / (rate * std::sqrt(T)) : 0.0;
+  s_.guard_eps = T > 0 ? kGuardFraction / enskog_rate(nu, henderson_g(nu), T) : 0.0;
 }
 
 // Moves the time origin to `now` so stored times stay small; optionally renumbers.
@@ -600,6 +603,7 @@ void EventLoop::renumber_by_cell(std::vector<Event>& ev) {
   permute(s_.p);
   permute(s_.omega);
   permute(s_.tlast);
+  permute(s_.image);
   if (s_.id.empty()) {
     s_.id.resize(nn);
     for (std::size_t k = 0; k < nn; ++k) s_.id[k] = static_cast<std::int32_t>(k);
@@ -694,7 +698,7 @@ EventLoop::EventLoop(State s) : s_(std::move(s)), fx_(Effects::of(s_.model)) {
   coeff_tc_ = coeff_.elastic_normal();
   const auto n = static_cast<std::uint64_t>(s_.N);
   rebase_every_ = std::min<std::uint64_t>(32ull * n + 4096, 1ull << 28);
-  renumber_ = s_.N >= ROUGHGAS_RENUMBER_MIN_N;
+  renumber_ = renumbers_by_cell(s_.N);
   pipelined_ = s_.N >= ROUGHGAS_PREFETCH_MIN_N && s_.grid.nc >= 4 && s_.grid.K == 4;
   cand_.assign(static_cast<std::size_t>(9 * s_.grid.K + 6), 0);
   cand_x_.assign(cand_.size(), 0.0);

@@ -72,6 +72,8 @@ class EventLoop {
   Effects effects() const { return fx_; }
   std::size_t bytes() const;  // memory of the state, the scratch arrays and this object
   void log_collisions(CollisionLog* log) { log_ = log; }
+  // Starts counting periodic images (all zero now); part of the state from then on.
+  void track_images() { s_.image.assign(static_cast<std::size_t>(s_.N), Image{}); }
 
  private:
   using Run = AdvanceStatus (*)(EventLoop&, double, std::uint64_t, std::uint64_t);

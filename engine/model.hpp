@@ -16,10 +16,16 @@ inline constexpr double kClosePacking = std::numbers::pi / (2.0 * std::numbers::
 // stay below kMaxBoxLength^2 / pi (about 1.07e10).
 inline constexpr double kMaxBoxLength = 65535 * 2.8;
 
-// Henderson's pair correlation of hard disks at contact, g(nu) = (1 - 7 nu/16) / (1 - nu)^2
-// (the Enskog collision rate is 4/sqrt(pi) nu g(nu) sqrt(T_tr) per particle); 0 <= nu < 1.
+// Henderson's pair correlation of hard disks at contact, g(nu) = (1 - 7 nu/16) / (1 - nu)^2;
+// 0 <= nu < 1.
 inline double henderson_g(double nu) {
   return (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+}
+// The Enskog collision rate per particle, 4/sqrt(pi) nu g sqrt(T_tr / M) (M = a = 1), with a
+// given contact value g (henderson_g(nu) for the theory's). The one definition: the engine's
+// collapse guard, the replica's first sampling interval and the analysis all call it.
+inline double enskog_rate(double nu, double g, double T_tr) {
+  return 4.0 / std::sqrt(std::numbers::pi) * nu * g * std::sqrt(T_tr);
 }
 
 struct Driving {

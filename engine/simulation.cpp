@@ -12,6 +12,7 @@
 #include "engine/checkpoint.hpp"
 #include "engine/event_loop.hpp"
 #include "engine/initial_state.hpp"
+#include "engine/periodic.hpp"
 
 namespace roughgas::engine {
 
@@ -57,11 +58,11 @@ MemoryEstimate estimate_memory(const Model& m) {
   // At each re-basing: the current events, and when renumbering (large N) the new order, the
   // cell offsets and a copy of the largest array being permuted.
   e.transient = n * sizeof(Event);
-  if (m.N >= 20000) e.resident += n * sizeof(std::int32_t);  // stable ids (State::id)
-  if (m.N >= 20000) e.transient += n * (sizeof(std::int32_t) + sizeof(Particle)) + 4 * (cells + 1);
+  if (renumbers_by_cell(m.N)) e.resident += n * sizeof(std::int32_t);  // stable ids (State::id)
+  if (renumbers_by_cell(m.N)) e.transient += n * (sizeof(std::int32_t) + sizeof(Particle)) + 4 * (cells + 1);
   // A checkpoint: the arrays and one event per particle, plus a little framing.
   e.checkpoint = n * (per_particle + sizeof(Event)) + 4096;
-  if (m.N >= 20000) e.checkpoint += n * sizeof(std::int32_t);
+  if (renumbers_by_cell(m.N)) e.checkpoint += n * sizeof(std::int32_t);
   return e;
 }
 
@@ -132,12 +133,8 @@ void Simulation::snapshot(Snapshot& out) const {
   out.y.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const Particle& q = s.p[k];
-    double px = q.x + q.vx * (s.now - q.t);
-    double py = q.y + q.vy * (s.now - q.t);
-    px -= L * std::floor(px / L);
-    py -= L * std::floor(py / L);
-    out.x[k] = px < L ? px : 0.0;
-    out.y[k] = py < L ? py : 0.0;
+    out.x[k] = wrap_position(q.x + q.vx * (s.now - q.t), L);
+    out.y[k] = wrap_position(q.y + q.vy * (s.now - q.t), L);
   }
   out.vx.resize(n);
   out.vy.resize(n);
@@ -149,6 +146,24 @@ void Simulation::snapshot(Snapshot& out) const {
   out.id.resize(n);
   for (std::size_t k = 0; k < n; ++k)
     out.id[k] = s.id.empty() ? static_cast<std::int32_t>(k) : s.id[k];
+  out.ux.clear();
+  out.uy.clear();
+  if (!s.image.empty()) {
+    out.ux.resize(n);
+    out.uy.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Particle& q = s.p[k];
+      out.ux[k] = q.x + q.vx * (s.now - q.t) + L * s.image[k].x;
+      out.uy[k] = q.y + q.vy * (s.now - q.t) + L * s.image[k].y;
+    }
+  }
+}
+
+void Simulation::track_images() {
+  impl_->loop.track_images();
+}
+bool Simulation::tracks_images() const {
+  return !impl_->state().image.empty();
 }
 
 void Simulation::log_collisions(CollisionLog* log) {

@@ -41,6 +41,9 @@ struct Snapshot {
   // id[k]: the stable id of entry k, the same disk for the whole run whatever the engine's
   // renumbering by cell (ids are the order right after the start).
   std::vector<std::int32_t> id;
+  // Unwrapped positions (continuous across the periodic edges), only while the simulation
+  // tracks images (Simulation::track_images); empty otherwise.
+  std::vector<double> ux, uy;
 };
 
 // The pre-collision normal relative velocity u_n = -(v_1 - v_2).n > 0 of every collision, while
@@ -129,6 +132,11 @@ class Simulation {
   // Attaches a log of pre-collision normal velocities (not owned; nullptr detaches). Not part
   // of the state: a checkpoint neither saves nor restores it, and the trajectory is unchanged.
   void log_collisions(CollisionLog* log);
+  // Starts tracking periodic images, so snapshots carry unwrapped positions (Snapshot::ux, uy)
+  // from this instant on. Part of the state (checkpoints keep it); never turned off. Costs
+  // one test per box-edge crossing when off, an 8-byte counter pair per particle when on.
+  void track_images();
+  bool tracks_images() const;
   // Smallest pair gap |r_ij| - 2a at time() (O(N) with the cell grid); for tests.
   double min_gap() const;
 

@@ -17,7 +17,17 @@
 namespace roughgas::engine {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
-inline constexpr double kNever = -1e300;  // "last collision" of a particle that never collided
+inline constexpr double kNever = -1e300;
+
+// Renumber particles by cell at each re-basing from this N on (measured: see the bench); the
+// event loop and the memory estimate both ask renumbers_by_cell().
+#ifndef ROUGHGAS_RENUMBER_MIN_N
+#define ROUGHGAS_RENUMBER_MIN_N 20000
+#endif
+inline constexpr int kRenumberMinN = ROUGHGAS_RENUMBER_MIN_N;
+constexpr bool renumbers_by_cell(int N) {
+  return N >= kRenumberMinN;
+}  // "last collision" of a particle that never collided
 
 // Event codes (>= 0: collision partner).
 inline constexpr std::int32_t kCrossXp = -1, kCrossXm = -2, kCrossYp = -3, kCrossYm = -4,
@@ -45,6 +55,13 @@ struct alignas(64) Particle {
   std::uint32_t col_stamp;   // partner's count when predicted
 };
 static_assert(sizeof(Particle) == 64, "one cache line, no padding (checkpointed raw)");
+
+// Periodic images a particle has crossed into since image tracking began: its unwrapped
+// position is (x + L image.x, y + L image.y). Counted only at the box-edge crossings.
+struct Image {
+  std::int32_t x = 0, y = 0;
+};
+static_assert(sizeof(Image) == 8, "checkpointed raw");
 
 struct State {
   // Geometry and arrays sized for the model (particles at the origin, at rest).
@@ -75,6 +92,9 @@ struct State {
   std::vector<double> tlast;  // time of each particle's last collision; only with TC
   // Stable id of the disk in each slot; empty = identity (no renumbering since the start).
   std::vector<std::int32_t> id;
+  // Images crossed per particle; empty unless tracked (Simulation::track_images, for the mean
+  // squared displacement): off, it costs one empty() test per box-edge crossing.
+  std::vector<Image> image;
 
   // One current event per particle (superseded entries are skipped by their count).
   EventCalendar cal;
@@ -154,7 +174,7 @@ struct State {
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(p) + b(omega) + b(tlast) + b(id) + grid.bytes() + cal.bytes();
+    return b(p) + b(omega) + b(tlast) + b(id) + b(image) + grid.bytes() + cal.bytes();
   }
 };
 

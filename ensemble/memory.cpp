@@ -77,8 +77,12 @@ EnsembleMemory estimate_ensemble_memory(const Scene& scene, int concurrent, int 
   EnsembleMemory m;
   const std::uint64_t result = histogram_bytes(scene) + series_bytes(scene) + sizeof(ReplicaResult);
   std::uint64_t engine = std::max<std::uint64_t>(e.peak(), e.resident + 2 * e.checkpoint);
-  m.per_replica = engine + result;
   const auto n = static_cast<std::uint64_t>(scene.model.N);
+  // Unwrapped positions (structure/registry.hpp, need::unwrapped): the engine's image counts
+  // (and twice that in checkpoints), the snapshot's ux, uy and a window's reference positions.
+  if (structure::needs_of(scene.observe.observables) & structure::need::unwrapped)
+    engine += n * (6 * sizeof(std::int32_t) + 4 * sizeof(double));
+  m.per_replica = engine + result;
   m.results = static_cast<std::uint64_t>(std::max(replicas, 0)) * result +
               (scene.observe.snapshot ? 5 * n * sizeof(double) : 0);
   m.total = static_cast<std::uint64_t>(std::max(concurrent, 1)) * m.per_replica + m.results;

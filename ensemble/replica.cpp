@@ -334,10 +334,7 @@ void ReplicaRun::take_snapshot() {
 void ReplicaRun::start_structure() {
   const auto& ob = scene_->observe;
   structure::Requests q;
-  q.structure = ob.structure;
-  q.velocity_correlations = ob.velocity_correlations;
-  q.autocorrelation = ob.autocorrelation;
-  q.collisions = ob.collisions;
+  q.on = ob.observables;
   if (ob.trajectory && result_.index < ob.trajectory->replicas) {
     q.trajectory_frames = ob.trajectory->frames;
     q.trajectory_every = ob.trajectory->every;
@@ -351,7 +348,10 @@ void ReplicaRun::start_structure() {
   // The u_n bins scale with the scene's initial T_tr, the same in every replica (they merge).
   const double T_ref = scene_->model.T_tr0 > 0 ? scene_->model.T_tr0 : sim_.T_tr();
   result_.structure.start(q, scene_->model.box_length(), rate, T_ref, t);
-  if (result_.structure.coll) sim_.log_collisions(&result_.structure.coll->log());
+  // What the registry's rows need from the engine (structure/registry.hpp).
+  const unsigned needs = structure::needs_of(result_.structure.on());
+  if (needs & structure::need::collision_log) sim_.log_collisions(&result_.structure.coll->log());
+  if (needs & structure::need::unwrapped) sim_.track_images();
 }
 
 void ReplicaRun::finish() {
@@ -420,7 +420,8 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
     if (stopped()) return pause();
     const int k = samples_done_;
     double target = stage_ == 0 ? t0_ : stage_ == 1 ? snapshot_time(k) : t0_ + (k + 1) * dt_;
-    // Autocorrelation lags and trajectory frames between the sampling instants.
+    // Lags of the time-correlation observables and trajectory frames between the sampling
+    // instants.
     const double extra = stage_ == 0 ? inf : result_.structure.next_stop();
     const bool at_extra = extra < target;
     if (at_extra) target = extra;

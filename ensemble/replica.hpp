@@ -70,8 +70,8 @@ struct ReplicaResult {
   std::vector<KickBin> kick_cycle;
   std::vector<SeriesPoint> series;
   engine::Snapshot final_state;  // replica 0 only, when the scene asks for a snapshot
-  // [observe] structure, velocity_correlations, autocorrelation, collisions, trajectory
-  // (structure/observables.hpp): empty unless asked for.
+  // The registry's observables ([observe] switches, structure/registry.hpp) and the
+  // trajectory (structure/observables.hpp): empty unless asked for.
   structure::StructureData structure;
 
   bool ok() const { return status == "ok"; }

@@ -30,6 +30,7 @@ constexpr Panel kPanels[] = {
     {"C_omega", "(h) spin correlation"},
     {"vacf", "(i) velocity autocorrelation"},
     {"spin_acf", "(j) spin autocorrelation"},
+    {"msd", "(k) mean squared displacement", true, true},
 };
 
 std::string num(double x) {
@@ -125,16 +126,15 @@ std::string structure_section(const std::string& dir, const analysis::Summary& s
   const auto row = [&](const char* key, const std::string& what, const std::string& reference) {
     if (s.find(key)) t.rows.push_back({what + " (" + key + ")", obs_text(s, key), reference});
   };
-  const auto refv = [&](const char* k) {
-    const auto it = st.reference.find(k);
-    return it == st.reference.end() ? std::string("—") : fmt(it->second, 5);
+  const auto& ref = st.reference;
+  const auto refv = [](const std::optional<double>& v) {
+    return v ? fmt(*v, 5) : std::string("—");
   };
-  row("g_contact", "g at contact", "Henderson " + refv("g_contact_henderson"));
-  row("S_k_min", "S(k = 2π/L)", "equilibrium disks S(0) = " + refv("S0_henderson"));
+  row("g_contact", "g at contact", "Henderson " + refv(ref.g_contact_henderson));
+  row("S_k_min", "S(k = 2π/L)", "equilibrium disks S(0) = " + refv(ref.S0_henderson));
   row("number_fluctuations_largest", "var(n)/⟨n⟩, l = L/2",
-      "S(0)(1 − 1/4) = " + (st.reference.count("S0_henderson")
-                                ? fmt(0.75 * st.reference.at("S0_henderson"), 4)
-                                : std::string("—")));
+      "S(0)(1 − 1/4) = " +
+          (ref.S0_henderson ? fmt(0.75 * *ref.S0_henderson, 4) : std::string("—")));
   row("cluster_mean_size", "mean contact-cluster size Σs²/N", "—");
   row("cluster_largest_fraction", "largest cluster / N", "—");
   row("un_mean_ratio", "⟨u_n⟩ / √(π T_tr)", "molecular chaos: 1");
@@ -149,6 +149,9 @@ std::string structure_section(const std::string& dir, const analysis::Summary& s
   row("vacf_decay_rate", "VACF initial decay rate",
       "elastic smooth: the collision rate " + obs_text(s, "collision_rate"));
   row("spin_decorrelation_time", "spin decorrelation time (1/e)", "—");
+  row("msd_ballistic_ratio", "MSD / 2T_tr t² at t = τ_free/64", "ballistic: 1 − 1/192");
+  row("D_self", "self-diffusion coefficient D (MSD = 4Dt)", "first-order Enskog " + refv(ref.D_enskog));
+  row("D_self_ratio", "D / first-order Enskog", "1 (2D tails: a few % above)");
   if (!t.rows.empty()) md << markdown_table(t) << "\n";
   return md.str();
 }
@@ -189,7 +192,7 @@ std::string structure_comparison(const std::string& dir, const std::string& pref
         "collision_excess_velocity", "un_mean_ratio", "un2_ratio", "S_k_min",
         "number_fluctuations_largest", "cluster_mean_size", "cluster_largest_fraction",
         "C_L_contact", "C_T_contact", "C_omega_contact", "vacf_decay_rate",
-        "spin_decorrelation_time"}) {
+        "spin_decorrelation_time", "D_self", "D_self_ratio"}) {
     std::vector<std::string> r{key};
     bool any = false;
     for (const auto& s : runs) {

@@ -200,7 +200,8 @@ analysis::StructureSummary structure_from(const In& in) {
   analysis::StructureSummary st;
   const In ref = in.at("reference");
   if (!ref.raw().is_object()) ref.fail("expected an object, got " + type_name(ref.raw()));
-  for (const auto& [k, v] : ref.raw().items()) st.reference[k] = ref.at(k).number();
+  for (const auto& [k, v] : ref.raw().items())
+    if (!st.reference.set(k, ref.at(k).number())) ref.at(k).fail("unknown reference value");
   const In curves = in.at("curves");
   if (!curves.raw().is_object()) curves.fail("expected an object, got " + type_name(curves.raw()));
   for (const auto& [k, v] : curves.raw().items()) {
@@ -466,7 +467,8 @@ json to_json(const analysis::Summary& s) {
   }
   if (s.structure) {
     json st{{"reference", json::object()}, {"curves", json::object()}};
-    for (const auto& [k, v] : s.structure->reference) st["reference"][k] = v;
+    s.structure->reference.for_each(
+        [&](std::string_view k, double v) { st["reference"][std::string(k)] = v; });
     for (const auto& [k, c] : s.structure->curves) {
       json cj{{"x", c.x}, {"y", c.y}, {"method", c.method}, {"points", json::array()}};
       for (const auto& p : c.points) cj["points"].push_back({p.x, p.y, p.error});

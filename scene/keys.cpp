@@ -127,6 +127,20 @@ using engine::Model;
 
 // THE key table. Ranges here are the only place validation looks; defaults come from
 // Scene's default member values. Order = file order of scene_to_toml and the README.
+// An observable's switch under [observe]: key, meaning and aliases from its registry row.
+template <structure::Observable O>
+constexpr KeySpec observe_switch() {
+  constexpr const structure::ObservableSpec& o = structure::spec_of(O);
+  return KeySpec{.key = o.key,
+                 .type = KeyType::boolean,
+                 .field = {[](const Scene& s) { return to_value(s.observe.observables.has(O)); },
+                           [](Scene& s, const KeyValue& v) {
+                             s.observe.observables.set(O, std::get<bool>(v));
+                           }},
+                 .meaning = o.meaning,
+                 .aliases = o.aliases};
+}
+
 constexpr std::array kKeys = {
     KeySpec{.key = "system", .type = table, .required = true, .meaning = "the gas of rough disks"},
     KeySpec{.key = "system.N",
@@ -342,27 +356,11 @@ constexpr std::array kKeys = {
                        "\"mid\" (half-way between kicks)",
             .aliases = "snapshot_phase kick_phase sampling",
             .choices = kPhaseNames},
-    KeySpec{.key = "observe.structure",
-            .type = boolean,
-            .field = member<&Scene::observe, &ObserveParams::structure>(),
-            .meaning = "pair correlation g(r), structure factor S(k), number fluctuations, "
-                       "contact clusters",
-            .aliases = "rdf gr sk clusters"},
-    KeySpec{.key = "observe.velocity_correlations",
-            .type = boolean,
-            .field = member<&Scene::observe, &ObserveParams::velocity_correlations>(),
-            .meaning = "equal-time spatial correlations of velocity and spin",
-            .aliases = "correlations vcorr"},
-    KeySpec{.key = "observe.autocorrelation",
-            .type = boolean,
-            .field = member<&Scene::observe, &ObserveParams::autocorrelation>(),
-            .meaning = "velocity and spin autocorrelation functions in time",
-            .aliases = "vacf acf"},
-    KeySpec{.key = "observe.collisions",
-            .type = boolean,
-            .field = member<&Scene::observe, &ObserveParams::collisions>(),
-            .meaning = "distribution of the pre-collision normal relative velocity",
-            .aliases = "precollision impacts"},
+    observe_switch<structure::Observable::structure>(),
+    observe_switch<structure::Observable::velocity_correlations>(),
+    observe_switch<structure::Observable::autocorrelation>(),
+    observe_switch<structure::Observable::collisions>(),
+    observe_switch<structure::Observable::msd>(),
     KeySpec{
         .key = "observe.bootstrap",
         .type = integer,

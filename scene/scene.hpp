@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/model.hpp"
+#include "structure/registry.hpp"
 
 namespace roughgas {
 
@@ -55,10 +56,9 @@ struct ObserveParams {
   int bootstrap = 1999;  // resamples over replicas for the fitted exponents
   SnapshotPhase phase = SnapshotPhase::time;
   bool particle_files = false;  // snapshot.xyz and fig1_snapshot.csv of replica 0
-  bool structure = false;       // g(r), S(k), number fluctuations, contact clusters
-  bool velocity_correlations = false;
-  bool autocorrelation = false;
-  bool collisions = false;  // pre-collision normal relative velocities
+  // observe.structure, velocity_correlations, autocorrelation, collisions, msd: the
+  // observable registry's switches (structure/registry.hpp), all off by default.
+  structure::ObservableSet observables;
   std::optional<TrajectoryParams> trajectory;
 };
 

@@ -303,6 +303,8 @@ const toml::node* lookup(const toml::table& root, std::string_view dotted) {
 
 }  // namespace
 
+constexpr double kMsdMinSample = 128;
+
 Scene build_scene(const Context& ctx, const toml::table& root) {
   check_known(ctx, root, "");
   Scene s;
@@ -331,6 +333,11 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
                      format_double(std::floor(max_ratio)) +
                      where(ctx, "system.N", lookup(root, "system.N")));
   }
+  // The MSD's windows last 64 mean free times (structure/msd.hpp): two of them must fit.
+  if (s.observe.observables.has(structure::Observable::msd) && s.run.sample < kMsdMinSample)
+    throw InputError("observe.msd = true needs run.sample >= " + format_double(kMsdMinSample) +
+                     " (collisions per particle: two windows of 64 mean free times), got " +
+                     format_double(s.run.sample) + where(ctx, "run.sample", lookup(root, "run.sample")));
   return s;
 }
 

@@ -18,11 +18,21 @@ inline double henderson_S0(double nu) {
   const double dZ = (nu / 4.0) / (u * u) + 2.0 * (1.0 + nu * nu / 8.0) / (u * u * u);
   return 1.0 / (henderson_Z(nu) + nu * dZ);
 }
-// The Enskog collision rate per particle, 4/sqrt(pi) nu g sqrt(T_tr / M), with a given contact
-// value g (henderson_g(nu) for the theory's).
-inline double enskog_rate(double nu, double g, double T_tr) {
-  return 4.0 / std::sqrt(std::numbers::pi) * nu * g * std::sqrt(T_tr);
+// The Enskog collision rate per particle (defined once, in engine/model.hpp).
+using engine::enskog_rate;
+// Self-diffusion coefficient to first order (Enskog, Maxwellian velocities, molecular chaos),
+// M = a = 1, 2D: a tagged disk's velocity relaxes at gamma = omega_E (eta_n + eta_t/2), omega_E
+// = enskog_rate(nu, g, T_tr), eta_n = (1 + r)/2, eta_t = q (1 + r_t)/(2 (1 + q)) (the rule of
+// engine/collision_rule.hpp; spins uncorrelated with velocities), and D = T_tr / gamma. For
+// elastic smooth disks D_E = sqrt(pi T)/(4 nu g) = (1/(2 n sigma g)) sqrt(T/(pi M)), sigma =
+// 2a, n = nu/pi (docs/physics.md). Not for the TC model (eta_n then varies per collision).
+inline double self_diffusion_first_order(const engine::Model& m, double nu, double g,
+                                         double T_tr) {
+  const double eta_n = 0.5 * (1.0 + m.r);
+  const double eta_t = m.r_t > -1.0 ? m.q * (1.0 + m.r_t) / (2.0 * (1.0 + m.q)) : 0.0;
+  return T_tr / (enskog_rate(nu, g, T_tr) * (eta_n + 0.5 * eta_t));
 }
+
 // Molecular chaos at contact (Maxwellian pair velocities of temperature T_tr, M = 1): the
 // collision-weighted pre-collision normal velocity has density u exp(-u^2 / 4T) / (2T), mean
 // sqrt(pi T) and mean square 4 T.

@@ -8,6 +8,8 @@
 #include <span>
 #include <vector>
 
+#include "engine/periodic.hpp"
+
 namespace roughgas::structure {
 
 // f(i, j, dx, dy, r2) for each pair i != j with r2 = dx^2 + dy^2 < r_max^2, (dx, dy) = r_i - r_j
@@ -16,8 +18,8 @@ template <class F>
 void for_pairs(std::span<const double> x, std::span<const double> y, double L, double r_max,
                F&& f) {
   const std::size_t n = x.size();
-  const double r2max = r_max * r_max, half = 0.5 * L;
-  const auto wrap = [&](double d) { return d > half ? d - L : (d < -half ? d + L : d); };
+  const double r2max = r_max * r_max;
+  const auto wrap = [L](double d) { return engine::min_image(d, L); };
   const int nc = static_cast<int>(std::floor(L / r_max));
   if (nc < 3) {
     for (std::size_t i = 0; i < n; ++i)

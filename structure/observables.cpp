@@ -7,15 +7,16 @@
 namespace roughgas::structure {
 
 void StructureData::start(const Requests& q, double L, double rate, double T_tr, double t0) {
-  if (q.structure) {
+  if (q.on.has(Observable::structure)) {
     g.emplace();
     S.emplace();
     nf.emplace(L);
     clusters.emplace();
   }
-  if (q.velocity_correlations) vcorr.emplace();
-  if (q.autocorrelation && rate > 0) acf.emplace(1.0 / rate);
-  if (q.collisions) coll.emplace(T_tr > 0 ? T_tr : 1.0);
+  if (q.on.has(Observable::velocity_correlations)) vcorr.emplace();
+  if (q.on.has(Observable::autocorrelation) && rate > 0) acf.emplace(1.0 / rate);
+  if (q.on.has(Observable::collisions)) coll.emplace(T_tr > 0 ? T_tr : 1.0);
+  if (q.on.has(Observable::msd) && rate > 0) msd.emplace(1.0 / rate);
   if (q.trajectory_frames > 0 && rate > 0)
     trajectory.emplace(t0, q.trajectory_every / rate, q.trajectory_frames);
 }
@@ -27,17 +28,20 @@ void StructureData::add_snapshot(const engine::Snapshot& s) {
   if (clusters) clusters->add(s);
   if (vcorr) vcorr->add(s);
   if (acf && !acf->active()) acf->begin(s);
+  if (msd && !msd->active()) msd->begin(s);
   if (coll) coll->mark();
   at_stop(s);  // a lag or a frame due at this same instant
 }
 
 void StructureData::at_stop(const engine::Snapshot& s) {
   if (acf && acf->active() && s.time >= acf->next_time()) acf->record(s);
+  if (msd && msd->active() && s.time >= msd->next_time()) msd->record(s);
   if (trajectory && s.time >= trajectory->next_time()) trajectory->record(s);
 }
 
 void StructureData::finish() {
   if (acf) acf->drop_window();
+  if (msd) msd->drop_window();
 }
 
 void write(ByteWriter& w, const BinnedSeries& b) {
@@ -117,6 +121,13 @@ void write(ByteWriter& w, const StructureData& d) {
     w.put(c.sum0_);
     w.put(c.sum20_);
     for (const auto* v : {&c.un_mean_, &c.un2_mean_, &c.count_}) w.put_vector(*v);
+  });
+  write_opt(w, d.msd, [&](const MeanSquaredDisplacement& m) {
+    w.put(m.tau_);
+    w.put(m.t0_);
+    w.put<std::uint64_t>(m.next_);
+    for (const auto* v : {&m.ref_x_, &m.ref_y_, &m.cur_}) w.put_vector(*v);
+    write(w, m.msd_);
   });
   write_opt(w, d.trajectory, [&](const TrajectoryRecorder& t) {
     w.put(t.t0_);
@@ -199,6 +210,17 @@ StructureData read_structure(ByteReader& r) {
     c.sum20_ = r.get<double>();
     for (auto* v : {&c.un_mean_, &c.un2_mean_, &c.count_}) *v = r.get_vector<double>();
     return c;
+  });
+  d.msd = read_opt<MeanSquaredDisplacement>(r, [](ByteReader& r) {
+    MeanSquaredDisplacement m(r.get<double>());
+    m.t0_ = r.get<double>();
+    m.next_ = static_cast<std::size_t>(r.get<std::uint64_t>());
+    for (auto* v : {&m.ref_x_, &m.ref_y_, &m.cur_}) *v = r.get_vector<double>();
+    m.msd_ = read_binned(r);
+    expect(m.next_ <= m.lags_.size() && m.msd_.bins() == m.lags_.size() &&
+           m.ref_x_.size() == m.ref_y_.size() &&
+           (m.next_ == 0 || m.cur_.size() == m.lags_.size()));
+    return m;
   });
   d.trajectory = read_opt<TrajectoryRecorder>(r, [](ByteReader& r) {
     TrajectoryRecorder t;

@@ -1,9 +1,10 @@
 #pragma once
 // Everything the structure module measures in one replica, each part present only when the
-// scene asks for it ([observe] structure, velocity_correlations, autocorrelation, collisions,
+// scene asks for it (the registry's switches, structure/registry.hpp, and
 // [observe.trajectory]); an observable that is not asked for is absent and costs nothing.
 // ensemble/replica.cpp feeds it: add_snapshot at every sampling instant, at_stop at the extra
 // instants next_stop() asks for (autocorrelation lags, trajectory frames).
+#include <algorithm>
 #include <limits>
 #include <optional>
 
@@ -11,8 +12,10 @@
 #include "structure/autocorrelation.hpp"
 #include "structure/collision_statistics.hpp"
 #include "structure/contact_clusters.hpp"
+#include "structure/msd.hpp"
 #include "structure/number_fluctuations.hpp"
 #include "structure/pair_correlation.hpp"
+#include "structure/registry.hpp"
 #include "structure/structure_factor.hpp"
 #include "structure/trajectory.hpp"
 #include "structure/velocity_correlations.hpp"
@@ -25,14 +28,11 @@ class ByteReader;
 namespace roughgas::structure {
 
 struct Requests {
-  bool structure = false, velocity_correlations = false, autocorrelation = false,
-       collisions = false;
+  ObservableSet on;               // the registry's switches (structure/registry.hpp)
   int trajectory_frames = 0;      // 0: no trajectory for this replica
   double trajectory_every = 1.0;  // collisions per particle between frames
-  bool any() const {
-    return structure || velocity_correlations || autocorrelation || collisions ||
-           trajectory_frames > 0;
-  }
+  bool any() const { return on.any() || trajectory_frames > 0; }
+  unsigned needs() const { return needs_of(on) | (trajectory_frames > 0 ? need::extra_stops : 0u); }
 };
 
 struct StructureData {
@@ -43,20 +43,31 @@ struct StructureData {
   std::optional<VelocityCorrelations> vcorr;
   std::optional<Autocorrelation> acf;
   std::optional<CollisionStatistics> coll;
+  std::optional<MeanSquaredDisplacement> msd;
   std::optional<TrajectoryRecorder> trajectory;
 
   bool empty() const {
-    return !g && !S && !nf && !clusters && !vcorr && !acf && !coll && !trajectory;
+    return !g && !S && !nf && !clusters && !vcorr && !acf && !coll && !msd && !trajectory;
+  }
+  // Which registry observables this holds.
+  ObservableSet on() const {
+    return ObservableSet{}
+        .with(Observable::structure, g.has_value())
+        .with(Observable::velocity_correlations, vcorr.has_value())
+        .with(Observable::autocorrelation, acf.has_value())
+        .with(Observable::collisions, coll.has_value())
+        .with(Observable::msd, msd.has_value());
   }
   // At the first sampling instant: what was asked, with the collision rate per particle and
   // T_tr measured so far (they set the autocorrelation lags, the frame interval and the u_n
   // bins). L: the box side.
   void start(const Requests& q, double L, double rate, double T_tr, double t0);
-  bool wants_snapshot() const { return g || S || nf || clusters || vcorr || acf || trajectory; }
+  bool wants_snapshot() const { return trajectory || (needs_of(on()) & need::snapshots); }
   void add_snapshot(const engine::Snapshot& s);  // a sampling instant
   double next_stop() const {
     const double inf = std::numeric_limits<double>::infinity();
-    return std::min(acf ? acf->next_time() : inf, trajectory ? trajectory->next_time() : inf);
+    return std::min({acf ? acf->next_time() : inf, msd ? msd->next_time() : inf,
+                     trajectory ? trajectory->next_time() : inf});
   }
   void at_stop(const engine::Snapshot& s);  // at next_stop()
   void finish();                            // end of the run: drops unfinished windows

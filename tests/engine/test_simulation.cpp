@@ -227,12 +227,86 @@ TEST(Simulation, InitialTemperaturesAndMomentum) {
 }
 
 // Renumbering and many re-basings keep energy and correctness (N = 20000 renumbers).
+// Tracked images (Simulation::track_images, for the MSD): the unwrapped position differs from
+// the wrapped one by whole box sides and moves by v dt in free flight, across the box edges
+// too; tracking changes nothing else, and a checkpoint keeps it bit for bit.
+TEST(Simulation, UnwrappedPositionsAreContinuousAcrossTheBoxEdges) {
+  const Model m = smooth_elastic(200, 0.05);
+  Simulation a(m, 4, 1), plain(m, 4, 1);
+  a.advance(3.0);
+  plain.advance(3.0);
+  EXPECT_FALSE(a.tracks_images());
+  a.track_images();
+  EXPECT_TRUE(a.tracks_images());
+  Snapshot s0, s1;
+  a.snapshot(s0);
+  const double L = s0.box;
+  int wraps = 0;
+  for (int step = 1; step <= 200; ++step) {
+    a.advance(3.0 + 0.5 * step);
+    a.snapshot(s1);
+    for (std::size_t k = 0; k < s1.x.size(); ++k) {
+      const double images = (s1.ux[k] - s1.x[k]) / L;
+      EXPECT_NEAR(images, std::round(images), 1e-9);
+      if (s1.vx[k] == s0.vx[k] && s1.vy[k] == s0.vy[k]) {  // no collision in between
+        EXPECT_NEAR(s1.ux[k] - s0.ux[k], s0.vx[k] * 0.5, 1e-9);
+        EXPECT_NEAR(s1.uy[k] - s0.uy[k], s0.vy[k] * 0.5, 1e-9);
+        if (std::abs(s1.x[k] - s0.x[k]) > 0.5 * L || std::abs(s1.y[k] - s0.y[k]) > 0.5 * L)
+          ++wraps;
+      }
+    }
+    std::swap(s0, s1);
+  }
+  EXPECT_GT(wraps, 10);  // the law was checked across the edges
+  plain.advance(103.0);
+  Snapshot sp;
+  plain.snapshot(sp);
+  EXPECT_TRUE(same_bits(s0.x, sp.x));  // tracking changes no other bit
+  EXPECT_TRUE(same_bits(s0.vx, sp.vx));
+  EXPECT_TRUE(sp.ux.empty());
+  // Through a checkpoint, the same bits.
+  std::vector<std::byte> buf;
+  a.save(buf);
+  Simulation r = Simulation::load(buf);
+  EXPECT_TRUE(r.tracks_images());
+  a.advance(150.0);
+  r.advance(150.0);
+  expect_identical(a, r);
+  Snapshot sa, sr;
+  a.snapshot(sa);
+  r.snapshot(sr);
+  EXPECT_TRUE(same_bits(sa.ux, sr.ux));
+  EXPECT_TRUE(same_bits(sa.uy, sr.uy));
+  // Off, a checkpoint holds no images: the bytes of before images existed.
+  std::vector<std::byte> pb;
+  plain.save(pb);
+  EXPECT_FALSE(Simulation::load(pb).tracks_images());
+}
+
 TEST(Simulation, RebaseAndRenumberKeepPhysics) {
   Simulation s(smooth_elastic(20000), 2, 0);
+  s.track_images();  // images follow their particles through the renumbering
+  Snapshot s0;
+  s.snapshot(s0);
   const double E0 = s.kinetic_energy();
   s.advance(1e9, 400000);
   EXPECT_GE(s.stats().rebases, 1u);
   EXPECT_GE(s.stats().renumbers, 1u);
+  {
+    // 40 collisions per particle move a disk a few radii: an image count left with the
+    // wrong particle would show as a jump of a box side (L = 430).
+    Snapshot s1;
+    s.snapshot(s1);
+    std::vector<double> x0(s0.x.size()), y0(s0.x.size());
+    for (std::size_t k = 0; k < s0.x.size(); ++k)
+      x0[static_cast<std::size_t>(s0.id[k])] = s0.ux[k], y0[static_cast<std::size_t>(s0.id[k])] = s0.uy[k];
+    double worst = 0;
+    for (std::size_t k = 0; k < s1.x.size(); ++k) {
+      const auto i = static_cast<std::size_t>(s1.id[k]);
+      worst = std::max(worst, std::hypot(s1.ux[k] - x0[i], s1.uy[k] - y0[i]));
+    }
+    EXPECT_LT(worst, 0.25 * s1.box);
+  }
   EXPECT_NEAR(s.kinetic_energy() / E0, 1.0, 1e-11);
   EXPECT_GE(s.min_gap(), -1e-9);
   std::vector<std::byte> buf;

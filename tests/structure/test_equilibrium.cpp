@@ -78,7 +78,7 @@ TEST(Equilibrium, ContactValueOfGIsHendersons) {
   Gas run(4000, 11, 50);
   StructureData d;
   Requests q;
-  q.structure = true;
+  q.on.set(Observable::structure, true);
   run.sample(d, q, 300, 1.0);
   const auto& c = d.g->contact_series();
   const double g = mean(c), e = sem(c);
@@ -99,7 +99,7 @@ TEST(Equilibrium, StructureFactorAtSmallKIsTheCompressibility) {
   Gas run(1000, 12, 50);
   StructureData d;
   Requests q;
-  q.structure = true;
+  q.on.set(Observable::structure, true);
   run.sample(d, q, 400, 15.0);
   const auto& S = *d.S;
   ASSERT_EQ(S.shell_m2()[0], 1);
@@ -126,7 +126,7 @@ TEST(Equilibrium, VelocitiesOfDistinctDisksAreUncorrelated) {
   Gas run(2000, 13, 50);
   StructureData d;
   Requests q;
-  q.velocity_correlations = true;
+  q.on = q.on.with(Observable::velocity_correlations);
   run.sample(d, q, 200, 5.0);
   const auto& v = *d.vcorr;
   const double offset = -1.0 / (2000 - 1);  // fixed total momentum
@@ -151,7 +151,7 @@ TEST(Equilibrium, VelocityAutocorrelationStartsAtTAndDecaysAtTheEnskogRate) {
   Gas run(2000, 14, 50);
   StructureData d;
   Requests q;
-  q.autocorrelation = true;
+  q.on.set(Observable::autocorrelation, true);
   run.sample(d, q, 120, 4.0);
   const auto& a = *d.acf;
   ASSERT_GE(a.velocity().n, 10u);
@@ -179,8 +179,8 @@ TEST(Equilibrium, MolecularChaosHoldsAtContactWhereElastic) {
   Gas run(2000, 15, 50);
   StructureData d;
   Requests q;
-  q.structure = true;
-  q.collisions = true;
+  q.on.set(Observable::structure, true);
+  q.on.set(Observable::collisions, true);
   const auto c0 = run.sim.counters().collisions;
   const double t0 = run.sim.time();
   run.sample(d, q, 200, 2.0);

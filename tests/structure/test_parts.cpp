@@ -139,7 +139,8 @@ TEST(Parts, StructureDataRoundTripsAndWritesExtendedXyz) {
   s.time = 2.5;
   StructureData d;
   Requests q;
-  q.structure = q.velocity_correlations = q.autocorrelation = q.collisions = true;
+  for (const auto& o : kObservables)
+    if (o.id != Observable::msd) q.on.set(o.id, true);  // msd: the snapshot has no ux, uy
   q.trajectory_frames = 3;
   d.start(q, 20, 1.0, 1.0, 2.5);
   d.add_snapshot(s);

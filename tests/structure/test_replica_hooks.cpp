@@ -38,8 +38,8 @@ std::vector<std::byte> bytes_of_series(const ReplicaResult& r) {
 TEST(ReplicaHooks, OffKeepsNothingOnChangesNoOtherBit) {
   const Scene off = driven();
   Scene on = off;
-  on.observe.structure = on.observe.velocity_correlations = on.observe.autocorrelation =
-      on.observe.collisions = true;
+  for (const auto& o : structure::kObservables)  // every registry observable
+    on.observe.observables.set(o.id, true);
   on.observe.trajectory = TrajectoryParams{0.5, 6, 1};
   const auto a = run_one(off), b = run_one(on);
   EXPECT_TRUE(a.structure.empty());
@@ -49,7 +49,8 @@ TEST(ReplicaHooks, OffKeepsNothingOnChangesNoOtherBit) {
   EXPECT_EQ(a.omega_scaled.to_array(), b.omega_scaled.to_array());
   // Everything asked for was measured.
   ASSERT_TRUE(b.structure.g && b.structure.S && b.structure.vcorr && b.structure.acf &&
-              b.structure.coll && b.structure.trajectory);
+              b.structure.coll && b.structure.msd && b.structure.trajectory);
+  EXPECT_EQ(b.structure.on(), on.observe.observables);
   EXPECT_EQ(b.structure.g->contact_series().size(), 20u);
   EXPECT_GT(b.structure.acf->velocity().n, 0u);
   EXPECT_EQ(b.structure.trajectory->frames().size(), 6u);
@@ -68,7 +69,12 @@ TEST(ReplicaHooks, OffKeepsNothingOnChangesNoOtherBit) {
 
 TEST(ReplicaHooks, StopAndResumeGivesTheSameBits) {
   Scene on = driven();
-  on.observe.structure = on.observe.autocorrelation = on.observe.collisions = true;
+  using structure::Observable;
+  on.observe.observables = structure::ObservableSet{}
+                               .with(Observable::structure)
+                               .with(Observable::autocorrelation)
+                               .with(Observable::collisions)
+                               .with(Observable::msd);  // images through the checkpoints
   const auto whole = run_one(on);
   // Stopped by another thread after a few milliseconds, saved, loaded and continued, again
   // and again: where it stops must not matter.
