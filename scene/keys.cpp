@@ -137,6 +137,11 @@ constexpr KeySpec observe_switch() {
                            [](Scene& s, const KeyValue& v) {
                              s.observe.observables.set(O, std::get<bool>(v));
                            }},
+                 .presence = o.written_when_off
+                                 ? TableAccess{}
+                                 : TableAccess{[](const Scene& s) {
+                                                 return s.observe.observables.has(O);
+                                               }},
                  .meaning = o.meaning,
                  .aliases = o.aliases};
 }
@@ -454,6 +459,8 @@ std::string target_text(const Target& t) {
 
 bool key_present(const Scene& s, const KeySpec& k) {
   const KeySpec* t = &k;
+  // A leaf with a presence of its own (a new [observe] switch): written only when on.
+  if (!k.is_table() && k.presence.present && !k.presence.present(s)) return false;
   if (!k.is_table()) {
     const auto dot = k.key.rfind('.');
     t = dot == std::string_view::npos ? nullptr : find_scene_key(k.key.substr(0, dot));

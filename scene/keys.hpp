@@ -80,7 +80,7 @@ struct KeySpec {
   bool packing_limits = false;
   bool heading = true;         // tables: scene_to_toml writes "[key]" (false: holds only tables)
   FieldAccess field{};         // leaves
-  TableAccess presence{};      // tables
+  TableAccess presence{};      // tables; a leaf with one is written only when present
   std::string_view meaning;    // one line, units; goes into the README
   std::string_view aliases{};  // space-separated names users type instead (for suggestions)
   std::span<const std::string_view> choices{};  // choice keys: the allowed strings

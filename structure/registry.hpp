@@ -54,6 +54,11 @@ struct ObservableSpec {
   std::string_view figure;       // where the report shows it
   std::string_view meaning;      // one line: the scene key's meaning (scene/keys.cpp)
   std::string_view aliases;      // for the scene parser's suggestions
+  // Whether scene writers (scene_to_toml, scene_to_json, the fingerprint) list the switch when
+  // it is off. The switches older than the registry are listed; a new one is written only when
+  // on, so the resolved scene, its fingerprint and every output of a scene without it keep
+  // their bytes.
+  bool written_when_off = false;
 };
 
 inline constexpr std::array<ObservableSpec, kObservableCount> kObservables = {{
@@ -67,25 +72,25 @@ inline constexpr std::array<ObservableSpec, kObservableCount> kObservables = {{
      "per snapshot; replica spread and snapshot spread, the larger",
      "report: structure table, fig_structure panels",
      "pair correlation g(r), structure factor S(k), number fluctuations, contact clusters",
-     "rdf gr sk clusters"},
+     "rdf gr sk clusters", true},
     {Observable::velocity_correlations, "observe.velocity_correlations", need::snapshots,
      "VelocityCorrelations (structure/velocity_correlations.hpp)",
      "C_L_contact, C_T_contact, C_omega_contact; curves C_L, C_T, C_omega",
      "per snapshot; replica spread and snapshot spread, the larger",
      "report: structure table, fig_structure panels",
-     "equal-time spatial correlations of velocity and spin", "correlations vcorr"},
+     "equal-time spatial correlations of velocity and spin", "correlations vcorr", true},
     {Observable::autocorrelation, "observe.autocorrelation", need::snapshots | need::extra_stops,
      "Autocorrelation (structure/autocorrelation.hpp)",
      "vacf_0, vacf_decay_rate, spin_decorrelation_time; curves vacf, spin_acf",
      "windows at lags of the mean free time; replica spread",
      "report: structure table, fig_structure panels",
-     "velocity and spin autocorrelation functions in time", "vacf acf"},
+     "velocity and spin autocorrelation functions in time", "vacf acf", true},
     {Observable::collisions, "observe.collisions", need::collision_log,
      "CollisionStatistics (structure/collision_statistics.hpp)",
      "un_mean, un_mean_ratio, un2_ratio; curve un_distribution",
      "per interval between snapshots; pooled histogram, Poisson errors",
      "report: structure table, fig_structure panels",
-     "distribution of the pre-collision normal relative velocity", "precollision impacts"},
+     "distribution of the pre-collision normal relative velocity", "precollision impacts", true},
     {Observable::msd, "observe.msd", need::snapshots | need::extra_stops | need::unwrapped,
      "MeanSquaredDisplacement (structure/msd.hpp)",
      "msd_ballistic_ratio, D_self, D_self_ratio; curve msd",

@@ -522,7 +522,7 @@ TEST(SceneWriters, TomlRoundTrip) {
 TEST(SceneWriters, JsonHasEveryKey) {
   const Scene s = parse_scene_string(
       render(kBase) + "[driving.rotational]\n[driving.translational]\n[initial]\n",
-      {"observe.trajectory=true"});
+      {"observe.trajectory=true", "observe.msd=true"});  // msd: written only when on
   const auto j = scene_to_json(s);
   for (const auto& k : scene_keys()) {
     const std::string ptr = "/" + [&] {

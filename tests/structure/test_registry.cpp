@@ -7,7 +7,9 @@
 #include <iterator>
 #include <string>
 
+#include "scene/input_error.hpp"
 #include "scene/keys.hpp"
+#include "scene/parse.hpp"
 #include "structure/observables.hpp"
 #include "structure/registry.hpp"
 
@@ -32,6 +34,10 @@ TEST(Registry, EveryObservableIsASceneSwitchWithItsMeaning) {
     k->field.set(s, true);
     EXPECT_TRUE(s.observe.observables.has(o.id)) << o.key;
     EXPECT_EQ(s.observe.observables, ObservableSet{}.with(o.id));  // and only it
+    // Written when off only if older than the registry (outputs of scenes without it keep
+    // their bytes).
+    EXPECT_EQ(key_present(Scene{}, *k), o.written_when_off) << o.key;
+    EXPECT_TRUE(key_present(s, *k)) << o.key;
   }
 }
 
@@ -46,6 +52,24 @@ TEST(Registry, EachRequestedObservableGetsItsAccumulatorAndOnlyIt) {
   }
   EXPECT_TRUE(needs_of(ObservableSet{}.with(Observable::msd)) & need::unwrapped);
   EXPECT_FALSE(needs_of(ObservableSet{}.with(Observable::structure)) & need::unwrapped);
+}
+
+// observe.msd is a scene switch like the others, and refuses a sampled span too short for two
+// of its windows with one line naming both keys.
+TEST(Registry, MsdSwitchParsesAndRefusesTooShortARun) {
+  const std::string base =
+      "[system]\nN = 100\narea_fraction = 0.1\n[collision]\nr = 1.0\nr_t = -1.0\n[observe]\nmsd = true\n";
+  const Scene s = parse_scene_string(base);
+  EXPECT_TRUE(s.observe.observables.has(Observable::msd));
+  EXPECT_FALSE(s.observe.observables.has(Observable::structure));
+  try {
+    parse_scene_string(base, {"run.sample=100"});
+    ADD_FAILURE() << "run.sample = 100 accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("observe.msd"), std::string::npos) << what;
+    EXPECT_NE(what.find("run.sample >= 128"), std::string::npos) << what;
+  }
 }
 
 }  // namespace
