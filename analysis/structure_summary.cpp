@@ -344,40 +344,58 @@ void add_collisions(Context& c) {
 
 // observe.msd: MSD(t) and the self-diffusion coefficient from the Einstein relation.
 void add_msd(Context& c) {
+  // Each replica's lags are the grid times its own mean free time (they differ by the
+  // replicas' measured collision rates, ~0.3 %): the curve's x is their mean over replicas,
+  // which makes the mean MSD the MSD at that lag to second order in the spread; the ratios
+  // and D are per replica, at the replica's own lags.
   const auto& m0 = *c.d0.msd;
-  const auto& lags = m0.lags();
-  const double tau = m0.tau_free();
+  std::vector<double> xs(m0.lags().size(), 0.0), taus;
+  for (const auto* r : c.ok) {
+    const auto& m = *r->structure.msd;
+    if (m.curve().n == 0 || m.lags().size() != xs.size()) continue;
+    for (std::size_t k = 0; k < xs.size(); ++k) xs[k] += m.lags()[k];
+    taus.push_back(m.tau_free());
+  }
+  if (taus.empty()) return;
+  for (double& x : xs) x /= static_cast<double>(taus.size());
+  double tau = 0;
+  for (double t : taus) tau += t / static_cast<double>(taus.size());
   auto& curve = c.st.curves["msd"] = combine(
-      c.ok, [](const ReplicaResult& r) { return &r.structure.msd->curve(); }, lags,
-      "lag t (time units; tau_free = " + std::to_string(tau) + ")",
+      c.ok, [](const ReplicaResult& r) { return &r.structure.msd->curve(); }, xs,
+      "lag t (time units; mean over replicas of their lags; tau_free = " + std::to_string(tau) +
+          ")",
       "mean squared displacement <|r_i(t) - r_i(0)|^2> (unwrapped, a^2)");
   if (curve.points.empty()) {
     c.st.curves.erase("msd");
     return;
   }
-  // Ballistic law at the shortest nonzero lag: MSD = <v^2> t^2 = 2 T_tr t^2 (M = 1, 2D).
-  const auto& p1 = curve.points[1];
-  c.obs["msd_ballistic_ratio"] = ratio(
-      make_observable(p1.y, p1.error, c.R, curve.method), 2.0 * c.T_tr * p1.x * p1.x, c.T_rel,
-      c.R,
-      "MSD at the shortest lag (tau_free/64) over the ballistic 2 T_tr t^2 (1 - t/(3 tau_v) "
-      "for an exponential velocity memory tau_v); errors in quadrature");
-  std::vector<double> Ds;
+  std::vector<double> ballistic, Ds;
   for (const auto* r : c.ok) {
-    const auto& b = r->structure.msd->curve();
+    const auto& m = *r->structure.msd;
+    const auto& b = m.curve();
     if (b.n == 0) continue;
+    // Ballistic law at the shortest nonzero lag: MSD = <v^2> t^2 = 2 T_tr t^2 (M = 1, 2D).
+    const double t1 = m.lags()[1];
+    ballistic.push_back(b.mean(1) / (2.0 * c.T_tr * t1 * t1));
     std::vector<double> mean(b.bins());
     for (std::size_t k = 0; k < b.bins(); ++k) mean[k] = b.mean(k);
-    const double D = structure::einstein_D(lags, mean, structure::MeanSquaredDisplacement::kFitFrom * tau,
-                                           structure::MeanSquaredDisplacement::kFitTo * tau);
+    const double D = structure::einstein_D(
+        m.lags(), mean, structure::MeanSquaredDisplacement::kFitFrom * m.tau_free(),
+        structure::MeanSquaredDisplacement::kFitTo * m.tau_free());
     if (std::isfinite(D)) Ds.push_back(D);
   }
+  c.obs["msd_ballistic_ratio"] = replica_mean(
+      ballistic,
+      "MSD at the shortest lag (tau_free/64) over the ballistic 2 T_tr t^2, per replica (first "
+      "order: 1 - t/(3 tau_v), tau_v the velocity relaxation time); mean of replicas, error "
+      "from their spread");
   if (Ds.empty()) return;
   auto& D = c.obs["D_self"] = replica_mean(
       Ds,
       "self-diffusion coefficient: least-squares slope of MSD(t) = 4 D t + c over t in [16, 64] "
       "tau_free, per replica; mean of replicas, error from their spread");
-  const double D_th = structure::self_diffusion_first_order(c.scene.model, c.nu, engine::henderson_g(c.nu), c.T_tr);
+  const double D_th =
+      structure::self_diffusion_first_order(c.scene.model, c.nu, engine::henderson_g(c.nu), c.T_tr);
   c.st.reference.D_enskog = D_th;
   c.obs["D_self_ratio"] =
       ratio(D, D_th, 0.5 * c.T_rel, c.R,
