@@ -397,6 +397,13 @@ void add_msd(Context& c) {
   const double D_th =
       structure::self_diffusion_first_order(c.scene.model, c.nu, engine::henderson_g(c.nu), c.T_tr);
   c.st.reference.D_enskog = D_th;
+  // First order, the velocity memory exponential with tau_v = D / T_tr (Ornstein-Uhlenbeck):
+  // 2 T t^2 at t << tau_v, 4 D (t - tau_v) at t >> tau_v.
+  const double tau_v = D_th / c.T_tr;
+  for (const auto& p : curve.points)
+    curve.theory.push_back(4.0 * D_th * (p.x - tau_v * (1.0 - std::exp(-p.x / tau_v))));
+  curve.theory_label =
+      "first order: 4 D (t - tau_v (1 - exp(-t/tau_v))), D = D_enskog, tau_v = D / T_tr";
   c.obs["D_self_ratio"] =
       ratio(D, D_th, 0.5 * c.T_rel, c.R,
             "D_self over the first-order Enskog value sqrt(pi T_tr)/(4 nu g_H) / (eta_n + "
