@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -120,12 +120,12 @@ void add_pair_structure(Context& c) {
   [[maybe_unused]] auto& obs = c.obs;
   [[maybe_unused]] StructureSummary& st = c.st;
   [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
+                                        const std::string& what) {
     obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
   };
-  put("g_contact", estimate(ok, series([](const structure::StructureData& d) {
-                              return d.g->contact_series();
-                            })),
+  put("g_contact",
+      estimate(ok, series([](const structure::StructureData& d) { return d.g->contact_series(); })),
       "pair correlation at contact: quadratic fit to g(r) over [2a, 2.16a] (8 bins of 0.02a) "
       "extrapolated to r = 2a, per snapshot");
   const auto& g = obs["g_contact"];
@@ -211,7 +211,8 @@ void add_velocity_correlations(Context& c) {
   [[maybe_unused]] auto& obs = c.obs;
   [[maybe_unused]] StructureSummary& st = c.st;
   [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
+                                        const std::string& what) {
     obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
   };
   const auto xs =
@@ -246,7 +247,8 @@ void add_autocorrelation(Context& c) {
   [[maybe_unused]] auto& obs = c.obs;
   [[maybe_unused]] StructureSummary& st = c.st;
   [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
+                                        const std::string& what) {
     obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
   };
   const auto& lags = d0.acf->lags();
@@ -301,7 +303,8 @@ void add_collisions(Context& c) {
   [[maybe_unused]] auto& obs = c.obs;
   [[maybe_unused]] StructureSummary& st = c.st;
   [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
+  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
+                                        const std::string& what) {
     obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
   };
   put("un_mean",
@@ -433,12 +436,12 @@ void add_structure(const Scene& scene, const std::vector<const ReplicaResult*>& 
   ref.S0_henderson = structure::henderson_S0(nu);
   ref.collision_rate_enskog = structure::enskog_rate(nu, engine::henderson_g(nu), T_tr);
   // Rate over the Enskog rate at the measured T_tr with Henderson's g: the excess to explain.
-  s.observables["collision_excess"] = ratio(*rate, *ref.collision_rate_enskog, 0.5 * T_rel,
-                                            ok.size(),
-                                            "collision_rate over the Enskog rate 4/sqrt(pi) nu g_H "
-                                            "sqrt(T_tr) (Henderson's g, measured T_tr); errors of "
-                                            "both in quadrature");
-  Context c{scene, ok, d0, nu, scene.model.box_length(), T_tr, T_rel, ok.size(), rate,
+  s.observables["collision_excess"] =
+      ratio(*rate, *ref.collision_rate_enskog, 0.5 * T_rel, ok.size(),
+            "collision_rate over the Enskog rate 4/sqrt(pi) nu g_H "
+            "sqrt(T_tr) (Henderson's g, measured T_tr); errors of "
+            "both in quadrature");
+  Context c{scene,         ok, d0, nu, scene.model.box_length(), T_tr, T_rel, ok.size(), rate,
             s.observables, st};
   for (const auto& o : structure::kObservables)
     if (on.has(o.id)) kParts[static_cast<std::size_t>(o.id)](c);

@@ -59,7 +59,8 @@ MemoryEstimate estimate_memory(const Model& m) {
   // cell offsets and a copy of the largest array being permuted.
   e.transient = n * sizeof(Event);
   if (renumbers_by_cell(m.N)) e.resident += n * sizeof(std::int32_t);  // stable ids (State::id)
-  if (renumbers_by_cell(m.N)) e.transient += n * (sizeof(std::int32_t) + sizeof(Particle)) + 4 * (cells + 1);
+  if (renumbers_by_cell(m.N))
+    e.transient += n * (sizeof(std::int32_t) + sizeof(Particle)) + 4 * (cells + 1);
   // A checkpoint: the arrays and one event per particle, plus a little framing.
   e.checkpoint = n * (per_particle + sizeof(Event)) + 4096;
   if (renumbers_by_cell(m.N)) e.checkpoint += n * sizeof(std::int32_t);

@@ -149,8 +149,10 @@ std::string structure_section(const std::string& dir, const analysis::Summary& s
   row("vacf_decay_rate", "VACF initial decay rate",
       "elastic smooth: the collision rate " + obs_text(s, "collision_rate"));
   row("spin_decorrelation_time", "spin decorrelation time (1/e)", "—");
-  row("msd_ballistic_ratio", "MSD / 2T_tr t² at t = τ_free/64", "elastic smooth, first order: 1 − 1/192");
-  row("D_self", "self-diffusion coefficient D (MSD = 4Dt)", "first-order Enskog " + refv(ref.D_enskog));
+  row("msd_ballistic_ratio", "MSD / 2T_tr t² at t = τ_free/64",
+      "elastic smooth, first order: 1 − 1/192");
+  row("D_self", "self-diffusion coefficient D (MSD = 4Dt)",
+      "first-order Enskog " + refv(ref.D_enskog));
   row("D_self_ratio", "D / first-order Enskog", "1 (2D tails: a few % above)");
   if (!t.rows.empty()) md << markdown_table(t) << "\n";
   return md.str();

@@ -137,11 +137,9 @@ constexpr KeySpec observe_switch() {
                            [](Scene& s, const KeyValue& v) {
                              s.observe.observables.set(O, std::get<bool>(v));
                            }},
-                 .presence = o.written_when_off
-                                 ? TableAccess{}
-                                 : TableAccess{[](const Scene& s) {
-                                                 return s.observe.observables.has(O);
-                                               }},
+                 .presence = o.written_when_off ? TableAccess{} : TableAccess{[](const Scene& s) {
+                   return s.observe.observables.has(O);
+                 }},
                  .meaning = o.meaning,
                  .aliases = o.aliases};
 }

@@ -337,7 +337,8 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
   if (s.observe.observables.has(structure::Observable::msd) && s.run.sample < kMsdMinSample)
     throw InputError("observe.msd = true needs run.sample >= " + format_double(kMsdMinSample) +
                      " (collisions per particle: two windows of 64 mean free times), got " +
-                     format_double(s.run.sample) + where(ctx, "run.sample", lookup(root, "run.sample")));
+                     format_double(s.run.sample) +
+                     where(ctx, "run.sample", lookup(root, "run.sample")));
   return s;
 }
 

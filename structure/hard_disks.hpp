@@ -26,8 +26,7 @@ using engine::enskog_rate;
 // engine/collision_rule.hpp; spins uncorrelated with velocities), and D = T_tr / gamma. For
 // elastic smooth disks D_E = sqrt(pi T)/(4 nu g) = (1/(2 n sigma g)) sqrt(T/(pi M)), sigma =
 // 2a, n = nu/pi (docs/physics.md). Not for the TC model (eta_n then varies per collision).
-inline double self_diffusion_first_order(const engine::Model& m, double nu, double g,
-                                         double T_tr) {
+inline double self_diffusion_first_order(const engine::Model& m, double nu, double g, double T_tr) {
   const double eta_n = 0.5 * (1.0 + m.r);
   const double eta_t = m.r_t > -1.0 ? m.q * (1.0 + m.r_t) / (2.0 * (1.0 + m.q)) : 0.0;
   return T_tr / (enskog_rate(nu, g, T_tr) * (eta_n + 0.5 * eta_t));

@@ -218,8 +218,7 @@ StructureData read_structure(ByteReader& r) {
     for (auto* v : {&m.ref_x_, &m.ref_y_, &m.cur_}) *v = r.get_vector<double>();
     m.msd_ = read_binned(r);
     expect(m.next_ <= m.lags_.size() && m.msd_.bins() == m.lags_.size() &&
-           m.ref_x_.size() == m.ref_y_.size() &&
-           (m.next_ == 0 || m.cur_.size() == m.lags_.size()));
+           m.ref_x_.size() == m.ref_y_.size() && (m.next_ == 0 || m.cur_.size() == m.lags_.size()));
     return m;
   });
   d.trajectory = read_opt<TrajectoryRecorder>(r, [](ByteReader& r) {

@@ -17,9 +17,9 @@ std::string observables_markdown() {
     add(need::collision_log, "collision log");
     add(need::unwrapped, "unwrapped positions");
     add(need::extra_stops, "extra stops");
-    md += "| `" + std::string(o.key) + "` | " + needs + " | " + std::string(o.accumulator) +
-          " | " + std::string(o.summary) + " | " + std::string(o.method) + " | " +
-          std::string(o.figure) + " |\n";
+    md += "| `" + std::string(o.key) + "` | " + needs + " | " + std::string(o.accumulator) + " | " +
+          std::string(o.summary) + " | " + std::string(o.method) + " | " + std::string(o.figure) +
+          " |\n";
   }
   return md;
 }

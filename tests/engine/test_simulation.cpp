@@ -251,8 +251,7 @@ TEST(Simulation, UnwrappedPositionsAreContinuousAcrossTheBoxEdges) {
       if (s1.vx[k] == s0.vx[k] && s1.vy[k] == s0.vy[k]) {  // no collision in between
         EXPECT_NEAR(s1.ux[k] - s0.ux[k], s0.vx[k] * 0.5, 1e-9);
         EXPECT_NEAR(s1.uy[k] - s0.uy[k], s0.vy[k] * 0.5, 1e-9);
-        if (std::abs(s1.x[k] - s0.x[k]) > 0.5 * L || std::abs(s1.y[k] - s0.y[k]) > 0.5 * L)
-          ++wraps;
+        if (std::abs(s1.x[k] - s0.x[k]) > 0.5 * L || std::abs(s1.y[k] - s0.y[k]) > 0.5 * L) ++wraps;
       }
     }
     std::swap(s0, s1);
@@ -299,7 +298,8 @@ TEST(Simulation, RebaseAndRenumberKeepPhysics) {
     s.snapshot(s1);
     std::vector<double> x0(s0.x.size()), y0(s0.x.size());
     for (std::size_t k = 0; k < s0.x.size(); ++k)
-      x0[static_cast<std::size_t>(s0.id[k])] = s0.ux[k], y0[static_cast<std::size_t>(s0.id[k])] = s0.uy[k];
+      x0[static_cast<std::size_t>(s0.id[k])] = s0.ux[k],
+      y0[static_cast<std::size_t>(s0.id[k])] = s0.uy[k];
     double worst = 0;
     for (std::size_t k = 0; k < s1.x.size(); ++k) {
       const auto i = static_cast<std::size_t>(s1.id[k]);

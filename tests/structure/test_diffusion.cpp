@@ -77,8 +77,8 @@ TEST(MsdLaws, BallisticMsdIsTwoTTimesTSquaredAtShortTimes) {
   for (std::size_t k : {std::size_t{1}, std::size_t{2}}) {
     const double t = m.lags()[k], ratio = m.curve().mean(k) / (2.0 * 1.0 * t * t);
     const double expect = 1.0 - t / (3.0 * m.tau_free());
-    std::printf("t = %.4g tau_free: MSD / (2 T t^2) = %.5f (expected ~%.4f)\n",
-                t / m.tau_free(), ratio, expect);
+    std::printf("t = %.4g tau_free: MSD / (2 T t^2) = %.5f (expected ~%.4f)\n", t / m.tau_free(),
+                ratio, expect);
     EXPECT_NEAR(ratio, expect, 0.01);
   }
   // And at long times it is no longer ballistic: far below 2 T t^2 at 64 tau_free.

@@ -58,7 +58,8 @@ TEST(Registry, EachRequestedObservableGetsItsAccumulatorAndOnlyIt) {
 // of its windows with one line naming both keys.
 TEST(Registry, MsdSwitchParsesAndRefusesTooShortARun) {
   const std::string base =
-      "[system]\nN = 100\narea_fraction = 0.1\n[collision]\nr = 1.0\nr_t = -1.0\n[observe]\nmsd = true\n";
+      "[system]\nN = 100\narea_fraction = 0.1\n[collision]\nr = 1.0\nr_t = -1.0\n[observe]\nmsd = "
+      "true\n";
   const Scene s = parse_scene_string(base);
   EXPECT_TRUE(s.observe.observables.has(Observable::msd));
   EXPECT_FALSE(s.observe.observables.has(Observable::structure));
