@@ -111,17 +111,15 @@ constexpr auto series = [](auto f) {
 
 // observe.structure: g(r), S(k), number fluctuations, contact clusters.
 void add_pair_structure(Context& c) {
-  [[maybe_unused]] const Scene& scene = c.scene;
-  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
-  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
-  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
-  [[maybe_unused]] const std::size_t R = c.R;
-  [[maybe_unused]] const Observable* rate = c.rate;
-  [[maybe_unused]] auto& obs = c.obs;
-  [[maybe_unused]] StructureSummary& st = c.st;
-  [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
-                                        const std::string& what) {
+  const std::vector<const ReplicaResult*>& ok = c.ok;
+  const structure::StructureData& d0 = c.d0;
+  const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
+  const std::size_t R = c.R;
+  const Observable* rate = c.rate;
+  auto& obs = c.obs;
+  StructureSummary& st = c.st;
+  auto& ref = c.st.reference;
+  const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
     obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
   };
   put("g_contact",
@@ -202,19 +200,11 @@ void add_pair_structure(Context& c) {
 
 // observe.velocity_correlations: C_L, C_T, C_omega in space.
 void add_velocity_correlations(Context& c) {
-  [[maybe_unused]] const Scene& scene = c.scene;
-  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
-  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
-  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
-  [[maybe_unused]] const std::size_t R = c.R;
-  [[maybe_unused]] const Observable* rate = c.rate;
-  [[maybe_unused]] auto& obs = c.obs;
-  [[maybe_unused]] StructureSummary& st = c.st;
-  [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
-                                        const std::string& what) {
-    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
-  };
+  const Scene& scene = c.scene;
+  const std::vector<const ReplicaResult*>& ok = c.ok;
+  const std::size_t R = c.R;
+  auto& obs = c.obs;
+  StructureSummary& st = c.st;
   const auto xs =
       iota_x(structure::VelocityCorrelations::bins(), 2.0, structure::VelocityCorrelations::kDr);
   const double offset = -1.0 / (scene.model.N - 1.0);
@@ -238,19 +228,11 @@ void add_velocity_correlations(Context& c) {
 
 // observe.autocorrelation: velocity and spin autocorrelation in time.
 void add_autocorrelation(Context& c) {
-  [[maybe_unused]] const Scene& scene = c.scene;
-  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
-  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
-  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
-  [[maybe_unused]] const std::size_t R = c.R;
-  [[maybe_unused]] const Observable* rate = c.rate;
-  [[maybe_unused]] auto& obs = c.obs;
-  [[maybe_unused]] StructureSummary& st = c.st;
-  [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
-                                        const std::string& what) {
-    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
-  };
+  const std::vector<const ReplicaResult*>& ok = c.ok;
+  const structure::StructureData& d0 = c.d0;
+  const std::size_t R = c.R;
+  auto& obs = c.obs;
+  StructureSummary& st = c.st;
   const auto& lags = d0.acf->lags();
   auto& v = st.curves["vacf"] = combine(
       ok, [](const ReplicaResult& r) { return &r.structure.acf->velocity(); }, lags,
@@ -294,17 +276,14 @@ void add_autocorrelation(Context& c) {
 
 // observe.collisions: the pre-collision normal velocity u_n.
 void add_collisions(Context& c) {
-  [[maybe_unused]] const Scene& scene = c.scene;
-  [[maybe_unused]] const std::vector<const ReplicaResult*>& ok = c.ok;
-  [[maybe_unused]] const structure::StructureData& d0 = c.d0;
-  [[maybe_unused]] const double nu = c.nu, L = c.L, T_tr = c.T_tr, T_rel = c.T_rel;
-  [[maybe_unused]] const std::size_t R = c.R;
-  [[maybe_unused]] const Observable* rate = c.rate;
-  [[maybe_unused]] auto& obs = c.obs;
-  [[maybe_unused]] StructureSummary& st = c.st;
-  [[maybe_unused]] auto& ref = c.st.reference;
-  [[maybe_unused]] const auto put = [&](const char* key, const Estimate& e,
-                                        const std::string& what) {
+  const std::vector<const ReplicaResult*>& ok = c.ok;
+  const structure::StructureData& d0 = c.d0;
+  const double T_tr = c.T_tr, T_rel = c.T_rel;
+  const std::size_t R = c.R;
+  auto& obs = c.obs;
+  StructureSummary& st = c.st;
+  auto& ref = c.st.reference;
+  const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
     obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
   };
   put("un_mean",

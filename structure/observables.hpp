@@ -32,7 +32,6 @@ struct Requests {
   int trajectory_frames = 0;      // 0: no trajectory for this replica
   double trajectory_every = 1.0;  // collisions per particle between frames
   bool any() const { return on.any() || trajectory_frames > 0; }
-  unsigned needs() const { return needs_of(on) | (trajectory_frames > 0 ? need::extra_stops : 0u); }
 };
 
 struct StructureData {
