@@ -256,6 +256,24 @@ struct Table<Curve> {
   }
 };
 
+// The theory values beside the structure curves: the names are StructureReference's own list
+// (kFields), so they are spelled once; an unknown name is refused.
+template <>
+struct Codec<StructureReference> {
+  static json write(const StructureReference& r) {
+    json j = json::object();
+    r.for_each([&](std::string_view k, double v) { j[std::string(k)] = Codec<double>::write(v); });
+    return j;
+  }
+  static StructureReference read(const In& in) {
+    in.require_object();
+    StructureReference r;
+    for (const auto& [k, v] : in.raw().items())
+      if (!r.set(k, Codec<double>::read(in.at(k)))) in.at(k).fail("unknown reference value");
+    return r;
+  }
+};
+
 template <>
 struct Table<StructureSummary> {
   static auto fields() {
