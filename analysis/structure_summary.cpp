@@ -102,6 +102,11 @@ struct Context {
   const Observable* rate;  // collision_rate
   std::map<std::string, Observable>& obs;
   StructureSummary& st;
+
+  // An observable from a replica estimate, its method the words `what` and the estimate's own.
+  void put(const char* key, const Estimate& e, const std::string& what) {
+    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
+  }
 };
 
 // A replica's per-snapshot series of one StructureData part.
@@ -119,10 +124,7 @@ void add_pair_structure(Context& c) {
   auto& obs = c.obs;
   StructureSummary& st = c.st;
   auto& ref = c.st.reference;
-  const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
-    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
-  };
-  put("g_contact",
+  c.put("g_contact",
       estimate(ok, series([](const structure::StructureData& d) { return d.g->contact_series(); })),
       "pair correlation at contact: quadratic fit to g(r) over [2a, 2.16a] (8 bins of 0.02a) "
       "extrapolated to r = 2a, per snapshot");
@@ -144,7 +146,7 @@ void add_pair_structure(Context& c) {
             "part of the excess that velocity correlations at contact carry (1 under "
             "molecular chaos); errors in quadrature");
 
-  put("S_k_min",
+  c.put("S_k_min",
       estimate(ok, series([](const structure::StructureData& d) { return d.S->kmin_series(); })),
       "static structure factor at |k| = 2 pi / L, averaged over its two directions, per "
       "snapshot");
@@ -171,12 +173,12 @@ void add_pair_structure(Context& c) {
         p.y, p.error, R, "var(n)/<n> in the largest sub-boxes (l = L/2); " + nf.method);
   }
 
-  put("cluster_mean_size", estimate(ok, series([](const structure::StructureData& d) {
+  c.put("cluster_mean_size", estimate(ok, series([](const structure::StructureData& d) {
                                       return d.clusters->mean_size_series();
                                     })),
       "particle-weighted mean size sum s^2 / N of contact clusters (gap < 0.1a), per "
       "snapshot");
-  put("cluster_largest_fraction", estimate(ok, series([](const structure::StructureData& d) {
+  c.put("cluster_largest_fraction", estimate(ok, series([](const structure::StructureData& d) {
                                              return d.clusters->largest_series();
                                            })),
       "largest contact cluster (gap < 0.1a) over N, per snapshot");
@@ -283,10 +285,7 @@ void add_collisions(Context& c) {
   auto& obs = c.obs;
   StructureSummary& st = c.st;
   auto& ref = c.st.reference;
-  const auto put = [&](const char* key, const Estimate& e, const std::string& what) {
-    obs[key] = make_observable(e.value, e.error, e.replicas, what + "; " + e.method);
-  };
-  put("un_mean",
+  c.put("un_mean",
       estimate(ok, series([](const structure::StructureData& d) { return d.coll->un_mean_; })),
       "mean pre-collision normal relative velocity u_n over the collisions of each interval "
       "between snapshots");

@@ -28,6 +28,10 @@ std::string backslash_escaped(const std::string& s, std::string_view specials) {
 }
 }  // namespace
 
+std::string md_table_cell(const std::string& s) {
+  return backslash_escaped(s, "|\\<>[]`&");
+}
+
 std::string gp_quote(const std::string& s) {
   std::string o = "'";
   for (char c : s) {

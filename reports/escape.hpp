@@ -22,6 +22,9 @@ std::string md_text(const std::string& s);
 // verdict sentences, version strings): the same guarantee as md_text, but the punctuation
 // that cannot start markup on its own ( ( ) . , : ; ' " = + - % / ) and '_' (T_tr) stay.
 std::string md_inline(const std::string& s);
+// A cell of a Markdown pipe table: md_inline's guarantee, and '|' escaped so it cannot end the
+// cell.
+std::string md_table_cell(const std::string& s);
 // The same inside a code span: `s` with a fence longer than any run of backticks in it.
 std::string md_code(const std::string& s);
 // Undoes md_text's backslash escapes (the built-in HTML converter, which escapes for HTML).

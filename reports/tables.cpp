@@ -38,29 +38,12 @@ namespace {
 bool control(char c) {
   return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
 }
-
-// A cell of a pipe table: '|' would end the cell, newlines the row; '<', '[', '`' and '\'
-// would start HTML, a link or image, code or an escape.
-std::string md_cell(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (control(c)) {
-      o += ' ';
-    } else if (std::string_view("|\\<>[]`&").find(c) != std::string_view::npos) {
-      o += '\\';
-      o += c;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
 }  // namespace
 
 std::string markdown_table(const Table& t) {
   std::ostringstream o;
   o << "|";
-  for (const auto& h : t.header) o << " " << md_cell(h) << " |";
+  for (const auto& h : t.header) o << " " << md_table_cell(h) << " |";
   o << "\n|";
   for (std::size_t i = 0; i < t.header.size(); ++i) o << "---|";
   o << "\n";
@@ -69,7 +52,7 @@ std::string markdown_table(const Table& t) {
     for (std::size_t i = 0; i < r.size(); ++i) {
       const bool raw = std::find(t.markdown_columns.begin(), t.markdown_columns.end(), i) !=
                        t.markdown_columns.end();
-      o << " " << (raw ? r[i] : md_cell(r[i])) << " |";
+      o << " " << (raw ? r[i] : md_table_cell(r[i])) << " |";
     }
     o << "\n";
   }

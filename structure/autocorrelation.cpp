@@ -10,8 +10,7 @@ std::vector<double> Autocorrelation::lag_grid() {
   return g;
 }
 
-Autocorrelation::Autocorrelation(double tau_free) : tau_(tau_free) {
-  for (double g : lag_grid()) lags_.push_back(g * tau_free);
+Autocorrelation::Autocorrelation(double tau_free) : LagWindows(lag_grid(), tau_free) {
   v_ = BinnedSeries(lags_.size());
   w_ = BinnedSeries(lags_.size());
 }

@@ -4,27 +4,20 @@
 // the state at lags tau_k = lag_grid()[k] * tau_free after it, tau_free the mean free time.
 // Per window C_v(tau) = <v_i(0).v_i(tau)> / 2 (per component; T_tr / M at tau = 0) and
 // C_w(tau) = <w_i(0) w_i(tau)>; windows are the units of the error.
-#include <limits>
 #include <vector>
 
 #include "engine/simulation.hpp"
 #include "structure/binned.hpp"
+#include "structure/lag_windows.hpp"
 
 namespace roughgas::structure {
 
-class Autocorrelation {
+class Autocorrelation : public LagWindows {
  public:
   // 0, 1/16 .. 1 in steps of 1/16, 1.25 .. 4 in steps of 1/4, 5 .. 32 in steps of 1.
   static std::vector<double> lag_grid();
 
   explicit Autocorrelation(double tau_free = 0);
-  double tau_free() const { return tau_; }
-  const std::vector<double>& lags() const { return lags_; }  // absolute lags
-
-  bool active() const { return next_ > 0 && next_ < lags_.size(); }
-  double next_time() const {
-    return active() ? t0_ + lags_[next_] : std::numeric_limits<double>::infinity();
-  }
   void begin(const engine::Snapshot& s);   // opens a window at s.time (lag 0)
   void record(const engine::Snapshot& s);  // the state at next_time()
   void drop_window();                      // forgets an unfinished window (end of run)
@@ -33,9 +26,7 @@ class Autocorrelation {
   const BinnedSeries& spin() const { return w_; }
 
   // Serialized state (structure/observables.cpp).
-  double tau_ = 0, t0_ = 0;
-  std::size_t next_ = 0;  // next lag to record; 0 = no window open
-  std::vector<double> lags_, ref_vx_, ref_vy_, ref_w_, cur_v_, cur_w_;
+  std::vector<double> ref_vx_, ref_vy_, ref_w_, cur_v_, cur_w_;
   BinnedSeries v_, w_;
 };
 

@@ -14,8 +14,7 @@ std::vector<double> MeanSquaredDisplacement::lag_grid() {
   return g;
 }
 
-MeanSquaredDisplacement::MeanSquaredDisplacement(double tau_free) : tau_(tau_free) {
-  for (double g : lag_grid()) lags_.push_back(g * tau_free);
+MeanSquaredDisplacement::MeanSquaredDisplacement(double tau_free) : LagWindows(lag_grid(), tau_free) {
   msd_ = BinnedSeries(lags_.size());
 }
 

@@ -6,15 +6,15 @@
 // MSD(tau) = <|r_i(tau) - r_i(0)|^2> over the disks; windows are the units of the error.
 // Ballistic at tau << tau_free (MSD = <v^2> tau^2 = 2 T tau^2 in 2D, M = 1), diffusive at
 // tau >> tau_free (MSD = 4 D tau + const, Einstein).
-#include <limits>
 #include <vector>
 
 #include "engine/simulation.hpp"
 #include "structure/binned.hpp"
+#include "structure/lag_windows.hpp"
 
 namespace roughgas::structure {
 
-class MeanSquaredDisplacement {
+class MeanSquaredDisplacement : public LagWindows {
  public:
   // 0, 1/64, 1/32, 1/16 .. 1 in steps of 1/16, 1.25 .. 4 in steps of 1/4, 5 .. 32 in steps
   // of 1, 36 .. 64 in steps of 4 (units of tau_free).
@@ -23,13 +23,6 @@ class MeanSquaredDisplacement {
   static constexpr double kFitFrom = 16, kFitTo = 64;
 
   explicit MeanSquaredDisplacement(double tau_free = 0);
-  double tau_free() const { return tau_; }
-  const std::vector<double>& lags() const { return lags_; }  // absolute lags
-
-  bool active() const { return next_ > 0 && next_ < lags_.size(); }
-  double next_time() const {
-    return active() ? t0_ + lags_[next_] : std::numeric_limits<double>::infinity();
-  }
   void begin(const engine::Snapshot& s);   // opens a window at s.time (lag 0)
   void record(const engine::Snapshot& s);  // the state at next_time()
   void drop_window();                      // forgets an unfinished window (end of run)
@@ -37,9 +30,7 @@ class MeanSquaredDisplacement {
   const BinnedSeries& curve() const { return msd_; }
 
   // Serialized state (structure/observables.cpp).
-  double tau_ = 0, t0_ = 0;
-  std::size_t next_ = 0;  // next lag to record; 0 = no window open
-  std::vector<double> lags_, ref_x_, ref_y_, cur_;
+  std::vector<double> ref_x_, ref_y_, cur_;
   BinnedSeries msd_;
 };
 
