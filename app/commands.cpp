@@ -80,6 +80,10 @@ int run_command(const CommandLine& cl) {
   }
   if (!writer_rank()) return kExitOk;
   if (out.interrupted) {
+    if (!out.kept.empty()) {
+      std::fprintf(stderr, "roughgas: interrupted; kept: %s\n", out.kept.c_str());
+      return kExitInterrupted;
+    }
     if (!out.checkpoint_error.empty()) {
       std::fprintf(stderr,
                    "roughgas: interrupted; the checkpoint could not be written (%s); nothing of "
@@ -154,8 +158,10 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   if (cl.fit_method) ao.fit_method = *analysis::fit_method_from_name(*cl.fit_method);
   ao.threads = cl.threads ? *cl.threads : default_threads();
   ao.bootstrap_resamples = scene.observe.bootstrap;
+  ao.interrupt = &stop_requested();
   const auto t0 = std::chrono::steady_clock::now();
   auto summary = analysis::summarize(scene, saved.results, ao);
+  throw_if_stopped("the analysis of " + dir + "/replicas.bin (nothing in " + dir + " changed)");
   if (cl.refit || (before && before->analysis))
     summary.analysis =
         analysis::AnalysisRecord{ao.bootstrap_resamples, ao.toys, ao.fit_window, ao.fit_method};
@@ -305,11 +311,14 @@ int report_command(const CommandLine& cl) {
               << "report.md)\n";
     return kExitOk;
   }
+  throw_if_stopped("the report of " + dir);
   try {
     reports::write_report(dir);
   } catch (const reports::MalformedResult& e) {
     throw InputError("report " + dir + ": " + e.what());
   }
+  // Cut short by a signal, its figures may be missing: said, with exit 4.
+  throw_if_stopped("the report of " + dir + " (rerun `roughgas report " + dir + "`)");
   std::cout << "report rebuilt in " << dir << "/report.md\n";
   return kExitOk;
 }

@@ -266,7 +266,9 @@ int cost_command(const CommandLine& cl_in) {
     csv << "\n";
   }
   write_text_atomic(dir + "/cost.csv", csv.str());
+  throw_if_stopped("the cost study's report (no cost.json written)");
   reports::write_cost_report(dir, cost);
+  throw_if_stopped("the cost study's report (no cost.json written)");
   // The completion marker, after every other file of the folder.
   write_text_atomic(dir + "/cost.json", cost.dump(2) + "\n");
   if (!cl.quiet) {

@@ -25,6 +25,15 @@ bool echo_rank() {
 }
 }  // namespace
 
+// What a command printed must have reached stdout (a full disk, /dev/full, a closed pipe):
+// otherwise one line on stderr and exit 1.
+static int finish_stdout(int rc) {
+  std::cout.flush();
+  if (std::cout) return rc;
+  std::fprintf(stderr, "roughgas: error: cannot write to standard output\n");
+  return roughgas::app::kExitFailure;
+}
+
 static int run_main(int argc, char** argv) {
   using namespace roughgas::app;
   // GSL's default handler aborts the process; every status is checked instead.
@@ -33,7 +42,7 @@ static int run_main(int argc, char** argv) {
     const CommandLine cl = parse_command_line(argc, argv);
     if (!cl.help_text.empty()) {
       if (echo_rank()) std::cout << cl.help_text;
-      return kExitOk;
+      return finish_stdout(kExitOk);
     }
     install_signal_handlers();
 #ifdef ROUGHGAS_MPI
@@ -41,14 +50,16 @@ static int run_main(int argc, char** argv) {
       throw InputError(cl.command + " runs in one process: start it without mpirun (only run " +
                        "and sweep distribute over MPI ranks)");
 #endif
-    if (cl.command == "run") return run_command(cl);
-    if (cl.command == "sweep") return sweep_command(cl);
-    if (cl.command == "theory") return theory_command(cl);
-    if (cl.command == "merge") return merge_command(cl);
-    if (cl.command == "report") return report_command(cl);
-    if (cl.command == "cost") return cost_command(cl);
-    if (cl.command == "paper") return paper_command(cl);
-    throw InputError("command '" + cl.command + "' is not available in this build");
+    int rc = -1;
+    if (cl.command == "run") rc = run_command(cl);
+    if (cl.command == "sweep") rc = sweep_command(cl);
+    if (cl.command == "theory") rc = theory_command(cl);
+    if (cl.command == "merge") rc = merge_command(cl);
+    if (cl.command == "report") rc = report_command(cl);
+    if (cl.command == "cost") rc = cost_command(cl);
+    if (cl.command == "paper") rc = paper_command(cl);
+    if (rc < 0) throw InputError("command '" + cl.command + "' is not available in this build");
+    return finish_stdout(rc);
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "roughgas: %s\n", e.what());
     return kExitInterrupted;

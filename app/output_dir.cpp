@@ -85,9 +85,25 @@ bool roughgas_entry(const std::string& name, bool paper, bool is_directory) {
   if (known_names().count(n)) return true;
   if (paper && (n == "scenes" || n == "fdr")) return true;
   if (starts_with(n, ".roughgas-write-test")) return true;
-  for (const char* p : {"fig", "point-", "level-", "knob-", "collapse-replica-"})
+  // Folders roughgas makes: a sweep's points, cost's levels and knobs, an MPI run's partial.
+  if (is_directory) {
+    for (const char* p : {"point-", "level-", "knob-", "collapse-replica-"})
+      if (starts_with(n, p)) return true;
+    // The paper's parts: fig1-fig3, fig2, fig4, beyond-r0.1, beyond-elastic.
+    if (paper && (starts_with(n, "fig") || starts_with(n, "beyond-"))) return true;
+    return n.find('=') != std::string::npos || n == "partial";
+  }
+  // Files: figures and their data, and the optional outputs of [observe] (structure curves,
+  // trajectories, the snapshot's table); a folder of the user's named figures/ is none.
+  const auto ends_with = [&](const char* e) {
+    const std::string x(e);
+    return n.size() >= x.size() && n.compare(n.size() - x.size(), x.size(), x) == 0;
+  };
+  for (const char* p : {"fig", "point-", "level-", "knob-", "collapse-replica-", "beyond_"})
     if (starts_with(n, p)) return true;
-  return is_directory && n.find('=') != std::string::npos;
+  if (starts_with(n, "structure_") && ends_with(".csv")) return true;
+  if (starts_with(n, "trajectory-") && ends_with(".xyz")) return true;
+  return n == "snapshot_figure.csv" || n == "kick_cycle.csv" || n == "report-style.html";
 }
 
 std::vector<std::string> point_directories(const std::vector<std::vector<std::string>>& points) {
@@ -204,6 +220,9 @@ OutputFolder claim_output_folder(const std::string& dir, const ClaimOptions& opt
   // 1. No input may be a file this command writes or removes (checked before anything is made).
   for (const auto& in : opt.inputs) {
     const std::string entry = entry_inside(dir, in);
+    if (entry == kLockName)
+      throw InputError("the input " + in + " is named like the lock roughgas keeps in " + dir +
+                       " (" + kLockName + "): rename it or choose another output directory");
     if (!entry.empty() && !merge_input(entry) &&
         roughgas_entry(entry, paper, fs::is_directory(fs::path(dir) / entry)))
       throw InputError("output directory " + dir + " holds the input " + in +
@@ -227,6 +246,14 @@ OutputFolder claim_output_folder(const std::string& dir, const ClaimOptions& opt
     for (int attempt = 0;; ++attempt) {
       const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
       if (fd < 0) throw InputError(file_mode_error(dir, errno));
+      // A file of that name roughgas did not write (its holder line, or empty when a holder
+      // was killed before writing it) is the user's: never truncated, never removed.
+      if (const std::string h = read_holder(fd); !h.empty() && !starts_with(h, "pid ")) {
+        ::close(fd);
+        throw InputError("output directory " + dir + " holds a file " + kLockName +
+                         " that roughgas did not write: move it or choose another output "
+                         "directory");
+      }
       if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
         const int e = errno;
         std::string holder = read_holder(fd);

@@ -312,7 +312,9 @@ int paper_command(const CommandLine& cl_in) {
       "(T_rot = 113.6(5), T_tr = 16.60(11) in the first eighth of the kick interval) against "
       "the paper's R near mean field (3.43), which only the time average (3.522(5)) matches. "
       "So the paper's α and its R cannot come from one way of sampling (docs/paper.md).");
+  throw_if_stopped("the paper's report (no paper.json written)");
   reports::write_paper_report(dir, pj);
+  throw_if_stopped("the paper's report (no paper.json written)");
   // The completion marker, after every other file of the folder.
   write_text_atomic(dir + "/paper.json", pj.dump(2) + "\n");
   if (!cl.quiet)

@@ -1,5 +1,6 @@
 #include "app/runner.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -375,7 +376,22 @@ RunOutcome grow_into(const RunRequest& req) {
     if (run.interrupted || stop_flag(req).load()) {
       RunOutcome out;
       out.interrupted = true;
-      out.checkpoint_error = "a run growing toward run.target keeps no checkpoint";
+      if (all.empty() || req.dir.empty()) {
+        out.checkpoint_error = "the first batch of a run growing toward run.target was not done";
+        return out;
+      }
+      // The finished batches are an ensemble of their own: scene.toml (run.replicas = those
+      // replicas) and replicas.bin, from which `roughgas report DIR` finishes the folder.
+      try {
+        write_text_atomic(req.dir + "/scene.toml", scene_to_toml(current.scene));
+        save_results(req.dir + "/replicas.bin", scene_fingerprint(current.scene), 0,
+                     static_cast<int>(all.size()), all);
+        out.kept = std::to_string(all.size()) + " finished replicas in " + req.dir +
+                   "/replicas.bin and " + req.dir + "/scene.toml (`roughgas report " + req.dir +
+                   "` finishes the folder)";
+      } catch (const std::exception& e) {
+        out.checkpoint_error = e.what();
+      }
       return out;
     }
     const auto c = cost_of(run);
@@ -428,7 +444,16 @@ RunOutcome run_into(const RunRequest& req) {
 #ifdef ROUGHGAS_MPI
   grow = grow && !distributed();
 #endif
-  if (grow) return grow_into(req);
+  // Refused as bad input before the ensemble allocates its result slots (the byte figure).
+  check_memory(scene, std::min(thread_count(req), std::max(last - first, 1)),
+               std::max(last - first, 0));
+  if (grow) {
+    if (req.checkpoint.every_s > 0 && !req.quiet)
+      std::fprintf(stderr,
+                   "roughgas: warning: --checkpoint-every: a run growing toward run.target writes "
+                   "no checkpoint; a signal keeps the finished batches' replicas instead\n");
+    return grow_into(req);
+  }
   EnsembleOptions o = ensemble_options(req);
   o.first = first;
   o.last = last;
@@ -499,12 +524,21 @@ std::optional<analysis::Sweep> run_sweep_into(const SweepRequest& req) {
   for (const auto& sc : scenes)
     check_memory(sc, std::min(thread_count(base), sc.run.replicas), sc.run.replicas);
   OutputFolder folder;
+  // Every point's folder is locked like the sweep's own for the whole sweep: a command started
+  // meanwhile in one of them is refused, and a folder another command completed is no point
+  // of this sweep (refused, naming it, before anything of it is written).
+  std::vector<OutputFolder> point_folders;
   if (writer_rank()) {
     if (plan.claim) {
       folder = claim_output_folder(dir, *plan.claim);
     } else {
       prepare_output_dir(dir);
     }
+    ClaimOptions pc;
+    if (plan.claim) pc.holder = plan.claim->holder;
+    pc.paper = plan.claim && plan.claim->paper;
+    for (const auto& name : names)
+      point_folders.push_back(claim_output_folder(dir + "/" + name, pc));
   }
   std::vector<EnsembleRun> distributed_runs;
 #ifdef ROUGHGAS_MPI
@@ -565,8 +599,17 @@ std::optional<analysis::Sweep> run_sweep_into(const SweepRequest& req) {
     point.directory = name;
     sweep.points.push_back(std::move(point));
   }
-  // sweep.csv and the report, then sweep.json: the sweep's completion marker.
+  // sweep.csv and the report, then sweep.json: the sweep's completion marker. A signal during
+  // the report leaves no marker (the points stay; `roughgas report DIR` needs sweep.json, so
+  // the sweep is rerun with --replace).
+  const std::string stopped = "interrupted during the sweep's report; the points are in " + dir;
+  if (stop_flag(base).load()) throw Interrupted(stopped);
   reports::write_sweep_outputs(dir, sweep);
+  if (stop_flag(base).load()) {
+    std::error_code ec;
+    fs::remove(dir + "/sweep.json", ec);
+    throw Interrupted(stopped);
+  }
   return sweep;
 }
 
@@ -594,8 +637,21 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
 }
 
 void install_signal_handlers() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // sigaction, unconditionally: a roughgas started with SIGINT ignored (a background job of a
+  // shell) still stops cleanly on it; SIGHUP (a closed terminal) is a stop like SIGTERM.
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
+
+const std::atomic<bool>& stop_requested() {
+  return g_interrupt;
+}
+
+void throw_if_stopped(const std::string& phase) {
+  if (g_interrupt.load()) throw Interrupted("interrupted during " + phase);
 }
 
 }  // namespace roughgas::app

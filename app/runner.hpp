@@ -94,6 +94,8 @@ struct RunOutcome {
   analysis::Summary summary;
   bool interrupted = false;      // a checkpoint (or nothing) was written instead of results
   std::string checkpoint_error;  // interrupted, but the checkpoint could not be written
+  // Interrupted without a checkpoint (a run growing toward run.target), what was kept instead.
+  std::string kept;
 };
 
 // Under mpirun every rank computes; only rank 0 writes files and prints.
@@ -177,7 +179,11 @@ std::optional<analysis::Sweep> run_sweep_into(const SweepRequest& req);
 // Prints the headline numbers and where the results are.
 void print_summary_line(const analysis::Summary& summary, const std::string& dir);
 
-// Set by SIGINT/SIGTERM; a running ensemble checkpoints and stops.
+// Set by SIGINT, SIGTERM and SIGHUP; a running ensemble checkpoints and stops.
 void install_signal_handlers();
+// The flag those signals set (every phase of every command polls it).
+const std::atomic<bool>& stop_requested();
+// Throws Interrupted ("interrupted during PHASE") once a signal arrived.
+void throw_if_stopped(const std::string& phase);
 
 }  // namespace roughgas::app
