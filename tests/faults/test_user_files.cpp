@@ -178,5 +178,57 @@ TEST(UserFiles, StdoutThatCannotBeWrittenIsAnError) {
   EXPECT_TRUE(one_line(read_text(d / "err"))) << read_text(d / "err");
 }
 
+// Waits until `path` exists (empty or not), at most timeout_s.
+bool wait_for(const std::string& path, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s) {
+    if (fs::exists(path)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// A gnuplot that answers --version and, once `slow_when` exists, marks `marker` and takes two
+// seconds per figure (a report long enough to be interrupted). Returns the PATH for the child.
+std::string slow_gnuplot(const ScratchDir& d, const std::string& slow_when,
+                         const std::string& marker) {
+  fs::create_directories(d / "bin");
+  write_text(d / "bin/gnuplot",
+             "#!/bin/sh\n"
+             "if [ \"$1\" = --version ]; then echo 'gnuplot 5.4 patchlevel 2'; exit 0; fi\n"
+             "if [ -e '" +
+                 slow_when + "' ]; then : > '" + marker +
+                 "'; sleep 2; fi\n"
+                 "cat > /dev/null; exit 0\n");
+  fs::permissions(d / "bin/gnuplot", fs::perms::owner_all);
+  return (d / "bin") + ":/usr/bin:/bin";
+}
+
+// A signal during the sweep's own report: exit 4 and no sweep.json (it ended with exit 0 and
+// the completion marker over a report cut short).
+TEST(UserFiles, SignalInTheSweepReportLeavesNoCompletionMarker) {
+  ScratchDir d("uf-sweep-report");
+  const std::string scene = scene_file(d, kTiny);
+  const std::string path = slow_gnuplot(d, d / "S/sweep.csv", d / "in-report");
+  Child c({"sweep", scene, "--vary", "run.sample=10,12", "--out", "S"}, d.str(), -1, path);
+  ASSERT_TRUE(wait_for(d / "in-report", 60)) << c.err();
+  c.signal_it(SIGTERM);
+  EXPECT_EQ(c.wait(30), 4) << c.err();
+  EXPECT_FALSE(fs::exists(d / "S/sweep.json"));
+}
+
+// `report` of a complete folder stops on SIGTERM with exit 4 (it finished and said done).
+TEST(UserFiles, ReportOfACompleteFolderHonoursSigterm) {
+  ScratchDir d("uf-report-done");
+  const std::string scene = scene_file(d, kTiny);
+  ASSERT_EQ(run_in(d, {"run", scene, "--out", "out"}).code, 0);
+  const std::string path = slow_gnuplot(d, d / "slow", d / "in-report");
+  write_text(d / "slow", "");
+  Child c({"report", "out"}, d.str(), -1, path);
+  ASSERT_TRUE(wait_for(d / "in-report", 60)) << c.err();
+  c.signal_it(SIGTERM);
+  EXPECT_EQ(c.wait(30), 4) << c.err();
+}
+
 }  // namespace
 }  // namespace roughgas::testing
