@@ -311,6 +311,19 @@ OutputFolder claim_output_folder(const std::string& dir, const ClaimOptions& opt
                          "): pass --replace to remove that run's files first, or choose another "
                          "output directory");
       }
+      // A folder of the earlier run another roughgas is writing (a point of a sweep) stays.
+      for (const auto& name : found) {
+        const std::string sub = dir + "/" + name + "/" + kLockName;
+        const int lfd = ::open(sub.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+        if (lfd < 0) continue;
+        const bool busy = ::flock(lfd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+        const std::string holder = busy ? read_holder(lfd) : std::string();
+        ::close(lfd);
+        if (busy)
+          throw InputError("--replace: " + dir + "/" + name + " is in use by another roughgas (" +
+                           (holder.empty() ? std::string("pid unknown") : holder) +
+                           "): wait for it to finish");
+      }
       for (const auto& name : found) {
         std::error_code re;
         fs::remove_all(fs::path(dir) / name, re);

@@ -230,5 +230,21 @@ TEST(UserFiles, ReportOfACompleteFolderHonoursSigterm) {
   EXPECT_EQ(c.wait(30), 4) << c.err();
 }
 
+// `sweep --replace` never removes a point folder another roughgas is writing (it deleted the
+// running command's folder).
+TEST(UserFiles, ReplaceKeepsAPointFolderInUse) {
+  ScratchDir d("uf-replace-busy");
+  const std::string scene = scene_file(d, kTiny);
+  Child run({"run", scene, "--set", "run.sample=1e8", "--out", "S/sample=10"}, d.str());
+  ASSERT_TRUE(wait_for_file(d / "S/sample=10/.roughgas.lock", 30)) << run.err();
+  const auto r = run_in(d, {"sweep", scene, "--vary", "run.sample=10", "--replace", "--out", "S"});
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_TRUE(fs::exists(d / "S/sample=10/.roughgas.lock"));
+  run.signal_it(SIGTERM);
+  EXPECT_EQ(run.wait(20), 4) << run.err();
+  EXPECT_TRUE(fs::exists(d / "S/sample=10/checkpoint.bin")) << run.err();
+}
+
 }  // namespace
 }  // namespace roughgas::testing
