@@ -102,21 +102,26 @@ TEST(Signals, SigtermStopsThePaperAsAnInterruption) {
   EXPECT_FALSE(fs::exists(d / "out/paper.json"));
 }
 
-// A signal during the report (here a gnuplot that takes 3 s for anything): exit 4 once the
+// A signal during the report (here a gnuplot that takes 3 s for a figure): exit 4 once the
 // report step in progress ends, and no summary.json over a report it may have cut short;
 // replicas.bin stays, from which `roughgas report` finishes the folder.
 TEST(Signals, SigtermDuringTheReportLeavesNoCompletionMarker) {
   ScratchDir d("sig-report");
   const std::string scene = scene_file(d, kTiny);
   fs::create_directories(d / "bin");
-  write_text(d / "bin/gnuplot", "#!/bin/sh\n/bin/sleep 3\nexit 1\n");
+  // It marks that the report has begun (a fixed wait after replicas.bin raced the analysis).
+  write_text(
+      d / "bin/gnuplot",
+      "#!/bin/sh\n"
+      "case \"$1\" in --version) echo 'gnuplot 5.4 patchlevel 2'; exit 0;; -e) exit 0;; esac\n"
+      ": > '" +
+          d / "in-gnuplot" + "'\n/bin/sleep 3\nexit 1\n");
   fs::permissions(d / "bin/gnuplot", fs::perms::owner_all);
   Child c({"run", scene, "--quiet", "--out", "out"}, d.str(), -1, d / "bin");
   // The simulation of kTiny takes a few hundred ms; then the report waits on gnuplot.
-  for (int i = 0; i < 100 && !fs::exists(d / "out/replicas.bin"); ++i)
+  for (int i = 0; i < 600 && !fs::exists(d / "in-gnuplot"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(fs::exists(d / "out/replicas.bin")) << c.err();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(fs::exists(d / "in-gnuplot")) << c.err();
   c.signal_it(SIGTERM);
   EXPECT_EQ(c.wait(15.0), 4) << c.err();
   EXPECT_NE(c.err().find("interrupted during the report"), std::string::npos) << c.err();
