@@ -9,6 +9,7 @@
 #include "app/cost.hpp"
 #include "app/paper.hpp"
 #include "app/runner.hpp"
+#include "reports/process.hpp"
 #include "scene/input_error.hpp"
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"
@@ -61,6 +62,11 @@ static int run_main(int argc, char** argv) {
     if (rc < 0) throw InputError("command '" + cl.command + "' is not available in this build");
     return finish_stdout(rc);
   } catch (const Interrupted& e) {
+    std::fprintf(stderr, "roughgas: %s\n", e.what());
+    return kExitInterrupted;
+  } catch (const roughgas::reports::ToolInterrupted& e) {
+    // gnuplot or pandoc ended by the signal in any phase's report: an interruption (exit 4);
+    // the completion marker, written last, was not reached.
     std::fprintf(stderr, "roughgas: %s\n", e.what());
     return kExitInterrupted;
   } catch (const InputError& e) {
