@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <sstream>
 
+#include "analysis/cost_study.hpp"
 #include "analysis/estimates.hpp"
 #include "analysis/power_law.hpp"
 #include "analysis/target.hpp"
@@ -23,8 +26,6 @@
 
 namespace roughgas::app {
 
-using nlohmann::json;
-
 namespace {
 
 const std::vector<std::string> kKeys = {"T_tr", "T_rot", "R", "alpha_omega", "alpha_v"};
@@ -35,40 +36,47 @@ std::string g(double x, int digits = 3) {
   return buf;
 }
 
-std::optional<std::pair<double, double>> value_error(const json& s, const std::string& k) {
-  if (!s["observables"].contains(k)) return {};
-  const auto& o = s["observables"][k];
-  if (!o.contains("error") || !o["value"].is_number()) return {};
-  return std::make_pair(o["value"].get<double>(), o["error"].get<double>());
+using analysis::CostKnob;
+using analysis::CostLevel;
+using analysis::CostScaling;
+using analysis::Summary;
+
+// The value and standard error of an observable, where it has an error.
+std::optional<std::pair<double, double>> value_error(
+    const std::map<std::string, analysis::Observable>& obs, const std::string& k) {
+  const auto it = obs.find(k);
+  if (it == obs.end() || !it->second.error) return {};
+  return std::make_pair(it->second.value, *it->second.error);
 }
 
-json level_entry(const json& s, int level, int replicas, double sample) {
-  json l = {{"level", level},
-            {"replicas", replicas},
-            {"sample", sample},
-            {"cpu_s", s["cost"]["cpu_s"]},
-            {"wall_s", s["cost"]["wall_s"]},
-            {"cpu_s_text", g(s["cost"]["cpu_s"].get<double>())},
-            {"wall_s_text", g(s["cost"]["wall_s"].get<double>())},
-            {"collisions", s["cost"]["collisions"]},
-            {"seed", s["seed"]},
-            {"version", s["version"]},
-            {"cost", s["cost"]},
-            {"observables", json::object()}};
+CostLevel level_entry(const Summary& s, int level, int replicas, double sample) {
+  CostLevel l;
+  l.level = level, l.replicas = replicas, l.sample = sample;
+  l.cpu_s = s.cost.cpu_s, l.wall_s = s.cost.wall_s;
+  l.cpu_s_text = g(s.cost.cpu_s), l.wall_s_text = g(s.cost.wall_s);
+  l.collisions = s.cost.collisions, l.seed = s.seed;
+  l.version = s.version;
+  l.cost = s.cost;
   for (const auto& k : kKeys)
-    if (s["observables"].contains(k)) l["observables"][k] = s["observables"][k];
+    if (const auto* o = s.find(k)) l.observables[k] = *o;
   return l;
 }
 
 // "Δ(σ)" text of alt − base with the combined error, and the shift in combined errors.
-std::string change_text(const json& base, const json& alt, const std::string& k, int reps,
+std::string change_text(const Summary& base, const Summary& alt, const std::string& k, int reps,
                         double* z_out) {
-  const auto a = value_error(base, k), b = value_error(alt, k);
+  const auto a = value_error(base.observables, k), b = value_error(alt.observables, k);
   if (!a || !b) return "—";
   const double d = b->first - a->first, e = std::hypot(a->second, b->second);
   const double z = e > 0 ? d / e : 0;
   if (z_out) *z_out = z;
   return format::pdg_text(d, e, analysis::error_digits(reps)) + " (" + g(z, 2) + ")";
+}
+
+// A number as cost.json stores it (cost.csv repeats the file's numbers).
+template <class T>
+std::string json_number(T x) {
+  return nlohmann::json(x).dump();
 }
 
 }  // namespace
@@ -108,21 +116,19 @@ int cost_command(const CommandLine& cl_in) {
                                                        {std::max(2, R / 2), S / 2},
                                                        {R, S / 2},
                                                        {R, S}};
-  json cost = {{"version", ::roughgas::version()},
-               {"scene", cl.scene},
-               {"levels", json::array()},
-               {"scaling", json::object()},
-               {"knobs", json::array()},
-               {"analysis", "bootstrap " + std::to_string(scene0.observe.bootstrap) +
-                                " resamples, no goodness-of-fit toys"}};
-  cost["description"] =
+  analysis::CostStudy cost;
+  cost.version = ::roughgas::version();
+  cost.scene = cl.scene;
+  cost.analysis = "bootstrap " + std::to_string(scene0.observe.bootstrap) +
+                  " resamples, no goodness-of-fit toys";
+  cost.description =
       "Accuracy against time for " + cl.scene + ": " + std::to_string(budgets.size()) +
       " budgets from " + std::to_string(budgets.front().first) + " replicas × " +
       g(budgets.front().second) + " to " + std::to_string(R) + " replicas × " + g(S) +
       " collisions per particle (equilibration " + g(scene0.run.equilibrate) +
       " each). CPU seconds count the simulation only (analysis with " +
       std::to_string(scene0.observe.bootstrap) + " bootstrap resamples comes on top).";
-  std::vector<json> summaries;
+  std::vector<Summary> summaries;
   for (std::size_t i = 0; i < budgets.size(); ++i) {
     const auto [reps, sample] = budgets[i];
     if (!cl.quiet)
@@ -130,47 +136,47 @@ int cost_command(const CommandLine& cl_in) {
                    i + 1, budgets.size(), reps, sample);
     const Scene sc =
         load_scene(cl, {"run.replicas=" + std::to_string(reps), "run.sample=" + g(sample, 17)});
-    summaries.push_back(reports::to_json(point(sc, dir + "/level-" + std::to_string(i))));
-    cost["levels"].push_back(level_entry(summaries.back(), int(i), reps, sample));
+    summaries.push_back(point(sc, dir + "/level-" + std::to_string(i)));
+    cost.levels.push_back(level_entry(summaries.back(), int(i), reps, sample));
   }
 
   // error ∝ cost^b: log-log least squares over the budgets (analysis/power_law.hpp).
   for (const auto& k : kKeys) {
     std::vector<double> cpu, err;
-    for (const auto& l : cost["levels"]) {
-      const auto ve = value_error(l, k);
+    for (const auto& l : cost.levels) {
+      const auto ve = value_error(l.observables, k);
       if (!ve || !(ve->second > 0)) continue;
-      cpu.push_back(l["cpu_s"].get<double>());
+      cpu.push_back(l.cpu_s);
       err.push_back(ve->second);
     }
     if (cpu.size() < 2) continue;
     const auto law = analysis::fit_power_law(cpu, err);
-    json s = {
-        {"exponent", law.exponent}, {"log_prefactor", law.log_prefactor}, {"points", law.points}};
-    if (std::isfinite(law.exponent_error)) s["exponent_error"] = law.exponent_error;
-    s["exponent_text"] = format::pdg_text(law.exponent, law.exponent_error, 2);
-    s["first_error_text"] = g(err.front());
-    s["last_error_text"] = g(err.back());
+    CostScaling s;
+    s.exponent = law.exponent, s.log_prefactor = law.log_prefactor, s.points = law.points;
+    if (std::isfinite(law.exponent_error)) s.exponent_error = law.exponent_error;
+    s.exponent_text = format::pdg_text(law.exponent, law.exponent_error, 2);
+    s.first_error_text = g(err.front());
+    s.last_error_text = g(err.back());
     for (const auto& [tk, tv] : cl.targets) {
       if (tk != k) continue;
       // error ∝ cost^(−1/2) from the largest budget (the fitted b is noisy with 5 points).
       const double cpu_last = cpu.back();
       const double need = analysis::cost_for_error(cpu_last, err.back(), tv);
-      s["target"] = tv;
-      s["target_cpu_s"] = need;
-      s["target_text"] = "error " + g(tv) + ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) +
-                         " × the largest budget)";
+      s.target = tv;
+      s.target_cpu_s = need;
+      s.target_text = "error " + g(tv) + ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) +
+                      " × the largest budget)";
     }
-    cost["scaling"][k] = s;
+    cost.scaling[k] = s;
   }
 
   // Systematic knobs, each against the middle budget (same replicas and span).
   const std::size_t mid = 2;
-  const json& base = summaries[mid];
+  const Summary& base = summaries[mid];
   const int reps = budgets[mid].first;
   const std::vector<std::string> budget_ov = {"run.replicas=" + std::to_string(reps),
                                               "run.sample=" + g(budgets[mid].second, 17)};
-  const double base_cpu = base["cost"]["cpu_s"].get<double>();
+  const double base_cpu = base.cost.cpu_s;
   std::vector<std::pair<std::string, std::vector<std::string>>> knobs;
   knobs.push_back({"N (finite size)", {"system.N=" + std::to_string(scene0.model.N * 2)}});
   knobs.push_back({"t_c (TC model)",
@@ -184,55 +190,46 @@ int cost_command(const CommandLine& cl_in) {
     if (!cl.quiet) std::fprintf(stderr, "cost: knob %s (%s)\n", name.c_str(), ov[0].c_str());
     std::vector<std::string> all = budget_ov;
     all.insert(all.end(), ov.begin(), ov.end());
-    const json alt =
-        reports::to_json(point(load_scene(cl, all), dir + "/knob-" + std::to_string(i)));
-    const double cpu = alt["cost"]["cpu_s"].get<double>();
-    json row = {{"knob", name},
-                {"setting", ov[0]},
-                {"cpu_s", cpu},
-                {"cost_text", g(cpu) + " (× " + g(base_cpu > 0 ? cpu / base_cpu : 0, 2) + ")"},
-                {"changes", json::object()}};
+    const Summary alt = point(load_scene(cl, all), dir + "/knob-" + std::to_string(i));
+    const double cpu = alt.cost.cpu_s;
+    CostKnob row{name, ov[0], cpu,
+                 g(cpu) + " (× " + g(base_cpu > 0 ? cpu / base_cpu : 0, 2) + ")", {}};
     for (const auto& k : kKeys) {
       double z = 0;
-      row["changes"][k] = change_text(base, alt, k, reps, &z);
+      row.changes[k] = change_text(base, alt, k, reps, &z);
       if (std::abs(z) >= 2) shifted.push_back(name + " shifts " + k + " by " + g(z, 2) + " σ");
     }
-    cost["knobs"].push_back(row);
+    cost.knobs.push_back(row);
   }
   // Analysis-only knobs: from the baseline summary, no extra simulation.
   for (const std::string q : {"omega", "v"}) {
     const std::string k = "alpha_" + q;
-    if (!base["observables"].contains(k)) continue;
-    const auto& o = base["observables"][k];
-    json row = {{"knob", "fit method (" + q + ")"},
-                {"setting", "least squares, A, B, α free (the paper's)"},
-                {"cpu_s", 0.0},
-                {"cost_text", "0 (analysis only)"},
-                {"changes", json::object()}};
-    if (base["observables"].contains(k + "_paper_fit")) {
-      const auto& p = base["observables"][k + "_paper_fit"];
-      const double d = p["value"].get<double>() - o["value"].get<double>();
-      const double e = o.value("error", 0.0);
-      row["changes"][k] = format::pdg_text(d, e, analysis::error_digits(reps)) + " (" +
-                          g(e > 0 ? d / e : 0, 2) + ")";
+    const auto* o = base.find(k);
+    if (!o) continue;
+    CostKnob row{"fit method (" + q + ")", "least squares, A, B, α free (the paper's)", 0.0,
+                 "0 (analysis only)", {}};
+    const double e = o->error.value_or(0.0);
+    if (const auto* p = base.find(k + "_paper_fit")) {
+      const double d = p->value - o->value;
+      row.changes[k] = format::pdg_text(d, e, analysis::error_digits(reps)) + " (" +
+                       g(e > 0 ? d / e : 0, 2) + ")";
       if (e > 0 && std::abs(d / e) >= 2)
         shifted.push_back("the fit method shifts " + k + " by " + g(d / e, 2) + " σ");
     }
-    cost["knobs"].push_back(row);
-    if (o.contains("systematic_fit_range")) {
-      const double sr = o["systematic_fit_range"].get<double>();
-      const double e = o.value("error", 0.0);
-      json rr = {{"knob", "fit range (" + q + ")"},
-                 {"setting", "|x| ≤ x_max varied (fits.alpha_vs_range)"},
-                 {"cpu_s", 0.0},
-                 {"cost_text", "0 (analysis only)"},
-                 {"changes", {{k, "spread " + g(sr, 2) + " (" + g(e > 0 ? sr / e : 0, 2) + ")"}}}};
-      cost["knobs"].push_back(rr);
+    cost.knobs.push_back(row);
+    if (o->systematic_fit_range) {
+      const double sr = *o->systematic_fit_range;
+      cost.knobs.push_back(
+          {"fit range (" + q + ")",
+           "|x| ≤ x_max varied (fits.alpha_vs_range)",
+           0.0,
+           "0 (analysis only)",
+           {{k, "spread " + g(sr, 2) + " (" + g(e > 0 ? sr / e : 0, 2) + ")"}}});
       if (e > 0 && sr / e >= 2)
         shifted.push_back("the fit range moves " + k + " by " + g(sr / e, 2) + " σ");
     }
   }
-  cost["knob_note"] =
+  cost.knob_note =
       "Each knob is one run at the middle budget (" + std::to_string(reps) + " replicas × " +
       g(budgets[mid].second) +
       ") with one setting changed; Δ is the change of the estimate against that budget's "
@@ -248,7 +245,7 @@ int cost_command(const CommandLine& cl_in) {
     for (std::size_t i = 0; i < shifted.size(); ++i) advice << (i ? "; " : "") << shifted[i];
     advice << ". Beyond these, more replicas buy accuracy at error ∝ cost^−1/2.";
   }
-  cost["advice"] = advice.str();
+  cost.advice = advice.str();
 
   std::ostringstream csv;
   csv << "# roughgas " << ::roughgas::version() << "; cost of " << cl.scene
@@ -256,11 +253,11 @@ int cost_command(const CommandLine& cl_in) {
       << "cpu_s,wall_s,collisions";
   for (const auto& k : kKeys) csv << "," << k << "," << k << "_error";
   csv << "\n";
-  for (const auto& l : cost["levels"]) {
-    csv << l["level"].dump() << "," << l["replicas"].dump() << "," << l["sample"].dump() << ","
-        << l["cpu_s"].dump() << "," << l["wall_s"].dump() << "," << l["collisions"].dump();
+  for (const auto& l : cost.levels) {
+    csv << l.level << "," << l.replicas << "," << json_number(l.sample) << ","
+        << json_number(l.cpu_s) << "," << json_number(l.wall_s) << "," << l.collisions;
     for (const auto& k : kKeys) {
-      const auto ve = value_error(l, k);
+      const auto ve = value_error(l.observables, k);
       csv << "," << (ve ? g(ve->first, 17) : "") << "," << (ve ? g(ve->second, 17) : "");
     }
     csv << "\n";
@@ -268,18 +265,16 @@ int cost_command(const CommandLine& cl_in) {
   write_text_atomic(dir + "/cost.csv", csv.str());
   reports::write_cost_report(dir, cost);
   // The completion marker, after every other file of the folder.
-  write_text_atomic(dir + "/cost.json", cost.dump(2) + "\n");
+  write_text_atomic(dir + "/cost.json", reports::to_json(cost).dump(2) + "\n");
   if (!cl.quiet) {
-    for (const auto& k : kKeys)
-      if (cost["scaling"].contains(k))
-        std::cout << "  " << k << ": error "
-                  << cost["scaling"][k]["first_error_text"].get<std::string>() << " -> "
-                  << cost["scaling"][k]["last_error_text"].get<std::string>() << ", exponent "
-                  << cost["scaling"][k]["exponent_text"].get<std::string>()
-                  << (cost["scaling"][k].contains("target_text")
-                          ? ", " + cost["scaling"][k]["target_text"].get<std::string>()
-                          : std::string())
-                  << "\n";
+    for (const auto& k : kKeys) {
+      const auto it = cost.scaling.find(k);
+      if (it == cost.scaling.end()) continue;
+      const CostScaling& s = it->second;
+      std::cout << "  " << k << ": error " << s.first_error_text << " -> " << s.last_error_text
+                << ", exponent " << s.exponent_text
+                << (s.target_text ? ", " + *s.target_text : std::string()) << "\n";
+    }
     std::cout << "cost results in " << dir << "/ (cost.json, cost.csv, report.md)\n";
   }
   return kExitOk;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "analysis/paper_record.hpp"
 #include "analysis/version.hpp"
 #include "app/cli_requests.hpp"
 #include "app/commands.hpp"
@@ -18,13 +19,13 @@
 #include "reports/gnuplot.hpp"
 #include "reports/report.hpp"
 #include "reports/run_outputs.hpp"
+#include "reports/summary_json.hpp"
 #include "scene/input_error.hpp"
 #include "scene/parser.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas::app {
 
-using nlohmann::json;
 namespace fs = std::filesystem;
 
 analysis::Summary run_point_into(RunRequest req) {
@@ -169,7 +170,9 @@ int paper_command(const CommandLine& cl_in) {
     cl.scene = path;
   };
   const auto overrides = plan_overrides(plan);
-  json pj = {{"version", ::roughgas::version()}, {"mode", plan.mode}, {"parts", json::object()}};
+  analysis::PaperRecord pj;
+  pj.version = ::roughgas::version();
+  pj.mode = plan.mode;
   std::ostringstream desc;
   desc << "Mode " << plan.mode << ": N = " << plan.N << ", ν = 0.34, q = 0.4, " << plan.replicas
        << " replicas per point"
@@ -181,15 +184,15 @@ int paper_command(const CommandLine& cl_in) {
        << "to the collision rate). The paper used N = 11025; --quick uses a smaller N, so "
           "finite-size effects and larger errors are expected there. Bootstrap: "
        << plan.bootstrap << " resamples over replicas.";
-  pj["description"] = desc.str();
-  pj["analysis"] = "bootstrap resamples " + std::to_string(plan.bootstrap) + ", toys " +
+  pj.description = desc.str();
+  pj.analysis = "bootstrap resamples " + std::to_string(plan.bootstrap) + ", toys " +
                    std::to_string(plan.toys);
   if (!plan.targets.empty()) {
     std::string list;
     for (const auto& t : plan.targets) list += (list.empty() ? "" : ", ") + t;
-    pj["targets"] = list;
-    pj["first_batch"] = plan.replicas;
-    pj["max_replicas"] = plan.max_replicas;
+    pj.targets = list;
+    pj.first_batch = plan.replicas;
+    pj.max_replicas = plan.max_replicas;
   }
   double sim_wall = 0;  // wall seconds of the ensembles themselves (the rest is analysis)
   const auto run_sweep = [&](const std::vector<std::string>& keys,
@@ -223,7 +226,7 @@ int paper_command(const CommandLine& cl_in) {
     std::vector<std::string> ov = overrides;
     ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
     sim_wall += point(load_scene(cl, ov), dir + "/fig1-fig3").cost.simulate_s;
-    pj["parts"]["fig1_fig3"] = "fig1-fig3";
+    pj.parts["fig1_fig3"] = "fig1-fig3";
   }
   // Fig. 2: r from 0.99 to 1e-4 at r_t = 1 (t_c varied with r).
   say("Fig. 2 (r sweep)");
@@ -232,8 +235,8 @@ int paper_command(const CommandLine& cl_in) {
     std::vector<std::vector<std::string>> v;
     for (const auto& r : plan.r) v.push_back({r, tc_for(r)});
     run_sweep({"collision.r", "collision.tc"}, v, "fig2");
-    pj["parts"]["fig2"] = "fig2";
-    pj["fig2_note"] =
+    pj.parts["fig2"] = "fig2";
+    pj.fig2_note =
         "Points with r <= 0.1 (and Figs. 1, 3, 4) use the TC model with t_c = 1e-5 against "
         "inelastic collapse; its share of collisions is tc_fraction in each "
         "point's summary.";
@@ -245,12 +248,10 @@ int paper_command(const CommandLine& cl_in) {
     std::vector<std::vector<std::string>> v;
     for (const auto& rt : plan.r_t) v.push_back({rt});
     run_sweep({"collision.r_t"}, v, "fig4");
-    pj["parts"]["fig4"] = "fig4";
-    pj["not_simulated"] =
-        json::array({{{"r_t", -1},
-                      {"reason",
-                       "no steady state: at r_t = −1 rotation decouples (B = C = 0), T_rot grows "
-                       "without bound while T_tr cools (Haff); mean-field R is infinite"}}});
+    pj.parts["fig4"] = "fig4";
+    pj.not_simulated = {{-1,
+                         "no steady state: at r_t = −1 rotation decouples (B = C = 0), T_rot "
+                         "grows without bound while T_tr cools (Haff); mean-field R is infinite"}};
   }
   // Driving frequency at fixed H_dr = 100.
   say("driving-frequency check");
@@ -259,7 +260,7 @@ int paper_command(const CommandLine& cl_in) {
     std::vector<std::vector<std::string>> v;
     for (const auto& [f, T] : plan.fdr) v.push_back({f, T});
     run_sweep({"driving.rotational.f_dr", "driving.rotational.T_dr"}, v, "fdr");
-    pj["parts"]["fdr"] = "fdr";
+    pj.parts["fdr"] = "fdr";
   }
   // Beyond the paper (issue 17): the structure and dynamics of the r = 0.1 point against
   // elastic smooth disks (equilibrium hard disks) at the same nu.
@@ -271,12 +272,12 @@ int paper_command(const CommandLine& cl_in) {
     std::vector<std::string> ov = overrides;
     ov.insert(ov.end(), cl.sets.begin(), cl.sets.end());
     sim_wall += point(load_scene(cl, ov), dir + "/" + part).cost.simulate_s;
-    pj["parts"][key] = part;
+    pj.parts[key] = part;
   }
   const double wall = seconds_since(t0);
-  pj["wall_s"] = wall;
+  pj.wall_s = wall;
   const int runs = 3 + int(plan.r.size() + plan.r_t.size() + plan.fdr.size());
-  pj["planned_collisions"] = planned_collisions(plan, runs);
+  pj.planned_collisions = planned_collisions(plan, runs);
   if (plan.mode != "full") {
     // Full plan: same points, N = 11025, its first batch of replicas, 2500 collisions per
     // particle.
@@ -295,10 +296,10 @@ int paper_command(const CommandLine& cl_in) {
                   "analysing) about %.2g h of wall time with the same threads (larger N runs "
                   "somewhat slower per collision)",
                   full.replicas, ratio, sim_wall, std::max(0.0, wall - sim_wall), est / 3600.0);
-    pj["full_run_estimate_s"] = est;
-    pj["full_run_estimate"] = buf;
+    pj.full_run_estimate_s = est;
+    pj.full_run_estimate = buf;
   }
-  pj["caveats"] = std::string(
+  pj.caveats = std::string(
       "Units and conventions follow docs/physics.md: H_dr = f_dr T_dr with kicks of variance "
       "T_dr/q (normalised figures do not depend on it). The paper quotes α from a "
       "least-squares fit (alpha_*_paper_fit here); roughgas' default is the unbiased Poisson "
@@ -314,7 +315,7 @@ int paper_command(const CommandLine& cl_in) {
       "So the paper's α and its R cannot come from one way of sampling (docs/paper.md).");
   reports::write_paper_report(dir, pj);
   // The completion marker, after every other file of the folder.
-  write_text_atomic(dir + "/paper.json", pj.dump(2) + "\n");
+  write_text_atomic(dir + "/paper.json", reports::to_json(pj).dump(2) + "\n");
   if (!cl.quiet)
     std::cout << "paper (" << plan.mode << ") done in " << static_cast<int>(wall) << " s: " << dir
               << "/report.md, " << dir << "/report.html\n";

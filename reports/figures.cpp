@@ -691,25 +691,21 @@ std::optional<Figure> paper_fig4(const std::string& dir, const analysis::Sweep& 
                        data, gp.str(), 800, 520);
 }
 
-std::optional<Figure> cost_figure(const std::string& dir, const json& cost,
+std::optional<Figure> cost_figure(const std::string& dir, const analysis::CostStudy& cost,
                                   std::span<const analysis::Summary> levels,
                                   const std::string& name) {
-  if (!cost.contains("levels") || cost["levels"].size() < 2 ||
-      levels.size() != cost["levels"].size())
-    return {};
+  if (cost.levels.size() < 2 || levels.size() != cost.levels.size()) return {};
   const std::vector<std::string> keys = {"T_rot", "R", "alpha_omega", "alpha_v"};
   std::ostringstream csv;
-  csv << provenance_line(cost.value("version", std::string("?")),
-                         cost.value("scene", std::string()),
-                         levels.empty() ? 0 : levels.front().seed)
+  csv << provenance_line(cost.version, cost.scene, levels.empty() ? 0 : levels.front().seed)
       << "cpu_s";
   for (const auto& k : keys) csv << "," << k << "_error";
   csv << ",replicas,sample\n";
   for (std::size_t i = 0; i < levels.size(); ++i) {
-    const auto& l = cost["levels"][i];
-    csv << num(l["cpu_s"].get<double>());
+    const auto& l = cost.levels[i];
+    csv << num(l.cpu_s);
     for (const auto& k : keys) csv << "," << cell(obs_error(levels[i], k), true);
-    csv << "," << l["replicas"].dump() << "," << l["sample"].dump() << "\n";
+    csv << "," << l.replicas << "," << json(l.sample).dump() << "\n";
   }
   const std::string data = name + ".csv";
   write_text_atomic(dir + "/" + data, csv.str());
@@ -725,10 +721,9 @@ std::optional<Figure> cost_figure(const std::string& dir, const json& cost,
     const std::string lc = " lc rgb '" + colours[i % colours.size()] + "'";
     gp << (i ? ", " : "") << "'" << data << "' skip 1 using 1:" << i + 2 << " with points pt "
        << 5 + 2 * i << " ps 1.1" << lc << " title " << gp_quote(labels.at(keys[i]));
-    const auto& sc = cost["scaling"];
-    if (sc.contains(keys[i]) && sc[keys[i]].contains("exponent")) {
-      gp << ", exp(" << num(sc[keys[i]]["log_prefactor"].get<double>()) << ")*x**("
-         << num(sc[keys[i]]["exponent"].get<double>()) << ") with lines lw 1.5" << lc << " dt "
+    if (const auto it = cost.scaling.find(keys[i]); it != cost.scaling.end()) {
+      gp << ", exp(" << num(it->second.log_prefactor) << ")*x**(" << num(it->second.exponent)
+         << ") with lines lw 1.5" << lc << " dt "
          << i + 1 << " notitle";
     }
   }

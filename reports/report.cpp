@@ -10,13 +10,16 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <type_traits>
+#include <variant>
 
 #include "format/value_error.hpp"
 #include "reports/kick_cycle.hpp"
 #include "reports/report_parts.hpp"
 #include "reports/structure_figures.hpp"
 #include "reports/summary_json.hpp"
-#include "scene/json.hpp"
+#include "scene/keys.hpp"
 #include "serial/bytes.hpp"
 
 namespace roughgas::reports {
@@ -26,11 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string dump_value(const json& j) {
-  return j.is_string() ? j.get<std::string>() : j.dump();
-}
-
-// "N = 1024, ν = 0.34, ..." from the resolved scene, numbers as summary.json stores them.
 // A link to a subfolder's file, as paper.json names the subfolder; a name that is not a plain
 // folder name (a folder from elsewhere may say anything) is shown as text, not linked.
 std::string folder_link(const std::string& sub, const std::string& file) {
@@ -42,32 +40,35 @@ std::string folder_link(const std::string& sub, const std::string& file) {
   return "[" + sub + "](" + sub + file + ")";
 }
 
+// "N = 1024, ν = 0.34, ..." from the resolved scene, numbers as summary.json stores them.
 std::string scene_line(const Scene& scene) {
-  const json sc = scene_to_json(scene);
   std::ostringstream o;
-  const auto put = [&](const char* label, const char* a, const char* b, const char* c = nullptr) {
-    if (!sc.contains(a) || !sc[a].contains(b)) return;
-    const json* v = &sc[a][b];
-    if (c) {
-      if (!v->contains(c)) return;
-      v = &(*v)[c];
-    }
-    o << (o.tellp() > 0 ? ", " : "") << label << " = " << md_text(dump_value(*v));
+  const auto put = [&](const char* label, std::string_view key) {
+    const KeySpec* k = find_scene_key(key);
+    if (!k || !key_present(scene, *k)) return;
+    const std::string v = std::visit(
+        [](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, std::string>)
+            return x;
+          else
+            return json(x).dump();
+        },
+        k->field.get(scene));
+    o << (o.tellp() > 0 ? ", " : "") << label << " = " << md_text(v);
   };
-  put("N", "system", "N");
-  put("ν", "system", "area_fraction");
-  put("q", "system", "q");
-  put("r", "collision", "r");
-  put("r_t", "collision", "r_t");
-  put("t_c", "collision", "tc");
-  if (sc.contains("driving") && sc["driving"].contains("rotational")) {
-    put("f_dr", "driving", "rotational", "f_dr");
-    put("T_dr", "driving", "rotational", "T_dr");
-  }
-  put("equilibrate", "run", "equilibrate");
-  put("sample", "run", "sample");
-  put("samples", "run", "samples");
-  put("bins", "observe", "bins");
+  put("N", "system.N");
+  put("ν", "system.area_fraction");
+  put("q", "system.q");
+  put("r", "collision.r");
+  put("r_t", "collision.r_t");
+  put("t_c", "collision.tc");
+  put("f_dr", "driving.rotational.f_dr");
+  put("T_dr", "driving.rotational.T_dr");
+  put("equilibrate", "run.equilibrate");
+  put("sample", "run.sample");
+  put("samples", "run.samples");
+  put("bins", "observe.bins");
   return o.str();
 }
 
@@ -381,7 +382,7 @@ void sweep_report(const std::string& dir, const analysis::Sweep& sw) {
 }
 
 // ---- accuracy against cost ------------------------------------------------------------------
-std::string cost_section(const std::string& dir, const json& c,
+std::string cost_section(const std::string& dir, const analysis::CostStudy& c,
                          const std::vector<analysis::Summary>& levels, const std::string& prefix) {
   std::ostringstream md;
   const std::vector<std::string> keys = {"T_rot", "R", "alpha_omega", "alpha_v"};
@@ -391,10 +392,9 @@ std::string cost_section(const std::string& dir, const json& c,
   Table t{{"level", "replicas", "sample", "CPU s", "wall s"}, {}};
   for (const auto& k : keys) t.header.push_back(k);
   for (std::size_t i = 0; i < levels.size(); ++i) {
-    const auto& l = c["levels"][i];
-    std::vector<std::string> row{l["level"].dump(), l["replicas"].dump(), l["sample"].dump(),
-                                 l["cpu_s_text"].get<std::string>(),
-                                 l["wall_s_text"].get<std::string>()};
+    const auto& l = c.levels[i];
+    std::vector<std::string> row{std::to_string(l.level), std::to_string(l.replicas),
+                                 json(l.sample).dump(), l.cpu_s_text, l.wall_s_text};
     for (const auto& k : keys) row.push_back(obs_text(levels[i], k));
     t.rows.push_back(row);
   }
@@ -403,53 +403,61 @@ std::string cost_section(const std::string& dir, const json& c,
            "fitted exponent b (error ∝ cost^b; expected −0.5)", "predicted CPU s to reach target"},
           {}};
   for (const auto& k : keys) {
-    if (!c["scaling"].contains(k)) continue;
-    const auto& s = c["scaling"][k];
-    e.rows.push_back({k, s.value("first_error_text", "—"), s.value("last_error_text", "—"),
-                      s.value("exponent_text", "—"), s.value("target_text", "—")});
+    const auto it = c.scaling.find(k);
+    if (it == c.scaling.end()) continue;
+    const auto& s = it->second;
+    e.rows.push_back({k, s.first_error_text, s.last_error_text, s.exponent_text,
+                      s.target_text.value_or("—")});
   }
   md << markdown_table(e) << "\n";
   if (const auto f = cost_figure(dir, c, levels, prefix + "fig_cost")) md << figure_markdown(*f);
-  if (c.contains("knobs") && !c["knobs"].empty()) {
-    md << "### Systematic knobs: change of the estimate and its cost\n\n"
-       << c.value("knob_note", "") << "\n\n";
+  if (!c.knobs.empty()) {
+    md << "### Systematic knobs: change of the estimate and its cost\n\n" << c.knob_note << "\n\n";
     Table k{{"knob", "setting", "CPU s (× baseline)"}, {}};
     for (const auto& o : keys) k.header.push_back("Δ" + o + " (σ)");
-    for (const auto& row : c["knobs"]) {
-      std::vector<std::string> r{row["knob"].get<std::string>(), row["setting"].get<std::string>(),
-                                 row["cost_text"].get<std::string>()};
-      for (const auto& o : keys)
-        r.push_back(row["changes"].contains(o) ? row["changes"][o].get<std::string>() : "—");
+    for (const auto& row : c.knobs) {
+      std::vector<std::string> r{row.knob, row.setting, row.cost_text};
+      for (const auto& o : keys) {
+        const auto it = row.changes.find(o);
+        r.push_back(it == row.changes.end() ? "—" : it->second);
+      }
       k.rows.push_back(r);
     }
     md << markdown_table(k) << "\n";
     write_text_atomic(dir + "/" + prefix + "knobs.tex", latex_table(k, "systematic knobs"));
-    if (c.contains("advice")) md << c["advice"].get<std::string>() << "\n\n";
+    md << c.advice << "\n\n";
   }
   write_text_atomic(dir + "/" + prefix + "cost.tex", latex_table(t, "error against budget"));
   return md.str();
 }
 
 // Each level carries the numbers of its summary (not its scene).
-std::vector<analysis::Summary> cost_levels(const json& c) {
+std::vector<analysis::Summary> cost_levels(const analysis::CostStudy& c) {
   std::vector<analysis::Summary> levels;
-  for (const auto& l : c.at("levels")) levels.push_back(summary_numbers_from_json(l));
+  for (const auto& l : c.levels) {
+    analysis::Summary s;
+    s.version = l.version;
+    s.replicas = l.replicas;
+    s.seed = l.seed;
+    s.cost = l.cost;
+    s.observables = l.observables;
+    levels.push_back(std::move(s));
+  }
   return levels;
 }
 
-void cost_report(const std::string& dir, const json& c,
-                 const std::vector<analysis::Summary>& levels) {
+void cost_report(const std::string& dir, const analysis::CostStudy& c) {
+  const auto levels = cost_levels(c);
   std::ostringstream md;
-  md << "# roughgas cost report: " << md_text(c.value("scene", "")) << "\n\n"
-     << md_text(c.value("description", "")) << "\n\n"
+  md << "# roughgas cost report: " << md_text(c.scene) << "\n\n"
+     << md_text(c.description) << "\n\n"
      << cost_section(dir, c, levels, "")
      << "## Files\n\n[cost.json](cost.json), [cost.csv](cost.csv); "
      << files_note("cost.tex", "manifest.json");
-  const json m = build_manifest(levels, c.value("scene", std::string()),
-                                {{"analysis", c.value("analysis", std::string())}});
+  const json m = build_manifest(levels, c.scene, {{"analysis", c.analysis}});
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
   md << "## Manifest\n\n" << manifest_markdown(m);
-  finish(dir, md.str(), "roughgas cost: " + c.value("scene", std::string()));
+  finish(dir, md.str(), "roughgas cost: " + c.scene);
 }
 
 // ---- the paper ------------------------------------------------------------------------------
@@ -532,17 +540,18 @@ analysis::Sweep read_sweep(const std::string& dir) {
   return read_result(dir + "/sweep.json", [](const json& j) { return sweep_from_json(j); });
 }
 
-void paper_report(const std::string& dir, const json& pj) {
+void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
   probe_tools();
   const auto part = [&](const std::string& k) -> std::string {
-    return pj["parts"].contains(k) ? dir + "/" + pj["parts"][k].get<std::string>() : "";
+    const auto it = pj.parts.find(k);
+    return it == pj.parts.end() ? "" : dir + "/" + it->second;
   };
   std::vector<analysis::Summary> summaries;
   std::ostringstream md, differs;
   Table costs = cost_table();
   md << "# roughgas: rotationally driven rough spheres, the paper reproduced ("
-     << pj.value("mode", "") << " mode)\n\n"
-     << pj.value("description", "") << "\n\n";
+     << pj.mode << " mode)\n\n"
+     << pj.description << "\n\n";
   std::string tex;
 
   // Figs. 1 and 3 share one run (N, ν = 0.34, r = 0.1, r_t = 1).
@@ -557,7 +566,7 @@ void paper_report(const std::string& dir, const json& pj) {
                                        "Fig. 1: steady-state configuration (replica 0), "
                                        "coloured by spin ω_z"))
       md << figure_markdown(*f);
-    const std::string rel = pj["parts"]["fig1_fig3"].get<std::string>();
+    const std::string rel = pj.parts.at("fig1_fig3");
     if (fs::exists(d + "/snapshot.xyz"))
       md << "Extended XYZ for OVITO: [" << rel << "/snapshot.xyz](" << rel << "/snapshot.xyz); ";
     md << "the run's own report: [" << rel << "/report.md](" << rel << "/report.md).\n\n";
@@ -602,7 +611,7 @@ void paper_report(const std::string& dir, const json& pj) {
           "value r = 10^−4 … the deviation from MF theory is of the order of only 10 %\".\n\n"
        << markdown_table(t2) << "\n";
     tex += latex_table(t2, "Fig. 2: against r") + "\n";
-    if (pj.contains("fig2_note")) md << pj["fig2_note"].get<std::string>() << "\n\n";
+    if (pj.fig2_note) md << *pj.fig2_note << "\n\n";
   }
 
   // Fig. 3: distributions and alpha.
@@ -662,9 +671,9 @@ void paper_report(const std::string& dir, const json& pj) {
           cost_row("Fig. 4, r_t = " + point_text(point, "collision.r_t"), point.summary));
     md << "## Fig. 4: R against r_t (r = 0.1)\n\n";
     if (const auto f = paper_fig4(dir, sw4, "fig4")) md << figure_markdown(*f);
-    for (const auto& ns : pj.value("not_simulated", json::array()))
-      t4.rows.push_back({dump_value(ns["r_t"]), "not simulated", "∞ (none)", "—", "—",
-                         ns["reason"].get<std::string>()});
+    for (const auto& ns : pj.not_simulated)
+      t4.rows.push_back(
+          {std::to_string(ns.r_t), "not simulated", "∞ (none)", "—", "—", ns.reason});
     for (const auto& point : sw4.points) {
       const auto& p = point.summary;
       const auto mf = mean_field_steady(p.scene);
@@ -737,27 +746,25 @@ void paper_report(const std::string& dir, const json& pj) {
                       "where the paper claims agreement).\n"
                     : dl)
      << "\n";
-  if (pj.contains("caveats")) md << md_inline(pj["caveats"].get<std::string>()) << "\n\n";
+  if (!pj.caveats.empty()) md << md_inline(pj.caveats) << "\n\n";
   md << "## What each run cost\n\n";
-  if (pj.contains("targets"))
-    md << "Each point ran " << pj.value("first_batch", 0)
+  if (pj.targets)
+    md << "Each point ran " << pj.first_batch.value_or(0)
        << " replicas, then grew in batches until every target error was met ("
-       << md_text(pj["targets"].get<std::string>()) << ") or " << pj.value("max_replicas", 0)
+       << md_text(*pj.targets) << ") or " << pj.max_replicas.value_or(0)
        << " replicas. ";
   md << "The prediction is made after the first batch from error ∝ replicas^−1/2. The runs and "
         "their analyses took "
-     << fmt(pj.value("wall_s", 0.0), 3) << " s of wall time in all (this report follows).\n\n"
+     << fmt(pj.wall_s, 3) << " s of wall time in all (this report follows).\n\n"
      << markdown_table(costs) << "\n";
   write_text_atomic(dir + "/paper_tables.tex", tex);
   md << "## Files\n\nEach part's own results and report: ";
-  for (const auto& [k, v] : pj["parts"].items())
-    md << folder_link(v.get<std::string>(), "/report.md") << " ";
+  for (const auto& [k, v] : pj.parts) md << folder_link(v, "/report.md") << " ";
   md << "\n\n" << files_note("paper_tables.tex", "manifest.json");
-  json extra = {{"mode", pj.value("mode", "")}, {"paper_command_wall_s", pj.value("wall_s", 0.0)}};
-  if (pj.contains("analysis")) extra["analysis"] = pj["analysis"];
-  if (pj.contains("full_run_estimate")) extra["full_run_estimate"] = pj["full_run_estimate"];
+  json extra = {{"mode", pj.mode}, {"paper_command_wall_s", pj.wall_s}, {"analysis", pj.analysis}};
+  if (pj.full_run_estimate) extra["full_run_estimate"] = *pj.full_run_estimate;
   const json m =
-      build_manifest(summaries, "built-in paper plan (" + pj.value("mode", "") + ")", extra);
+      build_manifest(summaries, "built-in paper plan (" + pj.mode + ")", extra);
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
   md << "## Manifest\n\n" << manifest_markdown(m);
   finish(dir, md.str(), "roughgas: the paper reproduced");
@@ -802,9 +809,7 @@ void write_report(const std::string& dir) {
   // The most specific result in DIR decides the kind of report. Everything is read (and a
   // malformed file refused) before anything is written.
   if (fs::exists(dir + "/paper.json")) {
-    const json pj = read_json(dir + "/paper.json");
-    if (!pj.is_object() || !pj.contains("parts") || !pj["parts"].is_object())
-      throw MalformedResult(dir + "/paper.json is not a roughgas result (no \"parts\")");
+    const auto pj = read_result(dir + "/paper.json", paper_record_from_json);
     try {
       return paper_report(dir, pj);
     } catch (const json::exception& e) {
@@ -814,24 +819,17 @@ void write_report(const std::string& dir) {
   }
   if (fs::exists(dir + "/sweep.json")) return sweep_report(dir, read_sweep(dir));
   if (fs::exists(dir + "/cost.json")) {
-    const json c = read_json(dir + "/cost.json");
-    const auto levels = read_result(dir + "/cost.json", cost_levels);
-    try {
-      return cost_report(dir, c, levels);
-    } catch (const json::exception& e) {
-      throw MalformedResult(dir + "/cost.json is not a roughgas result (" +
-                            std::string(e.what()).substr(0, 120) + ")");
-    }
+    return cost_report(dir, read_result(dir + "/cost.json", cost_study_from_json));
   }
   if (fs::exists(dir + "/summary.json")) return write_run_report(dir, read_summary(dir));
   throw std::runtime_error("no summary.json, sweep.json, cost.json or paper.json in " + dir);
 }
 
-void write_cost_report(const std::string& dir, const nlohmann::json& cost) {
-  cost_report(dir, cost, cost_levels(cost));
+void write_cost_report(const std::string& dir, const analysis::CostStudy& cost) {
+  cost_report(dir, cost);
 }
 
-void write_paper_report(const std::string& dir, const nlohmann::json& paper) {
+void write_paper_report(const std::string& dir, const analysis::PaperRecord& paper) {
   paper_report(dir, paper);
 }
 

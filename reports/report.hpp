@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "analysis/cost_study.hpp"
+#include "analysis/paper_record.hpp"
 #include "analysis/summary.hpp"
 
 namespace roughgas::reports {
@@ -33,10 +35,10 @@ void update_manifest_cost(const std::string& dir, const analysis::Summary& summa
 // or is malformed, std::runtime_error when DIR holds no result.
 void write_report(const std::string& dir);
 
-// The report of a cost study or of the paper from its (not yet written) cost.json / paper.json,
-// so that file can follow the report as the folder's completion marker.
-void write_cost_report(const std::string& dir, const nlohmann::json& cost);
-void write_paper_report(const std::string& dir, const nlohmann::json& paper);
+// The report of a cost study or of the paper from the typed twin of its (not yet written)
+// cost.json / paper.json, so that file can follow the report as the folder's completion marker.
+void write_cost_report(const std::string& dir, const analysis::CostStudy& cost);
+void write_paper_report(const std::string& dir, const analysis::PaperRecord& paper);
 
 // One row per sweep point: the varied keys, then value and error of every observable.
 std::string sweep_csv(const analysis::Sweep& sweep);

@@ -125,8 +125,8 @@ std::optional<Figure> paper_fig2(const std::string& dir, const analysis::Sweep& 
                                  const std::string& name);
 std::optional<Figure> paper_fig4(const std::string& dir, const analysis::Sweep& sweep,
                                  const std::string& name);
-// `cost` is cost.json, `levels` the numbers of its levels (summary_numbers_from_json).
-std::optional<Figure> cost_figure(const std::string& dir, const nlohmann::json& cost,
+// `levels` are the numbers of the study's levels, one Summary each.
+std::optional<Figure> cost_figure(const std::string& dir, const analysis::CostStudy& cost,
                                   std::span<const analysis::Summary> levels,
                                   const std::string& name);
 // "![caption](name.png)" plus links to SVG, CSV and script, or the reason there is no image.
