@@ -11,6 +11,7 @@
 
 #include "analysis/summary.hpp"
 #include "analysis/version.hpp"
+#include "scene/keys.hpp"
 #include "scene/parser.hpp"
 
 namespace roughgas::app {
@@ -221,8 +222,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   CLI::App* cost = app.add_subcommand("cost", "estimate the replicas and time a target needs");
   run_options(cost);
   cost->add_option("--target", target_text,
-                   "KEY=VALUE: wanted standard error of an observable, e.g. alpha_v=0.02")
-      ->type_name("KEY=VALUE")
+                   "KEY=ERROR: wanted standard error of an observable, absolute or in % of "
+                   "its value, e.g. alpha_v=0.02 or R=0.5%")
+      ->type_name("KEY=ERROR")
       ->expected(1)
       ->take_all();
 
@@ -328,11 +330,11 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     return cl;
   }
   for (const auto& t : target_text) {
-    auto [key, value] = split_key_value("--target", t, "alpha_v=0.02");
-    const auto x = to_number<double>(value);
-    if (!x || !std::isfinite(*x) || *x <= 0)
-      throw InputError("--target " + t + ": VALUE must be a number > 0");
-    cl.targets.emplace_back(key, *x);
+    split_key_value("--target", t, "alpha_v=0.02");
+    Target target;  // cost: the same KEY=ERROR or KEY=ERROR% as run.target
+    if (const std::string why = parse_target(t, target); !why.empty())
+      throw InputError("--target " + t + ": " + why);
+    cl.targets.push_back(target);
   }
   return cl;
 }

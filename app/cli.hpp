@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "scene/input_error.hpp"
+#include "scene/scene.hpp"
 
 namespace roughgas::app {
 
@@ -45,7 +46,7 @@ struct CommandLine {
   double checkpoint_every = 0.0;                        // seconds; 0 = no checkpoints
   std::string resume;                                   // --resume DIR
   std::vector<std::string> shards;                      // merge SHARD...
-  std::vector<std::pair<std::string, double>> targets;  // cost --target KEY=VALUE
+  std::vector<Target> targets;  // cost --target KEY=ERROR or KEY=ERROR% (as run.target reads)
   // (run and sweep --target KEY=ERROR becomes the last of `sets`: run.target=["KEY=ERROR"])
   // report --fit-range A:B (x/σ, A < B) and --fit-method: re-fit from the saved histograms.
   bool refit = false;  // either was given ("--fit-range all": every bin, no window)

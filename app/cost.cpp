@@ -81,6 +81,20 @@ std::string json_number(T x) {
 
 }  // namespace
 
+std::vector<std::pair<int, double>> cost_budgets(int replicas, double sample) {
+  std::vector<std::pair<int, double>> b = {{replicas, sample}};
+  for (int i = 1; i < 5; ++i) {
+    auto [n, s] = b.front();
+    // Odd steps halve the span, even steps the replicas (the smallest budget: R/4 × S/4).
+    if (i % 2 == 0 && n / 2 >= 2)
+      n /= 2;
+    else
+      s /= 2;
+    b.insert(b.begin(), {n, s});
+  }
+  return b;
+}
+
 int cost_command(const CommandLine& cl_in) {
   // 200 bootstrap resamples give a standard error to ~5 %, unless --set says otherwise.
   CommandLine cl = cl_in;
@@ -88,9 +102,9 @@ int cost_command(const CommandLine& cl_in) {
                    [](const std::string& s) { return s.rfind("observe.bootstrap=", 0) == 0; }))
     cl.sets.insert(cl.sets.begin(), "observe.bootstrap=200");
   const Scene scene0 = load_scene(cl);
-  for (const auto& [k, v] : cl.targets)
-    if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end() && k != "collision_rate")
-      throw InputError("--target " + k +
+  for (const auto& t : cl.targets)
+    if (std::find(kKeys.begin(), kKeys.end(), t.key) == kKeys.end() && t.key != "collision_rate")
+      throw InputError("--target " + t.key +
                        ": expected one of T_tr, T_rot, R, alpha_omega, "
                        "alpha_v, collision_rate");
   const std::string dir = cl.out.empty() ? "runs/cost-" + safe_stem(scene0.name) : cl.out;
@@ -108,14 +122,9 @@ int cost_command(const CommandLine& cl_in) {
     return run_point_into(std::move(req));
   };
 
-  // Budgets: replicas and sampled span double alternately, the top level being the scene.
   const int R = scene0.run.replicas;
   const double S = scene0.run.sample;
-  const std::vector<std::pair<int, double>> budgets = {{std::max(2, R / 4), S / 4},
-                                                       {std::max(2, R / 2), S / 4},
-                                                       {std::max(2, R / 2), S / 2},
-                                                       {R, S / 2},
-                                                       {R, S}};
+  const std::vector<std::pair<int, double>> budgets = cost_budgets(R, S);
   analysis::CostStudy cost;
   cost.version = ::roughgas::version();
   cost.scene = cl.scene;
@@ -142,12 +151,13 @@ int cost_command(const CommandLine& cl_in) {
 
   // error ∝ cost^b: log-log least squares over the budgets (analysis/power_law.hpp).
   for (const auto& k : kKeys) {
-    std::vector<double> cpu, err;
+    std::vector<double> cpu, err, value;
     for (const auto& l : cost.levels) {
       const auto ve = value_error(l.observables, k);
       if (!ve || !(ve->second > 0)) continue;
       cpu.push_back(l.cpu_s);
       err.push_back(ve->second);
+      value.push_back(ve->first);
     }
     if (cpu.size() < 2) continue;
     const auto law = analysis::fit_power_law(cpu, err);
@@ -157,14 +167,17 @@ int cost_command(const CommandLine& cl_in) {
     s.exponent_text = format::pdg_text(law.exponent, law.exponent_error, 2);
     s.first_error_text = g(err.front());
     s.last_error_text = g(err.back());
-    for (const auto& [tk, tv] : cl.targets) {
-      if (tk != k) continue;
-      // error ∝ cost^(−1/2) from the largest budget (the fitted b is noisy with 5 points).
+    for (const auto& t : cl.targets) {
+      if (t.key != k) continue;
+      // error ∝ cost^(−1/2) from the largest budget (the fitted b is noisy with 5 points); a
+      // relative target is made absolute with that budget's value.
+      const double tv = t.absolute(value.back());
       const double cpu_last = cpu.back();
       const double need = analysis::cost_for_error(cpu_last, err.back(), tv);
       s.target = tv;
       s.target_cpu_s = need;
-      s.target_text = "error " + g(tv) + ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) +
+      s.target_text = "error " + (t.relative ? g(t.error) + " % of " + g(value.back()) + " = " : "") +
+                      g(tv) + ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) +
                       " × the largest budget)";
     }
     cost.scaling[k] = s;

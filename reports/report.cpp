@@ -387,8 +387,21 @@ std::string cost_section(const std::string& dir, const analysis::CostStudy& c,
   std::ostringstream md;
   const std::vector<std::string> keys = {"T_rot", "R", "alpha_omega", "alpha_v"};
   md << "### Statistical error against budget\n\nEach level doubles the replicas or the sampled "
-        "span (alternately), so the cost doubles; CPU seconds are the simulation's, summed over "
-        "replicas.\n\n";
+        "span (alternately; the span where the replicas cannot halve), so the sampled collisions "
+        "double from level to level. CPU seconds are the simulation's, summed over replicas";
+  if (c.levels.size() >= 2) {
+    // What was measured: the equilibration (the same span at every level) and the start-up
+    // are not halved, so the CPU time need not double with the sampled collisions.
+    const auto& a = c.levels.front();
+    const auto& b = c.levels.back();
+    const double sampled = (b.replicas * b.sample) / (a.replicas * a.sample);
+    md << "; from the smallest budget to the largest the sampled collisions grew × "
+       << fmt(sampled, 3) << " and the CPU seconds × "
+       << (a.cpu_s > 0 ? fmt(b.cpu_s / a.cpu_s, 2) : std::string("—")) << " (" << a.cpu_s_text
+       << " to " << b.cpu_s_text
+       << " s): the equilibration, the same at every level, is not part of the budget";
+  }
+  md << ".\n\n";
   Table t{{"level", "replicas", "sample", "CPU s", "wall s"}, {}};
   for (const auto& k : keys) t.header.push_back(k);
   for (std::size_t i = 0; i < levels.size(); ++i) {

@@ -1,4 +1,5 @@
 #include "app/cli.hpp"
+#include "scene/keys.hpp"
 
 #include <cstdio>
 #include <initializer_list>
@@ -186,12 +187,25 @@ TEST(Cli, CostAndPaper) {
                         "o", "--replicas", "4"});
   EXPECT_EQ(c.command, "cost");
   ASSERT_EQ(c.targets.size(), 2u);
-  EXPECT_EQ(c.targets[0], (std::pair<std::string, double>{"alpha_v", 0.02}));
-  EXPECT_EQ(c.targets[1], (std::pair<std::string, double>{"R", 1e-3}));
+  EXPECT_EQ(c.targets[0], (Target{"alpha_v", 0.02, false}));
+  EXPECT_EQ(c.targets[1], (Target{"R", 1e-3, false}));
   EXPECT_EQ(c.out, "o");
   EXPECT_EQ(c.replicas, 4);
   EXPECT_TRUE(contains(error_of({"cost", "a.toml", "--target", "R=0"}), "--target R=0"));
   EXPECT_TRUE(contains(error_of({"cost", "a.toml", "--target", "R=abc"}), "--target R=abc"));
+  EXPECT_TRUE(contains(error_of({"cost", "a.toml", "--target", "R=100%"}), "--target R=100%"));
+}
+
+// cost --target reads KEY=ERROR% as run.target does: a percentage of the value.
+TEST(Cli, CostAcceptsPercentTargetsLikeRun) {
+  const auto c = parse({"cost", "a.toml", "--target", "R=0.5%", "--target", "T_tr=2%"});
+  ASSERT_EQ(c.targets.size(), 2u);
+  EXPECT_EQ(c.targets[0], (Target{"R", 0.5, true}));
+  EXPECT_EQ(c.targets[1], (Target{"T_tr", 2, true}));
+  EXPECT_DOUBLE_EQ(c.targets[0].absolute(3.5), 0.0175);
+  Target from_run;
+  ASSERT_EQ(parse_target("R=0.5%", from_run), "");
+  EXPECT_EQ(c.targets[0], from_run);
   const auto p = parse({"paper", "--out", "paper_out", "--quick", "--threads", "2"});
   EXPECT_EQ(p.command, "paper");
   EXPECT_EQ(p.out, "paper_out");
