@@ -4,7 +4,8 @@
 # under 4 minutes on 2 cores.
 roughgas_add_tests(roughgas_reports_unit_tests reports
   LIBS roughgas_reports
-  SOURCES test_tables.cpp test_summary_json.cpp test_kick_cycle.cpp test_escape.cpp)
+  SOURCES test_tables.cpp test_summary_json.cpp test_study_reports.cpp test_kick_cycle.cpp
+          test_escape.cpp)
 target_compile_definitions(roughgas_reports_unit_tests PRIVATE
   ROUGHGAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
