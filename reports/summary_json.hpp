@@ -22,8 +22,8 @@ nlohmann::json replica_failures_json(const std::vector<analysis::ReplicaFailure>
 nlohmann::json to_json(const analysis::Sweep& sweep);
 analysis::Sweep sweep_from_json(const nlohmann::json& j);
 
-// cost.json and paper.json (not yet used by app/cost.cpp and app/paper.cpp, which build the
-// same bytes by hand).
+// cost.json and paper.json: what `roughgas cost` and `roughgas paper` write, and what
+// `roughgas report DIR` reads back.
 nlohmann::json to_json(const analysis::CostStudy& cost);
 analysis::CostStudy cost_study_from_json(const nlohmann::json& j);
 nlohmann::json to_json(const analysis::PaperRecord& paper);
