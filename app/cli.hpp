@@ -43,10 +43,10 @@ struct CommandLine {
   // sweep --vary KEY=V1,V2,...: in order given; values split at top-level commas.
   std::vector<std::pair<std::string, std::vector<std::string>>> vary;
   bool quiet = false;
-  double checkpoint_every = 0.0;                        // seconds; 0 = no checkpoints
-  std::string resume;                                   // --resume DIR
-  std::vector<std::string> shards;                      // merge SHARD...
-  std::vector<Target> targets;  // cost --target KEY=ERROR or KEY=ERROR% (as run.target reads)
+  double checkpoint_every = 0.0;    // seconds; 0 = no checkpoints
+  std::string resume;               // --resume DIR
+  std::vector<std::string> shards;  // merge SHARD...
+  std::vector<Target> targets;      // cost --target KEY=ERROR or KEY=ERROR% (as run.target reads)
   // (run and sweep --target KEY=ERROR becomes the last of `sets`: run.target=["KEY=ERROR"])
   // report --fit-range A:B (x/σ, A < B) and --fit-method: re-fit from the saved histograms.
   bool refit = false;  // either was given ("--fit-range all": every bin, no window)

@@ -176,9 +176,9 @@ int cost_command(const CommandLine& cl_in) {
       const double need = analysis::cost_for_error(cpu_last, err.back(), tv);
       s.target = tv;
       s.target_cpu_s = need;
-      s.target_text = "error " + (t.relative ? g(t.error) + " % of " + g(value.back()) + " = " : "") +
-                      g(tv) + ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) +
-                      " × the largest budget)";
+      s.target_text =
+          "error " + (t.relative ? g(t.error) + " % of " + g(value.back()) + " = " : "") + g(tv) +
+          ": " + g(need) + " CPU s (" + g(need / cpu_last, 2) + " × the largest budget)";
     }
     cost.scaling[k] = s;
   }
@@ -205,8 +205,8 @@ int cost_command(const CommandLine& cl_in) {
     all.insert(all.end(), ov.begin(), ov.end());
     const Summary alt = point(load_scene(cl, all), dir + "/knob-" + std::to_string(i));
     const double cpu = alt.cost.cpu_s;
-    CostKnob row{name, ov[0], cpu,
-                 g(cpu) + " (× " + g(base_cpu > 0 ? cpu / base_cpu : 0, 2) + ")", {}};
+    CostKnob row{
+        name, ov[0], cpu, g(cpu) + " (× " + g(base_cpu > 0 ? cpu / base_cpu : 0, 2) + ")", {}};
     for (const auto& k : kKeys) {
       double z = 0;
       row.changes[k] = change_text(base, alt, k, reps, &z);
@@ -219,8 +219,11 @@ int cost_command(const CommandLine& cl_in) {
     const std::string k = "alpha_" + q;
     const auto* o = base.find(k);
     if (!o) continue;
-    CostKnob row{"fit method (" + q + ")", "least squares, A, B, α free (the paper's)", 0.0,
-                 "0 (analysis only)", {}};
+    CostKnob row{"fit method (" + q + ")",
+                 "least squares, A, B, α free (the paper's)",
+                 0.0,
+                 "0 (analysis only)",
+                 {}};
     const double e = o->error.value_or(0.0);
     if (const auto* p = base.find(k + "_paper_fit")) {
       const double d = p->value - o->value;
@@ -232,12 +235,11 @@ int cost_command(const CommandLine& cl_in) {
     cost.knobs.push_back(row);
     if (o->systematic_fit_range) {
       const double sr = *o->systematic_fit_range;
-      cost.knobs.push_back(
-          {"fit range (" + q + ")",
-           "|x| ≤ x_max varied (fits.alpha_vs_range)",
-           0.0,
-           "0 (analysis only)",
-           {{k, "spread " + g(sr, 2) + " (" + g(e > 0 ? sr / e : 0, 2) + ")"}}});
+      cost.knobs.push_back({"fit range (" + q + ")",
+                            "|x| ≤ x_max varied (fits.alpha_vs_range)",
+                            0.0,
+                            "0 (analysis only)",
+                            {{k, "spread " + g(sr, 2) + " (" + g(e > 0 ? sr / e : 0, 2) + ")"}}});
       if (e > 0 && sr / e >= 2)
         shifted.push_back("the fit range moves " + k + " by " + g(sr / e, 2) + " σ");
     }

@@ -1,10 +1,10 @@
 #pragma once
 // `roughgas cost SCENE [--target KEY=ERROR]...`: accuracy against time. Runs the scene at
 // five distinct budgets (replicas and sampled span doubling alternately, the largest being the
-// scene's own; cost_budgets), fits error ∝ cost^b for T_rot, R, α_ω and α_v, predicts the CPU time a target error
-// needs, and prices the systematic knobs (N, t_c, equilibration, bins, histogram range, fit
-// method and range) as "change of the estimate and its cost". Writes DIR/cost.json, cost.csv,
-// a figure and report.md.
+// scene's own; cost_budgets), fits error ∝ cost^b for T_rot, R, α_ω and α_v, predicts the CPU time
+// a target error needs, and prices the systematic knobs (N, t_c, equilibration, bins, histogram
+// range, fit method and range) as "change of the estimate and its cost". Writes DIR/cost.json,
+// cost.csv, a figure and report.md.
 #include <utility>
 #include <vector>
 

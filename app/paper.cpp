@@ -186,7 +186,7 @@ int paper_command(const CommandLine& cl_in) {
        << plan.bootstrap << " resamples over replicas.";
   pj.description = desc.str();
   pj.analysis = "bootstrap resamples " + std::to_string(plan.bootstrap) + ", toys " +
-                   std::to_string(plan.toys);
+                std::to_string(plan.toys);
   if (!plan.targets.empty()) {
     std::string list;
     for (const auto& t : plan.targets) list += (list.empty() ? "" : ", ") + t;

@@ -723,8 +723,7 @@ std::optional<Figure> cost_figure(const std::string& dir, const analysis::CostSt
        << 5 + 2 * i << " ps 1.1" << lc << " title " << gp_quote(labels.at(keys[i]));
     if (const auto it = cost.scaling.find(keys[i]); it != cost.scaling.end()) {
       gp << ", exp(" << num(it->second.log_prefactor) << ")*x**(" << num(it->second.exponent)
-         << ") with lines lw 1.5" << lc << " dt "
-         << i + 1 << " notitle";
+         << ") with lines lw 1.5" << lc << " dt " << i + 1 << " notitle";
     }
   }
   gp << "\n";

@@ -419,8 +419,8 @@ std::string cost_section(const std::string& dir, const analysis::CostStudy& c,
     const auto it = c.scaling.find(k);
     if (it == c.scaling.end()) continue;
     const auto& s = it->second;
-    e.rows.push_back({k, s.first_error_text, s.last_error_text, s.exponent_text,
-                      s.target_text.value_or("—")});
+    e.rows.push_back(
+        {k, s.first_error_text, s.last_error_text, s.exponent_text, s.target_text.value_or("—")});
   }
   md << markdown_table(e) << "\n";
   if (const auto f = cost_figure(dir, c, levels, prefix + "fig_cost")) md << figure_markdown(*f);
@@ -562,8 +562,8 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
   std::vector<analysis::Summary> summaries;
   std::ostringstream md, differs;
   Table costs = cost_table();
-  md << "# roughgas: rotationally driven rough spheres, the paper reproduced ("
-     << pj.mode << " mode)\n\n"
+  md << "# roughgas: rotationally driven rough spheres, the paper reproduced (" << pj.mode
+     << " mode)\n\n"
      << pj.description << "\n\n";
   std::string tex;
 
@@ -685,8 +685,7 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
     md << "## Fig. 4: R against r_t (r = 0.1)\n\n";
     if (const auto f = paper_fig4(dir, sw4, "fig4")) md << figure_markdown(*f);
     for (const auto& ns : pj.not_simulated)
-      t4.rows.push_back(
-          {std::to_string(ns.r_t), "not simulated", "∞ (none)", "—", "—", ns.reason});
+      t4.rows.push_back({std::to_string(ns.r_t), "not simulated", "∞ (none)", "—", "—", ns.reason});
     for (const auto& point : sw4.points) {
       const auto& p = point.summary;
       const auto mf = mean_field_steady(p.scene);
@@ -764,8 +763,7 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
   if (pj.targets)
     md << "Each point ran " << pj.first_batch.value_or(0)
        << " replicas, then grew in batches until every target error was met ("
-       << md_text(*pj.targets) << ") or " << pj.max_replicas.value_or(0)
-       << " replicas. ";
+       << md_text(*pj.targets) << ") or " << pj.max_replicas.value_or(0) << " replicas. ";
   md << "The prediction is made after the first batch from error ∝ replicas^−1/2. The runs and "
         "their analyses took "
      << fmt(pj.wall_s, 3) << " s of wall time in all (this report follows).\n\n"
@@ -776,8 +774,7 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
   md << "\n\n" << files_note("paper_tables.tex", "manifest.json");
   json extra = {{"mode", pj.mode}, {"paper_command_wall_s", pj.wall_s}, {"analysis", pj.analysis}};
   if (pj.full_run_estimate) extra["full_run_estimate"] = *pj.full_run_estimate;
-  const json m =
-      build_manifest(summaries, "built-in paper plan (" + pj.mode + ")", extra);
+  const json m = build_manifest(summaries, "built-in paper plan (" + pj.mode + ")", extra);
   write_text_atomic(dir + "/manifest.json", m.dump(2) + "\n");
   md << "## Manifest\n\n" << manifest_markdown(m);
   finish(dir, md.str(), "roughgas: the paper reproduced");

@@ -35,9 +35,8 @@ TEST(CostBudgets, AreDistinctAndDoubleTheSampledCollisionsForAnyReplicaCount) {
     }
   }
   // The scene's own 16 replicas: R/4 × S/4 up to R × S, replicas and span alternately.
-  EXPECT_EQ(app::cost_budgets(16, 1000),
-            (std::vector<std::pair<int, double>>{
-                {4, 250}, {8, 250}, {8, 500}, {16, 500}, {16, 1000}}));
+  EXPECT_EQ(app::cost_budgets(16, 1000), (std::vector<std::pair<int, double>>{
+                                             {4, 250}, {8, 250}, {8, 500}, {16, 500}, {16, 1000}}));
 }
 
 const std::string kScene = R"(

@@ -58,11 +58,13 @@ TEST(StudyReports, CostReportHoldsEachLevelScalingAndKnobOfTheStudy) {
   // Level 0: replicas, sample, CPU and wall seconds as written, then T_rot, R, α_ω, α_v.
   EXPECT_TRUE(has(md, "| 0 | 2 | 30.0 | 0.00532 | 0.668 | 66(5) | 3.8(1) | 1.79(9) | 1.53(5) |"))
       << md;
-  EXPECT_TRUE(has(md, "| alpha_v | 0.0482 | 0.0168 | -0.53(11) | error 0.01: 0.127 CPU s (2.8 × "
-                      "the largest budget) |"))
+  EXPECT_TRUE(has(md,
+                  "| alpha_v | 0.0482 | 0.0168 | -0.53(11) | error 0.01: 0.127 CPU s (2.8 × "
+                  "the largest budget) |"))
       << md;
-  EXPECT_TRUE(has(md, "| N (finite size) | system.N=288 | 0.027 (× 1.9) | -1(1) (-0.81) | "
-                      "-0.0(1) (-0.39) | 0.02(5) (0.33) | 0.00(3) (0.16) |"))
+  EXPECT_TRUE(has(md,
+                  "| N (finite size) | system.N=288 | 0.027 (× 1.9) | -1(1) (-0.81) | "
+                  "-0.0(1) (-0.39) | 0.02(5) (0.33) | 0.00(3) (0.16) |"))
       << md;
   EXPECT_TRUE(has(md, cost.advice));
   // What was measured, not "the cost doubles": ×16 sampled collisions, the CPU seconds' ratio.
