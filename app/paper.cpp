@@ -262,7 +262,7 @@ int paper_command(const CommandLine& cl_in) {
     run_sweep({"driving.rotational.f_dr", "driving.rotational.T_dr"}, v, "fdr");
     pj.parts["fdr"] = "fdr";
   }
-  // Beyond the paper (issue 17): the structure and dynamics of the r = 0.1 point against
+  // Beyond the paper: the structure and dynamics of the r = 0.1 point against
   // elastic smooth disks (equilibrium hard disks) at the same nu.
   say("beyond the paper (structure at r = 0.1 and of elastic disks)");
   for (const auto& [file, part, key] :

@@ -730,7 +730,7 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
     tex += latex_table(tf, "driving-frequency check") + "\n";
   }
 
-  // Beyond the paper (issue 17): structure and dynamics, the r = 0.1 gas beside elastic disks.
+  // Beyond the paper: structure and dynamics, the r = 0.1 gas beside elastic disks.
   if (const auto a = part("beyond_r01"), b = part("beyond_elastic");
       !a.empty() && !b.empty() && fs::exists(a + "/summary.json") &&
       fs::exists(b + "/summary.json")) {

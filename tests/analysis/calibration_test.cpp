@@ -6,7 +6,7 @@
 // Honest errors give pull SD ~ 1 (a little above with few units: ~1.18 for 7 degrees of
 // freedom), 68 % of pulls within +-1 and no |pull| much above 3. The shape observables
 // (alpha_omega, alpha_v, kurtosis_omega, kurtosis_v) must have pull SD within 0.85-1.25 and no
-// |pull| > 4 (issue 13). The table is printed and written to calibration.md in the working
+// |pull| > 4. The table is printed and written to calibration.md in the working
 // directory (the build directory under ctest).
 //
 // Environment: ROUGHGAS_CALIBRATION_K (ensembles per size, default 30),
@@ -35,7 +35,7 @@ int env_int(const char* name, int fallback) {
   return v && *v ? std::atoi(v) : fallback;
 }
 
-// Issue 13 item 3: the demo gas at N = 256 (collision rate ~8.7 per particle, f_dr = 100).
+// The demo gas at N = 256 (collision rate ~8.7 per particle, f_dr = 100).
 Scene calibration_scene(int replicas, std::uint64_t seed) {
   auto scene = parse_scene_string(R"(
 [system]
@@ -110,7 +110,7 @@ TEST(CalibrationLong, ShapeErrorsAreCalibratedAt8And16Replicas) {
   for (const int replicas : {8, 16}) {
     std::map<std::string, std::vector<Entry>> data;
     for (int k = 0; k < K; ++k) {
-      // Seeds 101.. at 8 replicas (as in issue 13), 201.. at 16: all ensembles independent.
+      // Seeds 101.. at 8 replicas, 201.. at 16: all ensembles independent.
       const auto scene = calibration_scene(replicas, (replicas == 8 ? 101 : 201) + k);
       EnsembleOptions eo;
       eo.last = replicas;

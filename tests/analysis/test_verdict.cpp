@@ -47,7 +47,7 @@ analysis::Summary run(const Scene& scene) {
   return analysis::summarize(scene, r.results, a);
 }
 
-// Issue 13: two replicas started at T_tr = T_rot = 0.5 with no equilibration. With 2 replicas
+// Two replicas started at T_tr = T_rot = 0.5 with no equilibration. With 2 replicas
 // the pooled drift test has a 235-sigma threshold and could not fail; the per-replica tests
 // must see the relaxation from 0.5 to ~17.
 TEST(SteadyStateVerdict, TwoReplicasStartedFarFromTheSteadyStateAreNotReached) {

@@ -1,4 +1,4 @@
-// Sweep point folders named by their values (issue 18), and --replace recognising them.
+// Sweep point folders named by their values, and --replace recognising them.
 #include "app/output_dir.hpp"
 
 #include <gtest/gtest.h>

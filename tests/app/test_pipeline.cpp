@@ -1,4 +1,4 @@
-// The runner end to end (issue 16): growth toward run.target, the cost split, shards.
+// The runner end to end: growth toward run.target, the cost split, shards.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -127,7 +127,7 @@ TEST(Pipeline, AShardWritesItsReplicasAndAShortSummaryAndMergeTheReport) {
   EXPECT_EQ(s["observables"].dump(), summary_of(d / "all")["observables"].dump());
 }
 
-// report --fit-range/--fit-method (issue 18) re-fit from replicas.bin: the window [-3, 3]
+// report --fit-range/--fit-method re-fit from replicas.bin: the window [-3, 3]
 // gives the alpha the run's own fit-range scan found at |x| <= 3, and least squares the alpha of
 // the paper's fit, each now with the bootstrap error; the simulation is not rerun.
 TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {

@@ -6,6 +6,6 @@ target_compile_definitions(roughgas_e2e_tests PRIVATE ROUGHGAS_EXE="$<TARGET_FIL
 target_include_directories(roughgas_e2e_tests PRIVATE ${CMAKE_SOURCE_DIR})
 add_dependencies(roughgas_e2e_tests roughgas)
 
-# Issue 6: the hard-case suite (label "hard", also run under ASan + UBSan), the bad-input
+# The hard-case suite (label "hard", also run under ASan + UBSan), the bad-input
 # table (label "e2e") and the opt-in 1e9-collision bookkeeping run (label "long").
 add_subdirectory(hard)

@@ -1,4 +1,4 @@
-// Bad input, row by row against the real executable (issue 6): every row must exit 2 with
+// Bad input, row by row against the real executable: every row must exit 2 with
 // exactly one line on stderr naming the key/option/file and what is allowed, nothing on stdout,
 // and leave no output behind (no new file anywhere in the scratch folder, no --out folder).
 // The same rows make docs/bad-input.md (the README's table): BadInputTable.DocIsCurrent checks
@@ -367,7 +367,7 @@ const std::vector<Row>& rows() {
        {"overlap", "a has replicas 0:2", "b has replicas 1:2"},
        kBase,
        Setup::overlapping_shards},
-      // ---- output folders (issue 15)
+      // ---- output folders
       {"OutHoldsAnotherRun",
        "an output folder that holds another run (no `--replace`)",
        {"run", "scene.toml", "--quiet", "--out", "used"},

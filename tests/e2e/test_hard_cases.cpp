@@ -1,4 +1,4 @@
-// The hard-case suite (issue 6): every scene in scenes/hard/ through the real executable, at
+// The hard-case suite: every scene in scenes/hard/ through the real executable, at
 // reduced size (--set), with its verdict. Each run must finish in bounded time (a hang is killed
 // and fails), write a summary without NaN/null anywhere, and lose no replica. Overlaps: a Debug
 // or sanitizer build checks every collision for overlap and a replica that finds one fails

@@ -1,4 +1,4 @@
-// Issue 15, defects 1 and 9 in the ensemble: a replica sees its stop flag within milliseconds
+// In the ensemble: a replica sees its stop flag within milliseconds
 // even when kicks come by the billion between collisions or sampling instants, stopping and
 // resuming anywhere keeps the bits, and a run that cannot fit in memory is refused up front.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-# Issue 15: the fault suite. Every tests/faults/test_*.cpp joins one GoogleTest executable that
+# The fault suite. Every tests/faults/test_*.cpp joins one GoogleTest executable that
 # runs the real build/roughgas (ROUGHGAS_EXE; ROUGHGAS_EXE_OVERRIDE in the environment points
 # the suite at another executable, e.g. an older build). Label "faults"; each test a few seconds.
 file(GLOB _fault_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the fault suite (issue 15): a child roughgas that runs in the background (to be
+// Helpers of the fault suite: a child roughgas that runs in the background (to be
 // signalled or raced), small scenes, and the order in which files land in a folder (inotify).
 #include <fcntl.h>
 #include <signal.h>

@@ -1,4 +1,4 @@
-// Issue 15, defect 9: a run that cannot fit in memory is refused before anything is allocated
+// A run that cannot fit in memory is refused before anything is allocated
 // (exit 2, one line naming N, the bytes needed and the bytes available), not a bare
 // "failed: std::bad_alloc" per replica. Fails on the executable before the fix
 // (ROUGHGAS_EXE_OVERRIDE=old: exit 3 after every replica fails).

@@ -1,4 +1,4 @@
-// Issue 15, defects 2-8 and 10: outputs that cannot be hijacked or mixed, and failures that say
+// Outputs that cannot be hijacked or mixed, and failures that say
 // what happened. Each test fails on the executable before the fix (ROUGHGAS_EXE_OVERRIDE=old)
 // and passes after it.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 15, defect 1: a signal stops every phase within about a second, and values that cannot
+// A signal stops every phase within about a second, and values that cannot
 // finish in reasonable time are refused as bad input. Each test fails on the executable before
 // the fix (ROUGHGAS_EXE_OVERRIDE=old: it keeps running, or blocks, and is killed at the limit).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 15, defect 1: the fits and the bootstrap end promptly when their stop flag is raised
+// The fits and the bootstrap end promptly when their stop flag is raised
 // (observe.bins = 100000, the allowed maximum, made one fit take minutes), and an unraised
 // flag changes nothing.
 #include <gtest/gtest.h>

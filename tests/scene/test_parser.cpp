@@ -107,7 +107,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"system.q", "0", "system.q = 0 is out of range: allowed 1e-06 <= q <= 1"},
         BadValue{"system.q", "-1", "system.q = -1 is out of range: allowed 1e-06 <= q <= 1"},
         BadValue{"system.q", "1.5", "system.q = 1.5 is out of range: allowed 1e-06 <= q <= 1"},
-        // Denormal sizes ran for minutes without end (issue 15): bad input.
+        // Denormal sizes ran for minutes without end: bad input.
         BadValue{"system.q", "4.9e-324",
                  "system.q = 5e-324 is out of range: allowed 1e-06 <= q <= 1"},
         BadValue{"system.q", "1e-310",

@@ -1,4 +1,4 @@
-# Issue 6. Both executables run the real build/roughgas (ROUGHGAS_EXE) on scenes/hard/ and on
+# Both executables run the real build/roughgas (ROUGHGAS_EXE) on scenes/hard/ and on
 # scratch scenes; run_exe.hpp keeps stdout and stderr apart and bounds each run's time.
 set(_e2e ${CMAKE_CURRENT_SOURCE_DIR}/..)
 
