@@ -197,8 +197,37 @@ Observable shape_alpha(const fitting::GennormFitResult& fit, const ShapeUnits& u
   return shape_observable(fit.alpha, fit.method, u, statistic, options, seed);
 }
 
-void add_one(const std::string& name, bool omega, std::span<const ReplicaResult> all,
-             const std::vector<int>& ok_index, const AnalysisOptions& options, Summary& summary) {
+// The second Sonine coefficient a2 = K/3 - 1 of a component kurtosis K (docs/physics.md):
+// a linear map, so value, errors and intervals are those of K mapped the same way.
+Observable sonine_a2(const Observable& K, const std::string& kurtosis_key, std::size_t replicas) {
+  const auto map = [](double x) { return x / 3.0 - 1.0; };
+  Observable a;
+  a.value = map(K.value);
+  if (K.error) a.error = *K.error / 3.0;
+  a.text = format::pdg_text(a.value, a.error.value_or(NAN), error_digits(replicas));
+  a.method = "second Sonine coefficient a2 = K/3 - 1 with K = " + kurtosis_key +
+             " (the finite-N-corrected component kurtosis; exact for an isotropic distribution, "
+             "docs/physics.md); error, shape_error and bootstrap intervals those of " +
+             kurtosis_key + " mapped the same way (error / 3)";
+  if (K.bootstrap) {
+    BootstrapRecord b = *K.bootstrap;
+    for (Interval* i : {&b.interval_68, &b.interval_95, &b.percentile_68, &b.basic_68})
+      *i = {map(i->lo), map(i->hi)};
+    b.bias /= 3.0;
+    a.bootstrap = b;
+  }
+  if (K.shape_error) {
+    ShapeErrorRecord e = *K.shape_error;
+    e.se_units /= 3.0;
+    if (e.se_replicas) *e.se_replicas /= 3.0;
+    a.shape_error = e;
+  }
+  return a;
+}
+
+void add_one(const Scene& scene, const std::string& name, bool omega,
+             std::span<const ReplicaResult> all, const std::vector<int>& ok_index,
+             const AnalysisOptions& options, Summary& summary) {
   const auto merged = merged_histogram(all, omega);
   if (!merged || merged->in_range() == 0) return;
   const auto counts = as_doubles(*merged);
@@ -314,34 +343,50 @@ void add_one(const std::string& name, bool omega, std::span<const ReplicaResult>
     }
   }  // degenerate.empty()
 
-  // Kurtosis of the scaled component, merged over replicas; error over the same units.
+  // Kurtosis of the scaled component, merged over replicas and freed of the finite-N bias of
+  // the per-snapshot scaling; error over the same units.
   stats::Moments merged_m;
   for (int i : ok_index) merged_m.merge(omega ? all[i].omega_scaled : all[i].v_scaled);
-  const double K = merged_m.kurtosis();
-  const std::string what = "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas";
+  const int N = scene.model.N, components = omega ? 1 : 2;
+  const double c = finite_n_kurtosis_factor(N, components);
+  const double K = c * merged_m.kurtosis();
+  char corr[256];
+  std::snprintf(corr, sizeof corr,
+                "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas, times "
+                "(k+2)/k = %.6g with k = %d(N-1) (the exact finite-N bias of per-snapshot "
+                "scaling for a Gaussian or an elastic gas, N = %d)",
+                c, components, N);
+  const std::string what = corr;
   Observable kurtosis;
   if (resample) {
     const auto statistic = [&](std::span<const int> mult) {
       stats::Moments m;
       for (std::size_t i = 0; i < units.units.size(); ++i)
         for (int k = 0; k < mult[i]; ++k) m.merge(*units.units[i].moments);
-      return m.kurtosis();
+      return c * m.kurtosis();
     };
     if (stopped()) return;
     kurtosis = shape_observable(K, what, units, statistic, options, summary.seed * 2 + omega + 11);
   } else {
     std::vector<double> per;
     for (int i : ok_index)
-      per.push_back((omega ? all[i].omega_scaled : all[i].v_scaled).kurtosis());
+      per.push_back(c * (omega ? all[i].omega_scaled : all[i].v_scaled).kurtosis());
     const auto se = stats::replica_mean_se(per);
     kurtosis = make_observable(K, se.available ? se.se : NAN, ok_index.size(),
                                what + "; error from the spread of replica kurtoses");
   }
   kurtosis.alpha_from_kurtosis = fitting::alpha_from_kurtosis(K);
   obs["kurtosis_" + name] = kurtosis;
+  obs["a2_" + name] = sonine_a2(kurtosis, "kurtosis_" + name, ok_index.size());
 }
 
 }  // namespace
+
+double finite_n_kurtosis_factor(int N, int components) {
+  if (N < 2 || components < 1) return 1.0;
+  const double k = static_cast<double>(components) * (N - 1.0);
+  return (k + 2.0) / k;
+}
 
 void add_distribution_fits(const Scene& scene, std::span<const ReplicaResult> results,
                            const AnalysisOptions& options, Summary& summary) {
@@ -349,8 +394,8 @@ void add_distribution_fits(const Scene& scene, std::span<const ReplicaResult> re
   for (std::size_t i = 0; i < results.size(); ++i)
     if (results[i].ok() && results[i].series.size() >= 2) ok_index.push_back(static_cast<int>(i));
   if (scene.observe.hist_omega && scene.model.has_rotation())
-    add_one("omega", true, results, ok_index, options, summary);
-  if (scene.observe.hist_v) add_one("v", false, results, ok_index, options, summary);
+    add_one(scene, "omega", true, results, ok_index, options, summary);
+  if (scene.observe.hist_v) add_one(scene, "v", false, results, ok_index, options, summary);
 }
 
 }  // namespace roughgas::analysis

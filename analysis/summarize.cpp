@@ -64,7 +64,10 @@ void add_kick_cycle(const Scene& scene, const std::vector<const ReplicaResult*>&
   kc.method =
       "one snapshot per sampling interval at a stratified random instant (uniform over the "
       "kick phase), binned by t f_dr mod 1; per bin the mean over replicas of each replica's "
-      "bin mean (K_omega: bin kurtosis of the snapshot-scaled spins); error = replica-spread SE";
+      "bin mean (K_omega: bin kurtosis of the snapshot-scaled spins, times (N+1)/(N-1), the exact "
+      "finite-N correction of per-snapshot scaling for a Gaussian); error = replica-spread SE";
+  // Per-snapshot scaling biases each snapshot's kurtosis low by 2/(N + 1) (distribution_fits.hpp).
+  const double kc_factor = finite_n_kurtosis_factor(m.N, 1);
   const std::size_t bins = ok.front()->kick_cycle.size();
   for (std::size_t b = 0; b < bins; ++b) {
     KickCycleBin out;
@@ -77,7 +80,7 @@ void add_kick_cycle(const Scene& scene, const std::vector<const ReplicaResult*>&
       if (k.T_tr.count() == 0) continue;
       tr.push_back(k.T_tr.mean());
       rot.push_back(k.T_rot.mean());
-      if (k.omega_scaled.count() > 1) kw.push_back(k.omega_scaled.kurtosis());
+      if (k.omega_scaled.count() > 1) kw.push_back(kc_factor * k.omega_scaled.kurtosis());
     }
     const auto obs = [&](const std::vector<double>& v) {
       if (v.empty()) return make_observable(NAN, NAN, 0, kc.method);

@@ -17,7 +17,9 @@
 namespace roughgas::analysis {
 
 // summary.json's schema version: raised when a key changes meaning or disappears.
-inline constexpr int kSchemaVersion = 2;
+// 3: kurtosis_* (and kick_cycle K_omega) are corrected for the finite-N bias of per-snapshot
+// scaling; a2_omega, a2_v added.
+inline constexpr int kSchemaVersion = 3;
 
 struct Interval {
   double lo = 0, hi = 0;

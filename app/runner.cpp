@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "analysis/estimates.hpp"
+#include "analysis/goodness_of_fit.hpp"
 #include "analysis/initial_state.hpp"
 #include "analysis/target.hpp"
 #include "analysis/version.hpp"
@@ -581,13 +582,18 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
     // A fitted exponent shows its fit-range systematic as a second bracket, in the same digits
     // (analysis::text_with_systematic, as summary.json's text_with_systematic).
     const bool with_systematic = obs->text_with_systematic && !obs->text_with_systematic->empty();
-    o << "  " << k << " = " << (with_systematic ? *obs->text_with_systematic : obs->text) << "\n";
+    o << "  " << k << " = " << (with_systematic ? *obs->text_with_systematic : obs->text);
+    if (const auto g = analysis::goodness_of_fit(s, k)) o << "  [" << g->text << "]";
+    o << "\n";
     systematic = systematic || with_systematic;
   }
   if (systematic)
     o << "  (alpha: first bracket statistical, a bootstrap over (replica, time-block) units with "
          "a replica-jackknife floor; second the fit-range systematic, the spread of alpha over "
          "fit ranges |x| <= 3..6 sigma)\n";
+  for (const char* k : {"alpha_omega", "alpha_v"})
+    if (const auto g = s.find(k) ? analysis::goodness_of_fit(s, k) : std::nullopt; g && g->rejected)
+      o << "  " << k << ": " << g->rejected_sentence << "\n";
   for (const auto& f : s.replica_failures)
     o << "  replica " << f.replica << " failed: " << f.status << "\n";
   std::cout << o.str() << "  steady state: " << s.steady_state.text() << " ("

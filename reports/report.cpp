@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/goodness_of_fit.hpp"
 #include "format/value_error.hpp"
 #include "reports/kick_cycle.hpp"
 #include "reports/report_parts.hpp"
@@ -93,14 +94,41 @@ bool has_systematic(const analysis::Summary& s) {
   return false;
 }
 
+// Whether any fitted exponent of the summary has a goodness of fit to show.
+bool has_goodness_of_fit(const analysis::Summary& s) {
+  for (const char* k : {"alpha_omega", "alpha_v"})
+    if (s.find(k) && analysis::goodness_of_fit(s, k)) return true;
+  return false;
+}
+
+// The goodness-of-fit cell of observable `key`: χ²_λ/ndf and p beside a fitted exponent.
+std::string goodness_cell(const analysis::Summary& s, const std::string& key) {
+  const auto g = analysis::goodness_of_fit(s, key);
+  return g ? g->text : "";
+}
+
+// One plain sentence per fitted exponent whose model the toys reject; empty when none.
+std::string rejected_fits_markdown(const analysis::Summary& s) {
+  std::string md;
+  for (const char* k : {"alpha_omega", "alpha_v"})
+    if (const auto g = analysis::goodness_of_fit(s, k); g && g->rejected && s.find(k))
+      md += std::string(k) + ": " + md_inline(g->rejected_sentence) + "\n\n";
+  return md;
+}
+
 // Compact: observable, value(error), mean field, a one-word method linking to its entry in the
-// Methods section below.
+// Methods section below; and, where the summary has fits, the goodness of fit of each fitted
+// exponent (an exponent means nothing without it).
 Table observables_table(const analysis::Summary& s) {
+  const bool gof = has_goodness_of_fit(s);
   Table t{{"observable", "value (error)", "mean field", "method"}, {}, {3}};
-  for (const auto& k : observable_order(s))
+  if (gof) t.header.push_back("goodness of fit");
+  for (const auto& k : observable_order(s)) {
     t.rows.push_back(
         {k, obs_text_both(s, k), theory_text(s, k),
          "[" + md_text(method_word(s.observables.at(k).method)) + "](#" + method_anchor(k) + ")"});
+    if (gof) t.rows.back().push_back(goodness_cell(s, k));
+  }
   return t;
 }
 
@@ -114,7 +142,9 @@ std::string method_template(const std::string& m) {
 // results.tex: the values with one-letter notes; the methods (without their numbers) as notes
 // under the table, so it fits a page.
 std::string results_tex(const analysis::Summary& s, const std::string& name) {
+  const bool gof = has_goodness_of_fit(s);
   Table t{{"observable", "value", "mean field"}, {}};
+  if (gof) t.header.push_back("goodness of fit");
   std::vector<std::string> templates, notes;
   for (const auto& k : observable_order(s)) {
     const std::string m = method_template(s.observables.at(k).method);
@@ -122,6 +152,7 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
     if (it == templates.end()) it = templates.insert(templates.end(), m);
     const char letter = static_cast<char>('a' + (it - templates.begin()) % 26);
     t.rows.push_back({k + " (" + letter + ")", obs_text_both(s, k), theory_text(s, k)});
+    if (gof) t.rows.back().push_back(goodness_cell(s, k));
   }
   for (std::size_t i = 0; i < templates.size(); ++i)
     notes.push_back(std::string("(") + static_cast<char>('a' + i % 26) + ") " + templates[i] + ".");
@@ -134,6 +165,13 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
         "bracket is the statistical error (bootstrap over (replica, time-block) units, "
         "replica-jackknife floor), the second the "
         "spread of the fitted exponent over fit ranges.");
+  if (gof)
+    notes.push_back(
+        "Goodness of fit: chi2_lambda (the Poisson likelihood-ratio chi-square) over ndf of "
+        "the generalized-normal fit, and its p-value from toy Monte Carlo.");
+  for (const char* k : {"alpha_omega", "alpha_v"})
+    if (const auto g = analysis::goodness_of_fit(s, k); g && g->rejected && s.find(k))
+      notes.push_back(std::string(k) + ": " + g->rejected_sentence);
   return latex_table(t, "roughgas results: " + name, notes);
 }
 
@@ -267,9 +305,13 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
     md << "; fitted exponents as value(statistical)(fit-range systematic): the first bracket "
           "is the statistical error (bootstrap over (replica, time-block) units, replica-jackknife "
           "floor), the second the spread over fit ranges";
-  md << ". Mean field: the paper's theory for this scene. Methods: [below](#methods).\n\n"
-     << "Scene " << md_code(source_label(s.scene, name)) << ": " << scene_line(s.scene)
-     << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
+  md << ". Mean field: the paper's theory for this scene. Methods: [below](#methods).";
+  if (has_goodness_of_fit(s))
+    md << " Goodness of fit: χ²_λ (the Poisson likelihood-ratio χ²) over ndf of the "
+          "generalized-normal fit each exponent comes from, and its p-value from toy Monte Carlo.";
+  md << "\n\n"
+     << rejected_fits_markdown(s) << "Scene " << md_code(source_label(s.scene, name)) << ": "
+     << scene_line(s.scene) << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
      << steady_sentence(s) << "\n\n"
      << target_section(s);
   md << failures_markdown(s);
@@ -306,8 +348,12 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
   if (const auto& f = f3) {
     md << figure_markdown(*f);
     md << "Fitted exponents: α_ω = " << md_inline(obs_text_both(s, "alpha_omega"))
-       << ", α_v = " << md_inline(obs_text_both(s, "alpha_v"))
-       << " (paper: 1.92(6) and 1.41(6)).\n\n";
+       << ", α_v = " << md_inline(obs_text_both(s, "alpha_v")) << " (paper: 1.92(6) and 1.41(6)).";
+    for (const char* k : {"alpha_omega", "alpha_v"})
+      if (const auto g = analysis::goodness_of_fit(s, k); g && s.find(k))
+        md << " " << (std::string(k) == "alpha_v" ? "α_v" : "α_ω") << ": " << md_inline(g->text)
+           << ".";
+    md << "\n\n";
   }
   md << structure_section(dir, s);   // [observe] structure and dynamics, when asked
   md << kick_cycle_section(dir, s);  // driven with f_dr below a few collision rates
@@ -323,14 +369,27 @@ namespace {
 
 // ---- a sweep --------------------------------------------------------------------------------
 Table sweep_table(const analysis::Sweep& sw) {
+  // Beside each fitted exponent its goodness of fit, where any point has one.
+  const auto fitted = [](const std::string& k) { return k == "alpha_omega" || k == "alpha_v"; };
+  bool gof = false;
+  for (const auto& p : sw.points) gof = gof || has_goodness_of_fit(p.summary);
   Table t{{"point"}, {}};
-  for (const auto& k : headline_observables()) t.header.push_back(k);
+  for (const auto& k : headline_observables()) {
+    t.header.push_back(k);
+    if (gof && fitted(k)) t.header.push_back(k + ": χ²_λ/ndf, p");
+  }
   t.header.insert(t.header.end(), {"R (mean field)", "steady state", "directory"});
   for (const auto& p : sw.points) {
     std::string label;
     for (const auto& [k, v] : point_values(p)) label += (label.empty() ? "" : ", ") + k + " = " + v;
     std::vector<std::string> row{label};
-    for (const auto& k : headline_observables()) row.push_back(obs_text(p.summary, k));
+    for (const auto& k : headline_observables()) {
+      row.push_back(obs_text(p.summary, k));
+      if (gof && fitted(k)) {
+        const auto g = p.summary.find(k) ? analysis::goodness_of_fit(p.summary, k) : std::nullopt;
+        row.push_back(g ? fmt(g->chi2_lambda / g->ndf, 3) + ", " + g->p_text : "—");
+      }
+    }
     row.push_back(theory_text(p.summary, "R"));
     row.push_back(steady_cell(p.summary));
     row.push_back(p.directory);
@@ -361,6 +420,19 @@ void sweep_report(const std::string& dir, const analysis::Sweep& sw) {
              << p.summary.replicas << " replicas failed; the first: "
              << md_text(p.summary.replica_failures.front().status) << "\n";
   if (!failed.str().empty()) md << failed.str() << "\n";
+  std::ostringstream rejected;
+  for (const auto& p : sw.points)
+    for (const char* k : {"alpha_omega", "alpha_v"})
+      if (const auto g = p.summary.find(k) ? analysis::goodness_of_fit(p.summary, k) : std::nullopt;
+          g && g->rejected)
+        rejected << "- " << md_text(p.directory) << " (" << k
+                 << "): " << md_inline(g->rejected_sentence) << "\n";
+  if (!rejected.str().empty())
+    md << md_inline(
+              "χ²_λ/ndf and p: the goodness of fit of the generalized normal each exponent comes "
+              "from (p from toy Monte Carlo). Where p < 0.01:")
+       << "\n\n"
+       << rejected.str() << "\n";
   write_text_atomic(dir + "/sweep.tex", latex_table(t, "roughgas sweep of " + sw.scene_path));
   if (const auto f = sweep_figure(dir, sw, "fig_sweep")) md << figure_markdown(*f);
   const auto c = fdr_check(sw);

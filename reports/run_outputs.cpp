@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "analysis/distribution_fits.hpp"
 #include "analysis/summarize.hpp"
 #include "reports/report_parts.hpp"
 #include "reports/structure_figures.hpp"
@@ -36,6 +37,9 @@ std::string replicas_csv(const analysis::Summary& summary, std::span<const Repli
   o << "replica,status,T_tr,T_rot,R,collision_rate,tc_fraction,kurtosis_omega,kurtosis_v,"
        "dissipation_rate,injection_rate,collisions,collisions_total,t_begin,t_end,cpu_s\n";
   const int N = scene.model.N;
+  // Kurtoses as summary.json gives them: free of the finite-N bias of per-snapshot scaling.
+  const double kw = analysis::finite_n_kurtosis_factor(N, 1),
+               kv = analysis::finite_n_kurtosis_factor(N, 2);
   for (const auto& r : results) {
     const double span = r.t_end - r.t_begin;
     std::string status = r.status;
@@ -44,8 +48,8 @@ std::string replicas_csv(const analysis::Summary& summary, std::span<const Repli
     o << r.index << "," << status << "," << num(r.T_tr.mean()) << "," << num(r.T_rot.mean()) << ","
       << num(r.T_rot.count() ? r.R() : 0.0) << "," << num(r.collision_rate(N)) << ","
       << num(r.collisions ? double(r.tc_collisions) / double(r.collisions) : 0.0) << ","
-      << num(r.omega_scaled.count() ? r.omega_scaled.kurtosis() : 0.0) << ","
-      << num(r.v_scaled.count() ? r.v_scaled.kurtosis() : 0.0) << ","
+      << num(r.omega_scaled.count() ? kw * r.omega_scaled.kurtosis() : 0.0) << ","
+      << num(r.v_scaled.count() ? kv * r.v_scaled.kurtosis() : 0.0) << ","
       << num(span > 0 ? r.dissipated / (N * span) : 0.0) << ","
       << num(span > 0 ? r.injected / (N * span) : 0.0) << "," << r.collisions << ","
       << r.collisions_total << "," << num(r.t_begin) << "," << num(r.t_end) << "," << num(r.cpu_s)

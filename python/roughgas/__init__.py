@@ -189,7 +189,8 @@ class Result:
 
     summary      summary.json as a dict (docs/contracts.md)
     observables  {name: {"value", "error", "text", "method"}} (error None where none can be
-                 given); the PDG text carries the uncertainty, method says how it was obtained
+                 given); the PDG text carries the uncertainty, method says how it was obtained;
+                 alpha_omega and alpha_v add "chi2_lambda", "ndf" and "p_value_toys" of their fit
     replicas     one dict per replica (the columns of replicas.csv): pandas.DataFrame(r.replicas)
     histogram(n) the merged histogram "omega" or "v" (Histogram)
     timeseries   every replica's sampling instants (the rows of timeseries.csv)
@@ -209,8 +210,15 @@ class Result:
 
     @property
     def observables(self):
-        return {k: {"value": o.get("value"), "error": o.get("error"), "text": o.get("text"),
-                    "method": o.get("method")} for k, o in self.summary["observables"].items()}
+        out = {k: {"value": o.get("value"), "error": o.get("error"), "text": o.get("text"),
+                   "method": o.get("method")} for k, o in self.summary["observables"].items()}
+        # A fitted exponent carries the goodness of fit of the fit it comes from.
+        for name, f in self.summary.get("fits", {}).items():
+            key, fit = "alpha_" + name, f.get("default", {})
+            if key in out and fit.get("converged") and fit.get("ndf"):
+                out[key].update(chi2_lambda=fit.get("chi2_lambda"), ndf=fit.get("ndf"),
+                                p_value_toys=fit.get("p_value_toys"))
+        return out
 
     @property
     def scene(self):

@@ -1,0 +1,116 @@
+// The kurtoses free of the finite-N bias of per-snapshot scaling (docs/statistics.md): the
+// exact factor for Gaussian components, checked by Monte Carlo, and an elastic gas, whose
+// velocities are uniform on the energy-momentum shell, at small N.
+#include <gsl/gsl_randist.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "analysis/distribution_fits.hpp"
+#include "analysis/summarize.hpp"
+#include "ensemble/ensemble.hpp"
+#include "scene/parser.hpp"
+#include "stats/moments.hpp"
+#include "tests/fitting/synth.hpp"
+
+namespace {
+
+using namespace roughgas;
+namespace ft = roughgas::fitting::test;
+
+// Snapshots of N particles with d Gaussian components, scaled as ReplicaRun::take_snapshot
+// scales them (each component about its own mean, σ pooled over the components), pooled
+// into one Moments; also the SE of the pooled kurtosis from the spread over snapshots.
+struct Pooled {
+  double K = 0, se = 0;
+};
+Pooled snapshot_scaled_gaussian(gsl_rng* rng, int N, int d, int snapshots) {
+  stats::Moments pooled, per_snapshot;
+  std::vector<double> x(static_cast<std::size_t>(N * d));
+  for (int s = 0; s < snapshots; ++s) {
+    for (auto& v : x) v = gsl_ran_gaussian(rng, 1.0);
+    double s2 = 0;
+    for (int c = 0; c < d; ++c) {
+      double m = 0;
+      for (int i = 0; i < N; ++i) m += x[i * d + c];
+      m /= N;
+      for (int i = 0; i < N; ++i) x[i * d + c] -= m, s2 += x[i * d + c] * x[i * d + c];
+    }
+    const double sigma = std::sqrt(s2 / (N * d));
+    stats::Moments one;
+    for (double v : x) one.add(v / sigma), pooled.add(v / sigma);
+    per_snapshot.add(one.kurtosis());
+  }
+  return {pooled.kurtosis(), per_snapshot.stddev() / std::sqrt(snapshots)};
+}
+
+// Law: for Gaussian components scaled per snapshot, E[K] = 3k/(k+2) with k = d(N-1), so
+// K times finite_n_kurtosis_factor(N, d) is 3; the uncorrected K is not (at N = 8 the bias is
+// 10 to 20 standard errors).
+TEST(KurtosisBias, SnapshotScaledGaussianKurtosisIsLowByExactlyThreeKOverKPlusTwo) {
+  auto rng = ft::make_rng(2024, 0);
+  for (const int d : {1, 2}) {
+    for (const int N : {8, 64}) {
+      const auto p = snapshot_scaled_gaussian(rng.get(), N, d, 200000 / N);
+      const double k = d * (N - 1.0);
+      EXPECT_NEAR(p.K, 3.0 * k / (k + 2.0), 3 * p.se) << "N = " << N << ", d = " << d;
+      const double c = analysis::finite_n_kurtosis_factor(N, d);
+      EXPECT_NEAR(c, (k + 2.0) / k, 1e-15);
+      EXPECT_NEAR(c * p.K, 3.0, 3 * c * p.se) << "N = " << N << ", d = " << d;
+      if (N == 8) {
+        EXPECT_GT(3.0 - p.K, 8 * p.se) << "the bias must be visible at N = 8";
+      }
+    }
+  }
+  EXPECT_EQ(analysis::finite_n_kurtosis_factor(1, 2), 1.0);
+}
+
+// Law: an elastic gas of N hard disks has velocities uniform on the shell of fixed energy and
+// zero momentum, the sphere of the snapshot-scaled Gaussian, so its corrected K_v is 3 at any
+// N. At N = 64 the uncorrected value 3·63/64 = 2.953 lies many standard errors below.
+TEST(KurtosisBias, ElasticGasGivesGaussianVelocityKurtosisAtSixtyFourDisks) {
+  const Scene scene = parse_scene_string(R"(
+[system]
+N = 64
+area_fraction = 0.1
+[collision]
+r = 1.0
+r_t = -1.0
+[run]
+replicas = 8
+seed = 3
+equilibrate = 20
+sample = 3000
+samples = 3000
+[observe]
+histograms = ["v"]
+snapshot = false
+)");
+  EnsembleOptions o;
+  o.last = scene.run.replicas;
+  o.threads = 2;
+  const auto run = run_ensemble(scene, o);
+  analysis::AnalysisOptions ao;
+  ao.bootstrap_resamples = 200;
+  ao.toys = 0;
+  ao.threads = 2;
+  const auto s = analysis::summarize(scene, run.results, ao);
+  const auto* K = s.find("kurtosis_v");
+  ASSERT_TRUE(K && K->error) << (K ? K->text : "no kurtosis_v");
+  EXPECT_NEAR(K->value, 3.0, 2 * *K->error) << K->text;
+  const double raw = K->value / analysis::finite_n_kurtosis_factor(64, 2);
+  EXPECT_GT(3.0 - raw, 3 * *K->error) << "uncorrected " << raw << ", error " << *K->error;
+  // a2 = K/3 - 1 with the kurtosis' error / 3.
+  const auto* a2 = s.find("a2_v");
+  ASSERT_TRUE(a2 && a2->error);
+  EXPECT_NEAR(a2->value, K->value / 3 - 1, 1e-12);
+  EXPECT_NEAR(*a2->error, *K->error / 3, 1e-12);
+  EXPECT_NEAR(a2->value, 0.0, 2 * *a2->error);
+  RecordProperty("K_v", K->text);
+  RecordProperty("K_v_uncorrected", std::to_string(raw));
+  std::printf("elastic N = 64: K_v = %s (uncorrected %.4f), a2_v = %s\n", K->text.c_str(), raw,
+              a2->text.c_str());
+}
+
+}  // namespace
