@@ -53,8 +53,15 @@ def test_result_parts(small):
     obs = small.observables
     for key in ("T_tr", "T_rot", "R", "alpha_omega", "alpha_v"):
         o = obs[key]
-        assert set(o) == {"value", "error", "text", "method"}
+        # A fitted exponent carries the goodness of fit of its fit.
+        gof = {"chi2_lambda", "ndf", "p_value_toys"} if key.startswith("alpha_") else set()
+        assert set(o) == {"value", "error", "text", "method"} | gof
         assert math.isfinite(o["value"]) and o["error"] > 0 and o["text"] and o["method"]
+    for key in ("alpha_omega", "alpha_v"):
+        fit = small.fits[key[len("alpha_"):]]["default"]
+        assert obs[key]["chi2_lambda"] == fit["chi2_lambda"] and obs[key]["ndf"] == fit["ndf"] > 0
+    # The Sonine coefficient beside its kurtosis.
+    assert obs["a2_v"]["value"] == pytest.approx(obs["kurtosis_v"]["value"] / 3 - 1, abs=1e-12)
     assert small.summary["replicas"] == 4
     assert small.summary["scene"]["system"]["N"] == 128
     assert small["R"] == obs["R"]
