@@ -348,14 +348,18 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
   stats::Moments merged_m;
   for (int i : ok_index) merged_m.merge(omega ? all[i].omega_scaled : all[i].v_scaled);
   const int N = scene.model.N, components = omega ? 1 : 2;
-  const double c = finite_n_kurtosis_factor(N, components);
-  const double K = c * merged_m.kurtosis();
-  char corr[256];
+  const double mu6 = standardized_sixth_moment(*merged);
+  const auto unbiased = [&](double raw) {
+    return unbiased_snapshot_kurtosis(raw, mu6, N, components);
+  };
+  const double K = unbiased(merged_m.kurtosis());
+  char corr[400];
   std::snprintf(corr, sizeof corr,
-                "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas, times "
-                "(k+2)/k = %.6g with k = %d(N-1) (the exact finite-N bias of per-snapshot "
-                "scaling for a Gaussian or an elastic gas, N = %d)",
-                c, components, N);
+                "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas, minus "
+                "its O(1/N) bias from the per-snapshot scaling, (6 - 2K)/N + (3K^2 - K - "
+                "2 mu6)/(%dN) at N = %d, mu6 from the histogram (raw %.4g, times (k+2)(k+4)/k^2), "
+                "raw K %.6g; exact for a Gaussian to O(1/N^2))",
+                components, N, mu6, merged_m.kurtosis());
   const std::string what = corr;
   Observable kurtosis;
   if (resample) {
@@ -363,14 +367,14 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
       stats::Moments m;
       for (std::size_t i = 0; i < units.units.size(); ++i)
         for (int k = 0; k < mult[i]; ++k) m.merge(*units.units[i].moments);
-      return c * m.kurtosis();
+      return unbiased(m.kurtosis());
     };
     if (stopped()) return;
     kurtosis = shape_observable(K, what, units, statistic, options, summary.seed * 2 + omega + 11);
   } else {
     std::vector<double> per;
     for (int i : ok_index)
-      per.push_back(c * (omega ? all[i].omega_scaled : all[i].v_scaled).kurtosis());
+      per.push_back(unbiased((omega ? all[i].omega_scaled : all[i].v_scaled).kurtosis()));
     const auto se = stats::replica_mean_se(per);
     kurtosis = make_observable(K, se.available ? se.se : NAN, ok_index.size(),
                                what + "; error from the spread of replica kurtoses");
@@ -381,6 +385,34 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
 }
 
 }  // namespace
+
+double standardized_sixth_moment(const stats::Histogram& h) {
+  double n = 0, m2 = 0, m6 = 0;
+  for (std::size_t i = 0; i < h.bins(); ++i) {
+    const double c = static_cast<double>(h.count(i)), x2 = h.bin_center(i) * h.bin_center(i);
+    n += c, m2 += c * x2, m6 += c * x2 * x2 * x2;
+  }
+  if (!(n > 0 && m2 > 0)) return NAN;
+  m2 /= n;
+  return m6 / n / (m2 * m2 * m2);
+}
+
+double snapshot_kurtosis_bias(double K, double mu6, int N, int components) {
+  return (6.0 - 2.0 * K) / N + (3.0 * K * K - K - 2.0 * mu6) / (components * double(N));
+}
+
+double unbiased_snapshot_kurtosis(double raw, double mu6_raw, int N, int components) {
+  if (N < 2 || components < 1 || !std::isfinite(raw)) return raw;
+  if (!std::isfinite(mu6_raw)) return raw * finite_n_kurtosis_factor(N, components);
+  // μ6 of snapshot-scaled values is itself low, by k²/((k+2)(k+4)) for a Gaussian (the sphere
+  // of finite_n_kurtosis_factor); left in, it would err by ~45/N² here.
+  const double k = components * (N - 1.0);
+  const double mu6 = mu6_raw * (k + 2) * (k + 4) / (k * k);
+  // The bias is a function of the true K: a few fixed-point steps (converged to 1e-12).
+  double K = raw;
+  for (int i = 0; i < 4; ++i) K = raw - snapshot_kurtosis_bias(K, mu6, N, components);
+  return K;
+}
 
 double finite_n_kurtosis_factor(int N, int components) {
   if (N < 2 || components < 1) return 1.0;

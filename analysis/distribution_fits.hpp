@@ -5,6 +5,7 @@
 #include <span>
 
 #include "analysis/summarize.hpp"
+#include "stats/histogram.hpp"
 
 namespace roughgas::analysis {
 
@@ -16,6 +17,18 @@ namespace roughgas::analysis {
 // (docs/statistics.md). This returns (k + 2)/k, the factor that makes K unbiased there;
 // 1 when N < 2.
 double finite_n_kurtosis_factor(int N, int components);
+
+// For any symmetric distribution the same bias to O(1/N), from the delta method for the ratio
+// m4/m2² with means removed per component (docs/statistics.md): E[K_raw] = K + b with
+// b = (6 − 2K)/N + (3K² − K − 2μ6)/(components N), μ6 the standardized sixth moment (Gaussian:
+// b = −3/N for components = 2, −6/N for 1, as the exact factor to O(1/N)).
+double snapshot_kurtosis_bias(double K, double mu6, int N, int components);
+// K with that bias removed (solved for the true K). mu6_raw is that of the snapshot-scaled
+// values, corrected inside by its own Gaussian factor (k+2)(k+4)/k², k = components (N − 1);
+// without it (NaN) the Gaussian factor of K.
+double unbiased_snapshot_kurtosis(double raw, double mu6_raw, int N, int components);
+// ⟨x⁶⟩/⟨x²⟩³ of a histogram's counts at bin centres (NaN when empty).
+double standardized_sixth_moment(const stats::Histogram& h);
 
 // Adds the fits of the distributions the scene asked for to summary.observables and
 // summary.fits. `results` are all replicas, failed ones included (they are skipped).

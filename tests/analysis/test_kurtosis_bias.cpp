@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "analysis/distribution_fits.hpp"
 #include "analysis/summarize.hpp"
 #include "ensemble/ensemble.hpp"
 #include "scene/parser.hpp"
+#include "stats/histogram.hpp"
 #include "stats/moments.hpp"
 #include "tests/fitting/synth.hpp"
 
@@ -66,6 +68,48 @@ TEST(KurtosisBias, SnapshotScaledGaussianKurtosisIsLowByExactlyThreeKOverKPlusTw
   EXPECT_EQ(analysis::finite_n_kurtosis_factor(1, 2), 1.0);
 }
 
+// Law (delta method): for a non-Gaussian symmetric distribution the bias is not the Gaussian
+// factor's; removing (6 - 2K)/N + (3K² - K - 2μ6)/(dN) gives the true kurtosis. Generalized
+// normal α = 1.5 (K = 3.762) at N = 256, d = 2: the Gaussian factor leaves it ~0.02 low.
+TEST(KurtosisBias, NonGaussianKurtosisIsUnbiasedToOrderOneOverN) {
+  auto rng = ft::make_rng(2025, 1);
+  const int N = 256, d = 2, snapshots = 16000;
+  const double alpha = 1.5, K_true = fitting::gennorm_kurtosis(alpha);
+  stats::Moments pooled, per_snapshot;
+  stats::Histogram h(-8.0, 8.0, 200);
+  std::vector<double> x(static_cast<std::size_t>(N * d));
+  for (int s = 0; s < snapshots; ++s) {
+    x = ft::draw(rng.get(), alpha, x.size());
+    double s2 = 0;
+    for (int c = 0; c < d; ++c) {
+      double m = 0;
+      for (int i = 0; i < N; ++i) m += x[i * d + c];
+      m /= N;
+      for (int i = 0; i < N; ++i) x[i * d + c] -= m, s2 += x[i * d + c] * x[i * d + c];
+    }
+    const double sigma = std::sqrt(s2 / (N * d));
+    stats::Moments one;
+    for (double v : x) one.add(v / sigma), pooled.add(v / sigma), h.add(v / sigma);
+    per_snapshot.add(one.kurtosis());
+  }
+  const double se = per_snapshot.stddev() / std::sqrt(snapshots);
+  const double K = analysis::unbiased_snapshot_kurtosis(
+      pooled.kurtosis(), analysis::standardized_sixth_moment(h), N, d);
+  EXPECT_NEAR(K, K_true, 3 * se) << "raw " << pooled.kurtosis();
+  const double gaussian = analysis::finite_n_kurtosis_factor(N, d) * pooled.kurtosis();
+  EXPECT_GT(K_true - gaussian, 3 * se) << "the Gaussian factor alone must fall short here";
+  std::printf(
+      "generalized normal 1.5, N = 256: true K %.4f, raw %.4f, Gaussian factor %.4f, "
+      "O(1/N) correction %.4f, SE %.4f\n",
+      K_true, pooled.kurtosis(), gaussian, K, se);
+}
+
+double run_raw_kurtosis(const std::vector<ReplicaResult>& results) {
+  stats::Moments m;
+  for (const auto& r : results) m.merge(r.v_scaled);
+  return m.kurtosis();
+}
+
 // Law: an elastic gas of N hard disks has velocities uniform on the shell of fixed energy and
 // zero momentum, the sphere of the snapshot-scaled Gaussian, so its corrected K_v is 3 at any
 // N. At N = 64 the uncorrected value 3·63/64 = 2.953 lies many standard errors below.
@@ -99,7 +143,7 @@ snapshot = false
   const auto* K = s.find("kurtosis_v");
   ASSERT_TRUE(K && K->error) << (K ? K->text : "no kurtosis_v");
   EXPECT_NEAR(K->value, 3.0, 2 * *K->error) << K->text;
-  const double raw = K->value / analysis::finite_n_kurtosis_factor(64, 2);
+  const double raw = run_raw_kurtosis(run.results);
   EXPECT_GT(3.0 - raw, 3 * *K->error) << "uncorrected " << raw << ", error " << *K->error;
   // a2 = K/3 - 1 with the kurtosis' error / 3.
   const auto* a2 = s.find("a2_v");

@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <string>
 
-#include "analysis/distribution_fits.hpp"
 #include "analysis/summarize.hpp"
 #include "ensemble/ensemble.hpp"
 #include "scene/parser.hpp"
+#include "stats/moments.hpp"
 
 namespace {
 
@@ -79,7 +79,9 @@ TEST(SonineLong, WhiteNoiseDrivenSmoothDisksHaveTheVanNoijeErnstA2) {
         r, scene.model.translational->f_dr, scene.model.translational->f_dr / rate->value,
         rate->text.c_str(), K->text.c_str(), a2->text.c_str(), expected, 3 * (1 + expected),
         (a2->value - expected) / *a2->error);
-    const double raw = K->value / analysis::finite_n_kurtosis_factor(scene.model.N, 2) / 3 - 1;
+    stats::Moments pooled;
+    for (const auto& rr : run.results) pooled.merge(rr.v_scaled);
+    const double raw = pooled.kurtosis() / 3 - 1;
     std::printf("  uncorrected a2_v = %.5f, pull %.2f\n", raw, (raw - expected) / *a2->error);
     EXPECT_NEAR(a2->value, expected, 2 * *a2->error) << "r = " << r << ": " << a2->text;
   }
