@@ -17,20 +17,25 @@ struct Panel {
   const char* curve;
   const char* title;
   bool logx = false, logy = false;
+  const char* xlabel = "";  // short axis labels (the CSV's first line says them in full)
+  const char* ylabel = "";
 };
 // The panels of the structure figure, in order.
 constexpr Panel kPanels[] = {
-    {"g_r", "(a) pair correlation g(r)"},
-    {"S_k", "(b) structure factor S(k)", true, true},
-    {"number_fluctuations", "(c) number fluctuations var(n)/<n>", true, false},
-    {"cluster_sizes", "(d) contact clusters (gap < 0.1a) per snapshot", true, true},
-    {"u_n", "(e) pre-collision normal velocity u_n/sqrt(T_tr)", false, true},
-    {"C_L", "(f) velocity correlations: longitudinal"},
-    {"C_T", "(g) velocity correlations: transverse"},
-    {"C_omega", "(h) spin correlation"},
-    {"vacf", "(i) velocity autocorrelation"},
-    {"spin_acf", "(j) spin autocorrelation"},
-    {"msd", "(k) mean squared displacement", true, true},
+    {"g_r", "(a) pair correlation g(r)", false, false, "r / a", "g(r)"},
+    {"S_k", "(b) structure factor S(k)", true, true, "k a", "S(k)"},
+    {"number_fluctuations", "(c) number fluctuations var(n)/<n>", true, false, "l / (2a)",
+     "var(n) / <n>"},
+    {"cluster_sizes", "(d) contact clusters (gap < 0.1a) per snapshot", true, true, "size s",
+     "clusters per snapshot"},
+    {"u_n", "(e) pre-collision normal velocity u_n/sqrt(T_tr)", false, true,
+     "u_n / sqrt(T_tr)", "density"},
+    {"C_L", "(f) velocity correlations: longitudinal", false, false, "r / a", "C_L(r)"},
+    {"C_T", "(g) velocity correlations: transverse", false, false, "r / a", "C_T(r)"},
+    {"C_omega", "(h) spin correlation", false, false, "r / a", "C_ω(r)"},
+    {"vacf", "(i) velocity autocorrelation", false, false, "lag τ", "<v(0)·v(τ)> / 2"},
+    {"spin_acf", "(j) spin autocorrelation", false, false, "lag τ", "<ω(0) ω(τ)>"},
+    {"msd", "(k) mean squared displacement", true, true, "lag t", "MSD / a²"},
 };
 
 std::string num(double x) {
@@ -62,6 +67,7 @@ std::string panel_plot(const Panel& p, const std::vector<std::string>& files,
                        const std::vector<std::string>& labels, bool theory, bool dense) {
   std::ostringstream gp;
   gp << "set title " << gp_quote(p.title) << "\n"
+     << "set xlabel " << gp_quote(p.xlabel) << "\nset ylabel " << gp_quote(p.ylabel) << "\n"
      << (p.logx ? "set logscale x\n" : "unset logscale x\n")
      << (p.logy ? "set logscale y\n" : "unset logscale y\n") << "plot ";
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
