@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -18,6 +19,18 @@
 #include "tests/e2e/hard/run_exe.hpp"
 
 namespace roughgas::testing {
+
+// A child's outcome for a failure message: exit code, time-out or signal, stderr and stdout.
+inline std::string describe(const ExeResult& r) {
+  return "exit " + std::to_string(r.code) + (r.timed_out ? " (timed out)" : "") +
+         (r.signal ? " (signal " + std::to_string(r.signal) + ")" : "") + "\nstderr: " + r.err +
+         "\nstdout: " + r.out;
+}
+
+// Exactly one line, newline-terminated: how every refusal is said.
+inline bool one_line(const std::string& s) {
+  return !s.empty() && s.back() == '\n' && std::count(s.begin(), s.end(), '\n') == 1;
+}
 
 // A few hundred milliseconds: 64 rough disks, 2 replicas.
 inline const std::string kTiny =

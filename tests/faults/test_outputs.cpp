@@ -27,15 +27,6 @@ ExeResult run_in(const ScratchDir& d, const std::vector<std::string>& args, bool
   return run_exe(args, o);
 }
 
-std::string describe(const ExeResult& r) {
-  return "exit " + std::to_string(r.code) + (r.timed_out ? " (timed out)" : "") +
-         "\nstderr: " + r.err + "\nstdout: " + r.out;
-}
-
-bool one_line(const std::string& s) {
-  return !s.empty() && s.back() == '\n' && std::count(s.begin(), s.end(), '\n') == 1;
-}
-
 std::vector<std::string> temporaries(const std::string& dir) {
   std::vector<std::string> t;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {

@@ -25,15 +25,6 @@ ExeResult run_quick(const ScratchDir& d, const std::vector<std::string>& args, d
   return run_exe(args, o);
 }
 
-std::string describe(const ExeResult& r) {
-  return "exit " + std::to_string(r.code) + (r.timed_out ? " (timed out)" : "") +
-         "\nstderr: " + r.err;
-}
-
-bool one_line(const std::string& s) {
-  return !s.empty() && s.back() == '\n' && std::count(s.begin(), s.end(), '\n') == 1;
-}
-
 // Starts `args` in the background, sends SIGTERM after `delay_s`, and expects an exit within
 // `within_s` with code 4 (interrupted) or 3, and no result in out/ (summary.json is the result;
 // a checkpoint or replicas.bin may stay).

@@ -32,16 +32,6 @@ ExeResult run_in(const ScratchDir& d, const std::vector<std::string>& args, bool
   return run_exe(args, o);
 }
 
-std::string describe(const ExeResult& r) {
-  return "exit " + std::to_string(r.code) + (r.timed_out ? " (timed out)" : "") +
-         (r.signal ? " (signal " + std::to_string(r.signal) + ")" : "") + "\nstderr: " + r.err +
-         "\nstdout: " + r.out;
-}
-
-bool one_line(const std::string& s) {
-  return !s.empty() && s.back() == '\n' && std::count(s.begin(), s.end(), '\n') == 1;
-}
-
 // A finished run of kTiny in DIR/NAME (figures drawn when gnuplot is on PATH).
 void make_run(const ScratchDir& d, const std::string& name, bool figures,
               const std::string& extra = "") {

@@ -25,15 +25,6 @@ ExeResult run_in(const ScratchDir& d, const std::vector<std::string>& args, doub
   return run_exe(args, o);
 }
 
-std::string describe(const ExeResult& r) {
-  return "exit " + std::to_string(r.code) + (r.timed_out ? " (timed out)" : "") +
-         "\nstderr: " + r.err;
-}
-
-bool one_line(const std::string& s) {
-  return !s.empty() && s.back() == '\n' && std::count(s.begin(), s.end(), '\n') == 1;
-}
-
 // Waits until the child's stderr holds `text` (a phase marker), at most timeout_s.
 bool wait_for_stderr(const Child& c, const std::string& text, double timeout_s) {
   const auto t0 = std::chrono::steady_clock::now();
