@@ -11,6 +11,7 @@
 #include "analysis/estimates.hpp"
 #include "engine/model.hpp"
 #include "structure/hard_disks.hpp"
+#include "structure/lag_windows.hpp"
 
 namespace roughgas::analysis {
 
@@ -49,6 +50,33 @@ Curve combine(const std::vector<const ReplicaResult*>& ok, const BinnedFn& get,
     c.points.push_back({xs[k], m, std::max(between, std::sqrt(w2) / R)});
   }
   return c;
+}
+
+// The lags of a time correlation averaged over the replicas that measured it: each replica's
+// lags are the grid times its own mean free time (they differ by the replicas' measured
+// collision rates, ~0.3 %), so a curve's x is their mean, which makes the mean curve the curve
+// at that lag to second order in the spread. Per-replica numbers use the replica's own lags.
+struct MeanLags {
+  std::vector<double> xs;
+  double tau_free = 0;
+  std::size_t replicas = 0;
+};
+MeanLags mean_lags(const std::vector<const ReplicaResult*>& ok,
+                   const std::function<const structure::LagWindows*(const ReplicaResult&)>& get,
+                   const std::function<bool(const ReplicaResult&)>& measured) {
+  MeanLags m;
+  m.xs.assign(get(*ok.front())->lags().size(), 0.0);
+  for (const auto* r : ok) {
+    const auto* w = get(*r);
+    if (!measured(*r) || w->lags().size() != m.xs.size()) continue;
+    for (std::size_t k = 0; k < m.xs.size(); ++k) m.xs[k] += w->lags()[k];
+    m.tau_free += w->tau_free();
+    ++m.replicas;
+  }
+  if (m.replicas == 0) return m;
+  for (double& x : m.xs) x /= static_cast<double>(m.replicas);
+  m.tau_free /= static_cast<double>(m.replicas);
+  return m;
 }
 
 Observable point_observable(const Curve& c, std::size_t k, std::size_t replicas,
@@ -124,7 +152,8 @@ void add_pair_structure(Context& c) {
   auto& obs = c.obs;
   StructureSummary& st = c.st;
   auto& ref = c.st.reference;
-  c.put("g_contact",
+  c.put(
+      "g_contact",
       estimate(ok, series([](const structure::StructureData& d) { return d.g->contact_series(); })),
       "pair correlation at contact: quadratic fit to g(r) over [2a, 2.16a] (8 bins of 0.02a) "
       "extrapolated to r = 2a, per snapshot");
@@ -147,9 +176,9 @@ void add_pair_structure(Context& c) {
             "molecular chaos); errors in quadrature");
 
   c.put("S_k_min",
-      estimate(ok, series([](const structure::StructureData& d) { return d.S->kmin_series(); })),
-      "static structure factor at |k| = 2 pi / L, averaged over its two directions, per "
-      "snapshot");
+        estimate(ok, series([](const structure::StructureData& d) { return d.S->kmin_series(); })),
+        "static structure factor at |k| = 2 pi / L, averaged over its two directions, per "
+        "snapshot");
   std::vector<double> kx;
   for (int m2 : d0.S->shell_m2()) kx.push_back(2 * std::numbers::pi * std::sqrt(m2) / L);
   auto& Sk = st.curves["S_k"] = combine(
@@ -174,14 +203,14 @@ void add_pair_structure(Context& c) {
   }
 
   c.put("cluster_mean_size", estimate(ok, series([](const structure::StructureData& d) {
-                                      return d.clusters->mean_size_series();
-                                    })),
-      "particle-weighted mean size sum s^2 / N of contact clusters (gap < 0.1a), per "
-      "snapshot");
+                                        return d.clusters->mean_size_series();
+                                      })),
+        "particle-weighted mean size sum s^2 / N of contact clusters (gap < 0.1a), per "
+        "snapshot");
   c.put("cluster_largest_fraction", estimate(ok, series([](const structure::StructureData& d) {
-                                             return d.clusters->largest_series();
-                                           })),
-      "largest contact cluster (gap < 0.1a) over N, per snapshot");
+                                               return d.clusters->largest_series();
+                                             })),
+        "largest contact cluster (gap < 0.1a) over N, per snapshot");
   Curve cs;
   cs.x = "cluster size s (disks with gap < 0.1a joined)";
   cs.y = "clusters of size s per snapshot";
@@ -231,46 +260,52 @@ void add_velocity_correlations(Context& c) {
 // observe.autocorrelation: velocity and spin autocorrelation in time.
 void add_autocorrelation(Context& c) {
   const std::vector<const ReplicaResult*>& ok = c.ok;
-  const structure::StructureData& d0 = c.d0;
   const std::size_t R = c.R;
   auto& obs = c.obs;
   StructureSummary& st = c.st;
-  const auto& lags = d0.acf->lags();
+  const MeanLags lags = mean_lags(
+      ok, [](const ReplicaResult& r) { return r.structure.acf ? &*r.structure.acf : nullptr; },
+      [](const ReplicaResult& r) {
+        return r.structure.acf->velocity().n > 0 || r.structure.acf->spin().n > 0;
+      });
+  if (lags.replicas == 0) return;
   auto& v = st.curves["vacf"] = combine(
-      ok, [](const ReplicaResult& r) { return &r.structure.acf->velocity(); }, lags,
-      "lag tau (time units; tau_free = " + std::to_string(d0.acf->tau_free()) + ")",
+      ok, [](const ReplicaResult& r) { return &r.structure.acf->velocity(); }, lags.xs,
+      "lag tau (time units; mean over replicas of their lags; tau_free = " +
+          std::to_string(lags.tau_free) + ")",
       "velocity autocorrelation <v_i(0).v_i(tau)>/2 (T_tr/M at 0)");
   if (!v.points.empty()) {
     obs["vacf_0"] = point_observable(v, 0, R, "velocity autocorrelation at lag 0");
     std::vector<double> rates;
     for (const auto* r : ok)
       if (r->structure.acf->velocity().n > 0)
-        rates.push_back(initial_decay_rate(r->structure.acf->velocity(), lags, 5));
+        rates.push_back(
+            initial_decay_rate(r->structure.acf->velocity(), r->structure.acf->lags(), 5));
     obs["vacf_decay_rate"] = replica_mean(
         rates,
         "initial decay rate of the velocity autocorrelation: least-squares slope of "
-        "-ln(C(tau)/C(0)) over tau <= tau_free/4, per replica (Enskog, elastic: the "
-        "collision rate; smooth inelastic: (1 + r)/2 of it); mean of replicas, error from "
-        "their spread");
+        "-ln(C(tau)/C(0)) over tau <= tau_free/4, per replica at its own lags (Enskog, "
+        "elastic: the collision rate; smooth inelastic: (1 + r)/2 of it); mean of replicas, "
+        "error from their spread");
   } else {
     st.curves.erase("vacf");
   }
   auto& w = st.curves["spin_acf"] = combine(
-      ok, [](const ReplicaResult& r) { return &r.structure.acf->spin(); }, lags, v.x,
+      ok, [](const ReplicaResult& r) { return &r.structure.acf->spin(); }, lags.xs, v.x,
       "spin autocorrelation <w_i(0) w_i(tau)>");
   if (!w.points.empty()) {
     std::vector<double> taus;
     for (const auto* r : ok)
       if (r->structure.acf->spin().n > 0) {
-        const double t = one_over_e_time(r->structure.acf->spin(), lags);
+        const double t = one_over_e_time(r->structure.acf->spin(), r->structure.acf->lags());
         if (std::isfinite(t)) taus.push_back(t);
       }
     if (!taus.empty())
       obs["spin_decorrelation_time"] = replica_mean(
           taus,
           "time at which the spin autocorrelation falls to 1/e of its value at 0 (linear "
-          "interpolation between lags), per replica; mean of replicas, error from their "
-          "spread");
+          "interpolation between the replica's own lags), per replica; mean of replicas, "
+          "error from their spread");
   } else {
     st.curves.erase("spin_acf");
   }
@@ -286,9 +321,9 @@ void add_collisions(Context& c) {
   StructureSummary& st = c.st;
   auto& ref = c.st.reference;
   c.put("un_mean",
-      estimate(ok, series([](const structure::StructureData& d) { return d.coll->un_mean_; })),
-      "mean pre-collision normal relative velocity u_n over the collisions of each interval "
-      "between snapshots");
+        estimate(ok, series([](const structure::StructureData& d) { return d.coll->un_mean_; })),
+        "mean pre-collision normal relative velocity u_n over the collisions of each interval "
+        "between snapshots");
   const auto un2 =
       estimate(ok, series([](const structure::StructureData& d) { return d.coll->un2_mean_; }));
   ref.un_mean_chaos = structure::chaos_un_mean(T_tr);
@@ -325,22 +360,13 @@ void add_collisions(Context& c) {
 
 // observe.msd: MSD(t) and the self-diffusion coefficient from the Einstein relation.
 void add_msd(Context& c) {
-  // Each replica's lags are the grid times its own mean free time (they differ by the
-  // replicas' measured collision rates, ~0.3 %): the curve's x is their mean over replicas,
-  // which makes the mean MSD the MSD at that lag to second order in the spread; the ratios
-  // and D are per replica, at the replica's own lags.
-  const auto& m0 = *c.d0.msd;
-  std::vector<double> xs(m0.lags().size(), 0.0), taus;
-  for (const auto* r : c.ok) {
-    const auto& m = *r->structure.msd;
-    if (m.curve().n == 0 || m.lags().size() != xs.size()) continue;
-    for (std::size_t k = 0; k < xs.size(); ++k) xs[k] += m.lags()[k];
-    taus.push_back(m.tau_free());
-  }
-  if (taus.empty()) return;
-  for (double& x : xs) x /= static_cast<double>(taus.size());
-  double tau = 0;
-  for (double t : taus) tau += t / static_cast<double>(taus.size());
+  // The curve at the mean lags (mean_lags); the ratios and D per replica at its own lags.
+  const MeanLags lags = mean_lags(
+      c.ok, [](const ReplicaResult& r) { return r.structure.msd ? &*r.structure.msd : nullptr; },
+      [](const ReplicaResult& r) { return r.structure.msd->curve().n > 0; });
+  if (lags.replicas == 0) return;
+  const std::vector<double>& xs = lags.xs;
+  const double tau = lags.tau_free;
   auto& curve = c.st.curves["msd"] = combine(
       c.ok, [](const ReplicaResult& r) { return &r.structure.msd->curve(); }, xs,
       "lag t (time units; mean over replicas of their lags; tau_free = " + std::to_string(tau) +
