@@ -14,6 +14,13 @@ namespace roughgas::engine {
 namespace {
 
 constexpr std::string_view kMagic = "roughgas-engine";
+// Dimension 3: the same payload with 3D records, the volume fraction in the area fraction's
+// place; its own magic so neither loader takes the other's bytes.
+constexpr std::string_view kMagic3 = "roughgas-engine-3d";
+template <int D>
+constexpr std::string_view magic_of() {
+  return D == 2 ? kMagic : kMagic3;
+}
 // 3: current events only (calendar queue), own framing with FNV-1a.
 // 4: serial/ framing (CRC-32), same payload.
 // 5: the running energies and their time integrals (Counters::E_tr_dt, E_rot_dt).
@@ -47,7 +54,7 @@ void get_array(ByteReader& r, std::vector<T>& v, std::size_t expect) {
 }
 
 // Refuses what is not a checkpoint of this version, naming the version it is.
-void check_version(std::span<const std::byte> in) {
+void check_version(std::span<const std::byte> in, std::string_view magic = kMagic) {
   if (in.size() >= sizeof kOldMagic + 4 &&
       std::memcmp(in.data(), kOldMagic, sizeof kOldMagic) == 0) {
     std::uint32_t v;
@@ -57,7 +64,7 @@ void check_version(std::span<const std::byte> in) {
   }
   ByteReader r(in);
   try {
-    if (r.get_string() != kMagic) return;  // unframe says what is wrong
+    if (r.get_string() != magic) return;  // unframe says what is wrong
   } catch (const std::runtime_error&) {
     return;
   }
@@ -67,11 +74,19 @@ void check_version(std::span<const std::byte> in) {
          std::to_string(kVersion) + ")");
 }
 
-State read(std::span<const std::byte> payload) {
+template <int D>
+StateT<D> read(std::span<const std::byte> payload) {
+  using P = typename StateT<D>::P;
+  using Grid = typename StateT<D>::Grid;
   ByteReader r(payload);
   Model m;
   m.N = r.get<int>();
-  m.area_fraction = r.get<double>();
+  if constexpr (D == 3) {
+    m.dimension = 3;
+    m.volume_fraction = r.get<double>();
+  } else {
+    m.area_fraction = r.get<double>();
+  }
   m.q = r.get<double>();
   m.r = r.get<double>();
   m.r_t = r.get<double>();
@@ -87,11 +102,11 @@ State read(std::span<const std::byte> payload) {
   }
   const auto seed = r.get<std::uint64_t>();
   const auto stream = r.get<std::uint64_t>();
-  State s(m, seed, stream);
+  StateT<D> s(m, seed, stream);
   if (r.get<int>() != s.grid.nc) fail("geometry mismatch");
   const auto n = static_cast<std::size_t>(s.N);
   get_array(r, s.p, n);
-  get_array(r, s.omega, s.rot ? n : 0);
+  get_array(r, s.omega, s.rot ? s.kSpin * n : 0);
   get_array(r, s.tlast, m.tc > 0.0 ? n : 0);
   get_array(r, s.grid.slots, s.grid.ncells() * static_cast<std::size_t>(s.grid.K));
   get_array(r, s.grid.occ, s.grid.ncells());
@@ -125,25 +140,28 @@ State read(std::span<const std::byte> payload) {
   for (std::size_t k = 0; k < events.size(); ++k) {
     const Event& e = events[k];
     if (e.id < 0 || e.id >= nn || (k > 0 && events[k - 1].id >= e.id)) fail("bad event list");
-    if ((e.tag & kKindMask) > 4 || !s.is_current(e) || !(e.t >= s.now) || !(e.t < kInf))
+    if ((e.tag & kKindMask) > 2 * D || !s.is_current(e) || !(e.t >= s.now) || !(e.t < kInf))
       fail("bad event");
-    const Particle& q = s.p[static_cast<std::size_t>(e.id)];
+    const P& q = s.p[static_cast<std::size_t>(e.id)];
     if ((e.tag & kKindMask) == 0 && (q.col_partner < 0 || q.col_partner == e.id || e.t != q.col_t))
       fail("bad event");
   }
-  for (const Particle& q : s.p) {
-    if (CellGrid::cx_of(q.cell) >= s.grid.nc || CellGrid::cy_of(q.cell) >= s.grid.nc)
+  for (const P& q : s.p) {
+    if (Grid::cx_of(q.cell) >= s.grid.nc || Grid::cy_of(q.cell) >= s.grid.nc)
       fail("bad cell");
+    if constexpr (D == 3) {
+      if (Grid::cz_of(q.cell) >= s.grid.nc) fail("bad cell");
+    }
     if (q.col_partner < -1 || q.col_partner >= nn) fail("bad event");
   }
-  const CellGrid& g = s.grid;
+  const Grid& g = s.grid;
   std::size_t listed = 0;
   std::vector<std::uint8_t> seen(n, 0);
   for (std::size_t c = 0; c < g.ncells(); ++c) {
-    if (g.occ[c] > g.K) fail("bad cell");
+    if (static_cast<int>(g.occ[c]) > g.K) fail("bad cell");
     for (int m = 0; m < g.K; ++m) {
       const std::int32_t j = g.slots[c * static_cast<std::size_t>(g.K) + m];
-      if (m >= g.occ[c]) {
+      if (m >= static_cast<int>(g.occ[c])) {
         if (j != -1) fail("bad cell");
         continue;
       }
@@ -159,14 +177,14 @@ State read(std::span<const std::byte> payload) {
   return s;
 }
 
-}  // namespace
 
-void save_checkpoint(const State& s, std::vector<std::byte>& out) {
+template <int D>
+void save(const StateT<D>& s, std::vector<std::byte>& out) {
   const auto events = s.current_events();  // computed once for both passes
-  out = frame_written(kMagic, kVersion, [&](ByteWriter& w) {
+  out = frame_written(magic_of<D>(), kVersion, [&](ByteWriter& w) {
     const Model& m = s.model;
     w.put(m.N);
-    w.put(m.area_fraction);
+    w.put(D == 3 ? m.volume_fraction : m.area_fraction);
     w.put(m.q);
     w.put(m.r);
     w.put(m.r_t);
@@ -197,12 +215,39 @@ void save_checkpoint(const State& s, std::vector<std::byte>& out) {
   });
 }
 
+}  // namespace
+
+void save_checkpoint(const State& s, std::vector<std::byte>& out) {
+  save<2>(s, out);
+}
+void save_checkpoint(const State3& s, std::vector<std::byte>& out) {
+  save<3>(s, out);
+}
+
 State load_checkpoint(std::span<const std::byte> in) {
   try {
     check_version(in);
-    return read(unframe(kMagic, kVersion, in));
+    return read<2>(unframe(kMagic, kVersion, in));
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string("checkpoint: ") + e.what());
+  }
+}
+
+State3 load_checkpoint_3d(std::span<const std::byte> in) {
+  try {
+    check_version(in, kMagic3);
+    return read<3>(unframe(kMagic3, kVersion, in));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("checkpoint: ") + e.what());
+  }
+}
+
+bool is_checkpoint_3d(std::span<const std::byte> in) {
+  ByteReader r(in);
+  try {
+    return r.get_string() == kMagic3;
+  } catch (const std::runtime_error&) {
+    return false;
   }
 }
 

@@ -18,5 +18,9 @@ void save_checkpoint(const State& s, std::vector<std::byte>& out);
 // The state saved in `in`, calendar rebuilt. Throws std::runtime_error ("checkpoint: ...")
 // for anything that is not a checkpoint of this format version or is damaged.
 State load_checkpoint(std::span<const std::byte> in);
+// Dimension 3: its own magic, the same layout with 3D records (engine/checkpoint.cpp).
+void save_checkpoint(const State3& s, std::vector<std::byte>& out);
+State3 load_checkpoint_3d(std::span<const std::byte> in);
+bool is_checkpoint_3d(std::span<const std::byte> in);
 
 }  // namespace roughgas::engine

@@ -37,8 +37,9 @@ inline void kahan_add(double& sum, double& comp, double v) {
 }  // namespace
 
 // ------------------------------------------------------------------ prediction and events
-inline void EventLoop::advance_particle(int i) {
-  Particle& q = s_.p[static_cast<std::size_t>(i)];
+template <int D>
+inline void EventLoopT<D>::advance_particle(int i) requires(D == 2) {
+  P& q = s_.p[static_cast<std::size_t>(i)];
   const double dt = s_.now - q.t;
   q.x += q.vx * dt;
   q.y += q.vy * dt;
@@ -46,7 +47,8 @@ inline void EventLoop::advance_particle(int i) {
 }
 
 // Time from `now` to i's next cell crossing (>= 0) and its event code.
-inline void EventLoop::crossing(const Particle& q, double& dt, std::int32_t& code) const {
+template <int D>
+inline void EventLoopT<D>::crossing(const P& q, double& dt, std::int32_t& code) const requires(D == 2) {
   const int cx = static_cast<int>(q.cell & 0xffffu), cy = static_cast<int>(q.cell >> 16);
   double tx = kInf, ty = kInf;
   std::int32_t ex = kNone, ey = kNone;
@@ -77,7 +79,8 @@ inline void EventLoop::crossing(const Particle& q, double& dt, std::int32_t& cod
 // Appends the particles of cell c to the candidates, with i's position (xo, yo) minus the
 // image shift. A K = 4 cell is copied whole without data-dependent branches (only occ[c]
 // of it counts): mispredicted branches, not arithmetic, dominated the prediction.
-inline int EventLoop::gather(int n, std::size_t c, double xo, double yo) {
+template <int D>
+inline int EventLoopT<D>::gather(int n, std::size_t c, double xo, double yo) requires(D == 2) {
   std::int32_t* __restrict cj = cand_.data();
   double* __restrict cxo = cand_x_.data();
   double* __restrict cyo = cand_y_.data();
@@ -102,7 +105,8 @@ inline int EventLoop::gather(int n, std::size_t c, double xo, double yo) {
 
 // Interior cells (no image shift): only the ids are gathered; earliest<false> then takes
 // i's own position for every candidate.
-inline int EventLoop::gather_ids(int n, std::size_t c) {
+template <int D>
+inline int EventLoopT<D>::gather_ids(int n, std::size_t c) requires(D == 2) {
   _mm_storeu_si128(reinterpret_cast<__m128i*>(cand_.data() + n),
                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(&s_.grid.slots[c * 4])));
   return n + s_.grid.occ[c];
@@ -111,9 +115,10 @@ inline int EventLoop::gather_ids(int n, std::size_t c) {
 // Earliest collision time from `now` of particle i (at `now`) with candidates [0, n),
 // evaluated two at a time branch-free; who = -1 and best = inf when there is none.
 // Shifted = false: no candidate is a periodic image (cand_x_/cand_y_ are not read).
+template <int D>
 template <bool Shifted>
-inline void EventLoop::earliest(int i, int n, double& best_out, std::int32_t& who) {
-  const Particle& q = s_.p[static_cast<std::size_t>(i)];
+inline void EventLoopT<D>::earliest(int i, int n, double& best_out, std::int32_t& who) requires(D == 2) {
+  const P& q = s_.p[static_cast<std::size_t>(i)];
   std::int32_t* __restrict cj = cand_.data();
   double* __restrict cxo = cand_x_.data();
   double* __restrict cyo = cand_y_.data();
@@ -124,15 +129,15 @@ inline void EventLoop::earliest(int i, int n, double& best_out, std::int32_t& wh
     cyo[n] = q.y;
   }
   const __m128d vxi = _mm_set1_pd(q.x), vyi = _mm_set1_pd(q.y);
-  const Particle* __restrict pp = s_.p.data();
+  const P* __restrict pp = s_.p.data();
   const __m128d vnow = _mm_set1_pd(s_.now), vxi2 = _mm_set1_pd(q.vx), vyi2 = _mm_set1_pd(q.vy);
   const __m128d four = _mm_set1_pd(4.0), zero = _mm_setzero_pd(), inf = _mm_set1_pd(kInf);
   __m128d vbest = _mm_set_sd(kInf);
   std::int32_t what = -1;
   for (int m = 0; m < n; m += 2) {
     const std::int32_t j0 = cj[m], j1 = cj[m + 1];
-    const Particle& a = pp[j0];
-    const Particle& b1 = pp[j1];
+    const P& a = pp[j0];
+    const P& b1 = pp[j1];
     // (x, y) and (vx, vy) are adjacent in the record: two loads and a transpose each.
     const __m128d pa = _mm_load_pd(&a.x), pb = _mm_load_pd(&b1.x);
     const __m128d va = _mm_load_pd(&a.vx), vb = _mm_load_pd(&b1.vx);
@@ -166,8 +171,9 @@ inline void EventLoop::earliest(int i, int n, double& best_out, std::int32_t& wh
 
 // Schedules i's event: its stored collision candidate or its crossing (ties: the
 // crossing); nothing when neither will ever happen.
-inline void EventLoop::schedule(int i, double dt_cross, std::int32_t code) {
-  const Particle& q = s_.p[static_cast<std::size_t>(i)];
+template <int D>
+inline void EventLoopT<D>::schedule(int i, double dt_cross, std::int32_t code) {
+  const P& q = s_.p[static_cast<std::size_t>(i)];
   const double tc = s_.now + dt_cross;
   if (q.col_t < tc) {
     s_.cal.push(Event{q.col_t, i, tag_of(q.count, 0)});
@@ -176,7 +182,8 @@ inline void EventLoop::schedule(int i, double dt_cross, std::int32_t code) {
   }
 }
 
-inline void EventLoop::set_candidate(Particle& q, double dt, std::int32_t who) {
+template <int D>
+inline void EventLoopT<D>::set_candidate(P& q, double dt, std::int32_t who) {
   q.col_t = s_.now + dt;
   q.col_partner = who;
   q.col_stamp = who >= 0 ? s_.p[static_cast<std::size_t>(who)].count : 0u;
@@ -184,8 +191,9 @@ inline void EventLoop::set_candidate(Particle& q, double dt, std::int32_t who) {
 
 // Earliest of i's cell crossing and its collisions with the particles of the 3x3 cells
 // around it; i must be at `now`.
-inline void EventLoop::predict(int i) {
-  Particle& q = s_.p[static_cast<std::size_t>(i)];
+template <int D>
+inline void EventLoopT<D>::predict(int i) requires(D == 2) {
+  P& q = s_.p[static_cast<std::size_t>(i)];
   double dt_cross;
   std::int32_t code;
   crossing(q, dt_cross, code);
@@ -225,10 +233,11 @@ inline void EventLoop::predict(int i) {
 // other particle if that one's velocity changes): only the row or column of cells that
 // just became adjacent needs checking, 3 cells instead of 9. Small grids (nc < 4, where
 // images alias) and stale candidates take the full prediction.
-inline void EventLoop::cross(int i, std::int32_t what) {
+template <int D>
+inline void EventLoopT<D>::cross(int i, std::int32_t what) requires(D == 2) {
   const auto k = static_cast<std::size_t>(i);
   advance_particle(i);
-  Particle& q = s_.p[k];
+  P& q = s_.p[k];
   const std::uint32_t c = q.cell;
   int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
   // The periodic wrap of a particle: at the box edges only (the image count, when tracked).
@@ -306,7 +315,8 @@ inline void EventLoop::cross(int i, std::int32_t what) {
 // entries (about one in three) stop after the first stage.
 // (Measured at N = 10^6: 16/8/4 and 8/4/2 no better; a fourth stage for the partner's
 // neighbours' records costs more than it saves.)
-inline void EventLoop::prefetch_pipeline() const {
+template <int D>
+inline void EventLoopT<D>::prefetch_pipeline() const requires(D == 2) {
   if (!pipelined_) return;
   const std::span<const Event> ahead = s_.cal.ahead(kAheadRecord + 1);
   const std::size_t n = ahead.size();
@@ -317,7 +327,8 @@ inline void EventLoop::prefetch_pipeline() const {
 }
 
 // The cell lists an event scans, and its partner's record.
-inline void EventLoop::fetch_cells(const Event& e) const {
+template <int D>
+inline void EventLoopT<D>::fetch_cells(const Event& e) const requires(D == 2) {
   const std::int32_t what = s_.what_of(e);
   fetch_lists(e.id, what);
   if (what >= 0) {
@@ -330,7 +341,8 @@ inline void EventLoop::fetch_cells(const Event& e) const {
 }
 
 // The records of the particles in those cells, and the partner's cell lists.
-inline void EventLoop::fetch_neighbours(const Event& e) const {
+template <int D>
+inline void EventLoopT<D>::fetch_neighbours(const Event& e) const requires(D == 2) {
   const std::int32_t what = s_.what_of(e);
   for_scan_cells(e.id, what, [&](std::size_t cc) {
     for (int m = 0; m < s_.grid.occ[cc]; ++m)
@@ -340,7 +352,8 @@ inline void EventLoop::fetch_neighbours(const Event& e) const {
 }
 
 // The cell lists of the cells an event of particle i with this code scans.
-inline void EventLoop::fetch_lists(std::int32_t i, std::int32_t code) const {
+template <int D>
+inline void EventLoopT<D>::fetch_lists(std::int32_t i, std::int32_t code) const requires(D == 2) {
   for_scan_cells(i, code, [&](std::size_t cc) {
     prefetch(&s_.grid.slots[cc * 4]);
     prefetch(&s_.grid.occ[cc]);
@@ -349,8 +362,9 @@ inline void EventLoop::fetch_lists(std::int32_t i, std::int32_t code) const {
 
 // The cells an event of particle i scans, as f(cell): a collision (code >= 0) the 3x3
 // cells around i; a crossing the three cells beyond the one i enters.
+template <int D>
 template <class F>
-inline void EventLoop::for_scan_cells(std::int32_t i, std::int32_t code, F&& f) const {
+inline void EventLoopT<D>::for_scan_cells(std::int32_t i, std::int32_t code, F&& f) const requires(D == 2) {
   const std::uint32_t c = s_.p[static_cast<std::size_t>(i)].cell;
   int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
   int ex = -1, ey = -1, nx = 3, ny = 3;
@@ -381,13 +395,14 @@ inline void EventLoop::for_scan_cells(std::int32_t i, std::int32_t code, F&& f) 
   }
 }
 
+template <int D>
 template <bool Rough, bool TC>
-inline void EventLoop::collide_pair(int i, int j) {
+inline void EventLoopT<D>::collide_pair(int i, int j) requires(D == 2) {
   const auto ki = static_cast<std::size_t>(i), kj = static_cast<std::size_t>(j);
   advance_particle(i);
   advance_particle(j);
-  Particle& a = s_.p[ki];
-  Particle& b = s_.p[kj];
+  P& a = s_.p[ki];
+  P& b = s_.p[kj];
   const double dx = min_image(a.x - b.x, s_.grid.L), dy = min_image(a.y - b.y, s_.grid.L);
   const double inv = 1.0 / std::sqrt(dx * dx + dy * dy);
   const double nx = dx * inv, ny = dy * inv;
@@ -429,7 +444,8 @@ inline void EventLoop::collide_pair(int i, int j) {
   predict(j);
 }
 
-void EventLoop::log_collision(double un) {
+template <int D>
+void EventLoopT<D>::log_collision(double un) {
   CollisionLog& g = *log_;
   ++g.n;
   g.sum += un;
@@ -444,7 +460,8 @@ void EventLoop::log_collision(double un) {
 
 // Adds E dt since the last mark to the energies' time integrals and moves the mark to now: call
 // before every change of E_tr or E_rot (and at a re-basing, which moves the time origin).
-inline void EventLoop::integrate_energy() {
+template <int D>
+inline void EventLoopT<D>::integrate_energy() {
   const double dt = s_.now - s_.e_mark;
   kahan_add(s_.itr, s_.itr_comp, s_.E_tr * dt);
   kahan_add(s_.irot, s_.irot_comp, s_.E_rot * dt);
@@ -452,13 +469,15 @@ inline void EventLoop::integrate_energy() {
 }
 
 // The integrals up to now into the counters; changes nothing that is accumulated.
-inline void EventLoop::publish_energy() {
+template <int D>
+inline void EventLoopT<D>::publish_energy() {
   const double dt = s_.now - s_.e_mark;
   s_.counters.E_tr_dt = s_.itr + s_.E_tr * dt;
   s_.counters.E_rot_dt = s_.irot + s_.E_rot * dt;
 }
 
-inline void EventLoop::check_overlap(int i) const {
+template <int D>
+inline void EventLoopT<D>::check_overlap(int i) const {
   const double g = s_.gap_of(i);
   if (g < -1e-9) {
     throw std::logic_error("engine: overlap " + std::to_string(g) + " after collision of " +
@@ -466,18 +485,21 @@ inline void EventLoop::check_overlap(int i) const {
   }
 }
 
-inline double EventLoop::kick_time(std::uint64_t k, double f) const {
+template <int D>
+inline double EventLoopT<D>::kick_time(std::uint64_t k, double f) const {
   return s_.rel(static_cast<double>(k) / f);
 }
 
-inline void EventLoop::schedule_kicks() {
+template <int D>
+inline void EventLoopT<D>::schedule_kicks() {
   s_.next_rot =
       fx_.has(Effect::rot_drive) ? kick_time(s_.rot_kicks + 1, s_.model.rotational->f_dr) : kInf;
   s_.next_tr =
       fx_.has(Effect::tr_drive) ? kick_time(s_.tr_kicks + 1, s_.model.translational->f_dr) : kInf;
 }
 
-inline void EventLoop::rot_kick() {
+template <int D>
+inline void EventLoopT<D>::rot_kick() {
   integrate_energy();
   Normals g{stream_key(s_.seed, s_.stream), kRotKick, s_.rot_kicks};
   const double s = std::sqrt(s_.model.rotational->T_dr / s_.model.q);
@@ -495,11 +517,13 @@ inline void EventLoop::rot_kick() {
   s_.next_rot = kick_time(s_.rot_kicks + 1, s_.model.rotational->f_dr);
 }
 
-inline void EventLoop::sync_all() {
+template <int D>
+inline void EventLoopT<D>::sync_all() {
   for (int i = 0; i < s_.N; ++i) advance_particle(i);
 }
 
-inline void EventLoop::tr_kick() {
+template <int D>
+inline void EventLoopT<D>::tr_kick() requires(D == 2) {
   integrate_energy();
   sync_all();
   Normals g{stream_key(s_.seed, s_.stream), kTrKick, s_.tr_kicks};
@@ -519,7 +543,7 @@ inline void EventLoop::tr_kick() {
   my /= s_.N;
   double sum = 0;
   for (std::size_t k = 0; k < kx.size(); ++k) {
-    Particle& q = s_.p[k];
+    P& q = s_.p[k];
     const double ox = q.vx, oy = q.vy;
     q.vx += kx[k] - mx;
     q.vy += ky[k] - my;
@@ -535,18 +559,20 @@ inline void EventLoop::tr_kick() {
 }
 
 // Collapse threshold: a fraction of the current Enskog mean free time.
-inline void EventLoop::refresh_guard() {
+template <int D>
+inline void EventLoopT<D>::refresh_guard() requires(D == 2) {
   const double nu = s_.model.area_fraction;
   const double T = s_.T_tr();
   s_.guard_eps = T > 0 ? kGuardFraction / enskog_rate(nu, henderson_g(nu), T) : 0.0;
 }
 
 // Moves the time origin to `now` so stored times stay small; optionally renumbers.
-inline void EventLoop::rebase() {
+template <int D>
+inline void EventLoopT<D>::rebase() {
   integrate_energy();
   sync_all();
   const double d = s_.now;
-  for (Particle& q : s_.p) {
+  for (P& q : s_.p) {
     q.t = 0.0;
     q.col_t -= d;  // same rounding as the event times below
   }
@@ -578,14 +604,16 @@ inline void EventLoop::rebase() {
 
 // Fresh events for everyone (start, translational kicks); the calendar tunes itself to
 // them at the next top().
-inline void EventLoop::predict_all() {
+template <int D>
+inline void EventLoopT<D>::predict_all() {
   s_.cal.clear();
   for (int i = 0; i < s_.N; ++i) predict(i);
 }
 
 // Sorts particles by cell (row-major) so neighbours are close in memory. Call with all
 // particles synchronised; `ev` (the current events) and counters follow their particles.
-void EventLoop::renumber_by_cell(std::vector<Event>& ev) {
+template <int D>
+void EventLoopT<D>::renumber_by_cell(std::vector<Event>& ev) {
   const std::size_t nn = static_cast<std::size_t>(s_.N);
   const std::size_t ncell = s_.grid.ncells();
   std::vector<std::int32_t> start(ncell + 1, 0);
@@ -598,7 +626,7 @@ void EventLoop::renumber_by_cell(std::vector<Event>& ev) {
     auto tmp = v;
     for (std::size_t k = 0; k < nn; ++k) v[static_cast<std::size_t>(new_of[k])] = tmp[k];
   };
-  for (Particle& q : s_.p)
+  for (P& q : s_.p)
     if (q.col_partner >= 0) q.col_partner = new_of[static_cast<std::size_t>(q.col_partner)];
   permute(s_.p);
   permute(s_.omega);
@@ -614,15 +642,238 @@ void EventLoop::renumber_by_cell(std::vector<Event>& ev) {
   ++s_.renumbers;
 }
 
+// ------------------------------------------------------------------ dimension 3
+// Spheres: the same events with a z axis, 27 neighbour cells and scalar prediction (no
+// prefetch pipeline, no partial re-prediction at a crossing: both are 2D measurements).
+template <int D>
+inline void EventLoopT<D>::advance_particle(int i) requires(D == 3) {
+  P& q = s_.p[static_cast<std::size_t>(i)];
+  const double dt = s_.now - q.t;
+  q.x += q.vx * dt;
+  q.y += q.vy * dt;
+  q.z += q.vz * dt;
+  q.t = s_.now;
+}
+
+template <int D>
+inline void EventLoopT<D>::crossing(const P& q, double& dt, std::int32_t& code) const
+    requires(D == 3) {
+  const int c[3] = {CellGrid3::cx_of(q.cell), CellGrid3::cy_of(q.cell), CellGrid3::cz_of(q.cell)};
+  const double pos[3] = {q.x, q.y, q.z}, vel[3] = {q.vx, q.vy, q.vz};
+  dt = kInf;
+  code = kNone;
+  for (int k = 0; k < 3; ++k) {
+    double tk = kInf;
+    std::int32_t ek = kNone;
+    if (vel[k] > 0) {
+      tk = ((c[k] + 1) * s_.grid.w - pos[k]) / vel[k];
+      ek = -(2 * k + 1);
+    } else if (vel[k] < 0) {
+      tk = (c[k] * s_.grid.w - pos[k]) / vel[k];
+      ek = -(2 * k + 2);
+    }
+    if (tk < dt) dt = tk, code = ek;
+  }
+  dt = std::max(dt, 0.0);
+}
+
+// Earliest of i's cell crossing and its collisions with the spheres of the 27 cells around
+// it (each with its cell's image shift); i must be at `now`.
+template <int D>
+inline void EventLoopT<D>::predict(int i) requires(D == 3) {
+  P& q = s_.p[static_cast<std::size_t>(i)];
+  double dt_cross;
+  std::int32_t code;
+  crossing(q, dt_cross, code);
+  const CellGrid3& g = s_.grid;
+  std::int32_t* __restrict cj = cand_.data();
+  double* __restrict sh = cand_x_.data();
+  int n = 0;
+  const int cx = CellGrid3::cx_of(q.cell), cy = CellGrid3::cy_of(q.cell),
+            cz = CellGrid3::cz_of(q.cell);
+  for (int ez = -1; ez <= 1; ++ez) {
+    int zc = cz + ez;
+    const double sz = g.wrap(zc);
+    for (int ey = -1; ey <= 1; ++ey) {
+      int yc = cy + ey;
+      const double sy = g.wrap(yc);
+      for (int ex = -1; ex <= 1; ++ex) {
+        int xc = cx + ex;
+        const double sx = g.wrap(xc);
+        const std::size_t cc = g.lin(CellGrid3::pack(xc, yc, zc));
+        const std::int32_t* sl = &g.slots[cc * static_cast<std::size_t>(g.K)];
+        for (std::uint32_t m = 0; m < g.occ[cc]; ++m, ++n) {
+          cj[n] = sl[m];
+          sh[3 * n] = sx;
+          sh[3 * n + 1] = sy;
+          sh[3 * n + 2] = sz;
+        }
+      }
+    }
+  }
+  double best = kInf;
+  std::int32_t who = -1;
+  const P* __restrict pp = s_.p.data();
+  for (int m = 0; m < n; ++m) {
+    const std::int32_t j = cj[m];
+    if (j == i) continue;  // itself, or its own image in a tiny box (never approaching)
+    const P& o = pp[j];
+    const double dtj = s_.now - o.t;
+    const double rx = q.x - (o.x + o.vx * dtj + sh[3 * m]);
+    const double ry = q.y - (o.y + o.vy * dtj + sh[3 * m + 1]);
+    const double rz = q.z - (o.z + o.vz * dtj + sh[3 * m + 2]);
+    const double gx = q.vx - o.vx, gy = q.vy - o.vy, gz = q.vz - o.vz;
+    const double b = rx * gx + ry * gy + rz * gz;
+    if (!(b < 0)) continue;
+    const double cc = rx * rx + ry * ry + rz * rz - 4.0;
+    double dt;
+    if (cc <= 0) {
+      dt = 0.0;  // touching (rounding) and approaching: collides now
+    } else {
+      const double disc = b * b - (gx * gx + gy * gy + gz * gz) * cc;
+      if (!(disc > 0)) continue;
+      dt = cc / (std::sqrt(disc) - b);  // the stable root
+    }
+    if (dt < best) best = dt, who = j;
+  }
+  set_candidate(q, best, who);
+  schedule(i, dt_cross, code);
+}
+
+template <int D>
+inline void EventLoopT<D>::cross(int i, std::int32_t what) requires(D == 3) {
+  const auto k = static_cast<std::size_t>(i);
+  advance_particle(i);
+  P& q = s_.p[k];
+  const std::uint32_t c = q.cell;
+  int cc[3] = {CellGrid3::cx_of(c), CellGrid3::cy_of(c), CellGrid3::cz_of(c)};
+  const int axis = (-what - 1) / 2;
+  const bool up = (-what - 1) % 2 == 0;
+  double* pos[3] = {&q.x, &q.y, &q.z};
+  std::int32_t delta = 0;
+  if (up && ++cc[axis] == s_.grid.nc) {
+    cc[axis] = 0, *pos[axis] -= s_.grid.L, delta = 1;
+  } else if (!up && --cc[axis] < 0) {
+    cc[axis] = s_.grid.nc - 1, *pos[axis] += s_.grid.L, delta = -1;
+  }
+  if (delta != 0 && !s_.image.empty()) {
+    Image3& im = s_.image[k];
+    (axis == 0 ? im.x : axis == 1 ? im.y : im.z) += delta;
+  }
+  s_.grid.remove(s_.grid.lin(c), i);
+  q.cell = CellGrid3::pack(cc[0], cc[1], cc[2]);
+  s_.grid.insert(s_.grid.lin(q.cell), i);
+  ++s_.counters.cell_crossings;
+  predict(i);
+}
+
+template <int D>
+template <bool Rough, bool TC>
+inline void EventLoopT<D>::collide_pair(int i, int j) requires(D == 3) {
+  const auto ki = static_cast<std::size_t>(i), kj = static_cast<std::size_t>(j);
+  advance_particle(i);
+  advance_particle(j);
+  P& a = s_.p[ki];
+  P& b = s_.p[kj];
+  const double L = s_.grid.L;
+  const double dx = min_image(a.x - b.x, L), dy = min_image(a.y - b.y, L),
+               dz = min_image(a.z - b.z, L);
+  const double inv = 1.0 / std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double n[3] = {dx * inv, dy * inv, dz * inv};
+  const CollisionCoeffs* cf = &coeff_;
+  if constexpr (TC) {
+    if (s_.now - s_.tlast[ki] < s_.model.tc || s_.now - s_.tlast[kj] < s_.model.tc) {
+      cf = &coeff_tc_;
+      ++s_.counters.tc_collisions;
+    }
+    s_.tlast[ki] = s_.now;
+    s_.tlast[kj] = s_.now;
+  }
+  double v1[3] = {a.vx, a.vy, a.vz}, v2[3] = {b.vx, b.vy, b.vz};
+  if (log_) [[unlikely]]
+    log_collision(-((v1[0] - v2[0]) * n[0] + (v1[1] - v2[1]) * n[1] + (v1[2] - v2[2]) * n[2]));
+  integrate_energy();
+  double lost;
+  if constexpr (Rough) {
+    double* w1 = &s_.omega[3 * ki];
+    double* w2 = &s_.omega[3 * kj];
+    auto sq = [](const double* w) { return w[0] * w[0] + w[1] * w[1] + w[2] * w[2]; };
+    const double rot0 = sq(w1) + sq(w2);
+    lost = collide3<true>(*cf, n, v1, w1, v2, w2);
+    const double d_rot = 0.5 * s_.model.q * ((sq(w1) + sq(w2)) - rot0);
+    s_.E_rot += d_rot;
+    s_.E_tr -= lost + d_rot;
+  } else {
+    double w1[3] = {0, 0, 0}, w2[3] = {0, 0, 0};
+    lost = collide3<false>(*cf, n, v1, w1, v2, w2);
+    s_.E_tr -= lost;
+  }
+  a.vx = v1[0], a.vy = v1[1], a.vz = v1[2];
+  b.vx = v2[0], b.vy = v2[1], b.vz = v2[2];
+  kahan_add(s_.counters.dissipated, s_.diss_comp, lost);
+  ++a.count;
+  ++b.count;
+  ++s_.counters.collisions;
+#if defined(ROUGHGAS_CHECK_OVERLAPS) && ROUGHGAS_CHECK_OVERLAPS
+  check_overlap(i);
+  check_overlap(j);
+#endif
+  predict(i);
+  predict(j);
+}
+
+// Every velocity component kicked (zero net momentum): T_tr = M<v^2>/3 rises by T_dr (1 - 1/N).
+template <int D>
+inline void EventLoopT<D>::tr_kick() requires(D == 3) {
+  integrate_energy();
+  sync_all();
+  Normals g{stream_key(s_.seed, s_.stream), kTrKick, s_.tr_kicks};
+  const double s = std::sqrt(s_.model.translational->T_dr);
+  auto& kx = kick_x_;
+  const auto n = static_cast<std::size_t>(s_.N);
+  kx.resize(3 * n);
+  double m[3] = {0, 0, 0};
+  for (std::size_t k = 0; k < 3 * n; ++k) {
+    kx[k] = s * g.next();
+    m[k % 3] += kx[k];
+  }
+  for (double& c : m) c /= s_.N;
+  double sum = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    P& q = s_.p[k];
+    const double ox = q.vx, oy = q.vy, oz = q.vz;
+    q.vx += kx[3 * k] - m[0];
+    q.vy += kx[3 * k + 1] - m[1];
+    q.vz += kx[3 * k + 2] - m[2];
+    sum += (q.vx * q.vx - ox * ox) + (q.vy * q.vy - oy * oy) + (q.vz * q.vz - oz * oz);
+  }
+  kahan_add(s_.counters.injected, s_.inj_comp, 0.5 * sum);
+  s_.E_tr += 0.5 * sum;
+  ++s_.tr_kicks;
+  ++s_.counters.kicks;
+  s_.next_tr = kick_time(s_.tr_kicks + 1, s_.model.translational->f_dr);
+  predict_all();
+  refresh_guard();
+}
+
+template <int D>
+inline void EventLoopT<D>::refresh_guard() requires(D == 3) {
+  const double phi = s_.model.volume_fraction;
+  const double T = s_.T_tr();
+  s_.guard_eps =
+      T > 0 ? kGuardFraction / enskog_rate_3d(phi, carnahan_starling_g(phi), T) : 0.0;
+}
+
 // ------------------------------------------------------------------ the loop
 // The work limit is checked at the top of each pass, where no event is half done: stopping
 // there and calling again continues exactly where this call left off (one increment and one
 // compare per pass; a kick adds the N particles it touches).
+template <int D>
 template <Effects E>
-AdvanceStatus EventLoop::run(EventLoop& l, double t_end_abs, std::uint64_t limit,
+AdvanceStatus EventLoopT<D>::run(EventLoopT& l, double t_end_abs, std::uint64_t limit,
                              std::uint64_t work_limit) {
   constexpr bool kRotDrive = E.has(Effect::rot_drive), kTrDrive = E.has(Effect::tr_drive);
-  State& s = l.s_;
+  S& s = l.s_;
   double t_end = s.rel(t_end_abs);
   std::uint64_t work = 0;
   for (;;) {
@@ -684,13 +935,16 @@ AdvanceStatus EventLoop::run(EventLoop& l, double t_end_abs, std::uint64_t limit
 }
 
 // One instantiation of the loop per combination of effects, indexed by Effects::bits.
+template <int D>
 template <std::size_t... I>
-constexpr std::array<EventLoop::Run, sizeof...(I)> EventLoop::runs(std::index_sequence<I...>) {
-  return {&EventLoop::run<Effects{static_cast<unsigned>(I)}>...};
+constexpr std::array<typename EventLoopT<D>::Run, sizeof...(I)> EventLoopT<D>::runs(
+    std::index_sequence<I...>) {
+  return {&EventLoopT::template run<Effects{static_cast<unsigned>(I)}>...};
 }
 
 // ------------------------------------------------------------------ set-up
-EventLoop::EventLoop(State s) : s_(std::move(s)), fx_(Effects::of(s_.model)) {
+template <int D>
+EventLoopT<D>::EventLoopT(S s) : s_(std::move(s)), fx_(Effects::of(s_.model)) {
   static constexpr auto kRuns = runs(std::make_index_sequence<Effects::kCombinations>{});
   run_ = kRuns[fx_.bits];
   const Model& m = s_.model;
@@ -700,13 +954,15 @@ EventLoop::EventLoop(State s) : s_(std::move(s)), fx_(Effects::of(s_.model)) {
   rebase_every_ = std::min<std::uint64_t>(32ull * n + 4096, 1ull << 28);
   renumber_ = renumbers_by_cell(s_.N);
   pipelined_ = s_.N >= ROUGHGAS_PREFETCH_MIN_N && s_.grid.nc >= 4 && s_.grid.K == 4;
-  cand_.assign(static_cast<std::size_t>(9 * s_.grid.K + 6), 0);
-  cand_x_.assign(cand_.size(), 0.0);
-  cand_y_.assign(cand_.size(), 0.0);
+  constexpr int kNeighbourCells = D == 2 ? 9 : 27;
+  cand_.assign(static_cast<std::size_t>(kNeighbourCells * s_.grid.K + 6), 0);
+  cand_x_.assign((D == 2 ? 1 : 3) * cand_.size(), 0.0);
+  if constexpr (D == 2) cand_y_.assign(cand_.size(), 0.0);
 }
 
-EventLoop EventLoop::start(State s) {
-  EventLoop l(std::move(s));
+template <int D>
+EventLoopT<D> EventLoopT<D>::start(S s) {
+  EventLoopT l(std::move(s));
   std::vector<Event> none;
   l.renumber_by_cell(none);
   l.s_.renumbers = 0;
@@ -722,11 +978,13 @@ EventLoop EventLoop::start(State s) {
   return l;
 }
 
-EventLoop EventLoop::resume(State s) {
-  return EventLoop(std::move(s));
+template <int D>
+EventLoopT<D> EventLoopT<D>::resume(S s) {
+  return EventLoopT(std::move(s));
 }
 
-AdvanceStatus EventLoop::advance(double t_end, std::uint64_t collision_limit,
+template <int D>
+AdvanceStatus EventLoopT<D>::advance(double t_end, std::uint64_t collision_limit,
                                  std::uint64_t work_limit) {
   if (s_.counters.collisions >= collision_limit) return AdvanceStatus::collision_limit;
   if (!(t_end > s_.time_abs)) return AdvanceStatus::reached_time;
@@ -746,9 +1004,13 @@ AdvanceStatus EventLoop::advance(double t_end, std::uint64_t collision_limit,
   return st;
 }
 
-std::size_t EventLoop::bytes() const {
+template <int D>
+std::size_t EventLoopT<D>::bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return s_.bytes() + b(cand_) + b(cand_x_) + b(cand_y_) + b(kick_x_) + b(kick_y_) + sizeof(*this);
 }
+
+template class EventLoopT<2>;
+template class EventLoopT<3>;
 
 }  // namespace roughgas::engine

@@ -55,79 +55,95 @@ struct Effects {
   friend constexpr bool operator==(Effects, Effects) = default;
 };
 
-class EventLoop {
+// D = 2 (disks) or 3 (spheres): the geometry (records, cells, crossings, prediction, the
+// collision rule's vector form, kicks) is chosen at compile time like the effects; the loop
+// itself (run<E>), the calendar, kicks' schedule, re-basing, renumbering and the guard are
+// shared. A member with requires(D == n) exists only in that dimension.
+template <int D>
+class EventLoopT {
  public:
+  using S = StateT<D>;
+  using P = typename S::P;
   // A fresh start (engine/initial_state.hpp): renumbers the particles by cell, predicts
   // every event and schedules the first kicks.
-  static EventLoop start(State s);
+  static EventLoopT start(S s);
   // A restored checkpoint (engine/checkpoint.hpp): the state, calendar included, as saved.
-  static EventLoop resume(State s);
+  static EventLoopT resume(S s);
 
   // Processes events in time order up to t_end (absolute), or until the collision counter
   // reaches collision_limit, or until more than work_limit units of work are done (see
   // Simulation::advance).
   AdvanceStatus advance(double t_end, std::uint64_t collision_limit, std::uint64_t work_limit);
 
-  const State& state() const { return s_; }
+  const S& state() const { return s_; }
   Effects effects() const { return fx_; }
   std::size_t bytes() const;  // memory of the state, the scratch arrays and this object
   void log_collisions(CollisionLog* log) { log_ = log; }
   // Starts counting periodic images (all zero now); part of the state from then on.
-  void track_images() { s_.image.assign(static_cast<std::size_t>(s_.N), Image{}); }
+  void track_images() { s_.image.assign(static_cast<std::size_t>(s_.N), typename S::Img{}); }
 
  private:
-  using Run = AdvanceStatus (*)(EventLoop&, double, std::uint64_t, std::uint64_t);
+  using Run = AdvanceStatus (*)(EventLoopT&, double, std::uint64_t, std::uint64_t);
   template <Effects E>
-  static AdvanceStatus run(EventLoop& l, double t_end_abs, std::uint64_t limit,
+  static AdvanceStatus run(EventLoopT& l, double t_end_abs, std::uint64_t limit,
                            std::uint64_t work_limit);
   template <std::size_t... I>
   static constexpr std::array<Run, sizeof...(I)> runs(std::index_sequence<I...>);
 
-  explicit EventLoop(State s);
+  explicit EventLoopT(S s);
 
   // Prediction.
-  void advance_particle(int i);
-  void crossing(const Particle& q, double& dt, std::int32_t& code) const;
-  int gather(int n, std::size_t c, double xo, double yo);
-  int gather_ids(int n, std::size_t c);
+  void advance_particle(int i) requires(D == 2);
+  void advance_particle(int i) requires(D == 3);
+  void crossing(const P& q, double& dt, std::int32_t& code) const requires(D == 2);
+  void crossing(const P& q, double& dt, std::int32_t& code) const requires(D == 3);
+  int gather(int n, std::size_t c, double xo, double yo) requires(D == 2);
+  int gather_ids(int n, std::size_t c) requires(D == 2);
   template <bool Shifted = true>
-  void earliest(int i, int n, double& best_out, std::int32_t& who);
+  void earliest(int i, int n, double& best_out, std::int32_t& who) requires(D == 2);
   void schedule(int i, double dt_cross, std::int32_t code);
-  void set_candidate(Particle& q, double dt, std::int32_t who);
-  void predict(int i);
+  void set_candidate(P& q, double dt, std::int32_t who);
+  void predict(int i) requires(D == 2);
+  void predict(int i) requires(D == 3);
   void predict_all();
 
   // Events.
-  void cross(int i, std::int32_t what);
+  void cross(int i, std::int32_t what) requires(D == 2);
+  void cross(int i, std::int32_t what) requires(D == 3);
   template <bool Rough, bool TC>
-  void collide_pair(int i, int j);
+  void collide_pair(int i, int j) requires(D == 2);
+  template <bool Rough, bool TC>
+  void collide_pair(int i, int j) requires(D == 3);
   void check_overlap(int i) const;
   void integrate_energy();
   void publish_energy();
   void log_collision(double un);
 
   // The prefetch pipeline (large N).
-  void prefetch_pipeline() const;
-  void fetch_cells(const Event& e) const;
-  void fetch_neighbours(const Event& e) const;
-  void fetch_lists(std::int32_t i, std::int32_t code) const;
+  void prefetch_pipeline() const requires(D == 2);
+  void prefetch_pipeline() const requires(D == 3) {}
+  void fetch_cells(const Event& e) const requires(D == 2);
+  void fetch_neighbours(const Event& e) const requires(D == 2);
+  void fetch_lists(std::int32_t i, std::int32_t code) const requires(D == 2);
   template <class F>
-  void for_scan_cells(std::int32_t i, std::int32_t code, F&& f) const;
+  void for_scan_cells(std::int32_t i, std::int32_t code, F&& f) const requires(D == 2);
 
   // Global events: kicks, the collapse guard, re-basing and renumbering.
   double kick_time(std::uint64_t k, double f) const;
   void schedule_kicks();
   void rot_kick();
-  void tr_kick();
+  void tr_kick() requires(D == 2);
+  void tr_kick() requires(D == 3);
   void sync_all();
-  void refresh_guard();
+  void refresh_guard() requires(D == 2);
+  void refresh_guard() requires(D == 3);
   void rebase();
   void renumber_by_cell(std::vector<Event>& ev);
 
   // Latency hiding: how many calendar entries ahead each stage of the pipeline works.
   static constexpr std::size_t kAheadRecord = 12, kAheadCells = 6, kAheadNeighbours = 3;
 
-  State s_;
+  S s_;
   Effects fx_;
   Run run_ = nullptr;
   CollisionCoeffs coeff_, coeff_tc_;  // the model's rule and its TC variant
@@ -135,11 +151,15 @@ class EventLoop {
   bool renumber_ = false;             // renumber by cell at each re-basing
   bool pipelined_ = false;            // prefetch_pipeline() is on
   // Scratch: predict()'s candidates (ids, and i's position minus the image shift) and the
-  // velocity kicks.
+  // velocity kicks. In 3D cand_x_ holds the three image shifts of each candidate and
+  // kick_x_ the three components of each kick.
   std::vector<std::int32_t> cand_;
   std::vector<double> cand_x_, cand_y_;
   std::vector<double> kick_x_, kick_y_;
   CollisionLog* log_ = nullptr;  // pre-collision normal velocities, when attached
 };
+
+using EventLoop = EventLoopT<2>;
+using EventLoop3 = EventLoopT<3>;
 
 }  // namespace roughgas::engine

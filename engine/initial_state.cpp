@@ -126,8 +126,12 @@ void init_velocities(State& s) {
 void validate(const Model& m) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("engine: " + what); };
   if (m.N < 1) bad("N must be >= 1");
-  if (!(m.area_fraction > 0.0) || !(m.area_fraction < kClosePacking))
+  if (m.dimension != 2 && m.dimension != 3) bad("dimension must be 2 or 3");
+  if (m.dimension == 3) {
+    validate_3d(m);
+  } else if (!(m.area_fraction > 0.0) || !(m.area_fraction < kClosePacking)) {
     bad("area_fraction must be in (0, close packing " + std::to_string(kClosePacking) + ")");
+  }
   if (!(m.q > 0.0) || !std::isfinite(m.q)) bad("q must be > 0");
   if (!(m.r >= 0.0 && m.r <= 1.0)) bad("r must be in [0, 1]");
   if (!(m.r_t >= -1.0 && m.r_t <= 1.0)) bad("r_t must be in [-1, 1]");
@@ -140,7 +144,7 @@ void validate(const Model& m) {
     if (!((*d)->T_dr >= 0.0) || !std::isfinite((*d)->T_dr)) bad("T_dr must be >= 0");
   }
   if (m.box_length() < 2.0) bad("box smaller than one diameter");
-  if (!(m.box_length() <= kMaxBoxLength))
+  if (m.dimension == 2 && !(m.box_length() <= kMaxBoxLength))
     bad("box side " + std::to_string(m.box_length()) + " above the cell grid's " +
         std::to_string(kMaxBoxLength));
 }

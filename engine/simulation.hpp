@@ -1,5 +1,6 @@
 #pragma once
-// One replica: an exact event-driven simulation of rough inelastic disks in a periodic box.
+// One replica: an exact event-driven simulation of rough inelastic disks in a periodic box
+// (Model::dimension = 3: rough spheres in a periodic cube).
 // No threads, no files, no globals; one counter-based random stream keyed by (seed, stream).
 #include <atomic>
 #include <cstddef>
@@ -35,9 +36,11 @@ enum class AdvanceStatus {
 
 // Positions, velocities and spins all at one instant (the simulation's time()).
 struct Snapshot {
+  int dimension = 2;  // 3: z and vz filled, omega holds 3 components per sphere
   double time = 0.0;
   double box = 0.0;
   std::vector<double> x, y, vx, vy, omega;
+  std::vector<double> z, vz;  // dimension 3 only
   // id[k]: the stable id of entry k, the same disk for the whole run whatever the engine's
   // renumbering by cell (ids are the order right after the start).
   std::vector<std::int32_t> id;
@@ -122,9 +125,12 @@ class Simulation {
   // until the next call of the same accessor or the next advance().
   std::span<const double> vx() const;
   std::span<const double> vy() const;
-  std::span<const double> omega() const;  // empty when the model has no rotation
-  double T_tr() const;                    // M <v_x^2> = E_tr / N
-  double T_rot() const;                   // q M a^2 <omega^2> = 2 E_rot / N
+  std::span<const double> vz() const;     // dimension 3 (empty in 2D)
+  int dimension() const;                  // the model's: 2 or 3
+  // Empty when the model has no rotation; in 3D three components per sphere, omega[3 k + c].
+  std::span<const double> omega() const;
+  double T_tr() const;   // M <v_x^2> = E_tr / N (3D: 2 E_tr / 3 N)
+  double T_rot() const;  // q M a^2 <omega^2> = 2 E_rot / N (3D: I <|omega|^2> / 3)
   double kinetic_energy() const;          // E_tr + E_rot (units of T0)
 
   // Copy of the full state extrapolated to time(); does not change the simulation.

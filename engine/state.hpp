@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/cell_grid.hpp"
+#include "engine/cell_grid3.hpp"
 #include "engine/event_calendar.hpp"
 #include "engine/model.hpp"
 #include "engine/simulation.hpp"
@@ -29,9 +30,10 @@ constexpr bool renumbers_by_cell(int N) {
   return N >= kRenumberMinN;
 }  // "last collision" of a particle that never collided
 
-// Event codes (>= 0: collision partner).
+// Event codes (>= 0: collision partner); z only in 3D. kNone (no crossing ever) is never
+// stored in a calendar entry.
 inline constexpr std::int32_t kCrossXp = -1, kCrossXm = -2, kCrossYp = -3, kCrossYm = -4,
-                              kNone = -5;
+                              kCrossZp = -5, kCrossZm = -6, kNone = -7;
 
 // Calendar tag: the particle's collision count (low 29 bits; entries never outlive 2^28
 // events, see EventLoop's rebase_every_) and the kind: 0 a collision (the partner is in the
@@ -56,6 +58,18 @@ struct alignas(64) Particle {
 };
 static_assert(sizeof(Particle) == 64, "one cache line, no padding (checkpointed raw)");
 
+// The 3D record (dimension 3): the same fields with z; 80 bytes, cell = cx | cy << 10 | cz << 20.
+struct alignas(16) Particle3 {
+  double x, y, z, vx, vy, vz;
+  double t;
+  double col_t;
+  std::uint32_t count;
+  std::uint32_t cell;
+  std::int32_t col_partner;
+  std::uint32_t col_stamp;
+};
+static_assert(sizeof(Particle3) == 80, "no padding (checkpointed raw)");
+
 // Periodic images a particle has crossed into since image tracking began: its unwrapped
 // position is (x + L image.x, y + L image.y). Counted only at the box-edge crossings.
 struct Image {
@@ -63,38 +77,71 @@ struct Image {
 };
 static_assert(sizeof(Image) == 8, "checkpointed raw");
 
-struct State {
+struct Image3 {
+  std::int32_t x = 0, y = 0, z = 0;
+};
+
+// The dimension's record, cell grid and image count: the state and the event loop are
+// templates on D (2: disks, 3: spheres) over these.
+template <int D>
+struct Geometry;
+template <>
+struct Geometry<2> {
+  using P = Particle;
+  using Grid = CellGrid;
+  using Img = Image;
+  static constexpr P rest() { return P{0.0, 0.0, 0.0, 0.0, 0.0, kInf, 0u, 0u, -1, 0u}; }
+};
+template <>
+struct Geometry<3> {
+  using P = Particle3;
+  using Grid = CellGrid3;
+  using Img = Image3;
+  static constexpr P rest() {
+    return P{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, kInf, 0u, 0u, -1, 0u};
+  }
+};
+
+template <int D>
+struct StateT {
+  static_assert(D == 2 || D == 3);
+  using P = typename Geometry<D>::P;
+  using Grid = typename Geometry<D>::Grid;
+  using Img = typename Geometry<D>::Img;
+  // Spin components per particle: omega_z in 2D, the vector in 3D (omega[3 k + c]).
+  static constexpr std::size_t kSpin = D == 2 ? 1 : 3;
+
   // Geometry and arrays sized for the model (particles at the origin, at rest).
-  State(const Model& m, std::uint64_t seed_, std::uint64_t stream_)
+  StateT(const Model& m, std::uint64_t seed_, std::uint64_t stream_)
       : model(m), seed(seed_), stream(stream_), N(m.N), rot(m.has_rotation()) {
     grid.setup(m.box_length(), N);
     const auto n = static_cast<std::size_t>(N);
-    p.assign(n, Particle{0.0, 0.0, 0.0, 0.0, 0.0, kInf, 0u, 0u, -1, 0u});
-    if (rot) omega.assign(n, 0.0);
+    p.assign(n, Geometry<D>::rest());
+    if (rot) omega.assign(kSpin * n, 0.0);
     if (m.tc > 0.0) tlast.assign(n, kNever);
     cal.reset(n);
   }
-  State(State&&) noexcept = default;
-  State& operator=(State&&) noexcept = default;
-  State(const State&) = delete;  // megabytes at large N: never by accident
-  State& operator=(const State&) = delete;
+  StateT(StateT&&) noexcept = default;
+  StateT& operator=(StateT&&) noexcept = default;
+  StateT(const StateT&) = delete;  // megabytes at large N: never by accident
+  StateT& operator=(const StateT&) = delete;
 
   Model model;
   std::uint64_t seed = 0, stream = 0;
   int N = 0;
   bool rot = false;  // spins exist (model.has_rotation())
-  CellGrid grid;
+  Grid grid;
 
   // Particles. Spins stay a separate array: they never enter a prediction, kicks stream
   // through them, and Simulation::omega() is a span of them.
-  std::vector<Particle> p;
-  std::vector<double> omega;  // only with rotation
+  std::vector<P> p;
+  std::vector<double> omega;  // only with rotation; kSpin per particle
   std::vector<double> tlast;  // time of each particle's last collision; only with TC
   // Stable id of the disk in each slot; empty = identity (no renumbering since the start).
   std::vector<std::int32_t> id;
   // Images crossed per particle; empty unless tracked (Simulation::track_images, for the mean
   // squared displacement): off, it costs one empty() test per box-edge crossing.
-  std::vector<Image> image;
+  std::vector<Img> image;
 
   // One current event per particle (superseded entries are skipped by their count).
   EventCalendar cal;
@@ -144,13 +191,22 @@ struct State {
     return ev;
   }
 
+  // M <v_x^2>: sum v^2 / (D N).
   double T_tr() const {
     double s = 0;
-    for (const Particle& q : p) s += q.vx * q.vx + q.vy * q.vy;
-    return s / (2.0 * N);
+    if constexpr (D == 2) {
+      for (const P& q : p) s += q.vx * q.vx + q.vy * q.vy;
+      return s / (2.0 * N);
+    } else {
+      for (const P& q : p) s += q.vx * q.vx + q.vy * q.vy + q.vz * q.vz;
+      return s / (3.0 * N);
+    }
   }
   // Fresh O(N) sums of the kinetic energies (units of T0).
-  double E_tr_sum() const { return N * T_tr(); }
+  double E_tr_sum() const {
+    if constexpr (D == 2) return N * T_tr();
+    return 1.5 * N * T_tr();
+  }
   double E_rot_sum() const {
     double s = 0;
     for (double o : omega) s += o * o;
@@ -159,16 +215,28 @@ struct State {
 
   // Minimum gap of particle i to every other particle near it, at `now`.
   double gap_of(int i) const {
-    const Particle& q = p[static_cast<std::size_t>(i)];
+    const P& q = p[static_cast<std::size_t>(i)];
     const double xi = q.x + q.vx * (now - q.t), yi = q.y + q.vy * (now - q.t);
     double g = kInf;
-    grid.for_neighbours(q.cell, [&](std::int32_t j, double sx, double sy) {
-      if (j == i) return;
-      const Particle& o = p[static_cast<std::size_t>(j)];
-      const double xj = o.x + o.vx * (now - o.t) + sx;
-      const double yj = o.y + o.vy * (now - o.t) + sy;
-      g = std::min(g, std::hypot(xi - xj, yi - yj) - 2.0);
-    });
+    if constexpr (D == 2) {
+      grid.for_neighbours(q.cell, [&](std::int32_t j, double sx, double sy) {
+        if (j == i) return;
+        const P& o = p[static_cast<std::size_t>(j)];
+        const double xj = o.x + o.vx * (now - o.t) + sx;
+        const double yj = o.y + o.vy * (now - o.t) + sy;
+        g = std::min(g, std::hypot(xi - xj, yi - yj) - 2.0);
+      });
+    } else {
+      const double zi = q.z + q.vz * (now - q.t);
+      grid.for_neighbours(q.cell, [&](std::int32_t j, double sx, double sy, double sz) {
+        if (j == i) return;
+        const P& o = p[static_cast<std::size_t>(j)];
+        const double xj = o.x + o.vx * (now - o.t) + sx;
+        const double yj = o.y + o.vy * (now - o.t) + sy;
+        const double zj = o.z + o.vz * (now - o.t) + sz;
+        g = std::min(g, std::hypot(xi - xj, yi - yj, zi - zj) - 2.0);
+      });
+    }
     return g;
   }
 
@@ -177,5 +245,8 @@ struct State {
     return b(p) + b(omega) + b(tlast) + b(id) + b(image) + grid.bytes() + cal.bytes();
   }
 };
+
+using State = StateT<2>;
+using State3 = StateT<3>;
 
 }  // namespace roughgas::engine

@@ -177,6 +177,8 @@ void ReplicaRun::plan_sampling() {
   double rate = 0.0;
   if (now > 0 && sim_.counters().collisions >= static_cast<std::uint64_t>(N)) {
     rate = 2.0 * static_cast<double>(sim_.counters().collisions) / (N * now);
+  } else if (scene_->model.dimension == 3) {
+    rate = scene_->model.enskog_rate_of(sim_.T_tr());
   } else {
     const double nu = scene_->model.area_fraction;
     rate = structure::enskog_rate(nu, engine::henderson_g(nu), sim_.T_tr());
@@ -254,13 +256,56 @@ void ReplicaRun::close_interval() {
   const auto& c = sim_.counters();
   const double N = scene_->model.N;
   const double span = (t0_ + (samples_done_ + 1) * dt_) - (t0_ + samples_done_ * dt_);
-  const double Ttr = (c.E_tr_dt - prev_.E_tr_dt) / (N * span);
-  const double Trot = 2.0 * (c.E_rot_dt - prev_.E_rot_dt) / (N * span);
+  double Ttr = (c.E_tr_dt - prev_.E_tr_dt) / (N * span);
+  double Trot = 2.0 * (c.E_rot_dt - prev_.E_rot_dt) / (N * span);
+  if (scene_->model.dimension == 3) {  // 3 degrees of freedom each: T = 2 E / (3 N)
+    Ttr *= 2.0 / 3.0;
+    Trot /= 3.0;
+  }
   result_.series.push_back({sim_.time(), Ttr, Trot, static_cast<double>(c.collisions),
                             static_cast<double>(c.tc_collisions), c.injected, c.dissipated});
   result_.T_tr.add(Ttr);
   result_.T_rot.add(Trot);
   prev_ = c;
+}
+
+// Dimension 3: every component of omega and of v pooled, each component scaled by its own
+// mean and the snapshot's sigma over the three (so the finite-N kurtosis correction has
+// k = 3 (N - 1) degrees of freedom, as for the 2D velocity's k = 2 (N - 1)).
+void ReplicaRun::add_components_3d(KickBin* kick, ShapeBlock& block) {
+  auto pool = [&](const double* const* comp, std::size_t n, bool is_omega, std::size_t stride) {
+    double m[3] = {0, 0, 0}, s2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      for (std::size_t i = 0; i < n; ++i) m[c] += comp[c][i * stride];
+      m[c] /= static_cast<double>(n);
+      for (std::size_t i = 0; i < n; ++i) s2 += (comp[c][i * stride] - m[c]) * (comp[c][i * stride] - m[c]);
+    }
+    const double s = std::sqrt(s2 / (3.0 * static_cast<double>(n)));
+    if (!(s > 0)) return;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int c = 0; c < 3; ++c) {
+        const double x = (comp[c][i * stride] - m[c]) / s;
+        if (is_omega) {
+          result_.omega_scaled.add(x);
+          block.omega_scaled.add(x);
+          if (kick) kick->omega_scaled.add(x);
+          if (result_.h_omega) result_.h_omega->add(x), block.h_omega->add(x);
+        } else {
+          result_.v_scaled.add(x);
+          block.v_scaled.add(x);
+          if (result_.h_v) result_.h_v->add(x), block.h_v->add(x);
+        }
+      }
+    }
+  };
+  const auto omega = sim_.omega();
+  if (!omega.empty()) {
+    const double* w[3] = {omega.data(), omega.data() + 1, omega.data() + 2};
+    pool(w, omega.size() / 3, true, 3);
+  }
+  const auto vx = sim_.vx(), vy = sim_.vy(), vz = sim_.vz();
+  const double* v[3] = {vx.data(), vy.data(), vz.data()};
+  pool(v, vx.size(), false, 1);
 }
 
 void ReplicaRun::take_snapshot() {
@@ -279,6 +324,10 @@ void ReplicaRun::take_snapshot() {
   const auto B = result_.shape_blocks.size();
   auto& block = result_.shape_blocks[static_cast<std::size_t>(samples_done_) * B /
                                      static_cast<std::size_t>(scene_->run.samples)];
+  if (scene_->model.dimension == 3) {
+    add_components_3d(kick, block);
+    return;
+  }
   const auto omega = sim_.omega();
   if (!omega.empty()) {
     double m = 0, s2 = 0;

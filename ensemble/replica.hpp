@@ -104,6 +104,7 @@ class ReplicaRun {
   void plan_sampling();
   double snapshot_time(int k) const;  // the snapshot instant in interval k
   void take_snapshot();
+  void add_components_3d(KickBin* kick, ShapeBlock& block);
   void close_interval();
   void finish();
   void start_structure();  // at the first sampling instant, when the scene asks for any

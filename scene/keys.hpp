@@ -78,6 +78,10 @@ struct KeySpec {
   // system.area_fraction: at/above close packing and above max are refused with their own
   // messages (impossible / cannot be prepared) instead of the plain range message.
   bool packing_limits = false;
+  // 2 or 3: the key exists only in that system.dimension (required there when `required`);
+  // given in the other dimension it is refused, naming the key that replaces it. 0: any.
+  int dimension = 0;
+  std::string_view instead{};  // for a dimension key: the key of the other dimension
   bool heading = true;         // tables: scene_to_toml writes "[key]" (false: holds only tables)
   FieldAccess field{};         // leaves
   TableAccess presence{};      // tables; a leaf with one is written only when present

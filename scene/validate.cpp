@@ -305,6 +305,24 @@ const toml::node* lookup(const toml::table& root, std::string_view dotted) {
 
 constexpr double kMsdMinSample = 128;
 
+// What does not work in 3D yet is refused, never silently computed with 2D formulas: the
+// structure observables, trajectories and the particle files. observe.snapshot (the 2D
+// snapshot figure) defaults to off in 3D and is refused when asked for.
+static void refuse_not_in_3d(const Context& ctx, const toml::table& root, Scene& s) {
+  auto refuse = [&](std::string_view key) {
+    throw InputError(std::string(key) + " is not available in 3D yet (system.dimension = 3)" +
+                     where(ctx, key, lookup(root, key)));
+  };
+  for (const auto& o : structure::kObservables)
+    if (s.observe.observables.has(o.id)) refuse(o.key);
+  if (s.observe.trajectory) refuse("observe.trajectory");
+  if (s.observe.snapshot && lookup(root, "observe.snapshot")) refuse("observe.snapshot");
+  s.observe.snapshot = false;
+  if (s.observe.particle_files) refuse("observe.particle_files");
+  for (const Target& t : s.run.target)
+    if (t.key == "g_contact" || t.key == "S_k_min") refuse("run.target");
+}
+
 Scene build_scene(const Context& ctx, const toml::table& root) {
   check_known(ctx, root, "");
   Scene s;
@@ -312,6 +330,13 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
     const toml::node* n = lookup(root, k.key);
     if (k.type == table) {
       if (n && k.presence.engage) k.presence.engage(s);
+      continue;
+    }
+    if (k.dimension != 0 && k.dimension != s.model.dimension) {
+      if (n)
+        throw InputError(std::string(k.key) + " is not a key of system.dimension = " +
+                         std::to_string(s.model.dimension) + ": use " + std::string(k.instead) +
+                         where(ctx, k.key, n));
       continue;
     }
     if (!n) {
@@ -322,8 +347,17 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
     }
     k.field.set(s, convert(ctx, k, *n));
   }
+  if (s.model.dimension == 3) refuse_not_in_3d(ctx, root, s);
   // Together N and area_fraction set the box, which the engine's cell grid must cover.
-  if (!(s.model.box_length() <= engine::kMaxBoxLength)) {
+  if (s.model.dimension == 3 && !(s.model.box_length() <= engine::kMaxBoxLength3)) {
+    throw InputError("system.N = " + std::to_string(s.model.N) +
+                     " at system.volume_fraction = " + format_double(s.model.volume_fraction) +
+                     " needs a cube of side " + format_double(std::round(s.model.box_length())) +
+                     ", above the " + format_double(engine::kMaxBoxLength3) +
+                     " the 3D cell grid supports" +
+                     where(ctx, "system.N", lookup(root, "system.N")));
+  }
+  if (s.model.dimension == 2 && !(s.model.box_length() <= engine::kMaxBoxLength)) {
     const double max_ratio = engine::kMaxBoxLength * engine::kMaxBoxLength / std::numbers::pi;
     throw InputError("system.N = " + std::to_string(s.model.N) +
                      " at system.area_fraction = " + format_double(s.model.area_fraction) +

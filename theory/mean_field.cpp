@@ -23,7 +23,7 @@ bool all_finite(std::initializer_list<double> xs) {
 }
 
 struct OdeParams {
-  double A, B, C, G, H, H_tr;
+  double A, B, C, G, H, H_tr, rot;
 };
 
 int rhs(double /*t*/, const double y[], double dydt[], void* params) {
@@ -33,7 +33,7 @@ int rhs(double /*t*/, const double y[], double dydt[], void* params) {
   const double t_rot = std::max(y[1], 0.0);
   const double s = std::sqrt(t_tr);
   dydt[0] = p.G * (-p.A * t_tr * s + p.B * s * t_rot) + p.H_tr;
-  dydt[1] = 2.0 * p.G * (p.B * t_tr * s - p.C * s * t_rot) + p.H;
+  dydt[1] = p.rot * p.G * (p.B * t_tr * s - p.C * s * t_rot) + p.H;
   return GSL_SUCCESS;
 }
 
@@ -53,6 +53,25 @@ Coefficients coefficients(double nu, double q, double r, double r_t) {
   c.G = 8.0 * nu * engine::henderson_g(nu) / std::sqrt(std::numbers::pi);
   // Gamma needs A, B > 0; at r_t = -1 (B = 0) the steady state does not exist anyway.
   c.Gamma = (c.A > 0.0 && c.B > 0.0) ? 2.0 * std::sqrt(c.B / c.A) * (c.C - c.B * c.B / c.A) : 0.0;
+  return c;
+}
+
+Coefficients coefficients_3d(double phi, double q, double r, double r_t) {
+  require(std::isfinite(phi) && phi > 0.0 && phi < std::numbers::pi / (3.0 * std::numbers::sqrt2),
+          "phi must lie in (0, pi/(3 sqrt 2))");
+  require(std::isfinite(q) && q > 0.0, "q must be positive");
+  require(std::isfinite(r) && r >= 0.0 && r <= 1.0, "r must lie in [0, 1]");
+  require(std::isfinite(r_t) && r_t >= -1.0 && r_t <= 1.0, "r_t must lie in [-1, 1]");
+  Coefficients c;
+  c.dimension = 3;
+  c.rot = 1.0;
+  c.rate = 0.75;
+  c.eta = q * (1.0 + r_t) / (2.0 * (1.0 + q));
+  c.A = (1.0 - r * r) / 4.0 + c.eta * (1.0 - c.eta);
+  c.B = c.eta * c.eta / q;
+  c.C = c.eta * (1.0 - c.eta / q) / q;
+  c.G = 16.0 * phi * engine::carnahan_starling_g(phi) / std::sqrt(std::numbers::pi);
+  c.Gamma = (c.A > 0.0 && c.B > 0.0) ? std::sqrt(c.B / c.A) * (c.C - c.B * c.B / c.A) : 0.0;
   return c;
 }
 
@@ -82,11 +101,11 @@ SteadyState translational_steady_state(const Coefficients& c, double H_dr, doubl
                      : "A - B^2/C <= 0: the driven state has no steady solution";
       return s;
     }
-    s.T_tr = std::cbrt(std::pow((H_tr + c.B * H_dr / (2.0 * c.C)) / (c.G * dissipation), 2.0));
-    s.T_rot = c.B / c.C * s.T_tr + H_dr / (2.0 * c.G * c.C * std::sqrt(s.T_tr));
+    s.T_tr = std::cbrt(std::pow((H_tr + c.B * H_dr / (c.rot * c.C)) / (c.G * dissipation), 2.0));
+    s.T_rot = c.B / c.C * s.T_tr + H_dr / (c.rot * c.G * c.C * std::sqrt(s.T_tr));
     s.R = s.T_rot / s.T_tr;
   }
-  s.collision_rate = c.G * std::sqrt(s.T_tr) / 2.0;
+  s.collision_rate = c.G * std::sqrt(s.T_tr) * c.rate;
   if (!all_finite({s.T_tr, s.T_rot, s.R, s.collision_rate}) || !(s.T_tr > 0.0)) {
     return {false, "steady state numerically singular", 0, 0, 0, 0};
   }
@@ -110,7 +129,7 @@ SteadyState steady_state(const Coefficients& c, double H_dr, double H_tr) {
     return s;
   }
   // Gamma is a difference of nearly equal terms at r = 1, r_t = 1: compare with its scale.
-  const double gamma_scale = 2.0 * std::sqrt(c.B / c.A) * c.C;
+  const double gamma_scale = c.rot * std::sqrt(c.B / c.A) * c.C;
   if (!(c.Gamma > 1e-12 * std::abs(gamma_scale))) {
     if (c.A == c.B || std::abs(c.A - c.B) <= 1e-12 * c.A) {
       s.reason =
@@ -124,7 +143,7 @@ SteadyState steady_state(const Coefficients& c, double H_dr, double H_tr) {
   const double t_rot = std::cbrt(std::pow(H_dr / (c.G * c.Gamma), 2.0));
   const double R = c.A / c.B;
   const double t_tr = t_rot / R;
-  const double rate = c.G * std::sqrt(t_tr) / 2.0;
+  const double rate = c.G * std::sqrt(t_tr) * c.rate;
   if (!all_finite({t_rot, R, t_tr, rate}) || t_tr <= 0.0) {
     s.reason = "steady state numerically singular (parameters too close to r_t = -1)";
     return s;
@@ -155,10 +174,11 @@ Cooling cooling(const Coefficients& c, double T_tr0) {
         "tau; R = T_rot/T_tr grows as (1 + t/tau)^2, no finite homogeneous ratio";
     return k;
   }
-  // Positive root of B R^2 - (A - 2C) R - 2B = 0, written to avoid cancellation.
-  const double d = c.A - 2.0 * c.C;
-  const double root = std::sqrt(d * d + 8.0 * c.B * c.B);
-  const double R = d >= 0.0 ? (d + root) / (2.0 * c.B) : 4.0 * c.B / (root - d);
+  // Positive root of B R^2 - (A - rot C) R - rot B = 0 (rot = 2 disks, 1 spheres), written
+  // to avoid cancellation.
+  const double d = c.A - c.rot * c.C;
+  const double root = std::sqrt(d * d + 4.0 * c.rot * c.B * c.B);
+  const double R = d >= 0.0 ? (d + root) / (2.0 * c.B) : 2.0 * c.rot * c.B / (root - d);
   const double dissipation = c.A - c.B * R;
   if (!(dissipation > 1e-12 * (c.A + c.B * R))) {
     k.reason = "no dissipation (r = 1, r_t = 1): energy is conserved, the gas does not cool";
@@ -177,7 +197,8 @@ Cooling cooling(const Coefficients& c, double T_tr0) {
 
 TheoryPrediction predict(const Inputs& in) {
   TheoryPrediction p;
-  p.c = coefficients(in.nu, in.q, in.r, in.r_t);
+  p.c = in.dimension == 3 ? coefficients_3d(in.nu, in.q, in.r, in.r_t)
+                          : coefficients(in.nu, in.q, in.r, in.r_t);
   p.steady = steady_state(p.c, in.H_dr, in.H_tr);
   p.cooling = cooling(p.c, in.T_tr0);
   return p;
@@ -194,7 +215,7 @@ Trajectory integrate(const Coefficients& c, double H_dr, double T_tr0, double T_
             "times must be finite, >= 0 and non-decreasing");
   }
   Trajectory out;
-  OdeParams params{c.A, c.B, c.C, c.G, H_dr, H_tr};
+  OdeParams params{c.A, c.B, c.C, c.G, H_dr, H_tr, c.rot};
   gsl_odeiv2_system sys{rhs, nullptr, 2, &params};
 
   double scale = std::max({T_tr0, T_rot0, 1e-300});

@@ -22,10 +22,19 @@ struct Coefficients {
   double C = 0.0;
   double G = 0.0;      // 8 nu g(nu)/sqrt(pi) in reduced units; G sqrt(T_tr) = 2 omega_E
   double Gamma = 0.0;  // 2 (B/A)^{1/2} (C - B^2/A); 0 where A or B vanish
+  // The dimension's prefactors (docs/physics.md, "Three dimensions"): dT_rot/dt carries
+  // rot = d_tr/d_rot (2 for disks, 1 for spheres), and omega_E = rate G sqrt(T_tr) (1/2, 3/4).
+  int dimension = 2;
+  double rot = 2.0;
+  double rate = 0.5;
 };
 
 // Throws std::invalid_argument for parameters outside their physical range (or non-finite).
 Coefficients coefficients(double nu, double q, double r, double r_t);
+// Rough spheres (dimension 3) at volume fraction phi: A = (1 - r^2)/4 + eta (1 - eta),
+// B = eta^2/q, C = (eta/q)(1 - eta/q), G = 16 phi g_CS(phi)/sqrt(pi) (G sqrt(T_tr) = (4/3)
+// omega_E), rot = 1, Gamma = (B/A)^{1/2} (C - B^2/A). Every function below takes either.
+Coefficients coefficients_3d(double phi, double q, double r, double r_t);
 
 struct SteadyState {
   bool exists = false;
@@ -71,7 +80,8 @@ struct TheoryPrediction {
 // What the theory needs of a scene, by name: the packing and the collision rule, the driving
 // rates, and the initial translational temperature (it only sets the cooling time tau).
 struct Inputs {
-  double nu = 0.0;     // area fraction
+  int dimension = 2;   // 3: spheres, nu is the volume fraction phi
+  double nu = 0.0;     // area fraction (3D: volume fraction)
   double q = 0.0;      // reduced moment of inertia
   double r = 1.0;      // normal restitution
   double r_t = -1.0;   // tangential restitution (-1 smooth, 1 perfectly rough)
