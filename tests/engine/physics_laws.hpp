@@ -33,3 +33,38 @@ struct MeanField {
 };
 
 }  // namespace roughgas::engine::laws
+
+namespace roughgas::engine::laws3 {
+
+// Hard spheres: Carnahan-Starling contact value and the Enskog rate per sphere divided by
+// sqrt(T_tr), 4 n sigma^2 g sqrt(pi) with n = 3 phi / (4 pi), sigma = 2 (M = a = 1).
+inline double cs_g(double phi) {
+  return (1.0 - phi / 2.0) / std::pow(1.0 - phi, 3.0);
+}
+inline double enskog(double phi) {
+  const double n = 3.0 * phi / (4.0 * std::numbers::pi);
+  return 4.0 * n * 4.0 * cs_g(phi) * std::sqrt(std::numbers::pi);
+}
+
+// The 3D mean field written from Huthmann & Zippelius (1997) / Luding et al. (1998) in the
+// form of docs/physics.md: HCS ratio R = h + sqrt(1 + h^2) with
+// h = (1+q)^2 / (2q (1+r_t)^2) [1 - r^2 - (1-q)/(1+q) (1 - r_t^2)].
+struct MeanField {
+  double eta, A, B, C, G;
+  MeanField(double r, double rt, double q, double phi) {
+    eta = q * (1 + rt) / (2 * (1 + q));
+    A = (1 - r * r) / 4 + eta * (1 - eta);
+    B = eta * eta / q;
+    C = eta / q * (1 - eta / q);
+    G = 4.0 / 3.0 * enskog(phi);  // G sqrt(T) = (4/3) omega_E
+  }
+  static double R_hcs(double r, double rt, double q) {
+    const double h =
+        (1 + q) * (1 + q) / (2 * q * (1 + rt) * (1 + rt)) * (1 - r * r - (1 - q) / (1 + q) * (1 - rt * rt));
+    return h + std::sqrt(1 + h * h);
+  }
+  double R_steady() const { return A / B; }
+  double inv_tau(double T0, double R) const { return 0.5 * G * (A - B * R) * std::sqrt(T0); }
+};
+
+}  // namespace roughgas::engine::laws3
