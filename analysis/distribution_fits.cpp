@@ -347,7 +347,8 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
   // the per-snapshot scaling; error over the same units.
   stats::Moments merged_m;
   for (int i : ok_index) merged_m.merge(omega ? all[i].omega_scaled : all[i].v_scaled);
-  const int N = scene.model.N, components = omega ? 1 : 2;
+  // Components per particle pooled: omega_z and (v_x, v_y) in 2D, three of each in 3D.
+  const int N = scene.model.N, components = scene.model.dimension == 3 ? 3 : omega ? 1 : 2;
   const double mu6 = standardized_sixth_moment(*merged);
   const auto unbiased = [&](double raw) {
     return unbiased_snapshot_kurtosis(raw, mu6, N, components);

@@ -209,7 +209,8 @@ Theory theory_for(const Scene& scene) {
       m.translational ? m.translational->f_dr * m.translational->T_dr * (m.N - 1.0) / m.N : 0.0;
   Theory t;
   theory::Inputs in;
-  in.nu = m.area_fraction;
+  in.dimension = m.dimension;
+  in.nu = m.packing_fraction();
   in.q = m.q;
   in.r = m.r;
   in.r_t = m.r_t;

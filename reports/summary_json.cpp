@@ -404,6 +404,13 @@ struct Table<Summary> {
                        ")");
             }),
         field("version", &S::version).in_group(kNumbers), field("scene", &S::scene),
+        // 3 for spheres; absent for disks (2), so 2D files keep their bytes. Derived from the
+        // scene (system.dimension) on reading.
+        custom<S>("dimension",
+                  [](const S& s) -> std::optional<json> {
+                    if (s.scene.model.dimension == 2) return std::nullopt;
+                    return s.scene.model.dimension;
+                  }),
         field("replicas", &S::replicas).in_group(kNumbers),
         field("replica_range", &S::replica_range),  // a shard: [first, last)
         field("seed", &S::seed).in_group(kNumbers), field("cost", &S::cost).in_group(kNumbers),

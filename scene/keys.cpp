@@ -187,7 +187,8 @@ constexpr std::array kKeys = {
             .field = member<&Scene::model, &Model::volume_fraction>(),
             .presence = {[](const Scene& s) { return s.model.dimension == 3; }},
             .meaning = "dimension 3: φ = N (4/3) π a³ / L³ (a = 1); the fluid up to freezing, "
-                       "φ ≈ 0.494, which the lattice start prepares at every N",
+                       "φ ≈ 0.494, which the lattice start prepares at every N ≥ 64 (3D needs "
+                       "N ≥ 64)",
             .aliases = "phi density packing_fraction fraction volume"},
     KeySpec{
         .key = "system.q",

@@ -304,6 +304,7 @@ const toml::node* lookup(const toml::table& root, std::string_view dotted) {
 }  // namespace
 
 constexpr double kMsdMinSample = 128;
+constexpr int kMinSpheres = 64;
 
 // What does not work in 3D yet is refused, never silently computed with 2D formulas: the
 // structure observables, trajectories and the particle files. observe.snapshot (the 2D
@@ -348,6 +349,13 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
     k.field.set(s, convert(ctx, k, *n));
   }
   if (s.model.dimension == 3) refuse_not_in_3d(ctx, root, s);
+  // The 3D lattice start holds every phi <= 0.494 from N = 64 on (engine/initial_state3.cpp).
+  if (s.model.dimension == 3 && s.model.N < kMinSpheres)
+    throw InputError("system.N = " + std::to_string(s.model.N) + " is below " +
+                     std::to_string(kMinSpheres) +
+                     ", the fewest spheres the 3D start prepares at every volume fraction "
+                     "(allowed N >= " + std::to_string(kMinSpheres) + " with system.dimension = 3)" +
+                     where(ctx, "system.N", lookup(root, "system.N")));
   // Together N and area_fraction set the box, which the engine's cell grid must cover.
   if (s.model.dimension == 3 && !(s.model.box_length() <= engine::kMaxBoxLength3)) {
     throw InputError("system.N = " + std::to_string(s.model.N) +

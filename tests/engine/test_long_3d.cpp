@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "engine/simulation.hpp"
 #include "physics_laws.hpp"
@@ -22,8 +24,10 @@ TEST(SpheresLong, ElasticSmoothEnskogCarnahanStarlingAndMaxwell) {
 }
 
 // Free cooling from T_rot/T_tr = R_HCS: T_tr against Haff's T0/(1 + t/tau)^2 and R against
-// R_HCS, both from the mean field (Maxwellian, molecular chaos). Deviations of a few per cent
-// are expected (velocity correlations and non-Gaussian tails); the bounds say how far.
+// R_HCS, both from the mean field (Maxwellian, molecular chaos), averaged over 12 instants in
+// [0.25, 1.5] tau and 4 replicas (one instant of N = 4000 spheres scatters R by a few per
+// cent). Deviations of a few per cent are expected from the mean field's assumptions; the
+// bounds say how far they may go (measured values: docs/physics.md, "Three dimensions").
 TEST(SpheresLong, HomogeneousCoolingFollowsHaffAndTheMeanFieldRatio) {
   for (double rt : {0.0, 0.5, 1.0}) {
     Model m;
@@ -37,24 +41,31 @@ TEST(SpheresLong, HomogeneousCoolingFollowsHaffAndTheMeanFieldRatio) {
     m.T_tr0 = 1.0;
     m.T_rot0 = R;
     const double tau = 1.0 / mf.inv_tau(1.0, R);
-    double worst_T = 0, worst_R = 0;
-    for (int seed = 1; seed <= 2; ++seed) {
+    const int seeds = 4, instants = 12;
+    std::vector<double> haff_seed, R_seed;
+    for (int seed = 1; seed <= seeds; ++seed) {
       Simulation s(m, static_cast<std::uint64_t>(seed), 0);
-      for (double frac : {0.25, 0.5, 1.0, 2.0}) {
+      double h = 0, q = 0;
+      for (int k = 0; k < instants; ++k) {
+        const double frac = 0.25 + 1.25 * k / (instants - 1.0);
         s.advance(frac * tau);
-        const double haff = 1.0 / std::pow(1 + frac, 2);
-        const double Rm = s.T_rot() / s.T_tr();
-        std::printf("r_t %.1f seed %d t/tau %.2f (%.1f coll/sphere): T_tr/Haff %.4f, R %.4f "
-                    "R_HCS %.4f (ratio %.4f)\n",
-                    rt, seed, frac, 2.0 * s.counters().collisions / m.N, s.T_tr() / haff, Rm, R,
-                    Rm / R);
-        worst_T = std::max(worst_T, std::abs(s.T_tr() / haff - 1));
-        worst_R = std::max(worst_R, std::abs(Rm / R - 1));
+        h += s.T_tr() * std::pow(1 + frac, 2) / instants;
+        q += s.T_rot() / s.T_tr() / R / instants;
       }
+      haff_seed.push_back(h);
+      R_seed.push_back(q);
     }
-    std::printf("r_t %.1f: worst |T_tr/Haff - 1| %.4f, worst |R/R_HCS - 1| %.4f\n", rt, worst_T,
-                worst_R);
-    EXPECT_LT(worst_T, 0.05);
-    EXPECT_LT(worst_R, 0.06);
+    auto mean_sem = [&](const std::vector<double>& v) {
+      double m0 = 0, s2 = 0;
+      for (double x : v) m0 += x / v.size();
+      for (double x : v) s2 += (x - m0) * (x - m0);
+      return std::pair{m0, std::sqrt(s2 / (v.size() - 1) / v.size())};
+    };
+    const auto [h, he] = mean_sem(haff_seed);
+    const auto [q, qe] = mean_sem(R_seed);
+    std::printf("r_t %.1f: T_tr/Haff %.4f +- %.4f; R/R_HCS %.4f +- %.4f (R_HCS %.4f)\n", rt, h,
+                he, q, qe, R);
+    EXPECT_NEAR(h, 1.0, 0.02);
+    EXPECT_NEAR(q, 1.0, 0.04);
   }
 }
