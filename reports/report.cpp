@@ -58,8 +58,10 @@ std::string scene_line(const Scene& scene) {
         k->field.get(scene));
     o << (o.tellp() > 0 ? ", " : "") << label << " = " << md_text(v);
   };
+  put("dimension", "system.dimension");  // written only for 3D
   put("N", "system.N");
   put("ν", "system.area_fraction");
+  put("φ", "system.volume_fraction");
   put("q", "system.q");
   put("r", "collision.r");
   put("r_t", "collision.r_t");

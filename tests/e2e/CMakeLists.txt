@@ -1,7 +1,7 @@
 # End-to-end tests: they run the real build/roughgas executable.
 roughgas_add_tests(roughgas_e2e_tests e2e
   LIBS nlohmann_json::nlohmann_json
-  SOURCES test_ensemble_cli.cpp test_goodness_of_fit.cpp)
+  SOURCES test_ensemble_cli.cpp test_goodness_of_fit.cpp test_spheres_cli.cpp)
 target_compile_definitions(roughgas_e2e_tests PRIVATE ROUGHGAS_EXE="$<TARGET_FILE:roughgas>"
                                                       ROUGHGAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(roughgas_e2e_tests PRIVATE ${CMAKE_SOURCE_DIR})

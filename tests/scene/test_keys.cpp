@@ -52,9 +52,22 @@ Scene everything_present() {
                            "observe.trajectory=true"});
 }
 
+// The same in 3D: the keys of dimension 3 exist only there (what 3D refuses switched off).
+Scene spheres_of(Scene s) {
+  s.model.dimension = 3;
+  s.model.volume_fraction = 0.2;
+  s.observe.observables = {};
+  s.observe.trajectory.reset();
+  s.observe.snapshot = false;
+  s.observe.particle_files = false;
+  s.run.target.clear();
+  return s;
+}
+
 TEST(SceneKeyTable, EveryLeafOwnsOneMember) {
-  const Scene base = everything_present();
+  const Scene base2 = everything_present(), base3 = spheres_of(base2);
   for (const auto& k : scene_keys()) {
+    const Scene& base = k.dimension == 3 || k.key == "system.dimension" ? base3 : base2;
     if (k.is_table()) {
       EXPECT_FALSE(k.field.get || k.field.set) << k.key;
       continue;

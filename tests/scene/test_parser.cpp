@@ -543,6 +543,8 @@ TEST(SceneWriters, JsonHasEveryKey) {
       {"observe.trajectory=true", "observe.msd=true"});  // msd: written only when on
   const auto j = scene_to_json(s);
   for (const auto& k : scene_keys()) {
+    // Written only in 3D (tests/scene/test_keys.cpp covers them there).
+    if (k.dimension == 3 || k.key == "system.dimension") continue;
     const std::string ptr = "/" + [&] {
       std::string p(k.key);
       for (auto& c : p)
