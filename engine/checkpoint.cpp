@@ -147,8 +147,7 @@ StateT<D> read(std::span<const std::byte> payload) {
       fail("bad event");
   }
   for (const P& q : s.p) {
-    if (Grid::cx_of(q.cell) >= s.grid.nc || Grid::cy_of(q.cell) >= s.grid.nc)
-      fail("bad cell");
+    if (Grid::cx_of(q.cell) >= s.grid.nc || Grid::cy_of(q.cell) >= s.grid.nc) fail("bad cell");
     if constexpr (D == 3) {
       if (Grid::cz_of(q.cell) >= s.grid.nc) fail("bad cell");
     }
@@ -176,7 +175,6 @@ StateT<D> read(std::span<const std::byte> payload) {
   s.cal.rebuild(events);
   return s;
 }
-
 
 template <int D>
 void save(const StateT<D>& s, std::vector<std::byte>& out) {

@@ -48,7 +48,8 @@ inline void EventLoopT<D>::advance_particle(int i) requires(D == 2) {
 
 // Time from `now` to i's next cell crossing (>= 0) and its event code.
 template <int D>
-inline void EventLoopT<D>::crossing(const P& q, double& dt, std::int32_t& code) const requires(D == 2) {
+inline void EventLoopT<D>::crossing(const P& q, double& dt, std::int32_t& code) const
+    requires(D == 2) {
   const int cx = static_cast<int>(q.cell & 0xffffu), cy = static_cast<int>(q.cell >> 16);
   double tx = kInf, ty = kInf;
   std::int32_t ex = kNone, ey = kNone;
@@ -117,7 +118,8 @@ inline int EventLoopT<D>::gather_ids(int n, std::size_t c) requires(D == 2) {
 // Shifted = false: no candidate is a periodic image (cand_x_/cand_y_ are not read).
 template <int D>
 template <bool Shifted>
-inline void EventLoopT<D>::earliest(int i, int n, double& best_out, std::int32_t& who) requires(D == 2) {
+inline void EventLoopT<D>::earliest(int i, int n, double& best_out,
+                                    std::int32_t& who) requires(D == 2) {
   const P& q = s_.p[static_cast<std::size_t>(i)];
   std::int32_t* __restrict cj = cand_.data();
   double* __restrict cxo = cand_x_.data();
@@ -364,7 +366,8 @@ inline void EventLoopT<D>::fetch_lists(std::int32_t i, std::int32_t code) const 
 // cells around i; a crossing the three cells beyond the one i enters.
 template <int D>
 template <class F>
-inline void EventLoopT<D>::for_scan_cells(std::int32_t i, std::int32_t code, F&& f) const requires(D == 2) {
+inline void EventLoopT<D>::for_scan_cells(std::int32_t i, std::int32_t code, F&& f) const
+    requires(D == 2) {
   const std::uint32_t c = s_.p[static_cast<std::size_t>(i)].cell;
   int cx = static_cast<int>(c & 0xffffu), cy = static_cast<int>(c >> 16);
   int ex = -1, ey = -1, nx = 3, ny = 3;
@@ -860,8 +863,7 @@ template <int D>
 inline void EventLoopT<D>::refresh_guard() requires(D == 3) {
   const double phi = s_.model.volume_fraction;
   const double T = s_.T_tr();
-  s_.guard_eps =
-      T > 0 ? kGuardFraction / enskog_rate_3d(phi, carnahan_starling_g(phi), T) : 0.0;
+  s_.guard_eps = T > 0 ? kGuardFraction / enskog_rate_3d(phi, carnahan_starling_g(phi), T) : 0.0;
 }
 
 // ------------------------------------------------------------------ the loop
@@ -871,7 +873,7 @@ inline void EventLoopT<D>::refresh_guard() requires(D == 3) {
 template <int D>
 template <Effects E>
 AdvanceStatus EventLoopT<D>::run(EventLoopT& l, double t_end_abs, std::uint64_t limit,
-                             std::uint64_t work_limit) {
+                                 std::uint64_t work_limit) {
   constexpr bool kRotDrive = E.has(Effect::rot_drive), kTrDrive = E.has(Effect::tr_drive);
   S& s = l.s_;
   double t_end = s.rel(t_end_abs);
@@ -985,7 +987,7 @@ EventLoopT<D> EventLoopT<D>::resume(S s) {
 
 template <int D>
 AdvanceStatus EventLoopT<D>::advance(double t_end, std::uint64_t collision_limit,
-                                 std::uint64_t work_limit) {
+                                     std::uint64_t work_limit) {
   if (s_.counters.collisions >= collision_limit) return AdvanceStatus::collision_limit;
   if (!(t_end > s_.time_abs)) return AdvanceStatus::reached_time;
   const AdvanceStatus st =

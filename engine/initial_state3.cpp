@@ -16,13 +16,12 @@ constexpr double kClosePacking3 = std::numbers::pi / (3.0 * std::numbers::sqrt2)
 
 bool overlaps_any(const State3& s, double px, double py, double pz) {
   bool hit = false;
-  s.grid.for_neighbours(s.grid.cell_of(px, py, pz),
-                        [&](std::int32_t j, double sx, double sy, double sz) {
-                          const Particle3& o = s.p[static_cast<std::size_t>(j)];
-                          const double dx = px - (o.x + sx), dy = py - (o.y + sy),
-                                       dz = pz - (o.z + sz);
-                          hit |= dx * dx + dy * dy + dz * dz < 4.0 * (1.0 + 1e-12);
-                        });
+  s.grid.for_neighbours(
+      s.grid.cell_of(px, py, pz), [&](std::int32_t j, double sx, double sy, double sz) {
+        const Particle3& o = s.p[static_cast<std::size_t>(j)];
+        const double dx = px - (o.x + sx), dy = py - (o.y + sy), dz = pz - (o.z + sz);
+        hit |= dx * dx + dy * dy + dz * dz < 4.0 * (1.0 + 1e-12);
+      });
   return hit;
 }
 
@@ -70,8 +69,8 @@ bool place_lattice(State3& s) {
         double d = std::min({sx, sy, sz});
         if (b == 2) d = std::min(d, 0.5 * std::sqrt(sx * sx + sy * sy + sz * sz));
         if (b == 4)
-          d = std::min({d, 0.5 * std::hypot(sx, sy), 0.5 * std::hypot(sy, sz),
-                        0.5 * std::hypot(sx, sz)});
+          d = std::min(
+              {d, 0.5 * std::hypot(sx, sy), 0.5 * std::hypot(sy, sz), 0.5 * std::hypot(sx, sz)});
         if (d > best_d) best_d = d, best_b = b, best_m[0] = mx, best_m[1] = my, best_m[2] = mz;
       }
     }

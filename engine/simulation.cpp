@@ -62,7 +62,34 @@ Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t str
                                  : std::make_unique<Impl>(EventLoop::start(
                                        checked_initial_state(model, seed, stream, stop)))) {}
 
+namespace {
+// Spheres: the 80-byte records, 3 spin components, 16-slot cells, three velocity copies and
+// kick components; calendar and re-basing as in 2D.
+MemoryEstimate estimate_memory_3d(const Model& m) {
+  const auto n = static_cast<std::size_t>(m.N);
+  CellGrid3 grid;
+  grid.setup(m.box_length(), m.N);
+  const std::size_t cells = grid.ncells();
+  const std::size_t per_particle = sizeof(Particle3) + (m.has_rotation() ? 3 * sizeof(double) : 0) +
+                                   (m.tc > 0.0 ? sizeof(double) : 0);
+  MemoryEstimate e;
+  e.resident = n * per_particle;
+  e.resident += cells * (static_cast<std::size_t>(grid.K) * sizeof(std::int32_t) + 4);
+  if (m.translational) e.resident += 3 * n * sizeof(double);
+  e.resident += 3 * n * sizeof(double);
+  e.resident += 64 * n + 1024 * 272 + (64u << 10);
+  e.transient = n * sizeof(Event);
+  if (renumbers_by_cell(m.N)) e.resident += n * sizeof(std::int32_t);
+  if (renumbers_by_cell(m.N))
+    e.transient += n * (sizeof(std::int32_t) + sizeof(Particle3)) + 4 * (cells + 1);
+  e.checkpoint = n * (per_particle + sizeof(Event)) + 4096;
+  if (renumbers_by_cell(m.N)) e.checkpoint += n * sizeof(std::int32_t);
+  return e;
+}
+}  // namespace
+
 MemoryEstimate estimate_memory(const Model& m) {
+  if (m.dimension == 3) return estimate_memory_3d(m);
   const auto n = static_cast<std::size_t>(m.N);
   CellGrid grid;
   grid.setup(m.box_length(), m.N);  // sizes only: nothing is allocated
@@ -102,8 +129,7 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 AdvanceStatus Simulation::advance(double t_end, std::uint64_t collision_limit,
                                   std::uint64_t work_limit) {
-  return impl_->with_loop(
-      [&](auto& l) { return l.advance(t_end, collision_limit, work_limit); });
+  return impl_->with_loop([&](auto& l) { return l.advance(t_end, collision_limit, work_limit); });
 }
 
 double Simulation::time() const {
@@ -279,7 +305,6 @@ EngineStats Simulation::stats() const {
   if (impl_->loop3) return stats_of(impl_->loop3->state(), impl_->loop3->bytes(), *impl_);
   return stats_of(impl_->state(), impl_->loop->bytes(), *impl_);
 }
-
 
 void Simulation::save(std::vector<std::byte>& out) const {
   impl_->with_state([&](const auto& s) { save_checkpoint(s, out); });

@@ -125,13 +125,13 @@ class Simulation {
   // until the next call of the same accessor or the next advance().
   std::span<const double> vx() const;
   std::span<const double> vy() const;
-  std::span<const double> vz() const;     // dimension 3 (empty in 2D)
-  int dimension() const;                  // the model's: 2 or 3
+  std::span<const double> vz() const;  // dimension 3 (empty in 2D)
+  int dimension() const;               // the model's: 2 or 3
   // Empty when the model has no rotation; in 3D three components per sphere, omega[3 k + c].
   std::span<const double> omega() const;
-  double T_tr() const;   // M <v_x^2> = E_tr / N (3D: 2 E_tr / 3 N)
-  double T_rot() const;  // q M a^2 <omega^2> = 2 E_rot / N (3D: I <|omega|^2> / 3)
-  double kinetic_energy() const;          // E_tr + E_rot (units of T0)
+  double T_tr() const;            // M <v_x^2> = E_tr / N (3D: 2 E_tr / 3 N)
+  double T_rot() const;           // q M a^2 <omega^2> = 2 E_rot / N (3D: I <|omega|^2> / 3)
+  double kinetic_energy() const;  // E_tr + E_rot (units of T0)
 
   // Copy of the full state extrapolated to time(); does not change the simulation.
   void snapshot(Snapshot& out) const;

@@ -97,9 +97,7 @@ struct Geometry<3> {
   using P = Particle3;
   using Grid = CellGrid3;
   using Img = Image3;
-  static constexpr P rest() {
-    return P{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, kInf, 0u, 0u, -1, 0u};
-  }
+  static constexpr P rest() { return P{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, kInf, 0u, 0u, -1, 0u}; }
 };
 
 template <int D>

@@ -278,7 +278,8 @@ void ReplicaRun::add_components_3d(KickBin* kick, ShapeBlock& block) {
     for (int c = 0; c < 3; ++c) {
       for (std::size_t i = 0; i < n; ++i) m[c] += comp[c][i * stride];
       m[c] /= static_cast<double>(n);
-      for (std::size_t i = 0; i < n; ++i) s2 += (comp[c][i * stride] - m[c]) * (comp[c][i * stride] - m[c]);
+      for (std::size_t i = 0; i < n; ++i)
+        s2 += (comp[c][i * stride] - m[c]) * (comp[c][i * stride] - m[c]);
     }
     const double s = std::sqrt(s2 / (3.0 * static_cast<double>(n)));
     if (!(s > 0)) return;

@@ -331,14 +331,18 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
     if (h.count(q)) {
       const std::string a = obs_text_both(summary, "alpha_" + q);
       const std::string sym = q == "omega" ? "ω" : "v";
-      gp << "set title " << gp_quote(q == "omega" ? "(a) spin ω_z" : "(b) velocity components")
+      const bool spheres = summary.scene.model.dimension == 3;  // components pooled
+      gp << "set title "
+         << gp_quote(q == "omega" ? (spheres ? "(a) spin components" : "(a) spin ω_z")
+                                  : "(b) velocity components")
          << "\nset xlabel " << gp_quote("(" + sym + " − ⟨" + sym + "⟩)/σ") << "\n"
          << "set ylabel 'probability density'\n"
          << "plot '" << data << "' skip 1 using 1:" << col << ":" << col + 1 << ":" << col + 2
          << " with yerrorbars ls 1 title 'simulation (68 % Poisson)', '' skip 1 using 1:" << col + 3
          << " with lines ls 2 dt 2 title " << gp_quote("fit, α = " + a)
          << ", '' skip 1 using 1:" << col + 4 << " with lines ls 3 dt 4 title "
-         << gp_quote("paper, α = " + std::string(q == "omega" ? "1.92(6)" : "1.41(6)"))
+         << gp_quote(std::string(spheres ? "paper (2D), α = " : "paper, α = ") +
+                     std::string(q == "omega" ? "1.92(6)" : "1.41(6)"))
          << ", '' skip 1 using 1:12 with lines ls 4 dt 1 lc rgb '#000000' title 'Gaussian "
             "(Maxwellian)'\n";
     }

@@ -354,15 +354,15 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
     throw InputError("system.N = " + std::to_string(s.model.N) + " is below " +
                      std::to_string(kMinSpheres) +
                      ", the fewest spheres the 3D start prepares at every volume fraction "
-                     "(allowed N >= " + std::to_string(kMinSpheres) + " with system.dimension = 3)" +
+                     "(allowed N >= " +
+                     std::to_string(kMinSpheres) + " with system.dimension = 3)" +
                      where(ctx, "system.N", lookup(root, "system.N")));
   // Together N and area_fraction set the box, which the engine's cell grid must cover.
   if (s.model.dimension == 3 && !(s.model.box_length() <= engine::kMaxBoxLength3)) {
-    throw InputError("system.N = " + std::to_string(s.model.N) +
-                     " at system.volume_fraction = " + format_double(s.model.volume_fraction) +
-                     " needs a cube of side " + format_double(std::round(s.model.box_length())) +
-                     ", above the " + format_double(engine::kMaxBoxLength3) +
-                     " the 3D cell grid supports" +
+    throw InputError("system.N = " + std::to_string(s.model.N) + " at system.volume_fraction = " +
+                     format_double(s.model.volume_fraction) + " needs a cube of side " +
+                     format_double(std::round(s.model.box_length())) + ", above the " +
+                     format_double(engine::kMaxBoxLength3) + " the 3D cell grid supports" +
                      where(ctx, "system.N", lookup(root, "system.N")));
   }
   if (s.model.dimension == 2 && !(s.model.box_length() <= engine::kMaxBoxLength)) {

@@ -79,9 +79,9 @@ TEST(SpheresCli, WhatThreeDimensionsLackIsRefusedInOneLine) {
     EXPECT_EQ(out.output.find('\n'), out.output.size() - 1) << out.output;  // one line
   }
   // And volume_fraction in a 2D scene names area_fraction.
-  const auto two = run_cli("run " + std::string(ROUGHGAS_SOURCE_DIR) +
-                           "/scenes/demo.toml --quiet --out " + d / "o2" +
-                           " --set system.volume_fraction=0.2");
+  const auto two =
+      run_cli("run " + std::string(ROUGHGAS_SOURCE_DIR) + "/scenes/demo.toml --quiet --out " +
+              d / "o2" + " --set system.volume_fraction=0.2");
   EXPECT_EQ(two.code, 2);
   EXPECT_NE(two.output.find("system.area_fraction"), std::string::npos) << two.output;
 }

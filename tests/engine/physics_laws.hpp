@@ -59,8 +59,8 @@ struct MeanField {
     G = 4.0 / 3.0 * enskog(phi);  // G sqrt(T) = (4/3) omega_E
   }
   static double R_hcs(double r, double rt, double q) {
-    const double h =
-        (1 + q) * (1 + q) / (2 * q * (1 + rt) * (1 + rt)) * (1 - r * r - (1 - q) / (1 + q) * (1 - rt * rt));
+    const double h = (1 + q) * (1 + q) / (2 * q * (1 + rt) * (1 + rt)) *
+                     (1 - r * r - (1 - q) / (1 + q) * (1 - rt * rt));
     return h + std::sqrt(1 + h * h);
   }
   double R_steady() const { return A / B; }

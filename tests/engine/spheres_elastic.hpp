@@ -46,8 +46,9 @@ inline ElasticResult spheres_elastic(double phi, int N, int blocks, std::uint64_
   double rm = 0, rs = 0;
   for (double x : rate) rm += x / blocks;
   for (double x : rate) rs += (x - rm) * (x - rm);
-  ElasticResult r{rm, std::sqrt(rs / (blocks - 1) / blocks), laws3::enskog(phi), K,
-                  std::sqrt(24.0 / (3.0 * N * blocks)), drift, s.min_gap()};
+  ElasticResult r{rm,         std::sqrt(rs / (blocks - 1) / blocks), laws3::enskog(phi),
+                  K,          std::sqrt(24.0 / (3.0 * N * blocks)),  drift,
+                  s.min_gap()};
   std::printf(
       "phi %.2f N %d: rate/sqrt(T) %.5f +- %.5f, Enskog-CS %.5f (ratio %.4f); K %.4f +- %.4f; "
       "energy drift %.1e\n",

@@ -80,11 +80,10 @@ double u_n(const Pair& p) {
 
 double apply(Pair& p, double r, double rt, double q) {
   const auto c = CollisionCoeffs::make(r, rt, q);
-  return rt > -1.0 ? collide3<true>(c, p.n.data(), p.v1.data(), p.w1.data(), p.v2.data(), p.w2.data())
-                   : collide3<false>(c, p.n.data(), p.v1.data(), p.w1.data(), p.v2.data(),
-                                     p.w2.data());
+  return rt > -1.0
+             ? collide3<true>(c, p.n.data(), p.v1.data(), p.w1.data(), p.v2.data(), p.w2.data())
+             : collide3<false>(c, p.n.data(), p.v1.data(), p.w1.data(), p.v2.data(), p.w2.data());
 }
-
 
 }  // namespace
 
@@ -262,9 +261,9 @@ TEST(Spheres, RotationalDrivingBalancesInjectionAndDissipation) {
   const int blocks = 20;
   for (int b = 1; b <= blocks; ++b) {
     s.advance(t1 + b * 5.0);
-    worst = std::max(worst, std::abs(s.kinetic_energy() /
-                                         (E0 + s.counters().injected - s.counters().dissipated) -
-                                     1));
+    worst = std::max(
+        worst,
+        std::abs(s.kinetic_energy() / (E0 + s.counters().injected - s.counters().dissipated) - 1));
     Tsum += s.T_tr();
     Rsum += s.T_rot() / s.T_tr();
   }

@@ -63,8 +63,8 @@ TEST(SpheresLong, HomogeneousCoolingFollowsHaffAndTheMeanFieldRatio) {
     };
     const auto [h, he] = mean_sem(haff_seed);
     const auto [q, qe] = mean_sem(R_seed);
-    std::printf("r_t %.1f: T_tr/Haff %.4f +- %.4f; R/R_HCS %.4f +- %.4f (R_HCS %.4f)\n", rt, h,
-                he, q, qe, R);
+    std::printf("r_t %.1f: T_tr/Haff %.4f +- %.4f; R/R_HCS %.4f +- %.4f (R_HCS %.4f)\n", rt, h, he,
+                q, qe, R);
     EXPECT_NEAR(h, 1.0, 0.02);
     EXPECT_NEAR(q, 1.0, 0.04);
   }

@@ -16,7 +16,8 @@ namespace rf = roughgas::theory;
 namespace {
 
 // Huthmann & Zippelius (1997); Luding, Huthmann, McNamara & Zippelius (1998); in the form of
-// Santos, Kremer & dos Santos (2011): h = (1+q)^2 / (2 q (1+r_t)^2) [1 - r^2 - (1-q)/(1+q) (1 - r_t^2)].
+// Santos, Kremer & dos Santos (arXiv:1009.6180): h = (1+q)^2 / (2 q (1+r_t)^2) [1 - r^2 -
+// (1-q)/(1+q) (1 - r_t^2)].
 double R_hcs_published(double r, double rt, double q) {
   const double h = (1 + q) * (1 + q) / (2 * q * (1 + rt) * (1 + rt)) *
                    (1 - r * r - (1 - q) / (1 + q) * (1 - rt * rt));
@@ -55,7 +56,8 @@ TEST(MeanField3D, CoefficientsHaveTheSphereForm) {
   EXPECT_DOUBLE_EQ(c.C, eta / q * (1 - eta / q));
   // G sqrt(T) = (4/3) omega_E, omega_E = 4 n sigma^2 g sqrt(pi T) with n = 3 phi / (4 pi).
   const double g = (1 - phi / 2) / std::pow(1 - phi, 3);
-  const double omega_E = 4 * (3 * phi / (4 * std::numbers::pi)) * 4 * g * std::sqrt(std::numbers::pi);
+  const double omega_E =
+      4 * (3 * phi / (4 * std::numbers::pi)) * 4 * g * std::sqrt(std::numbers::pi);
   EXPECT_NEAR(c.G, 4.0 / 3.0 * omega_E, 1e-12);
   EXPECT_NEAR(roughgas::engine::enskog_rate_3d(phi, g, 1.0), omega_E, 1e-12);
   // Perfectly rough and elastic: equipartition (A = B = C) and Gamma = 0.
