@@ -305,3 +305,23 @@ TEST(Spheres, CheckpointResumeIsBitIdentical) {
   // A 3D checkpoint is not a 2D one.
   EXPECT_THROW(load_checkpoint(sa), std::runtime_error);
 }
+
+// The memory estimate of spheres, from the model alone, covers what the engine holds (at
+// N = 30000, where the fixed calendar buckets no longer dominate) without doubling it.
+TEST(Spheres, MemoryEstimateCoversTheEngine) {
+  for (int N : {30000}) {
+    Model m;
+    m.dimension = 3;
+    m.N = N;
+    m.volume_fraction = 0.3;
+    m.r_t = 0.5;
+    m.tc = 1e-5;
+    Simulation s(m, 1, 0);
+    s.advance(1e9, 5ull * N);
+    const double held = static_cast<double>(s.stats().state_bytes);
+    const double est = static_cast<double>(estimate_memory(m).resident);
+    std::printf("N %d: engine holds %.0f bytes/sphere, estimate %.0f\n", N, held / N, est / N);
+    EXPECT_GT(est, held);
+    EXPECT_LT(est, 1.4 * held);
+  }
+}
