@@ -304,6 +304,25 @@ const toml::node* lookup(const toml::table& root, std::string_view dotted) {
 }  // namespace
 
 constexpr double kMsdMinSample = 128;
+constexpr int kMinSpheres = 64;
+
+// What does not work in 3D yet is refused, never silently computed with 2D formulas: the
+// structure observables, trajectories and the particle files. observe.snapshot (the 2D
+// snapshot figure) defaults to off in 3D and is refused when asked for.
+static void refuse_not_in_3d(const Context& ctx, const toml::table& root, Scene& s) {
+  auto refuse = [&](std::string_view key) {
+    throw InputError(std::string(key) + " is not available in 3D yet (system.dimension = 3)" +
+                     where(ctx, key, lookup(root, key)));
+  };
+  for (const auto& o : structure::kObservables)
+    if (s.observe.observables.has(o.id)) refuse(o.key);
+  if (s.observe.trajectory) refuse("observe.trajectory");
+  if (s.observe.snapshot && lookup(root, "observe.snapshot")) refuse("observe.snapshot");
+  s.observe.snapshot = false;
+  if (s.observe.particle_files) refuse("observe.particle_files");
+  for (const Target& t : s.run.target)
+    if (t.key == "g_contact" || t.key == "S_k_min") refuse("run.target");
+}
 
 Scene build_scene(const Context& ctx, const toml::table& root) {
   check_known(ctx, root, "");
@@ -314,6 +333,13 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
       if (n && k.presence.engage) k.presence.engage(s);
       continue;
     }
+    if (k.dimension != 0 && k.dimension != s.model.dimension) {
+      if (n)
+        throw InputError(std::string(k.key) + " is not a key of system.dimension = " +
+                         std::to_string(s.model.dimension) + ": use " + std::string(k.instead) +
+                         where(ctx, k.key, n));
+      continue;
+    }
     if (!n) {
       if (k.required)
         throw InputError("missing required key " + std::string(k.key) + " (" + expectation(k) +
@@ -322,8 +348,24 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
     }
     k.field.set(s, convert(ctx, k, *n));
   }
+  if (s.model.dimension == 3) refuse_not_in_3d(ctx, root, s);
+  // The 3D lattice start holds every phi <= 0.494 from N = 64 on (engine/initial_state3.cpp).
+  if (s.model.dimension == 3 && s.model.N < kMinSpheres)
+    throw InputError("system.N = " + std::to_string(s.model.N) + " is below " +
+                     std::to_string(kMinSpheres) +
+                     ", the fewest spheres the 3D start prepares at every volume fraction "
+                     "(allowed N >= " +
+                     std::to_string(kMinSpheres) + " with system.dimension = 3)" +
+                     where(ctx, "system.N", lookup(root, "system.N")));
   // Together N and area_fraction set the box, which the engine's cell grid must cover.
-  if (!(s.model.box_length() <= engine::kMaxBoxLength)) {
+  if (s.model.dimension == 3 && !(s.model.box_length() <= engine::kMaxBoxLength3)) {
+    throw InputError("system.N = " + std::to_string(s.model.N) + " at system.volume_fraction = " +
+                     format_double(s.model.volume_fraction) + " needs a cube of side " +
+                     format_double(std::round(s.model.box_length())) + ", above the " +
+                     format_double(engine::kMaxBoxLength3) + " the 3D cell grid supports" +
+                     where(ctx, "system.N", lookup(root, "system.N")));
+  }
+  if (s.model.dimension == 2 && !(s.model.box_length() <= engine::kMaxBoxLength)) {
     const double max_ratio = engine::kMaxBoxLength * engine::kMaxBoxLength / std::numbers::pi;
     throw InputError("system.N = " + std::to_string(s.model.N) +
                      " at system.area_fraction = " + format_double(s.model.area_fraction) +
