@@ -104,6 +104,8 @@ struct Cost {
   // The wall time of each phase: the ensemble, summarize() (fits, bootstrap, toys) and the
   // files (CSVs, figures, report); 0 where unknown (a summary.json of an older version).
   double simulate_s = 0, analyse_s = 0, report_s = 0;
+  // Of simulate_s: building the replicas' initial states (wall seconds summed over replicas).
+  double prepare_s = 0;
 };
 
 struct InitialState {

@@ -234,6 +234,7 @@ int merge_command(const CommandLine& cl) {
       if (!recorded) recorded = s.scene;
       cost.wall_s += s.cost.wall_s;
       cost.cpu_s += s.cost.cpu_s;
+      cost.prepare_s += s.cost.prepare_s;
     } catch (const std::exception&) {
       // cost, name and source are informational only
     }

@@ -69,6 +69,9 @@ class ProgressPrinter {
     char buf[200];
     std::snprintf(buf, sizeof buf, "replicas %d/%d done, %.2f M collisions/s, ETA %.0f s", p.done,
                   p.total, rate / 1e6, rate > 0 ? left / rate : 0.0);
+    if (p.preparing_disks > 0 && p.collisions == 0)
+      std::snprintf(buf, sizeof buf, "preparing %llu disks ...",
+                    static_cast<unsigned long long>(p.preparing_disks));
     if (tty_) {
       std::fprintf(stderr, "\r%s\033[K", buf);
       if (p.done == p.total) std::fprintf(stderr, "\n");
@@ -128,6 +131,7 @@ analysis::Cost cost_of(const EnsembleRun& run) {
   cost.wall_s = run.wall_s;  // write_outputs adds the analysis and the report
   cost.simulate_s = run.wall_s;
   for (const auto& r : run.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
+  for (const auto& r : run.results) cost.prepare_s += r.prepare_s;
   return cost;
 }
 
@@ -400,6 +404,7 @@ RunOutcome grow_into(const RunRequest& req) {
     const auto c = cost_of(run);
     cost.wall_s += c.wall_s;
     cost.simulate_s += c.simulate_s;
+    cost.prepare_s += c.prepare_s;
     cost.cpu_s += c.cpu_s;
     cost.collisions += c.collisions;
     for (auto& r : run.results) all.push_back(std::move(r));

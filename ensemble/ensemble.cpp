@@ -125,6 +125,7 @@ EnsembleRun run_ensemble(const Scene& scene, const EnsembleOptions& o,
     p.total = total;
     p.done = st.done;
     p.collisions = pool.collisions();
+    p.preparing_disks = pool.preparing_disks();
     p.elapsed_s = seconds_since(t_start);
     o.on_progress(p);
   };

@@ -16,6 +16,7 @@ namespace roughgas {
 struct Progress {
   int done = 0, total = 0;
   std::uint64_t collisions = 0;  // so far, all replicas of this run
+  std::uint64_t preparing_disks = 0;  // disks of the replicas being prepared now
   double elapsed_s = 0;
 };
 

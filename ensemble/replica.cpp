@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -142,11 +143,20 @@ ReplicaResult read_result(ByteReader& rd) {
   return r;
 }
 
+namespace {
+// When the replica being built on this thread began its preparation.
+thread_local std::chrono::steady_clock::time_point t_prepare;
+engine::Simulation prepare(const Scene& scene, int index, const std::atomic<bool>* stop) {
+  t_prepare = std::chrono::steady_clock::now();
+  return engine::Simulation(scene.model, scene.run.seed, static_cast<std::uint64_t>(index), stop);
+}
+}  // namespace
+
 ReplicaRun::ReplicaRun(const Scene& scene, int index, const std::atomic<bool>* stop)
-    : ReplicaRun(
-          scene,
-          engine::Simulation(scene.model, scene.run.seed, static_cast<std::uint64_t>(index), stop),
-          index) {}
+    : ReplicaRun(scene, prepare(scene, index, stop), index) {
+  result_.prepare_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prepare).count();
+}
 
 ReplicaRun::ReplicaRun(const Scene& scene, engine::Simulation sim, int index)
     : scene_(&scene), sim_(std::move(sim)) {

@@ -54,6 +54,9 @@ struct ReplicaResult {
   int index = 0;
   std::string status = "ok";  // "ok", or what stopped it (collapse guard, exception)
   double cpu_s = 0;
+  // Wall seconds of building the initial state (placement, cells, first predictions); not
+  // in replicas.bin or checkpoints (0 after a resume).
+  double prepare_s = 0;
   std::uint64_t collisions_total = 0;  // including equilibration
   // Over the sampled span:
   double t_begin = 0, t_end = 0, sample_interval = 0;

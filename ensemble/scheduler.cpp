@@ -43,7 +43,16 @@ void ReplicaScheduler::thread_main() {
     std::optional<ReplicaResult> result;
     bool unstarted = false;  // stopped while preparing its initial state
     try {
-      if (!task.run) task.run.emplace(*task.job.scene, task.job.index, &stop_);
+      if (!task.run) {
+        const auto n = static_cast<std::uint64_t>(task.job.scene->model.N);
+        preparing_ += n;
+        struct Done {
+          std::atomic<std::uint64_t>& a;
+          std::uint64_t n;
+          ~Done() { a -= n; }
+        } done{preparing_, n};
+        task.run.emplace(*task.job.scene, task.job.index, &stop_);
+      }
       if (task.run->run(&stop_, task.collisions.get())) result = std::move(task.run->result());
     } catch (const engine::Stopped&) {
       unstarted = true;

@@ -76,6 +76,8 @@ class ReplicaScheduler {
   std::vector<ReplicaJob> unfinished() const;
   // Collisions of every replica of this scheduler so far, finished or not (for progress).
   std::uint64_t collisions() const;
+  // Disks of the replicas whose initial state is being built now (for progress).
+  std::uint64_t preparing_disks() const { return preparing_.load(std::memory_order_relaxed); }
 
   // While paused and nothing runs, what a checkpoint holds besides the finished results:
   // the parked replicas in (job, index) order, and the fresh ones still queued, in order.
@@ -106,6 +108,7 @@ class ReplicaScheduler {
   std::vector<FinishedReplica> finished_;
   std::uint64_t finished_collisions_ = 0;
   std::atomic<bool> stop_{false};  // what running replicas check
+  std::atomic<std::uint64_t> preparing_{0};
   bool paused_ = false, cancelled_ = false, shutdown_ = false;
   std::vector<std::jthread> pool_;
 };
