@@ -164,6 +164,7 @@ class EventCalendar {
   };
   static_assert(sizeof(Chunk) == 256);
   static constexpr double kSpan = 4.0;  // window = kSpan x median time to the events
+  static constexpr std::size_t kMedianSample = 65536;
 
   Chunk& chunk(std::int32_t c) {
     return slabs_[static_cast<std::size_t>(c) / kSlab][static_cast<std::size_t>(c) % kSlab];
@@ -293,22 +294,48 @@ class EventCalendar {
     far_.resize(kept);
   }
 
-  // Re-tunes the width to the current entries and re-inserts them.
+  // Re-tunes the width to the current entries and re-inserts them. The entries are gathered
+  // in far_, tuned to there and re-inserted from its front (a deque frees its blocks as it
+  // empties), so they are held at most twice, not three and a half times (a copy, the
+  // median's times, the new buckets); at the first pop, where every entry waits in far_,
+  // about once: 10^7 particles took 400 MB more there before.
   void retune() {
     ++retunes_;
-    std::vector<Event> all;  // transient: a retune is rare, and memory per particle counts
-    all.reserve(size_);
-    for_each([&](const Event& e) { all.push_back(e); });
-    rebuild(all);
+    for (std::size_t k = pos_; k < cur_.size(); ++k) far_.push_back(cur_[k]);
+    for (const Event& e : late_) far_.push_back(e);
+    cur_ = std::vector<Event>();
+    late_ = std::vector<Event>();
+    for (std::size_t b = 0; b < nb_; ++b) {
+      for (int m = 0; m < head_[b].fill; ++m) far_.push_back(tails_[b].e[m]);
+      for (std::int32_t c = head_[b].full; c >= 0; c = next_[static_cast<std::size_t>(c)])
+        for (const Event& e : chunk(c).e) far_.push_back(e);
+      head_[b] = Head{-1, 0};
+    }
+    std::deque<Event> all;
+    all.swap(far_);
+    const std::size_t n = all.size();
+    clear();
+    tune(all);
+    for (std::size_t m = 0; m < n; ++m) {
+      push(all.front());
+      all.pop_front();
+    }
+    cur_.swap(late_);
+    std::sort(cur_.begin(), cur_.end(), EventEarlier{});
   }
 
-  // Origin at the earliest entry; the window spans kSpan median times to the entries.
-  void tune(std::span<const Event> events) {
+  // Origin at the earliest entry; the window spans kSpan median times to the entries. The
+  // median is that of every stride-th entry (at most kMedianSample of them): the width only
+  // sets the speed, never the order, and a full copy is 80 MB at N = 10^7.
+  template <class Events>
+  void tune(const Events& events) {
     if (events.empty()) return;
     double t_min = events[0].t;
     for (const Event& e : events) t_min = std::min(t_min, e.t);
-    std::vector<double> dt(events.size());
-    for (std::size_t m = 0; m < events.size(); ++m) dt[m] = events[m].t - t_min;
+    const std::size_t stride = std::max<std::size_t>(events.size() / kMedianSample, 1);
+    std::vector<double> dt;
+    dt.reserve(events.size() / stride + 1);
+    for (std::size_t m = 0; m < events.size(); m += stride) dt.push_back(events[m].t - t_min);
     const auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
     std::nth_element(dt.begin(), mid, dt.end());
     double span = kSpan * *mid;
