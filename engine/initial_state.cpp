@@ -110,8 +110,12 @@ class Placer {
     }
   }
 
-  int cx_of(std::uint32_t lin) const { return static_cast<int>(lin % static_cast<std::uint32_t>(nc_)); }
-  int cy_of(std::uint32_t lin) const { return static_cast<int>(lin / static_cast<std::uint32_t>(nc_)); }
+  int cx_of(std::uint32_t lin) const {
+    return static_cast<int>(lin % static_cast<std::uint32_t>(nc_));
+  }
+  int cy_of(std::uint32_t lin) const {
+    return static_cast<int>(lin / static_cast<std::uint32_t>(nc_));
+  }
 
   void fetch_rows(std::uint32_t lin) const {
     const int cx = cx_of(lin), cy = cy_of(lin);
@@ -186,7 +190,8 @@ class Placer {
           const std::int64_t lo = static_cast<std::int64_t>(t.lin) + (r - 1) * nc - 1;
           std::size_t& q = ptr[r];
           while (q < f.size() && static_cast<std::int64_t>(f[q].lin) < lo) ++q;
-          for (std::size_t z = q; z < f.size() && static_cast<std::int64_t>(f[z].lin) <= lo + 2; ++z)
+          for (std::size_t z = q; z < f.size() && static_cast<std::int64_t>(f[z].lin) <= lo + 2;
+               ++z)
             test(t, f[z], 0.0, 0.0);
         }
         continue;
