@@ -193,7 +193,7 @@ struct Table<Cost> {
     return std::tuple{field("wall_s", &C::wall_s),
                       // Absent in a summary.json of an older version.
                       field("simulate_s", &C::simulate_s).optional_on_read(),
-                      field("prepare_s", &C::prepare_s).optional_on_read(),
+                      field("prepare_s", &C::prepare_s).omitted_when_empty(),
                       field("analyse_s", &C::analyse_s).optional_on_read(),
                       field("report_s", &C::report_s).optional_on_read(), field("cpu_s", &C::cpu_s),
                       field("collisions", &C::collisions),

@@ -97,6 +97,10 @@ TEST(Pipeline, CostSplitsThePhasesAndTheManifestQuotesTheTotal) {
       c["simulate_s"].get<double>() + c["analyse_s"].get<double>() + c["report_s"].get<double>();
   EXPECT_GE(c["wall_s"].get<double>(), parts * 0.999);
   EXPECT_LE(c["wall_s"].get<double>(), parts + 1.0);  // saving replicas.bin, scene.toml
+  // Building the initial states is part of the simulation: each replica's share of it, summed
+  // over replicas that ran on at most two threads at once.
+  EXPECT_GT(c["prepare_s"].get<double>(), 0);
+  EXPECT_LE(c["prepare_s"].get<double>(), 2 * c["simulate_s"].get<double>());
   const json m = json::parse(read_text(d / "out/manifest.json"));
   EXPECT_EQ(m["wall_s"].get<double>(), c["wall_s"].get<double>());
   EXPECT_EQ(m["report_s"].get<double>(), c["report_s"].get<double>());
