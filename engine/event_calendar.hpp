@@ -299,7 +299,8 @@ class EventCalendar {
   // empties), so they are held at most twice, not three and a half times (a copy, the
   // median's times, the new buckets); at the first pop, where every entry waits in far_,
   // about once: 10^7 particles took 400 MB more there before.
-  void retune() {
+  // Rare (window exhausted or too short): kept out of line, away from the event loop's code.
+  [[gnu::noinline, gnu::cold]] void retune() {
     ++retunes_;
     for (std::size_t k = pos_; k < cur_.size(); ++k) far_.push_back(cur_[k]);
     for (const Event& e : late_) far_.push_back(e);
