@@ -198,7 +198,8 @@ Observable shape_alpha(const fitting::GennormFitResult& fit, const ShapeUnits& u
 }
 
 // The second Sonine coefficient a2 = K/3 - 1 of a component kurtosis K (docs/physics.md):
-// a linear map, so value, errors and intervals are those of K mapped the same way.
+// a linear map, so value, errors and intervals are those of K mapped the same way. The method
+// names how K's error was made (a bootstrap only when K had one).
 Observable sonine_a2(const Observable& K, const std::string& kurtosis_key, std::size_t replicas) {
   const auto map = [](double x) { return x / 3.0 - 1.0; };
   Observable a;
@@ -207,8 +208,9 @@ Observable sonine_a2(const Observable& K, const std::string& kurtosis_key, std::
   a.text = format::pdg_text(a.value, a.error.value_or(NAN), error_digits(replicas));
   a.method = "second Sonine coefficient a2 = K/3 - 1 with K = " + kurtosis_key +
              " (the finite-N-corrected component kurtosis; exact for an isotropic distribution, "
-             "docs/physics.md); error, shape_error and bootstrap intervals those of " +
-             kurtosis_key + " mapped the same way (error / 3)";
+             "docs/physics.md); error = that of " + kurtosis_key + " / 3" +
+             (K.bootstrap ? ", shape_error and bootstrap intervals mapped the same way" : "") +
+             (K.error ? "" : " (no error: " + kurtosis_key + " has none)");
   if (K.bootstrap) {
     BootstrapRecord b = *K.bootstrap;
     for (Interval* i : {&b.interval_68, &b.interval_95, &b.percentile_68, &b.basic_68})
@@ -382,6 +384,43 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
   kurtosis.alpha_from_kurtosis = fitting::alpha_from_kurtosis(K);
   obs["kurtosis_" + name] = kurtosis;
   obs["a2_" + name] = sonine_a2(kurtosis, "kurtosis_" + name, ok_index.size());
+
+  // a3 = K - 2 - mu6/15 from the merged sixth moment, K and mu6 both freed of the finite-N
+  // bias (mu8 for the mu6 correction from the histogram); error over the same units.
+  const double mu8 = standardized_eighth_moment(*merged);
+  const auto a3_of = [&](const stats::Moments& m) {
+    const double raw6 = m.standardized_sixth();
+    const double k = unbiased_snapshot_kurtosis(m.kurtosis(), raw6, N, components);
+    return sonine_a3(k, unbiased_snapshot_sixth(raw6, k, mu8, N, components));
+  };
+  const double a3 = a3_of(merged_m);
+  char a3what[600];
+  std::snprintf(
+      a3what, sizeof a3what,
+      "third Sonine coefficient a3 = 1 + 3 a2 - mu6/15 = K - 2 - mu6/15 of the component "
+      "distribution (docs/physics.md), K and mu6 = <x^6>/<x^2>^3 from the merged moments of "
+      "(x - <x>)/sigma per snapshot, each minus its O(1/N) bias from the per-snapshot scaling "
+      "(docs/statistics.md; mu6: (15K - 3 mu6)/N + (6K mu6 - 3 mu6 - 3 mu8)/(%dN) at N = %d, "
+      "mu8 from the histogram, raw %.4g; exact for a Gaussian to O(1/N^2)); raw mu6 %.6g",
+      components, N, mu8, merged_m.standardized_sixth());
+  Observable a3o;
+  if (resample) {
+    const auto statistic = [&](std::span<const int> mult) {
+      stats::Moments m;
+      for (std::size_t i = 0; i < units.units.size(); ++i)
+        for (int k = 0; k < mult[i]; ++k) m.merge(*units.units[i].moments);
+      return a3_of(m);
+    };
+    if (stopped()) return;
+    a3o = shape_observable(a3, a3what, units, statistic, options, summary.seed * 2 + omega + 23);
+  } else {
+    std::vector<double> per;
+    for (int i : ok_index) per.push_back(a3_of(omega ? all[i].omega_scaled : all[i].v_scaled));
+    const auto se = stats::replica_mean_se(per);
+    a3o = make_observable(a3, se.available ? se.se : NAN, ok_index.size(),
+                          std::string(a3what) + "; error from the spread of replica values");
+  }
+  obs["a3_" + name] = a3o;
 }
 
 }  // namespace
@@ -395,6 +434,37 @@ double standardized_sixth_moment(const stats::Histogram& h) {
   if (!(n > 0 && m2 > 0)) return NAN;
   m2 /= n;
   return m6 / n / (m2 * m2 * m2);
+}
+
+double standardized_eighth_moment(const stats::Histogram& h) {
+  double n = 0, m2 = 0, m8 = 0;
+  for (std::size_t i = 0; i < h.bins(); ++i) {
+    const double c = static_cast<double>(h.count(i)), x2 = h.bin_center(i) * h.bin_center(i);
+    n += c, m2 += c * x2, m8 += c * (x2 * x2) * (x2 * x2);
+  }
+  if (!(n > 0 && m2 > 0)) return NAN;
+  m2 /= n;
+  return m8 / n / ((m2 * m2) * (m2 * m2));
+}
+
+double snapshot_sixth_bias(double K, double mu6, double mu8, int N, int components) {
+  return (15.0 * K - 3.0 * mu6) / N +
+         (6.0 * K * mu6 - 3.0 * mu6 - 3.0 * mu8) / (components * double(N));
+}
+
+double unbiased_snapshot_sixth(double raw, double K, double mu8_raw, int N, int components) {
+  if (N < 2 || components < 1 || !std::isfinite(raw) || !std::isfinite(K)) return raw;
+  const double k = components * (N - 1.0);
+  // Without mu8: the exact Gaussian factor of mu6.
+  if (!std::isfinite(mu8_raw)) return raw * (k + 2) * (k + 4) / (k * k);
+  const double mu8 = mu8_raw * (k + 2) * (k + 4) * (k + 6) / (k * k * k);
+  double mu6 = raw;
+  for (int i = 0; i < 6; ++i) mu6 = raw - snapshot_sixth_bias(K, mu6, mu8, N, components);
+  return mu6;
+}
+
+double sonine_a3(double K, double mu6) {
+  return K - 2.0 - mu6 / 15.0;
 }
 
 double snapshot_kurtosis_bias(double K, double mu6, int N, int components) {

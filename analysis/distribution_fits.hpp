@@ -29,6 +29,20 @@ double snapshot_kurtosis_bias(double K, double mu6, int N, int components);
 double unbiased_snapshot_kurtosis(double raw, double mu6_raw, int N, int components);
 // ⟨x⁶⟩/⟨x²⟩³ of a histogram's counts at bin centres (NaN when empty).
 double standardized_sixth_moment(const stats::Histogram& h);
+// ⟨x⁸⟩/⟨x²⟩⁴ likewise.
+double standardized_eighth_moment(const stats::Histogram& h);
+
+// The same delta method for μ6 = m6/m2³ (docs/statistics.md): E[μ6_raw] = μ6 + b with
+// b = (15K − 3μ6)/N + (6Kμ6 − 3μ6 − 3μ8)/(components N) (Gaussian: −90/(components N), the
+// exact factor k²/((k+2)(k+4)) to O(1/N)).
+double snapshot_sixth_bias(double K, double mu6, double mu8, int N, int components);
+// μ6 with that bias removed, K the unbiased kurtosis; mu8_raw of the snapshot-scaled values is
+// corrected inside by its Gaussian factor (k+2)(k+4)(k+6)/k³; without it (NaN) the Gaussian
+// factor of μ6.
+double unbiased_snapshot_sixth(double raw, double K, double mu8_raw, int N, int components);
+// Third Sonine coefficient of a component distribution with kurtosis K and standardized sixth
+// moment μ6: ⟨x⁶⟩/⟨x²⟩³ = 15 (1 + 3 a2 − a3) and K = 3 (1 + a2), so a3 = K − 2 − μ6/15.
+double sonine_a3(double K, double mu6);
 
 // Adds the fits of the distributions the scene asked for to summary.observables and
 // summary.fits. `results` are all replicas, failed ones included (they are skipped).

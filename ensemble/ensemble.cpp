@@ -17,8 +17,8 @@ namespace {
 constexpr std::string_view kCheckpointMagic = "roughgas-checkpoint";
 constexpr std::string_view kResultsMagic = "roughgas-replicas";
 // 2: ReplicaResult::shape_blocks; 3: interval time averages, kick cycle, engine checkpoint 5;
-// 4: the mean squared displacement in StructureData.
-constexpr std::uint32_t kFormat = 4;
+// 4: the mean squared displacement in StructureData; 5: Moments keep M5 and M6.
+constexpr std::uint32_t kFormat = 5;
 
 using Clock = std::chrono::steady_clock;
 

@@ -104,6 +104,54 @@ TEST(KurtosisBias, NonGaussianKurtosisIsUnbiasedToOrderOneOverN) {
       K_true, pooled.kurtosis(), gaussian, K, se);
 }
 
+// Law (delta method, sixth moment): the same per-snapshot scaling biases μ6 = ⟨x⁶⟩/⟨x²⟩³;
+// removing (15K - 3μ6)/N + (6Kμ6 - 3μ6 - 3μ8)/(dN) gives the true μ6, and so the true third
+// Sonine coefficient a3 = K - 2 - μ6/15. Generalized normal α = 1.5 (μ6 = 26.98, a3 = -0.036) and
+// Gaussian snapshots (a3 = 0) at N = 256, spins (d = 1) and velocities (d = 2). (At N = 64 and
+// α = 1.5 the O(1/N²) rest leaves μ6 about 3 % low.)
+TEST(KurtosisBias, SixthMomentAndA3AreUnbiasedToOrderOneOverN) {
+  auto rng = ft::make_rng(2026, 2);
+  for (const double alpha : {2.0, 1.5}) {
+    for (const int d : {1, 2}) {
+      const int N = 256, snapshots = 4000000 / (N * d);
+      const double g1 = std::tgamma(1 / alpha), g3 = std::tgamma(3 / alpha);
+      const double K_true = fitting::gennorm_kurtosis(alpha);
+      const double mu6_true = std::tgamma(7 / alpha) * g1 * g1 / (g3 * g3 * g3);
+      stats::Moments pooled, per_mu6, per_a3_raw;
+      stats::Histogram h(-10.0, 10.0, 400);
+      std::vector<double> x(static_cast<std::size_t>(N * d));
+      for (int s = 0; s < snapshots; ++s) {
+        x = ft::draw(rng.get(), alpha, x.size());
+        double s2 = 0;
+        for (int c = 0; c < d; ++c) {
+          double m = 0;
+          for (int i = 0; i < N; ++i) m += x[i * d + c];
+          m /= N;
+          for (int i = 0; i < N; ++i) x[i * d + c] -= m, s2 += x[i * d + c] * x[i * d + c];
+        }
+        const double sigma = std::sqrt(s2 / (N * d));
+        stats::Moments one;
+        for (double v : x) one.add(v / sigma), pooled.add(v / sigma), h.add(v / sigma);
+        per_mu6.add(one.standardized_sixth());
+      }
+      const double se = per_mu6.stddev() / std::sqrt(snapshots);
+      const double raw6 = pooled.standardized_sixth();
+      const double K = analysis::unbiased_snapshot_kurtosis(pooled.kurtosis(), raw6, N, d);
+      const double mu6 = analysis::unbiased_snapshot_sixth(
+          raw6, K, analysis::standardized_eighth_moment(h), N, d);
+      const double a3_true = analysis::sonine_a3(K_true, mu6_true);
+      std::printf("alpha %.1f, d = %d, N = %d: mu6 true %.4f, raw %.4f, corrected %.4f (SE %.4f); "
+                  "a3 true %.5f, corrected %.5f, raw %.5f\n",
+                  alpha, d, N, mu6_true, raw6, mu6, se, a3_true, analysis::sonine_a3(K, mu6),
+                  analysis::sonine_a3(pooled.kurtosis(), raw6));
+      EXPECT_NEAR(mu6, mu6_true, 3 * se) << "alpha " << alpha << ", d = " << d;
+      EXPECT_GT(mu6_true - raw6, 3 * se) << "the bias must be visible";
+    }
+  }
+  // Gaussian: a3 = 0 exactly (μ6 = 15, K = 3).
+  EXPECT_DOUBLE_EQ(analysis::sonine_a3(3.0, 15.0), 0.0);
+}
+
 double run_raw_kurtosis(const std::vector<ReplicaResult>& results) {
   stats::Moments m;
   for (const auto& r : results) m.merge(r.v_scaled);
@@ -151,10 +199,15 @@ snapshot = false
   EXPECT_NEAR(a2->value, K->value / 3 - 1, 1e-12);
   EXPECT_NEAR(*a2->error, *K->error / 3, 1e-12);
   EXPECT_NEAR(a2->value, 0.0, 2 * *a2->error);
+  // a3 of the elastic gas is 0 as well (its μ6 is the sphere's).
+  const auto* a3 = s.find("a3_v");
+  ASSERT_TRUE(a3 && a3->error);
+  EXPECT_NEAR(a3->value, 0.0, 2 * *a3->error) << a3->text;
+  EXPECT_NE(a3->method.find("bootstrap over"), std::string::npos) << a3->method;
   RecordProperty("K_v", K->text);
   RecordProperty("K_v_uncorrected", std::to_string(raw));
-  std::printf("elastic N = 64: K_v = %s (uncorrected %.4f), a2_v = %s\n", K->text.c_str(), raw,
-              a2->text.c_str());
+  std::printf("elastic N = 64: K_v = %s (uncorrected %.4f), a2_v = %s, a3_v = %s\n",
+              K->text.c_str(), raw, a2->text.c_str(), a3->text.c_str());
 }
 
 }  // namespace

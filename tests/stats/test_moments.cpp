@@ -19,7 +19,7 @@ Moments stream(const std::vector<double>& x, std::size_t b = 0, std::size_t e = 
 
 // Reference central moments: two passes in long double.
 struct Ref {
-  long double mean = 0, m2 = 0, m3 = 0, m4 = 0;
+  long double mean = 0, m2 = 0, m3 = 0, m4 = 0, m5 = 0, m6 = 0;
 };
 Ref two_pass(const std::vector<double>& x) {
   Ref r;
@@ -30,6 +30,8 @@ Ref two_pass(const std::vector<double>& x) {
     r.m2 += d * d;
     r.m3 += d * d * d;
     r.m4 += d * d * d * d;
+    r.m5 += d * d * d * d * d;
+    r.m6 += d * d * d * d * d * d;
   }
   return r;
 }
@@ -58,12 +60,18 @@ TEST(Moments, ExactSmallData) {
   EXPECT_DOUBLE_EQ(m.population_variance(), 2.0);
   EXPECT_DOUBLE_EQ(m.standard_error(), std::sqrt(0.5));
   EXPECT_DOUBLE_EQ(m.kurtosis(), 1.7);
+  EXPECT_NEAR(m.m5(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(m.m6(), 130.0);  // 2 (2^6 + 1)
+  EXPECT_DOUBLE_EQ(m.standardized_sixth(), 25.0 * 130.0 / 1000.0);
 
   Moments s = stream({0, 0, 0, 1});
   EXPECT_DOUBLE_EQ(s.mean(), 0.25);
   EXPECT_DOUBLE_EQ(s.m2(), 0.75);
   EXPECT_DOUBLE_EQ(s.m3(), 0.375);
   EXPECT_DOUBLE_EQ(s.m4(), 0.328125);
+  // Deviations -1/4 (three times) and 3/4.
+  EXPECT_DOUBLE_EQ(s.m5(), 3 * std::pow(-0.25, 5) + std::pow(0.75, 5));
+  EXPECT_DOUBLE_EQ(s.m6(), 3 * std::pow(0.25, 6) + std::pow(0.75, 6));
   EXPECT_NEAR(s.skewness(), 2.0 * 0.375 / std::pow(0.75, 1.5), 1e-14);
   EXPECT_NEAR(s.kurtosis(), 4.0 * 0.328125 / (0.75 * 0.75), 1e-14);
   EXPECT_NEAR(s.excess_kurtosis(), s.kurtosis() - 3.0, 1e-15);
@@ -101,6 +109,7 @@ TEST(Moments, KnownDistributions) {
   EXPECT_NEAR(mg.variance(), 1.0, 6e-3);
   EXPECT_NEAR(mg.skewness(), 0.0, 0.01);
   EXPECT_NEAR(mg.kurtosis(), 3.0, 0.02);
+  EXPECT_NEAR(mg.standardized_sixth(), 15.0, 0.4);  // SE of mu6 ~ 0.07 at n = 1e6
   EXPECT_NEAR(mu.variance(), 1.0 / 12.0, 5e-4);
   EXPECT_NEAR(mu.skewness(), 0.0, 0.005);
   EXPECT_NEAR(mu.kurtosis(), 1.8, 0.005);
@@ -121,7 +130,11 @@ TEST(Moments, MergeEqualsStreamingAtLargeOffset) {
       EXPECT_LT(rel(m->m2(), static_cast<double>(ref.m2)), 1e-9) << "offset " << offset;
       EXPECT_LT(rel(m->m3(), static_cast<double>(ref.m3)), 1e-9) << "offset " << offset;
       EXPECT_LT(rel(m->m4(), static_cast<double>(ref.m4)), 1e-9) << "offset " << offset;
+      EXPECT_LT(rel(m->m5(), static_cast<double>(ref.m5)), 1e-9) << "offset " << offset;
+      EXPECT_LT(rel(m->m6(), static_cast<double>(ref.m6)), 1e-9) << "offset " << offset;
     }
+    EXPECT_LT(rel(a.m5(), all.m5()), 1e-9);
+    EXPECT_LT(rel(a.m6(), all.m6()), 1e-9);
     EXPECT_LT(rel(a.m2(), all.m2()), 1e-9);
     EXPECT_LT(rel(a.m3(), all.m3()), 1e-9);
     EXPECT_LT(rel(a.m4(), all.m4()), 1e-9);
@@ -176,6 +189,8 @@ TEST(Moments, ManyWayMergeInFixedOrder) {
   EXPECT_LT(rel(m1.m2(), all.m2()), 1e-9);
   EXPECT_LT(rel(m1.m3(), all.m3()), 1e-9);
   EXPECT_LT(rel(m1.m4(), all.m4()), 1e-9);
+  EXPECT_LT(rel(m1.m5(), all.m5()), 1e-9);
+  EXPECT_LT(rel(m1.m6(), all.m6()), 1e-9);
   // Same order, same bits: reproducible ensemble output.
   EXPECT_EQ(merged(), m1);
   // Merging into / with an empty set is the identity.
@@ -192,9 +207,9 @@ TEST(Moments, ArrayRoundTrip) {
   const auto a = m.to_array();
   EXPECT_EQ(a[0], 1000.0);
   EXPECT_EQ(Moments::from_array(a), m);
-  EXPECT_THROW(Moments::from_array({-1, 0, 0, 0, 0, 0}), std::invalid_argument);
-  EXPECT_THROW(Moments::from_array({1.5, 0, 0, 0, 0, 0}), std::invalid_argument);
-  EXPECT_THROW(Moments::from_array({std::nan(""), 0, 0, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(Moments::from_array({-1, 0, 0, 0, 0, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(Moments::from_array({1.5, 0, 0, 0, 0, 0, 0, 0}), std::invalid_argument);
+  EXPECT_THROW(Moments::from_array({std::nan(""), 0, 0, 0, 0, 0, 0, 0}), std::invalid_argument);
 }
 
 // A checkpointed and restored accumulator continues bit-identically.
