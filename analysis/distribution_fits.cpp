@@ -315,10 +315,19 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
                                 ls.method + "; error from the fit covariance");
       }
     }
-    alpha.method += window;
-    // Fit-range systematic: alpha is set mostly by the tails.
+    // The range alpha was fitted over, named in its method.
+    if (window.empty()) {
+      char r[96];
+      std::snprintf(r, sizeof r, "; fitted over |x| <= %.3g sigma (the full histogram)",
+                    std::max(std::abs(fit.range_lo), std::abs(fit.range_hi)));
+      alpha.method += r;
+    } else {
+      alpha.method += window;
+    }
+    // Fit-range systematic: alpha is set mostly by the tails. The windows run from the core
+    // out to the full range.
     if (stopped()) return;
-    const auto sys = fitting::alpha_vs_fit_range(view, fitting::kDefaultFitRanges, base);
+    const auto sys = fitting::alpha_vs_fit_range(view, fitting::fit_range_windows(view), base);
     for (const auto& p : sys.points)
       fits.alpha_vs_range.push_back({p.x_max, p.alpha, p.alpha_error, p.converged});
     alpha.systematic_fit_range = sys.spread;

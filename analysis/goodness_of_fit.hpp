@@ -10,6 +10,10 @@
 
 namespace roughgas::analysis {
 
+// The windows of the fit-range scan (fits.*.alpha_vs_range) and of its systematic, in words
+// (fitting::fit_range_windows).
+inline constexpr const char* kFitRangeWindows = "|x| ≤ 2, 3, 4, 5, 6σ and the full range";
+
 // Below this toy p-value the report says the generalized normal does not describe the data.
 inline constexpr double kRejectP = 0.01;
 

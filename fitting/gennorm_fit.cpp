@@ -873,6 +873,15 @@ GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult
   return g;
 }
 
+std::vector<double> fit_range_windows(const HistogramView& h) {
+  const double full = std::max(std::abs(h.lo), std::abs(h.hi));
+  std::vector<double> w;
+  for (double x : kDefaultFitRanges)
+    if (x < full - 1e-9) w.push_back(x);
+  w.push_back(full);
+  return w;
+}
+
 RangeSystematic alpha_vs_fit_range(const HistogramView& h, std::span<const double> x_max_values,
                                    const GennormFitOptions& options) {
   RangeSystematic s;

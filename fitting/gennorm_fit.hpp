@@ -214,7 +214,11 @@ struct RangeSystematic {
   bool interrupted = false;  // options.stop ended it (the points so far are kept)
 };
 
-inline constexpr double kDefaultFitRanges[] = {3.0, 4.0, 5.0, 6.0};
+// The fit-range scan from the core out: |x| <= 2 sigma (the core, where the distribution is
+// nearly Gaussian) to 6 sigma; fit_range_windows adds the histogram's full range.
+inline constexpr double kDefaultFitRanges[] = {2.0, 3.0, 4.0, 5.0, 6.0};
+// kDefaultFitRanges below the histogram's half-width max(|lo|, hi), then that half-width.
+std::vector<double> fit_range_windows(const HistogramView& h);
 
 // alpha against the fit range |x| <= x_max (options.x_max is overridden for each point).
 RangeSystematic alpha_vs_fit_range(const HistogramView& h,

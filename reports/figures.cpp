@@ -288,63 +288,209 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
     const double s = std::sqrt(std::tgamma(1 / alpha) / std::tgamma(3 / alpha));
     return alpha / (2 * s * std::tgamma(1 / alpha)) * std::exp(-std::pow(std::abs(x) / s, alpha));
   };
+  // The fit's mean density over a bin, (1/w) ∫ A exp(−B|x|^α) dx, from the regularized
+  // incomplete gamma function: the residuals compare counts with the model's expected counts,
+  // not with the density at the bin centre.
+  const auto fit_bin_mean = [&](const std::string& q, double lo, double hi) -> std::optional<double> {
+    const auto it = summary.fits.find(q);
+    if (it == summary.fits.end() || !it->second.fit.converged || !(hi > lo)) return {};
+    const auto& f = it->second.fit;
+    if (!(f.alpha > 0 && f.B > 0 && f.A > 0)) return {};
+    const double a = 1 / f.alpha, c = f.A * std::tgamma(a) / (f.alpha * std::pow(f.B, a));
+    const auto G = [&](double x) {
+      const double z = f.B * std::pow(std::abs(x), f.alpha);
+      return (x < 0 ? -c : c) * boost::math::gamma_p(a, z);
+    };
+    return (G(hi) - G(lo)) / (hi - lo);
+  };
+  // The window the fit used (|x| ≤ x_max), drawn on the figure.
+  const auto window = [&](const std::string& q) -> std::optional<analysis::Interval> {
+    const auto it = summary.fits.find(q);
+    if (it == summary.fits.end() || !it->second.fit.converged) return {};
+    return it->second.fit.range;
+  };
   std::size_t nb = 0;
   for (const auto& q : qs)
     if (h.count(q)) nb = std::max(nb, h[q].size());
+  // count / density = total × width, the same for every bin of one quantity.
+  std::map<std::string, double> total_width;
+  for (const auto& q : qs)
+    if (h.count(q))
+      for (const auto& b : h[q])
+        if (b.count > 0 && b.density > 0) {
+          total_width[q] = b.count / b.density;
+          break;
+        }
   std::ostringstream csv;
   csv << provenance_line(summary)
       << "# density: count / (total * width); low, high: the central 68 % Poisson (Garwood) "
-         "interval of the count, as densities\n"
+         "interval of the count, as densities; ratio: density over the fit's mean density in "
+         "the bin (low, high likewise); pull: (count - expected)/sqrt(expected) with the fit's "
+         "expected count\n"
       << "x,omega_density,omega_low,omega_high,omega_fit,omega_paper,v_density,v_low,v_high,"
-         "v_fit,v_paper,gaussian\n";
+         "v_fit,v_paper,gaussian,omega_ratio,omega_ratio_low,omega_ratio_high,omega_pull,"
+         "v_ratio,v_ratio_low,v_ratio_high,v_pull\n";
   const auto& ref = h.count("omega") ? h["omega"] : h["v"];
+  double x_lo = ref.empty() ? -1 : ref.front().lo, x_hi = ref.empty() ? 1 : ref.back().hi;
   for (std::size_t i = 0; i < nb && i < ref.size(); ++i) {
     const double x = 0.5 * (ref[i].lo + ref[i].hi);
     csv << num(x);
+    std::ostringstream residuals;
     for (const auto& q : qs) {
+      std::optional<double> lo_d, hi_d;
       if (h.count(q) && i < h[q].size() && h[q][i].count > 0) {
         const auto& b = h[q][i];
         // Garwood: [P^-1(n, 0.1587), P^-1(n + 1, 0.8413)] of the regularized gamma: a single
         // count still has a lower error (0.173) a log axis can show.
         const double per_count = b.density / b.count;
-        const double lo = boost::math::gamma_p_inv(b.count, 0.15865525393145707);
-        const double hi = boost::math::gamma_p_inv(b.count + 1, 0.8413447460685429);
-        csv << "," << num(b.density) << "," << num(lo * per_count) << "," << num(hi * per_count);
+        lo_d = boost::math::gamma_p_inv(b.count, 0.15865525393145707) * per_count;
+        hi_d = boost::math::gamma_p_inv(b.count + 1, 0.8413447460685429) * per_count;
+        csv << "," << num(b.density) << "," << num(*lo_d) << "," << num(*hi_d);
       } else {
         csv << ",,,";
       }
       csv << "," << (h.count(q) ? cell(fit(q, x), true) : "") << ","
           << (h.count(q) ? num(paper_density(paper_alpha.at(q), x)) : "");
+      // Residuals: where the fit expects at least 0.5 counts (a ratio of empty tail bins says
+      // nothing).
+      std::optional<double> mean, expected;
+      if (h.count(q) && i < h[q].size() && total_width.count(q))
+        mean = fit_bin_mean(q, h[q][i].lo, h[q][i].hi);
+      if (mean) expected = *mean * total_width[q];
+      if (expected && *expected >= 0.5) {
+        const auto& b = h[q][i];
+        residuals << "," << (b.count > 0 ? num(b.density / *mean) : "0") << ","
+                  << (lo_d ? num(*lo_d / *mean) : "0") << ","
+                  << (hi_d ? num(*hi_d / *mean)
+                           : num(boost::math::gamma_p_inv(1.0, 0.8413447460685429) /
+                                 total_width[q] / *mean))
+                  << "," << num((b.count - *expected) / std::sqrt(*expected));
+      } else {
+        residuals << ",,,,";
+      }
     }
-    csv << "," << num(std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI)) << "\n";
+    csv << "," << num(std::exp(-0.5 * x * x) / std::sqrt(2 * M_PI)) << residuals.str() << "\n";
   }
   const std::string data = name + "_distributions.csv";
   write_text_atomic(dir + "/" + data, csv.str());
   std::ostringstream gp;
-  // The key sits low in the middle, under the peak and between the tails.
-  gp << kStyle
-     << "set offsets 0, 0, 0, 0\nset logscale y\nset format y '10^{%L}'\nset yrange [1e-7:1]\n"
-     << "set key bottom center box opaque samplen 2.5 spacing 1.1 font ',10'\n"
-     << "set multiplot layout 1," << (h.size() > 1 ? 2 : 1) << "\n";
-  int col = 2;
+  // Each distribution above its residual panel (data over the fit's expected density, with
+  // 68 % Poisson bars), on one x axis; dotted verticals mark the window the fit used.
+  const int panels = h.size() > 1 ? 2 : 1;
+  gp << kStyle << "set offsets 0, 0, 0, 0\nset xrange [" << num(x_lo) << ":" << num(x_hi)
+     << "]\nset lmargin 10\nset rmargin 2\nset multiplot\n";
+  int col = 2, rcol = 13, panel = 0;
   for (const auto& q : qs) {
     if (h.count(q)) {
       const std::string a = obs_text_both(summary, "alpha_" + q);
       const std::string sym = q == "omega" ? "ω" : "v";
-      gp << "set title " << gp_quote(q == "omega" ? "(a) spin ω_z" : "(b) velocity components")
-         << "\nset xlabel " << gp_quote("(" + sym + " − ⟨" + sym + "⟩)/σ") << "\n"
-         << "set ylabel 'probability density'\n"
+      const double x0 = double(panel) / panels, w = 1.0 / panels;
+      const auto win = window(q);
+      std::string win_text;
+      gp << "unset arrow\n";
+      if (win) {
+        const double xm = std::max(std::abs(win->lo), std::abs(win->hi));
+        win_text = ", fitted over |x| ≤ " + g_text(xm, 3) + "σ";
+        for (const double xv : {win->lo, win->hi})
+          gp << "set arrow from " << num(xv) << ", graph 0 to " << num(xv)
+             << ", graph 1 nohead dt 3 lw 1.5 lc rgb '#d62728' back\n";
+      }
+      gp << "set origin " << num(x0) << ", 0.3\nset size " << num(w) << ", 0.7\n"
+         << "set bmargin 0.5\nset tmargin 2.5\nset format x ''\nunset xlabel\n"
+         << "set logscale y\nset format y '10^{%L}'\nset yrange [1e-7:1]\n"
+         << "set key bottom center box opaque samplen 2.5 spacing 1.1 font ',10'\n"
+         << "set title " << gp_quote((q == "omega" ? "(a) spin ω_z" : "(b) velocity components") + win_text)
+         << "\nset ylabel 'probability density'\n"
          << "plot '" << data << "' skip 1 using 1:" << col << ":" << col + 1 << ":" << col + 2
          << " with yerrorbars ls 1 title 'simulation (68 % Poisson)', '' skip 1 using 1:" << col + 3
          << " with lines ls 2 dt 2 title " << gp_quote("fit, α = " + a)
          << ", '' skip 1 using 1:" << col + 4 << " with lines ls 3 dt 4 title "
          << gp_quote("paper, α = " + std::string(q == "omega" ? "1.92(6)" : "1.41(6)"))
          << ", '' skip 1 using 1:12 with lines ls 4 dt 1 lc rgb '#000000' title 'Gaussian "
-            "(Maxwellian)'\n";
+            "(Maxwellian)'\n"
+         << "set origin " << num(x0) << ", 0\nset size " << num(w) << ", 0.3\n"
+         << "set tmargin 0.5\nset bmargin 3.5\nset format x '%g'\nunset logscale y\n"
+         << "set format y '%g'\nset yrange [0.5<*:*<3]\nunset key\nunset title\n"
+         << "set xlabel " << gp_quote("(" + sym + " − ⟨" + sym + "⟩)/σ") << "\n"
+         << "set ylabel 'data / fit'\n"
+         << "plot 1 with lines ls 4 lc rgb '#000000', '" << data << "' skip 1 using 1:" << rcol
+         << ":" << rcol + 1 << ":" << rcol + 2 << " with yerrorbars ls 1 ps 0.5\n";
+      ++panel;
     }
     col += 5;
+    rcol += 4;
   }
-  return render_figure(dir, name, caption, data, gp.str(), 1200, 520);
+  gp << "unset multiplot\n";
+  return render_figure(dir, name, caption, data, gp.str(), 1200, 760);
+}
+
+std::optional<Figure> alpha_range_figure(const std::string& dir, const analysis::Summary& summary,
+                                         const std::string& name, const std::string& caption) {
+  const std::vector<std::string> qs = {"omega", "v"};
+  const std::map<std::string, std::pair<double, double>> paper = {{"omega", {1.92, 0.06}},
+                                                                  {"v", {1.41, 0.06}}};
+  std::map<double, std::map<std::string, analysis::RangePoint>> rows;
+  std::vector<std::string> present;
+  for (const auto& q : qs) {
+    const auto it = summary.fits.find(q);
+    if (it == summary.fits.end() || it->second.alpha_vs_range.empty()) continue;
+    present.push_back(q);
+    for (const auto& p : it->second.alpha_vs_range)
+      if (p.converged) rows[p.x_max][q] = p;
+  }
+  if (present.empty() || rows.empty()) return {};
+  std::ostringstream csv;
+  csv << provenance_line(summary)
+      << "# alpha of the likelihood fit over |x| <= x_max (fits.*.alpha_vs_range); error: the "
+         "likelihood Hessian's (samples within a replica are correlated: too small)\n"
+      << "x_max,alpha_omega,alpha_omega_error,alpha_v,alpha_v_error\n";
+  for (const auto& [x, by] : rows) {
+    csv << num(x);
+    for (const auto& q : qs) {
+      const auto it = by.find(q);
+      if (it == by.end()) {
+        csv << ",,";
+      } else {
+        csv << "," << num(it->second.alpha) << "," << num(it->second.alpha_error);
+      }
+    }
+    csv << "\n";
+  }
+  const std::string data = name + ".csv";
+  write_text_atomic(dir + "/" + data, csv.str());
+  const double x_min = rows.begin()->first, x_max = rows.rbegin()->first;
+  std::ostringstream gp;
+  gp << kStyle << "set key top right box opaque font ',10'\nset xrange [" << num(x_min - 0.5)
+     << ":" << num(x_max + 0.5) << "]\nset xlabel 'fit window |x| ≤ x_{max} (units of σ)'\n"
+     << "set ylabel 'α'\nset style fill transparent solid 0.25 noborder\n"
+     << "set multiplot layout 1," << present.size() << "\n";
+  for (const auto& q : present) {
+    const int col = q == "omega" ? 2 : 4;
+    const auto [pv, pe] = paper.at(q);
+    const auto* a = summary.find("alpha_" + q);
+    const auto* k = summary.find("kurtosis_" + q);
+    gp << "set title " << gp_quote(q == "omega" ? "(a) spin ω_z" : "(b) velocity components")
+       << "\nplot '+' using 1:(" << num(pv - pe) << "):(" << num(pv + pe)
+       << ") with filledcurves lc rgb '#2ca02c' title "
+       << gp_quote("paper, α = " + std::string(q == "omega" ? "1.92(6)" : "1.41(6)"));
+    if (k && k->alpha_from_kurtosis)
+      gp << ", " << num(*k->alpha_from_kurtosis) << " with lines ls 4 title "
+         << gp_quote("α of the kurtosis, " + g_text(*k->alpha_from_kurtosis, 4));
+    gp << ", '" << data << "' skip 1 using 1:" << col << ":" << col + 1
+       << " with yerrorbars ls 1 title 'likelihood fit over |x| ≤ x_{max}', '' skip 1 using 1:"
+       << col << " with lines ls 1 notitle";
+    if (a && a->error)
+      gp << ", '-' using 1:2:3 with yerrorbars ls 2 ps 1.4 title "
+         << gp_quote("quoted α = " + obs_text_both(summary, "alpha_" + q));
+    gp << "\n";
+    if (a && a->error) {
+      const auto& r = summary.fits.at(q).fit.range;
+      gp << num(std::max(std::abs(r.lo), std::abs(r.hi))) << "," << num(a->value) << ","
+         << num(*a->error) << "\ne\n";  // the data separator is ','
+    }
+  }
+  gp << "unset multiplot\n";
+  return render_figure(dir, name, caption, data, gp.str(), 1200, 480);
 }
 
 std::string axis_symbol(const std::string& key, bool enhanced) {

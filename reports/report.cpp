@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <future>
@@ -165,7 +166,8 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
         "Fitted exponents: value(statistical)(fit-range systematic); the first "
         "bracket is the statistical error (bootstrap over (replica, time-block) units, "
         "replica-jackknife floor), the second the "
-        "spread of the fitted exponent over fit ranges.");
+        "spread of the fitted exponent over fit ranges " + std::string(analysis::kFitRangeWindows) +
+        ".");
   if (gof)
     notes.push_back(
         "Goodness of fit: chi2_lambda (the Poisson likelihood-ratio chi-square) over ndf of "
@@ -174,6 +176,31 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
     if (const auto g = analysis::goodness_of_fit(s, k); g && g->rejected && s.find(k))
       notes.push_back(std::string(k) + ": " + g->rejected_sentence);
   return latex_table(t, "roughgas results: " + name, notes);
+}
+
+// α against the fit window in one sentence per quantity: the windows, their α, and which of
+// them come within 2σ (the paper's error) of the paper's value.
+std::string alpha_range_sentence(const analysis::Summary& s) {
+  std::ostringstream md;
+  for (const auto& [q, sym, pv] : {std::tuple{"omega", "α_ω", 1.92}, std::tuple{"v", "α_v", 1.41}}) {
+    const auto it = s.fits.find(q);
+    if (it == s.fits.end() || it->second.alpha_vs_range.empty()) continue;
+    std::string windows, values, near;
+    for (const auto& p : it->second.alpha_vs_range) {
+      if (!p.converged) continue;
+      windows += (windows.empty() ? "" : ", ") + g_text(p.x_max, 3);
+      char v[32];
+      std::snprintf(v, sizeof v, "%.3f", p.alpha);
+      values += (values.empty() ? "" : ", ") + std::string(v);
+      if (std::abs(p.alpha - pv) < 2 * 0.06)
+        near += (near.empty() ? "" : ", ") + std::string("|x| ≤ ") + g_text(p.x_max, 3) + "σ";
+    }
+    const auto& r = it->second.fit.range;
+    md << sym << " over |x| ≤ " << windows << "σ: " << values << " (quoted: the fit over |x| ≤ "
+       << g_text(std::max(std::abs(r.lo), std::abs(r.hi)), 3) << "σ); within 2σ of the paper's "
+       << fmt(pv, 3) << "(6): " << (near.empty() ? "no window" : near) << ". ";
+  }
+  return md.str();  // numbers and fixed words only: nothing to escape
 }
 
 // The Methods section: each observable's method in full, with the anchor the table links to.
@@ -186,7 +213,7 @@ std::string methods_markdown(const analysis::Summary& s) {
        << md_text(method_word(o.method)) << "): " << md_text(o.method);
     if (o.systematic_fit_range)
       md << ". Fit-range systematic (second bracket): " << fmt(*o.systematic_fit_range, 2)
-         << ", the spread of the exponent over the fit ranges";
+         << ", the spread of the exponent over the fit ranges " << analysis::kFitRangeWindows;
     md << ".\n";
   }
   return md.str() + "\n";
@@ -305,7 +332,8 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
   if (has_systematic(s))
     md << "; fitted exponents as value(statistical)(fit-range systematic): the first bracket "
           "is the statistical error (bootstrap over (replica, time-block) units, replica-jackknife "
-          "floor), the second the spread over fit ranges";
+          "floor), the second the spread over fit ranges "
+       << analysis::kFitRangeWindows;
   md << ". Mean field: the paper's theory for this scene. Methods: [below](#methods).";
   if (has_goodness_of_fit(s))
     md << " Goodness of fit: χ²_λ (the Poisson likelihood-ratio χ²) over ndf of the "
@@ -355,6 +383,14 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
         md << " " << (std::string(k) == "alpha_v" ? "α_v" : "α_ω") << ": " << md_inline(g->text)
            << ".";
     md << "\n\n";
+    if (const auto f = alpha_range_figure(
+            dir, s, "fig_alpha_range",
+            "α against the fit window |x| ≤ x_max, from the core out to the full range (error "
+            "bars: the likelihood Hessian's, too small), with the quoted α (its bootstrap "
+            "error), the α of the kurtosis and the paper's value (band)")) {
+      md << figure_markdown(*f);
+      md << alpha_range_sentence(s) << "\n\n";
+    }
   }
   md << structure_section(dir, s);   // [observe] structure and dynamics, when asked
   md << kick_cycle_section(dir, s);  // driven with f_dr below a few collision rates

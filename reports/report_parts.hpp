@@ -106,6 +106,11 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
 std::optional<Figure> distributions_figure(const std::string& dir, const analysis::Summary& summary,
                                            const std::string& histograms_csv,
                                            const std::string& name, const std::string& caption);
+// α against the fit window |x| ≤ x_max (fits.*.alpha_vs_range), from the core out to the full
+// range, with the quoted α, the α of the kurtosis and the paper's value as a band; nullopt
+// when no fit has a scan.
+std::optional<Figure> alpha_range_figure(const std::string& dir, const analysis::Summary& summary,
+                                         const std::string& name, const std::string& caption);
 // The symbol of a scene key on an axis ("collision.r_t" -> "r_t"; enhanced: gnuplot's
 // "r_{t}").
 std::string axis_symbol(const std::string& key, bool enhanced);

@@ -119,14 +119,18 @@ TEST(Gennorm, FitRangeSelectsWholeBins) {
   EXPECT_LT(std::abs(f.alpha - 1.41) / f.alpha_error, 3.0);
 
   const auto sys = rf::alpha_vs_fit_range({h, -8.0, 8.0});
-  ASSERT_EQ(sys.points.size(), 4u);
-  EXPECT_EQ(sys.n_converged, 4);
+  ASSERT_EQ(sys.points.size(), 5u);  // from the core |x| <= 2 out to 6
+  EXPECT_EQ(sys.points.front().x_max, 2.0);
+  EXPECT_EQ(sys.n_converged, 5);
   for (const auto& p : sys.points) {
     EXPECT_TRUE(p.converged);
     EXPECT_LT(std::abs(p.alpha - 1.41) / p.alpha_error, 3.0) << p.x_max;
   }
   EXPECT_GE(sys.spread, 0.0);
   EXPECT_LT(sys.spread, 3.0 * sys.points.front().alpha_error);
+  // The windows of the scan: the core out, then the full range, without repeats.
+  EXPECT_EQ(rf::fit_range_windows({h, -8.0, 8.0}), (std::vector<double>{2, 3, 4, 5, 6, 8}));
+  EXPECT_EQ(rf::fit_range_windows({h, -5.0, 5.0}), (std::vector<double>{2, 3, 4, 5}));
 }
 
 TEST(Gennorm, MalformedInput) {
