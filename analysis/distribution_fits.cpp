@@ -208,7 +208,8 @@ Observable sonine_a2(const Observable& K, const std::string& kurtosis_key, std::
   a.text = format::pdg_text(a.value, a.error.value_or(NAN), error_digits(replicas));
   a.method = "second Sonine coefficient a2 = K/3 - 1 with K = " + kurtosis_key +
              " (the finite-N-corrected component kurtosis; exact for an isotropic distribution, "
-             "docs/physics.md); error = that of " + kurtosis_key + " / 3" +
+             "docs/physics.md); error = that of " +
+             kurtosis_key + " / 3" +
              (K.bootstrap ? ", shape_error and bootstrap intervals mapped the same way" : "") +
              (K.error ? "" : " (no error: " + kurtosis_key + " has none)");
   if (K.bootstrap) {
@@ -359,18 +360,19 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
   stats::Moments merged_m;
   for (int i : ok_index) merged_m.merge(omega ? all[i].omega_scaled : all[i].v_scaled);
   const int N = scene.model.N, components = omega ? 1 : 2;
-  const double mu6 = standardized_sixth_moment(*merged);
-  const auto unbiased = [&](double raw) {
-    return unbiased_snapshot_kurtosis(raw, mu6, N, components);
+  // mu6 of the correction from the same moments (M6), so that a resample corrects with its
+  // own mu6: a fixed one would leave its scatter out of the error.
+  const auto unbiased = [&](const stats::Moments& m) {
+    return unbiased_snapshot_kurtosis(m.kurtosis(), m.standardized_sixth(), N, components);
   };
-  const double K = unbiased(merged_m.kurtosis());
+  const double K = unbiased(merged_m);
   char corr[400];
   std::snprintf(corr, sizeof corr,
                 "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas, minus "
                 "its O(1/N) bias from the per-snapshot scaling, (6 - 2K)/N + (3K^2 - K - "
-                "2 mu6)/(%dN) at N = %d, mu6 from the histogram (raw %.4g, times (k+2)(k+4)/k^2), "
-                "raw K %.6g; exact for a Gaussian to O(1/N^2))",
-                components, N, mu6, merged_m.kurtosis());
+                "2 mu6)/(%dN) at N = %d, mu6 from the merged moments (raw %.4g, times "
+                "(k+2)(k+4)/k^2), raw K %.6g; exact for a Gaussian to O(1/N^2))",
+                components, N, merged_m.standardized_sixth(), merged_m.kurtosis());
   const std::string what = corr;
   Observable kurtosis;
   if (resample) {
@@ -378,14 +380,13 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
       stats::Moments m;
       for (std::size_t i = 0; i < units.units.size(); ++i)
         for (int k = 0; k < mult[i]; ++k) m.merge(*units.units[i].moments);
-      return unbiased(m.kurtosis());
+      return unbiased(m);
     };
     if (stopped()) return;
     kurtosis = shape_observable(K, what, units, statistic, options, summary.seed * 2 + omega + 11);
   } else {
     std::vector<double> per;
-    for (int i : ok_index)
-      per.push_back(unbiased((omega ? all[i].omega_scaled : all[i].v_scaled).kurtosis()));
+    for (int i : ok_index) per.push_back(unbiased(omega ? all[i].omega_scaled : all[i].v_scaled));
     const auto se = stats::replica_mean_se(per);
     kurtosis = make_observable(K, se.available ? se.se : NAN, ok_index.size(),
                                what + "; error from the spread of replica kurtoses");
@@ -395,14 +396,15 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
   obs["a2_" + name] = sonine_a2(kurtosis, "kurtosis_" + name, ok_index.size());
 
   // a3 = K - 2 - mu6/15 from the merged sixth moment, K and mu6 both freed of the finite-N
-  // bias (mu8 for the mu6 correction from the histogram); error over the same units.
+  // bias (mu8 for the mu6 correction from the histogram: a resample's own); error over the
+  // same units.
   const double mu8 = standardized_eighth_moment(*merged);
-  const auto a3_of = [&](const stats::Moments& m) {
+  const auto a3_of = [&](const stats::Moments& m, double mu8) {
     const double raw6 = m.standardized_sixth();
     const double k = unbiased_snapshot_kurtosis(m.kurtosis(), raw6, N, components);
     return sonine_a3(k, unbiased_snapshot_sixth(raw6, k, mu8, N, components));
   };
-  const double a3 = a3_of(merged_m);
+  const double a3 = a3_of(merged_m, mu8);
   char a3what[600];
   std::snprintf(
       a3what, sizeof a3what,
@@ -418,13 +420,16 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
       stats::Moments m;
       for (std::size_t i = 0; i < units.units.size(); ++i)
         for (int k = 0; k < mult[i]; ++k) m.merge(*units.units[i].moments);
-      return a3_of(m);
+      const auto c = merged_counts(units, mult);
+      const double mu8_resample =
+          c.empty() ? mu8 : standardized_eighth_moment(c, merged->lo(), merged->hi());
+      return a3_of(m, std::isfinite(mu8_resample) ? mu8_resample : mu8);
     };
     if (stopped()) return;
     a3o = shape_observable(a3, a3what, units, statistic, options, summary.seed * 2 + omega + 23);
   } else {
     std::vector<double> per;
-    for (int i : ok_index) per.push_back(a3_of(omega ? all[i].omega_scaled : all[i].v_scaled));
+    for (int i : ok_index) per.push_back(a3_of(omega ? all[i].omega_scaled : all[i].v_scaled, mu8));
     const auto se = stats::replica_mean_se(per);
     a3o = make_observable(a3, se.available ? se.se : NAN, ok_index.size(),
                           std::string(a3what) + "; error from the spread of replica values");
@@ -445,15 +450,20 @@ double standardized_sixth_moment(const stats::Histogram& h) {
   return m6 / n / (m2 * m2 * m2);
 }
 
-double standardized_eighth_moment(const stats::Histogram& h) {
+double standardized_eighth_moment(std::span<const double> counts, double lo, double hi) {
   double n = 0, m2 = 0, m8 = 0;
-  for (std::size_t i = 0; i < h.bins(); ++i) {
-    const double c = static_cast<double>(h.count(i)), x2 = h.bin_center(i) * h.bin_center(i);
+  const double w = (hi - lo) / static_cast<double>(counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    const double x = lo + (static_cast<double>(i) + 0.5) * w, x2 = x * x, c = counts[i];
     n += c, m2 += c * x2, m8 += c * (x2 * x2) * (x2 * x2);
   }
   if (!(n > 0 && m2 > 0)) return NAN;
   m2 /= n;
   return m8 / n / ((m2 * m2) * (m2 * m2));
+}
+
+double standardized_eighth_moment(const stats::Histogram& h) {
+  return standardized_eighth_moment(as_doubles(h), h.lo(), h.hi());
 }
 
 double snapshot_sixth_bias(double K, double mu6, double mu8, int N, int components) {

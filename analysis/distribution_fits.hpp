@@ -29,8 +29,9 @@ double snapshot_kurtosis_bias(double K, double mu6, int N, int components);
 double unbiased_snapshot_kurtosis(double raw, double mu6_raw, int N, int components);
 // ⟨x⁶⟩/⟨x²⟩³ of a histogram's counts at bin centres (NaN when empty).
 double standardized_sixth_moment(const stats::Histogram& h);
-// ⟨x⁸⟩/⟨x²⟩⁴ likewise.
+// ⟨x⁸⟩/⟨x²⟩⁴ likewise (of a histogram, or of counts of equal bins over [lo, hi]).
 double standardized_eighth_moment(const stats::Histogram& h);
+double standardized_eighth_moment(std::span<const double> counts, double lo, double hi);
 
 // The same delta method for μ6 = m6/m2³ (docs/statistics.md): E[μ6_raw] = μ6 + b with
 // b = (15K − 3μ6)/N + (6Kμ6 − 3μ6 − 3μ8)/(components N) (Gaussian: −90/(components N), the

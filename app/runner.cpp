@@ -633,7 +633,8 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
   if (systematic)
     o << "  (alpha: first bracket statistical, a bootstrap over (replica, time-block) units with "
          "a replica-jackknife floor; second the fit-range systematic, the spread of alpha over "
-         "fit ranges " << analysis::kFitRangeWindows << ")\n";
+         "fit ranges "
+      << analysis::kFitRangeWindows << ")\n";
   for (const char* k : {"alpha_omega", "alpha_v"})
     if (const auto g = s.find(k) ? analysis::goodness_of_fit(s, k) : std::nullopt; g && g->rejected)
       o << "  " << k << ": " << g->rejected_sentence << "\n";

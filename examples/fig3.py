@@ -3,7 +3,8 @@
 components v (each scaled by its snapshot's mean and sigma), log scale, with the fitted
 generalized normal A exp(-B |x|^alpha), the Gaussian (Maxwellian), and unit-variance
 generalized normals with the paper's exponents (alpha_omega = 1.92, alpha_v = 1.41) for
-comparison.
+comparison. Under each distribution a residual panel: the data over the fit's mean density
+in each bin, with 68% Poisson bars; dotted lines mark the window the fit used.
 
     /usr/bin/python3 examples/fig3.py                     # scenes/paper-fig3.toml
     /usr/bin/python3 examples/fig3.py --quick             # N = 1024, 8 replicas
@@ -40,7 +41,7 @@ def unit_variance_gn(x, alpha):
     return alpha / (2 * s * math.gamma(1 / alpha)) * np.exp(-(np.abs(x) / s) ** alpha)
 
 
-def panel(ax, res, name, title, symbol):
+def panel(ax, rax, res, name, title, symbol):
     h = res.histogram(name)
     x, d, c = h.centers, h.density(), h.counts
     keep = c > 0
@@ -56,8 +57,26 @@ def panel(ax, res, name, title, symbol):
     fit = res.fits.get(name, {}).get("default", {})  # summary.json's fits.<name>.default
     alpha = res.observables.get("alpha_" + name)
     if fit.get("converged"):
-        ax.plot(xx, fit["A"] * np.exp(-fit["B"] * np.abs(xx) ** fit["alpha"]), "--", color="C3",
-                lw=1.5, label=f"fit, α = {alpha['text'] if alpha else fit['alpha']:s}")
+        def model(t):
+            return fit["A"] * np.exp(-fit["B"] * np.abs(t) ** fit["alpha"])
+        window = max(abs(fit["range"][0]), abs(fit["range"][1]))
+        ax.plot(xx, model(xx), "--", color="C3", lw=1.5,
+                label=f"fit over |x| ≤ {window:g}σ, α = "
+                      f"{alpha['text'] if alpha else fit['alpha']:s}")
+        # The fit's mean density over each bin (Simpson's rule on the bin), so the residuals
+        # compare counts with expected counts rather than with the density at the centre.
+        e = np.asarray(h.edges, dtype=float)
+        mid = 0.5 * (e[:-1] + e[1:])
+        expected = (model(e[:-1]) + 4 * model(mid) + model(e[1:])) / 6
+        ok = keep & (expected * h.total * np.diff(e) >= 0.5)
+        r = d / np.where(expected > 0, expected, np.inf)
+        rax.errorbar(x[ok], r[ok], yerr=[(r * (1 - lo / n))[ok], (r * (hi / n - 1))[ok]],
+                     fmt="o", ms=2, lw=0.7, color="C0")
+        for a in (ax, rax):
+            for xv in (fit["range"][0], fit["range"][1]):
+                a.axvline(xv, ls=":", color="C3", lw=1.2)
+    rax.axhline(1.0, color="k", lw=0.8)
+    rax.set_ylim(0.5, 2.5)
     pa, pe = PAPER_ALPHA[name]
     ax.plot(xx, unit_variance_gn(xx, pa), ":", color="C2", lw=1.5,
             label=f"paper, α = {pa:.2f}({round(pe * 100)})")
@@ -67,12 +86,11 @@ def panel(ax, res, name, title, symbol):
     ax.set_ylim(max(1e-7, 0.3 * d[keep].min()), 2.0)
     seen = x[keep]
     ax.set_xlim(seen.min() - 0.5, seen.max() + 0.5)
-    ax.set_xlabel(f"$({symbol} - \\langle {symbol} \\rangle)/\\sigma$")
+    rax.set_xlabel(f"$({symbol} - \\langle {symbol} \\rangle)/\\sigma$")
     ax.set_ylabel("probability density")
+    rax.set_ylabel("data / fit")
     ax.set_title(title)
-    # Below the axes: the legend never covers the distribution or its tails.
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=7.5,
-              frameon=False)
+    ax.legend(loc="lower center", ncol=1, fontsize=7, frameon=True)
 
 
 def main(argv=None):
@@ -94,10 +112,11 @@ def main(argv=None):
     names = [n for n in ("omega", "v") if n in res.histograms]
     if not names:
         sys.exit("fig3: this run has no histograms (observe.histograms = ['omega', 'v'])")
-    fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 5.0), squeeze=False)
+    fig, axes = plt.subplots(2, len(names), figsize=(5.2 * len(names), 7.0), squeeze=False,
+                             sharex="col", gridspec_kw={"height_ratios": [3, 1]})
     titles = {"omega": ("(a) spin $\\omega_z$", "\\omega"), "v": ("(b) velocity components", "v")}
-    for ax, n in zip(axes[0], names):
-        panel(ax, res, n, *titles[n])
+    for k, n in enumerate(names):
+        panel(axes[0][k], axes[1][k], res, n, *titles[n])
     sc = res.scene
     fig.suptitle(f"{sc.get('name', '')}: N = {sc['system']['N']}, r = {sc['collision']['r']}, "
                  f"$r_t$ = {sc['collision']['r_t']}, {res.summary['replicas']} replicas "

@@ -291,7 +291,8 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
   // The fit's mean density over a bin, (1/w) ∫ A exp(−B|x|^α) dx, from the regularized
   // incomplete gamma function: the residuals compare counts with the model's expected counts,
   // not with the density at the bin centre.
-  const auto fit_bin_mean = [&](const std::string& q, double lo, double hi) -> std::optional<double> {
+  const auto fit_bin_mean = [&](const std::string& q, double lo,
+                                double hi) -> std::optional<double> {
     const auto it = summary.fits.find(q);
     if (it == summary.fits.end() || !it->second.fit.converged || !(hi > lo)) return {};
     const auto& f = it->second.fit;
@@ -399,7 +400,8 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
          << "set bmargin 0.5\nset tmargin 2.5\nset format x ''\nunset xlabel\n"
          << "set logscale y\nset format y '10^{%L}'\nset yrange [1e-7:1]\n"
          << "set key bottom center box opaque samplen 2.5 spacing 1.1 font ',10'\n"
-         << "set title " << gp_quote((q == "omega" ? "(a) spin ω_z" : "(b) velocity components") + win_text)
+         << "set title "
+         << gp_quote((q == "omega" ? "(a) spin ω_z" : "(b) velocity components") + win_text)
          << "\nset ylabel 'probability density'\n"
          << "plot '" << data << "' skip 1 using 1:" << col << ":" << col + 1 << ":" << col + 2
          << " with yerrorbars ls 1 title 'simulation (68 % Poisson)', '' skip 1 using 1:" << col + 3
@@ -460,8 +462,8 @@ std::optional<Figure> alpha_range_figure(const std::string& dir, const analysis:
   write_text_atomic(dir + "/" + data, csv.str());
   const double x_min = rows.begin()->first, x_max = rows.rbegin()->first;
   std::ostringstream gp;
-  gp << kStyle << "set key top right box opaque font ',10'\nset xrange [" << num(x_min - 0.5)
-     << ":" << num(x_max + 0.5) << "]\nset xlabel 'fit window |x| ≤ x_{max} (units of σ)'\n"
+  gp << kStyle << "set key top right box opaque font ',10'\nset xrange [" << num(x_min - 0.5) << ":"
+     << num(x_max + 0.5) << "]\nset xlabel 'fit window |x| ≤ x_{max} (units of σ)'\n"
      << "set ylabel 'α'\nset style fill transparent solid 0.25 noborder\n"
      << "set multiplot layout 1," << present.size() << "\n";
   for (const auto& q : present) {

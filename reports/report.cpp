@@ -166,8 +166,8 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
         "Fitted exponents: value(statistical)(fit-range systematic); the first "
         "bracket is the statistical error (bootstrap over (replica, time-block) units, "
         "replica-jackknife floor), the second the "
-        "spread of the fitted exponent over fit ranges " + std::string(analysis::kFitRangeWindows) +
-        ".");
+        "spread of the fitted exponent over fit ranges " +
+        std::string(analysis::kFitRangeWindows) + ".");
   if (gof)
     notes.push_back(
         "Goodness of fit: chi2_lambda (the Poisson likelihood-ratio chi-square) over ndf of "
@@ -182,7 +182,8 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
 // them come within 2σ (the paper's error) of the paper's value.
 std::string alpha_range_sentence(const analysis::Summary& s) {
   std::ostringstream md;
-  for (const auto& [q, sym, pv] : {std::tuple{"omega", "α_ω", 1.92}, std::tuple{"v", "α_v", 1.41}}) {
+  for (const auto& [q, sym, pv] :
+       {std::tuple{"omega", "α_ω", 1.92}, std::tuple{"v", "α_v", 1.41}}) {
     const auto it = s.fits.find(q);
     if (it == s.fits.end() || it->second.alpha_vs_range.empty()) continue;
     std::string windows, values, near;
@@ -736,7 +737,9 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
   }
 
   // Fig. 3: distributions and alpha.
-  Table t3{{"quantity", "simulation", "paper", "difference (σ)", "verdict"}, {}};
+  Table t3{{"quantity", "fit window", "simulation", "goodness of fit", "paper", "difference (σ)",
+            "verdict"},
+           {}};
   if (s13) {
     md << "## Fig. 3: distributions of ω and v (r = 0.1, r_t = 1)\n\n";
     const std::string d = part("fig1_fig3");
@@ -745,6 +748,23 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
             "Fig. 3: distributions of ω (a) and v (b) on a log scale with the fitted generalized "
             "normal (dashed) and the Gaussian/Maxwellian"))
       md << figure_markdown(*f);
+    if (const auto f = alpha_range_figure(
+            dir, *s13, "fig3_alpha_range",
+            "α against the fit window |x| ≤ x_max (likelihood fit; error bars the Hessian's), with "
+            "the quoted α, the α of the kurtosis and the paper's value (band)")) {
+      md << figure_markdown(*f) << alpha_range_sentence(*s13) << "\n\n";
+    }
+    const auto window_of = [&](const std::string& k) -> std::string {
+      const std::string q = k.find("omega") != std::string::npos ? "omega" : "v";
+      const auto it = s13->fits.find(q);
+      if (it == s13->fits.end()) return "—";
+      const auto& r = it->second.fit.range;
+      return "|x| ≤ " + g_text(std::max(std::abs(r.lo), std::abs(r.hi)), 3) + "σ";
+    };
+    const auto gof_of = [&](const std::string& k) -> std::string {
+      const auto g = analysis::goodness_of_fit(*s13, k);
+      return g ? g->text : "—";
+    };
     const std::vector<std::tuple<std::string, std::string, double>> rows = {
         {"alpha_omega", "1.92(6)", 1.92},
         {"alpha_omega_paper_fit", "1.92(6)", 1.92},
@@ -766,18 +786,38 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
                   << md_inline(o->text_with_systematic.value_or(o->text)) << " against the paper's "
                   << paper << " (" << diff << " σ combined).\n";
       }
-      t3.rows.push_back({k, o->text, paper, diff, v});
+      const bool own = k == "alpha_omega" || k == "alpha_v";
+      t3.rows.push_back({k, window_of(k), o->text_with_systematic.value_or(o->text),
+                         own ? gof_of(k) : "least squares (biased)", paper, diff, v});
+    }
+    // The core window, from the fit-range scan (error: the likelihood Hessian's).
+    for (const auto& [q, pv] : {std::pair{"omega", 1.92}, std::pair{"v", 1.41}}) {
+      const auto it = s13->fits.find(q);
+      if (it == s13->fits.end()) continue;
+      for (const auto& p : it->second.alpha_vs_range) {
+        if (!p.converged || p.x_max != it->second.alpha_vs_range.front().x_max) continue;
+        const double z = (p.alpha - pv) / std::sqrt(p.alpha_error * p.alpha_error + 0.06 * 0.06);
+        t3.rows.push_back({std::string("alpha_") + q + " (core)",
+                           "|x| ≤ " + g_text(p.x_max, 3) + "σ",
+                           format::pdg_text(p.alpha, p.alpha_error, 2) + " (Hessian)", "—",
+                           pv == 1.92 ? "1.92(6)" : "1.41(6)", fmt(z, 2),
+                           std::abs(z) < 2 ? "agrees with the paper within errors"
+                                           : "**differs from the paper**"});
+      }
     }
     for (const char* k : {"kurtosis_omega", "kurtosis_v"})
       if (s13->find(k))
-        t3.rows.push_back({k, obs_text(*s13, k),
+        t3.rows.push_back({k, "all", obs_text(*s13, k), "—",
                            std::string(k) == "kurtosis_omega" ? "3.085" : "3.990", "—",
                            "kurtosis the paper's α implies (Gaussian: 3)"});
     md << "alpha_* is the Poisson-likelihood fit (first bracket: statistical, a bootstrap over "
           "(replica, time-block) units with a replica-jackknife floor; second: the fit-range "
           "systematic); alpha_*_paper_fit is the paper's least-squares fit with A, B, α free "
           "(biased, docs/statistics.md). The difference is (simulation − paper)/√(σ_stat² + "
-          "σ_sys² + 0.06²).\n\n"
+          "σ_sys² + 0.06²). The goodness of fit is that of the likelihood fit (χ²_λ over ndf, "
+          "p from toy Monte Carlo); the core row is the fit over the innermost window of the "
+          "fit-range scan (error: the likelihood Hessian's, too small for correlated samples; "
+          "difference against the paper's 0.06 alone).\n\n"
        << markdown_table(t3) << "\n";
     tex += latex_table(t3, "Fig. 3: exponents") + "\n";
   }

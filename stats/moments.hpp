@@ -72,10 +72,9 @@ class Moments {
     // a^k M_{p−k,B}] + n a b (a^{p−1} − (−b)^{p−1}) δ^p with a = n_A/n, b = n_B/n.
     const double a = na / n, bb = nb / n, d3 = d2 * d, d4 = d2 * d2;
     const double a2 = a * a, b2 = bb * bb;
-    const double m5 = m5_ + b.m5_ + 5.0 * d * (-bb * m4_ + a * b.m4_) +
-                      10.0 * d2 * (b2 * m3_ + a2 * b.m3_) +
-                      10.0 * d3 * (-b2 * bb * m2_ + a2 * a * b.m2_) +
-                      n * a * bb * (a2 * a2 - b2 * b2) * d4 * d;
+    const double m5 =
+        m5_ + b.m5_ + 5.0 * d * (-bb * m4_ + a * b.m4_) + 10.0 * d2 * (b2 * m3_ + a2 * b.m3_) +
+        10.0 * d3 * (-b2 * bb * m2_ + a2 * a * b.m2_) + n * a * bb * (a2 * a2 - b2 * b2) * d4 * d;
     const double m6 = m6_ + b.m6_ + 6.0 * d * (-bb * m5_ + a * b.m5_) +
                       15.0 * d2 * (b2 * m4_ + a2 * b.m4_) +
                       20.0 * d3 * (-b2 * bb * m3_ + a2 * a * b.m3_) +

@@ -14,7 +14,7 @@ target_link_libraries(roughgas_analysis_long_tests PRIVATE roughgas_analysis GTe
 add_test(NAME CalibrationLong COMMAND roughgas_analysis_long_tests
          WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(CalibrationLong PROPERTIES LABELS long TIMEOUT 7200)
-# Smooth disks heated by white noise against van Noije & Ernst's a2 (~25 s on 2 cores).
+# Smooth disks heated by white noise against van Noije & Ernst's a2 (~40 s on 2 cores).
 roughgas_add_tests(roughgas_analysis_sonine_long_tests long
   LIBS roughgas_analysis
   SOURCES ${CMAKE_SOURCE_DIR}/tests/fitting/gsl_setup.cpp test_sonine_long.cpp)

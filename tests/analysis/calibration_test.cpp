@@ -5,7 +5,8 @@
 // observable the pull of ensemble k is (x_k - mean of the K estimates) / (error_k sqrt(1 - 1/K)).
 // Honest errors give pull SD ~ 1 (a little above with few units: ~1.18 for 7 degrees of
 // freedom), 68 % of pulls within +-1 and no |pull| much above 3. The shape observables
-// (alpha_omega, alpha_v, kurtosis_omega, kurtosis_v) must have pull SD within 0.85-1.25 and no
+// (alpha_omega, alpha_v, kurtosis_omega, kurtosis_v, the Sonine coefficients a2_omega, a2_v,
+// a3_omega, a3_v) must have pull SD within 0.85-1.25 and no
 // |pull| > 4. The table is printed and written to calibration.md in the working
 // directory (the build directory under ctest).
 //
@@ -96,9 +97,12 @@ Row pulls(const std::vector<Entry>& e, double Entry::*err) {
   return row;
 }
 
-const std::vector<std::string> kKeys = {"T_tr",           "R",         "alpha_v", "alpha_omega",
-                                        "kurtosis_omega", "kurtosis_v"};
-const std::vector<std::string> kShape = {"alpha_v", "alpha_omega", "kurtosis_omega", "kurtosis_v"};
+// a2 = K/3 - 1 has the kurtosis' pulls exactly (a linear map); a3 (sixth moment) its own.
+const std::vector<std::string> kKeys = {"T_tr",           "R",          "alpha_v",  "alpha_omega",
+                                        "kurtosis_omega", "kurtosis_v", "a2_omega", "a2_v",
+                                        "a3_omega",       "a3_v"};
+const std::vector<std::string> kShape = {"alpha_v",  "alpha_omega", "kurtosis_omega", "kurtosis_v",
+                                         "a2_omega", "a2_v",        "a3_omega",       "a3_v"};
 
 TEST(CalibrationLong, ShapeErrorsAreCalibratedAt8And16Replicas) {
   const int K = env_int("ROUGHGAS_CALIBRATION_K", 30);

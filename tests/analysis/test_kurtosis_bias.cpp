@@ -137,13 +137,14 @@ TEST(KurtosisBias, SixthMomentAndA3AreUnbiasedToOrderOneOverN) {
       const double se = per_mu6.stddev() / std::sqrt(snapshots);
       const double raw6 = pooled.standardized_sixth();
       const double K = analysis::unbiased_snapshot_kurtosis(pooled.kurtosis(), raw6, N, d);
-      const double mu6 = analysis::unbiased_snapshot_sixth(
-          raw6, K, analysis::standardized_eighth_moment(h), N, d);
+      const double mu6 =
+          analysis::unbiased_snapshot_sixth(raw6, K, analysis::standardized_eighth_moment(h), N, d);
       const double a3_true = analysis::sonine_a3(K_true, mu6_true);
-      std::printf("alpha %.1f, d = %d, N = %d: mu6 true %.4f, raw %.4f, corrected %.4f (SE %.4f); "
-                  "a3 true %.5f, corrected %.5f, raw %.5f\n",
-                  alpha, d, N, mu6_true, raw6, mu6, se, a3_true, analysis::sonine_a3(K, mu6),
-                  analysis::sonine_a3(pooled.kurtosis(), raw6));
+      std::printf(
+          "alpha %.1f, d = %d, N = %d: mu6 true %.4f, raw %.4f, corrected %.4f (SE %.4f); "
+          "a3 true %.5f, corrected %.5f, raw %.5f\n",
+          alpha, d, N, mu6_true, raw6, mu6, se, a3_true, analysis::sonine_a3(K, mu6),
+          analysis::sonine_a3(pooled.kurtosis(), raw6));
       EXPECT_NEAR(mu6, mu6_true, 3 * se) << "alpha " << alpha << ", d = " << d;
       EXPECT_GT(mu6_true - raw6, 3 * se) << "the bias must be visible";
     }

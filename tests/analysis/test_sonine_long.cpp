@@ -55,9 +55,10 @@ bootstrap = 200
 }
 
 // Law (kinetic theory, first Sonine order): a2 = K_v/3 - 1 of the white-noise-driven gas is
-// van Noije & Ernst's, within 2σ, at r = 0.9 (a2 < 0) and r = 0.7 (a2 ≈ 0).
+// van Noije & Ernst's, within 2σ, at r = 0.9 (a2 < 0) and r = 0.7 (a2 ≈ 0). r = 0.5 is run
+// and printed for the table of docs/statistics.md (first Sonine order is less exact there).
 TEST(SonineLong, WhiteNoiseDrivenSmoothDisksHaveTheVanNoijeErnstA2) {
-  for (const double r : {0.9, 0.7}) {
+  for (const double r : {0.9, 0.7, 0.5}) {
     const Scene scene = white_noise_scene(r);
     EnsembleOptions o;
     o.last = scene.run.replicas;
@@ -82,8 +83,12 @@ TEST(SonineLong, WhiteNoiseDrivenSmoothDisksHaveTheVanNoijeErnstA2) {
     stats::Moments pooled;
     for (const auto& rr : run.results) pooled.merge(rr.v_scaled);
     const double raw = pooled.kurtosis() / 3 - 1;
-    std::printf("  uncorrected a2_v = %.5f, pull %.2f\n", raw, (raw - expected) / *a2->error);
-    EXPECT_NEAR(a2->value, expected, 2 * *a2->error) << "r = " << r << ": " << a2->text;
+    const auto* a3 = s.find("a3_v");
+    std::printf("  uncorrected a2_v = %.5f, pull %.2f; a3_v = %s\n", raw,
+                (raw - expected) / *a2->error, a3 ? a3->text.c_str() : "none");
+    if (r >= 0.7) {
+      EXPECT_NEAR(a2->value, expected, 2 * *a2->error) << "r = " << r << ": " << a2->text;
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -203,6 +204,36 @@ TEST(Gennorm, ToyGoodnessOfFit) {
   const auto gb = rf::toy_goodness_of_fit({hb, -6.0, 6.0}, fb, {}, 50, 3);
   ASSERT_TRUE(gb.ok) << gb.message;
   EXPECT_EQ(gb.p_value, 0.0);
+}
+
+// Law: when the model is true, the reported p-value is uniform. 60 exact generalized-normal
+// samples (α = 1.5, 5000 draws, 40 bins over ±6σ), each fitted and given its toy p-value
+// (50 toys): the p-values pass a Kolmogorov-Smirnov test of uniformity at the 1 % level
+// (D < 1.63/√60 plus the 1/50 grain of the toy p-values), and about 10 % lie below 0.1.
+TEST(Gennorm, ToyPValueOfAnExactGeneralizedNormalIsUniform) {
+  auto rng = rt::make_rng(4242, 0);
+  const int M = 60, toys = 50;
+  std::vector<double> p;
+  for (int m = 0; m < M; ++m) {
+    const auto x = rt::draw(rng.get(), 1.5, 5000);
+    const auto h = rt::histogram(x, -6.0, 6.0, 40);
+    const auto f = rf::fit_gennorm(h, -6.0, 6.0);
+    ASSERT_TRUE(f.converged) << f.message;
+    const auto g = rf::toy_goodness_of_fit({h, -6.0, 6.0}, f, {}, toys, 100 + m, 1);
+    ASSERT_TRUE(g.ok) << g.message;
+    p.push_back(g.p_value);
+  }
+  std::sort(p.begin(), p.end());
+  double D = 0;
+  int low = 0;
+  for (int i = 0; i < M; ++i) {
+    D = std::max({D, std::abs(p[i] - double(i) / M), std::abs(p[i] - double(i + 1) / M)});
+    low += p[i] < 0.1;
+  }
+  std::printf("toy p of %d exact samples: KS D = %.3f, %d below 0.1, median %.2f\n", M, D, low,
+              p[M / 2]);
+  EXPECT_LT(D, 1.63 / std::sqrt(double(M)) + 1.0 / toys);
+  EXPECT_LE(low, 14);  // binomial(60, 0.1): mean 6, P(>= 15) < 0.1 %
 }
 
 #include "studies.hpp"
