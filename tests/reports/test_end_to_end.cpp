@@ -205,7 +205,16 @@ TEST(EndToEnd, PaperTinyWritesEveryFileAndItsNumbersAreTheSummaries) {
   const json s13 = read_json(d / "fig1-fig3/summary.json");
   const MdTable* ta = find_table(ts, "quantity", "simulation");
   ASSERT_NE(ta, nullptr);
-  for (const auto& row : ta->rows) EXPECT_EQ(row[1], text_of(s13, row[0])) << row[0];
+  // Fig. 3: each exponent with both errors, its fit window and goodness of fit; the core rows
+  // come from the fit-range scan.
+  for (const auto& row : ta->rows) {
+    if (row[0].find(" (core)") != std::string::npos) {
+      EXPECT_EQ(row[column(*ta, "fit window")], "|x| ≤ 2σ") << row[0];
+      continue;
+    }
+    EXPECT_EQ(row[column(*ta, "simulation")], text_both_of(s13, row[0])) << row[0];
+  }
+  EXPECT_NE(column(*ta, "goodness of fit"), column(*ta, "simulation"));
   const json sw2 = read_json(d / "fig2/sweep.json");
   const MdTable* t2 = find_table(ts, "r", "R (MF)");
   ASSERT_NE(t2, nullptr);
