@@ -163,11 +163,34 @@ SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
     worsen(stats::Verdict::not_reached);
     reasons.push_back("mean-field theory: " + theory.prediction.steady.reason);
   }
+  // Driven with intervals shorter than the kick period (m per period, starting on a kick):
+  // the tests run on means over whole periods, immune to the sawtooth between kicks.
+  const auto& m = scene.model;
+  const double f = m.rotational      ? m.rotational->f_dr
+                   : m.translational ? m.translational->f_dr
+                                     : 0.0;
+  const auto per_period = [f](const ReplicaResult& r) -> std::size_t {
+    if (!(f > 0) || !(r.sample_interval > 0) || r.sample_interval * f >= 1.0) return 1;
+    return static_cast<std::size_t>(std::max(1.0, std::round(1.0 / (f * r.sample_interval))));
+  };
+  std::size_t m_lo = 0, m_hi = 0;
+  for (const auto* r : ok) {
+    const auto k = per_period(*r);
+    m_lo = m_lo == 0 ? k : std::min(m_lo, k);
+    m_hi = std::max(m_hi, k);
+  }
+  const std::string cycle_note =
+      m_hi <= 1 ? std::string()
+                : " (tested on means over whole kick periods, " +
+                      (m_lo == m_hi ? std::to_string(m_hi)
+                                    : std::to_string(m_lo) + "-" + std::to_string(m_hi)) +
+                      " samples each)";
   const auto check = [&](PickFn pick, const char* name) {
     std::vector<std::vector<double>> series;
-    for (const auto* r : ok) series.push_back(sampled(*r, pick));
+    for (const auto* r : ok)
+      series.push_back(stats::cycle_means(sampled(*r, pick), per_period(*r)));
     const auto c = stats::pooled_steady_state(std::span<const std::vector<double>>(series), name);
-    reasons.push_back(c.detail);
+    reasons.push_back(c.detail + cycle_note);
     worsen(stats::verdict_of(c));
   };
   check(pick_T_tr, "T_tr");

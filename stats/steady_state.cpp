@@ -123,6 +123,18 @@ SteadyStateCheck check_steady_state(std::span<const double> series, std::string_
   return c;
 }
 
+std::vector<double> cycle_means(std::span<const double> series, std::size_t per_cycle) {
+  if (per_cycle <= 1) return {series.begin(), series.end()};
+  std::vector<double> out;
+  out.reserve(series.size() / per_cycle);
+  for (std::size_t j = 0; (j + 1) * per_cycle <= series.size(); ++j) {
+    double sum = 0.0;
+    for (std::size_t i = j * per_cycle; i < (j + 1) * per_cycle; ++i) sum += series[i];
+    out.push_back(sum / static_cast<double>(per_cycle));
+  }
+  return out;
+}
+
 HalvesSummary summarize_halves(std::span<const double> series) {
   HalvesSummary s;
   s.n = series.size();

@@ -65,6 +65,14 @@ std::optional<Verdict> verdict_from_text(std::string_view text);
 SteadyStateCheck check_steady_state(std::span<const double> series, std::string_view name,
                                     const SteadyStateOptions& opts = {});
 
+// A periodically driven gas sampled m times per kick period draws the sawtooth between kicks
+// into its series: a least-squares slope through whole periods of a sawtooth is not zero (the
+// drop inside each period leans the line), and with every replica kicked at the same instants
+// the replica spread cannot hide it. The tests therefore run on means over whole periods:
+// element j is the mean of samples [j m, (j + 1) m); an incomplete last period is dropped.
+// m <= 1 returns the series unchanged.
+std::vector<double> cycle_means(std::span<const double> series, std::size_t per_cycle);
+
 // Per-replica numbers the pooled check needs; cheap to compute inside a replica and to send.
 struct HalvesSummary {
   std::size_t n = 0;

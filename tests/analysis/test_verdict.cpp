@@ -72,4 +72,59 @@ TEST(SteadyStateVerdict, TwoEquilibratedReplicasDoNotFail) {
   EXPECT_NE(s.steady_state.verdict, stats::Verdict::not_reached) << s.steady_state.detail;
 }
 
+// A periodically driven steady state sampled several times per kick period: T_rot jumps at
+// each kick and decays until the next, so the series is a sawtooth. A least-squares slope
+// through whole periods of a sawtooth is not zero (here about -16 % of T_rot over the span
+// when fitted to the raw series, 7 sigma), and the replicas, kicked at the same instants, all
+// lean alike. Law: a stationary periodically driven gas is a steady state; the verdict must say
+// "reached" (it tests means over whole kick periods).
+Scene sawtooth_gas(double f_dr) {
+  return parse_scene_string(R"(
+[system]
+N = 256
+area_fraction = 0.34
+q = 0.4
+[collision]
+r = 0.5
+r_t = 1.0
+[driving.rotational]
+f_dr = )" + std::to_string(f_dr) +
+                            R"(
+T_dr = )" + std::to_string(100.0 / f_dr) +
+                            R"(
+[run]
+seed = 5
+replicas = 8
+equilibrate = 100
+sample = 300
+samples = 120
+[observe]
+histograms = []
+snapshot = false
+)");
+}
+
+TEST(SteadyStateVerdict,
+     PeriodicallyDrivenSteadyStateAtAKickRateOfOneTwentiethOfTheCollisionRateIsReached) {
+  const auto scene = sawtooth_gas(0.32);  // H_dr = 100: Omega = 6.35 measured
+  const auto s = run(scene);
+  const double omega = s.find("collision_rate")->value;
+  ASSERT_NEAR(0.32 / omega, 0.05, 0.01) << "the scene no longer kicks at 0.05 Omega";
+  EXPECT_EQ(s.steady_state.verdict, stats::Verdict::reached) << s.steady_state.detail;
+  EXPECT_NE(s.steady_state.detail.find("whole kick periods"), std::string::npos)
+      << s.steady_state.detail;
+}
+
+// The same gas started at T = 0.5 with no equilibration relaxes toward T_tr ~ 18 over the
+// sampled span: the period means drift, and the verdict must say so.
+TEST(SteadyStateVerdict, PeriodicallyDrivenGasStillRelaxingIsNotReached) {
+  auto scene = sawtooth_gas(0.32);
+  scene.run.equilibrate = 0;
+  scene.model.T_tr0 = 0.5;
+  scene.model.T_rot0 = 0.5;
+  scene.initial_given = true;
+  const auto s = run(scene);
+  EXPECT_EQ(s.steady_state.verdict, stats::Verdict::not_reached) << s.steady_state.detail;
+}
+
 }  // namespace

@@ -130,6 +130,31 @@ TEST(SteadyState, PooledStationaryPasses) {
   EXPECT_GT(any_replica_failed, 3 * failures);
 }
 
+// Replicas kicked at the same instants: each period is a sawtooth (a jump, then a linear
+// decay of 20 times the noise's SD) on top of AR(1) noise, 10 whole periods of 20 samples. The raw
+// series' least-squares slope leans with the sawtooth in every replica alike and fails; the means
+// over whole periods are stationary and pass, and a ramp on top of the sawtooth is still seen.
+TEST(SteadyState, CycleMeansAreImmuneToTheSawtoothAndStillSeeADrift) {
+  const std::size_t m = 20, periods = 10;
+  auto saw = replicas(16, m * periods, 11);
+  for (auto& x : saw)
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[i] += 20.0 * kSigmaX * (0.5 - static_cast<double>(i % m) / (m - 1.0));
+  EXPECT_FALSE(pooled_steady_state(std::span(saw), "T_rot").reached);
+  std::vector<std::vector<double>> means, ramped;
+  for (const auto& x : saw) {
+    means.push_back(cycle_means(x, m));
+    ramped.push_back(cycle_means(with_ramp(x, 6.0 * kSigmaX), m));
+  }
+  ASSERT_EQ(means.front().size(), periods);
+  EXPECT_TRUE(pooled_steady_state(std::span(means), "T_rot").reached);
+  EXPECT_FALSE(pooled_steady_state(std::span(ramped), "T_rot").reached);
+  // An incomplete last period is dropped; one sample per period is the series itself.
+  const std::vector<double> x{1, 2, 3, 4, 5, 6, 7};
+  EXPECT_EQ(cycle_means(x, 3), (std::vector<double>{2, 5}));
+  EXPECT_EQ(cycle_means(x, 1), x);
+}
+
 TEST(SteadyState, PooledDetectsTransientAndGrowth) {
   for (std::uint64_t s : {1, 2, 3}) {
     const auto tr = replicas(16, 400, 70 + s, 2.0 * kSigmaX, 50.0);
