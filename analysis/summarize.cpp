@@ -6,6 +6,7 @@
 
 #include "analysis/distribution_fits.hpp"
 #include "analysis/estimates.hpp"
+#include "analysis/homogeneity.hpp"
 #include "analysis/structure_summary.hpp"
 #include "analysis/version.hpp"
 #include "fitting/work_context.hpp"
@@ -15,6 +16,11 @@
 namespace roughgas::analysis {
 
 namespace {
+
+// r = 1 with r_t = +-1: no collision dissipates energy.
+bool is_elastic(const engine::Model& m) {
+  return m.r == 1.0 && (m.r_t == 1.0 || m.r_t == -1.0);
+}
 
 using PickFn = double (*)(const SeriesPoint&);
 
@@ -156,7 +162,11 @@ SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
   std::vector<std::string> reasons;
   auto verdict = stats::Verdict::reached;
   const auto worsen = [&](stats::Verdict v) { verdict = std::max(verdict, v); };
-  if (!theory.driven) {
+  if (theory.equilibrium) {
+    // Nothing is dissipated: an equilibrium, if the data show no drift.
+    worsen(stats::Verdict::equilibrium);
+    reasons.push_back("undriven elastic gas: energy is conserved, an equilibrium if nothing drifts");
+  } else if (!theory.driven) {
     worsen(stats::Verdict::not_reached);
     reasons.push_back("undriven scene: free cooling has no steady state");
   } else if (!theory.prediction.steady.exists) {
@@ -241,6 +251,21 @@ Theory theory_for(const Scene& scene) {
   in.T_tr0 = m.T_tr0;
   t.prediction = theory::predict(in);
   t.driven = m.rotational || m.translational;
+  if (m.translational)
+    t.note =
+        "mean field assumes molecular chaos and Maxwellian velocities; with translational "
+        "driving the measured T_tr lies above it, by 1.2(3) % at r = 0.97 growing to 9.9(2) % "
+        "at r = 0.3 (nu = 0.1, r_t = 1; docs/physics.md, Translational driving)";
+  if (!t.driven && is_elastic(m)) {
+    Equilibrium e;
+    // r_t = 1: the energy T_tr + T_rot/2 per particle shared equally by three degrees of
+    // freedom; r_t = -1: the spins never change, the translations keep their energy.
+    e.T_tr = m.r_t > 0 ? (2.0 * m.T_tr0 + m.T_rot0) / 3.0 : m.T_tr0;
+    e.T_rot = m.r_t > 0 ? e.T_tr : m.T_rot0;
+    e.R = e.T_tr > 0 ? e.T_rot / e.T_tr : 0.0;
+    e.collision_rate = 0.5 * t.prediction.c.G * std::sqrt(e.T_tr);
+    t.equilibrium = e;
+  }
   return t;
 }
 
@@ -275,6 +300,7 @@ Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
   add_means(scene, ok, s);
   add_kick_cycle(scene, ok, s);
   s.steady_state = steady_state(scene, s.theory, ok, s.replica_failures.size());
+  s.homogeneity = homogeneity_of(scene, s.theory, ok);
   // Bootstraps, toys and jackknives below use the thread pool and report progress.
   const fitting::WorkScope work(options.threads, options.progress);
   add_structure(scene, ok, s);  // [observe] structure and dynamics (structure_summary.hpp)

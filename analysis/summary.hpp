@@ -89,8 +89,29 @@ struct DistributionFits {
 struct SteadyStateVerdict {
   stats::Verdict verdict = stats::Verdict::not_reached;  // written as stats::verdict_text
   std::string detail;                                    // the reasons, test by test
-  bool reached() const { return verdict == stats::Verdict::reached; }
+  // A steady state: reached, or an equilibrium with no drift.
+  bool reached() const {
+    return verdict == stats::Verdict::reached || verdict == stats::Verdict::equilibrium;
+  }
   const char* text() const { return stats::verdict_text(verdict); }
+};
+
+// Free cooling (undriven, dissipative): whether the gas stayed homogeneous
+// (analysis/homogeneity.hpp). Per quarter of the sampled span: where it begins (time, and
+// collisions per particle since sampling began), R and the Haff slope d T_tr^(-1/2)/dt over
+// replicas.
+struct HomogeneityQuarter {
+  double t_begin = 0, collisions_per_particle = 0;
+  std::optional<Observable> R;  // absent for smooth disks (no rotation)
+  Observable haff_slope;
+};
+struct Homogeneity {
+  std::string verdict;  // "homogeneous", "inhomogeneous" or "inconclusive"
+  // Inhomogeneous: the beginning of the first quarter that differs from the first.
+  std::optional<double> since_t, since_collisions_per_particle;
+  std::optional<double> haff_slope_theory;  // mean field: 1/(tau sqrt(T_tr0))
+  std::vector<HomogeneityQuarter> quarters;
+  std::string detail;  // the evidence: each change and its test
 };
 
 struct ReplicaFailure {
@@ -111,9 +132,20 @@ struct InitialState {
   std::string from;
 };
 
+// An undriven elastic gas (r = 1, r_t = +-1) conserves its energy: its theory is equilibrium,
+// Maxwellian velocities and spins (kurtosis 3, Sonine a2 = 0) at the temperatures its energy
+// fixes (r_t = 1: equipartition, T_tr = T_rot = (2 T_tr0 + T_rot0)/3; r_t = -1: the spins
+// decouple and both temperatures keep their start), colliding at Enskog's rate.
+struct Equilibrium {
+  double T_tr = 0, T_rot = 0, R = 0, collision_rate = 0;
+  double K = 3, a2 = 0;  // of every velocity and spin component
+  std::string distribution = "Maxwellian";
+};
+
 // Mean-field theory for one scene (theory_for): the `roughgas theory` output.
 struct Theory {
   theory::TheoryPrediction prediction;
+  std::optional<Equilibrium> equilibrium;  // undriven elastic scenes
   bool driven = false;  // summary.json's `theory` is the steady state if driven, else cooling
   std::string note;     // e.g. what the theory leaves out for this scene
 };
@@ -235,6 +267,7 @@ struct Summary {
   std::optional<TargetOutcome> target;        // a run that grew toward run.target
   std::optional<StructureSummary> structure;  // [observe] structure and dynamics, when asked
   std::optional<KickCycle> kick_cycle;        // driven, observe.phase = "time"
+  std::optional<Homogeneity> homogeneity;     // free cooling
 
   const Observable* find(const std::string& key) const {
     const auto it = observables.find(key);

@@ -641,6 +641,9 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
     o << "  replica " << f.replica << " failed: " << f.status << "\n";
   std::cout << o.str() << "  steady state: " << s.steady_state.text() << " ("
             << s.steady_state.detail << ")\n"
+            << (s.homogeneity ? "  homogeneous cooling state: " + s.homogeneity->verdict + " (" +
+                                    s.homogeneity->detail + ")\n"
+                              : std::string())
             << "results in " << dir << "/ (summary.json, report.md, report.html)\n";
 }
 

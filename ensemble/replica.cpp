@@ -175,7 +175,14 @@ void ReplicaRun::plan_sampling() {
   // from the Enskog rate at the present T_tr. (A probe run on a copy of the replica would
   // double the resident memory at large N for a number that only sets the interval.)
   double rate = 0.0;
-  if (now > 0 && sim_.counters().collisions >= static_cast<std::uint64_t>(N)) {
+  const bool undriven = kick_frequency(scene_->model) <= 0;
+  if (undriven) {
+    // A cooling gas: the rate since t = 0 is that of a hotter past. The first interval uses
+    // Enskog's at the present T_tr; each later one is planned from the rates measured
+    // (plan_cooling_interval).
+    const double nu = scene_->model.area_fraction;
+    rate = structure::enskog_rate(nu, engine::henderson_g(nu), sim_.T_tr());
+  } else if (now > 0 && sim_.counters().collisions >= static_cast<std::uint64_t>(N)) {
     rate = 2.0 * static_cast<double>(sim_.counters().collisions) / (N * now);
   } else {
     const double nu = scene_->model.area_fraction;
@@ -225,12 +232,54 @@ void ReplicaRun::plan_sampling() {
   result_.sample_interval = dt;
 }
 
+double ReplicaRun::interval_begin(int k) const {
+  // Undriven intervals are planned one at a time: each begins where the last one ended.
+  if (period_ <= 0 && k > 0 && static_cast<std::size_t>(k) <= result_.series.size())
+    return result_.series[static_cast<std::size_t>(k) - 1].t;
+  return t0_ + k * dt_;
+}
+
+double ReplicaRun::interval_end(int k) const {
+  if (period_ <= 0) return interval_begin(k) + dt_;
+  return t0_ + (k + 1) * dt_;
+}
+
+// Free cooling slows its collisions (Haff: the rate falls as 1/(1 + t/tau)), so equal time
+// intervals from the first rate would sample far fewer collisions than run.sample asks (10-19
+// instead of 30 per particle at r = 0.9). Each interval is instead planned when the last one
+// closes: the collisions still owed, shared equally by the intervals left, at the rate
+// extrapolated from the last two intervals (geometric: in collisions per particle Haff's rate
+// decays exponentially, so equal-collision intervals have rates in geometric progression).
+// Errors of one interval's plan are repaid by the next ones; only the last one's stays.
+void ReplicaRun::plan_cooling_interval() {
+  const int S = scene_->run.samples, k = samples_done_;
+  if (k <= 0 || k >= S || result_.series.empty()) return;
+  const double N = scene_->model.N;
+  const double owed_total = scene_->run.sample * N / 2.0;  // collision events
+  const double done = static_cast<double>(sim_.counters().collisions - start_.collisions);
+  const double nominal = owed_total / S;
+  const double per = std::max(0.25 * nominal, (owed_total - done) / (S - k));
+  const auto rate_of = [&](std::size_t i) {  // collision events per unit time in interval i
+    const double c0 = i == 0 ? static_cast<double>(start_.collisions) : result_.series[i - 1].collisions;
+    const double t0 = i == 0 ? t0_ : result_.series[i - 1].t;
+    const double dt = result_.series[i].t - t0;
+    return dt > 0 ? (result_.series[i].collisions - c0) / dt : 0.0;
+  };
+  const std::size_t last = result_.series.size() - 1;
+  double rate = rate_of(last);
+  if (last >= 1) {
+    const double before = rate_of(last - 1);
+    if (before > 0 && rate > 0) rate *= std::clamp(rate / before, 0.5, 2.0);
+  }
+  if (rate > 0 && std::isfinite(rate)) dt_ = per / rate;
+}
+
 double ReplicaRun::snapshot_time(int k) const {
   engine::Uniforms u{
       engine::stream_key(scene_->run.seed, static_cast<std::uint64_t>(result_.index)),
       engine::kSnapshotPhase, static_cast<std::uint64_t>(k)};
   const double x = u.next();  // (0, 1]
-  const double begin = t0_ + k * dt_, end = t0_ + (k + 1) * dt_;
+  const double begin = interval_begin(k), end = interval_end(k);
   if (period_ <= 0 || scene_->observe.phase == SnapshotPhase::time)
     return begin + x * (end - begin);
   // One of the interval's kicks, at random, and the instant at the asked phase of its period.
@@ -253,7 +302,7 @@ double ReplicaRun::snapshot_time(int k) const {
 void ReplicaRun::close_interval() {
   const auto& c = sim_.counters();
   const double N = scene_->model.N;
-  const double span = (t0_ + (samples_done_ + 1) * dt_) - (t0_ + samples_done_ * dt_);
+  const double span = interval_end(samples_done_) - interval_begin(samples_done_);
   const double Ttr = (c.E_tr_dt - prev_.E_tr_dt) / (N * span);
   const double Trot = 2.0 * (c.E_rot_dt - prev_.E_rot_dt) / (N * span);
   result_.series.push_back({sim_.time(), Ttr, Trot, static_cast<double>(c.collisions),
@@ -419,7 +468,7 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
   while (phase_ == Phase::sample && samples_done_ < scene_->run.samples) {
     if (stopped()) return pause();
     const int k = samples_done_;
-    double target = stage_ == 0 ? t0_ : stage_ == 1 ? snapshot_time(k) : t0_ + (k + 1) * dt_;
+    double target = stage_ == 0 ? t0_ : stage_ == 1 ? snapshot_time(k) : interval_end(k);
     // Lags of the time-correlation observables and trajectory frames between the sampling
     // instants.
     const double extra = stage_ == 0 ? inf : result_.structure.next_stop();
@@ -447,6 +496,7 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
     } else {
       close_interval();
       ++samples_done_;
+      if (period_ <= 0) plan_cooling_interval();
       stage_ = 1;
     }
     report();

@@ -103,6 +103,9 @@ class ReplicaRun {
   // The sampling intervals, from the collision rate so far (or Enskog's at the present T_tr).
   void plan_sampling();
   double snapshot_time(int k) const;  // the snapshot instant in interval k
+  double interval_begin(int k) const;
+  double interval_end(int k) const;
+  void plan_cooling_interval();  // undriven: the next interval, from the rates measured
   void take_snapshot();
   void close_interval();
   void finish();

@@ -194,9 +194,12 @@ std::string methods_markdown(const analysis::Summary& s) {
 
 std::string steady_sentence(const analysis::Summary& s) {
   return std::string("Steady state: ") +
-         (s.steady_state.reached() ? "reached"
+         (s.steady_state.reached() ? std::string(s.steady_state.text())
                                    : "**" + md_inline(std::string(s.steady_state.text())) + "**") +
-         " — " + md_inline(s.steady_state.detail);
+         " — " + md_inline(s.steady_state.detail) +
+         (s.homogeneity ? "\n\nHomogeneous cooling state: **" + md_inline(s.homogeneity->verdict) +
+                              "** — " + md_inline(s.homogeneity->detail)
+                        : std::string());
 }
 
 std::string steady_cell(const analysis::Summary& s) {
@@ -306,7 +309,9 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
     md << "; fitted exponents as value(statistical)(fit-range systematic): the first bracket "
           "is the statistical error (bootstrap over (replica, time-block) units, replica-jackknife "
           "floor), the second the spread over fit ranges";
-  md << ". Mean field: the paper's theory for this scene. Methods: [below](#methods).";
+  md << ". Mean field: the paper's theory for this scene";
+  if (!s.theory.note.empty()) md << " (" << md_inline(s.theory.note) << ")";
+  md << ". Methods: [below](#methods).";
   if (has_goodness_of_fit(s))
     md << " Goodness of fit: χ²_λ (the Poisson likelihood-ratio χ²) over ndf of the "
           "generalized-normal fit each exponent comes from, and its p-value from toy Monte Carlo.";

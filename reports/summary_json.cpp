@@ -48,7 +48,8 @@ struct Codec<stats::Verdict> {
   static stats::Verdict read(const In& in) {
     if (const auto v = stats::verdict_from_text(in.string())) return *v;
     in.fail(std::string("expected one of \"") + stats::verdict_text(stats::Verdict::reached) +
-            "\", \"" + stats::verdict_text(stats::Verdict::inconclusive) + "\", \"" +
+            "\", \"" + stats::verdict_text(stats::Verdict::equilibrium) + "\", \"" +
+            stats::verdict_text(stats::Verdict::inconclusive) + "\", \"" +
             stats::verdict_text(stats::Verdict::not_reached) + "\"");
   }
 };
@@ -381,9 +382,49 @@ struct Table<Theory> {
   }
 };
 
-// summary.json's `theory`: the steady state of a driven scene, the cooling state otherwise.
+// Free cooling: whether the gas stayed homogeneous, and the evidence per quarter.
+template <>
+struct Table<HomogeneityQuarter> {
+  static auto fields() {
+    using Q = HomogeneityQuarter;
+    return std::tuple{field("t_begin", &Q::t_begin),
+                      field("collisions_per_particle", &Q::collisions_per_particle),
+                      field("R", &Q::R), field("haff_slope", &Q::haff_slope)};
+  }
+};
+template <>
+struct Table<Homogeneity> {
+  static auto fields() {
+    using H = Homogeneity;
+    return std::tuple{field("verdict", &H::verdict),
+                      field("since_t", &H::since_t),
+                      field("since_collisions_per_particle", &H::since_collisions_per_particle),
+                      field("haff_slope_theory", &H::haff_slope_theory),
+                      field("quarters", &H::quarters),
+                      field("detail", &H::detail)};
+  }
+};
+
+// An undriven elastic gas: equilibrium (always exists).
+template <>
+struct Table<Equilibrium> {
+  static auto fields() {
+    using E = Equilibrium;
+    return std::tuple{
+        custom<E>("exists", [](const E&) -> std::optional<json> { return true; }),
+        field("distribution", &E::distribution), field("T_tr", &E::T_tr),
+        field("T_rot", &E::T_rot), field("R", &E::R), field("collision_rate", &E::collision_rate),
+        field("K", &E::K), field("a2", &E::a2)};
+  }
+};
+
+// summary.json's `theory`: the steady state of a driven scene, the equilibrium of an undriven
+// elastic one, the cooling state otherwise.
 json theory_of_summary(const Theory& t) {
-  return t.driven ? write_object(t.prediction.steady) : write_object(t.prediction.cooling);
+  if (t.equilibrium) return write_object(*t.equilibrium);
+  json j = t.driven ? write_object(t.prediction.steady) : write_object(t.prediction.cooling);
+  if (!t.note.empty()) j["note"] = t.note;  // what the theory leaves out for this scene
+  return j;
 }
 
 // ---- summary.json and sweep.json ----------------------------------------------------------
@@ -415,7 +456,8 @@ struct Table<Summary> {
         field("steady_state", &S::steady_state), field("fits", &S::fits).omitted_when_empty(),
         field("initial", &S::initial),  // null in a merge of old shards
         field("analysis", &S::analysis), field("structure", &S::structure),
-        field("kick_cycle", &S::kick_cycle), field("target", &S::target)};
+        field("kick_cycle", &S::kick_cycle), field("target", &S::target),
+        field("homogeneity", &S::homogeneity)};
   }
   static void after_read(const In& in, Summary& s) {
     // The scene the summary was made from started there (the resolved start).

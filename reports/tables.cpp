@@ -137,6 +137,16 @@ std::optional<double> obs_error(const analysis::Summary& s, const std::string& k
 }
 
 std::optional<double> theory_number(const analysis::Theory& t, const std::string& key) {
+  if (const auto& e = t.equilibrium) {  // Maxwellian: kurtosis 3, a2 = 0
+    if (key == "T_tr") return e->T_tr;
+    if (key == "T_rot") return e->T_rot;
+    if (key == "R") return e->R;
+    if (key == "collision_rate") return e->collision_rate;
+    if (key == "kurtosis_v" || key == "kurtosis_omega") return e->K;
+    if (key == "a2_v" || key == "a2_omega") return e->a2;
+    if (key == "alpha_v" || key == "alpha_omega") return 2.0;  // a Gaussian
+    return {};
+  }
   if (t.driven) {
     const auto& st = t.prediction.steady;
     if (!st.exists) return {};

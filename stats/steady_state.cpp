@@ -135,6 +135,10 @@ std::vector<double> cycle_means(std::span<const double> series, std::size_t per_
   return out;
 }
 
+double student_threshold(double sigma, double dof) {
+  return threshold(sigma, dof);
+}
+
 HalvesSummary summarize_halves(std::span<const double> series) {
   HalvesSummary s;
   s.n = series.size();
@@ -218,6 +222,8 @@ const char* verdict_text(Verdict v) {
   switch (v) {
     case Verdict::reached:
       return "reached";
+    case Verdict::equilibrium:
+      return "equilibrium: no drift";
     case Verdict::not_reached:
       return "not reached";
     case Verdict::inconclusive:
@@ -227,7 +233,8 @@ const char* verdict_text(Verdict v) {
 }
 
 std::optional<Verdict> verdict_from_text(std::string_view text) {
-  for (const Verdict v : {Verdict::reached, Verdict::inconclusive, Verdict::not_reached})
+  for (const Verdict v : {Verdict::reached, Verdict::equilibrium, Verdict::inconclusive,
+                          Verdict::not_reached})
     if (text == verdict_text(v)) return v;
   return std::nullopt;
 }

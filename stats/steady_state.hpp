@@ -51,11 +51,13 @@ struct SteadyStateCheck {
   std::string detail;  // e.g. "T_rot drift between halves -0.3(1.1)% of mean: within 3σ"
 };
 
-// The ensemble verdict: reached, inconclusive (the data cannot decide) or not reached, in
-// increasing severity: several tests combine to the most severe.
-enum class Verdict { reached, inconclusive, not_reached };
+// The ensemble verdict: reached, equilibrium (an undriven elastic gas whose tests find no
+// drift: a steady state that is an equilibrium), inconclusive (the data cannot decide) or not
+// reached, in increasing severity: several tests combine to the most severe.
+enum class Verdict { reached, equilibrium, inconclusive, not_reached };
 Verdict verdict_of(const SteadyStateCheck& c);
-const char* verdict_text(Verdict v);  // "reached", "not reached", "inconclusive"
+// "reached", "equilibrium: no drift", "not reached", "inconclusive"
+const char* verdict_text(Verdict v);
 // The verdict of a text verdict_text gives; empty for any other text.
 std::optional<Verdict> verdict_from_text(std::string_view text);
 
@@ -64,6 +66,10 @@ std::optional<Verdict> verdict_from_text(std::string_view text);
 // Student-t degrees of freedom are that level's blocks − 1.
 SteadyStateCheck check_steady_state(std::span<const double> series, std::string_view name,
                                     const SteadyStateOptions& opts = {});
+
+// The Student-t quantile with the two-sided tail probability of `sigma` Gaussian σ at `dof`
+// degrees of freedom (the thresholds of the tests above).
+double student_threshold(double sigma, double dof);
 
 // A periodically driven gas sampled m times per kick period draws the sawtooth between kicks
 // into its series: a least-squares slope through whole periods of a sawtooth is not zero (the

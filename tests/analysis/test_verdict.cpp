@@ -127,4 +127,61 @@ TEST(SteadyStateVerdict, PeriodicallyDrivenGasStillRelaxingIsNotReached) {
   EXPECT_EQ(s.steady_state.verdict, stats::Verdict::not_reached) << s.steady_state.detail;
 }
 
+// Rough elastic disks (r = 1, r_t = 1) conserve energy: started at T_tr = 1, T_rot = 2.5
+// they share it equally over three degrees of freedom, T_tr = T_rot = (2 + 2.5)/3 = 1.5, with
+// Maxwellian velocities and spins (kurtosis 3). Law: such a gas, equilibrated, is an
+// equilibrium; the verdict says "equilibrium: no drift" and the theory is that equilibrium.
+Scene elastic_gas() {
+  return parse_scene_string(R"(
+[system]
+N = 256
+area_fraction = 0.2
+q = 0.4
+[collision]
+r = 1.0
+r_t = 1.0
+[initial]
+T_tr = 1.0
+T_rot = 2.5
+[run]
+seed = 9
+replicas = 8
+equilibrate = 50
+sample = 200
+samples = 100
+[observe]
+histograms = []
+snapshot = false
+)");
+}
+
+TEST(SteadyStateVerdict, ElasticGasIsAnEquilibriumWithTheMaxwellianAsItsTheory) {
+  const auto s = run(elastic_gas());
+  EXPECT_EQ(s.steady_state.verdict, stats::Verdict::equilibrium) << s.steady_state.detail;
+  EXPECT_TRUE(s.steady_state.reached());
+  EXPECT_STREQ(s.steady_state.text(), "equilibrium: no drift");
+  ASSERT_TRUE(s.theory.equilibrium.has_value());
+  const auto& e = *s.theory.equilibrium;
+  EXPECT_DOUBLE_EQ(e.T_tr, 1.5);
+  EXPECT_DOUBLE_EQ(e.T_rot, 1.5);
+  EXPECT_EQ(e.K, 3.0);
+  EXPECT_EQ(e.a2, 0.0);
+  // Equipartition, measured: within 3 standard errors of the equilibrium temperatures.
+  for (const char* k : {"T_tr", "T_rot"}) {
+    const auto* o = s.find(k);
+    ASSERT_TRUE(o && o->error) << k;
+    EXPECT_NEAR(o->value, 1.5, 3.0 * *o->error) << k << " = " << o->text;
+  }
+}
+
+// The same gas with no equilibration: T_tr rises from 1 toward 1.5 during the sampled span,
+// and an elastic gas that drifts is no equilibrium.
+TEST(SteadyStateVerdict, ElasticGasStillSharingItsEnergyIsNotReached) {
+  auto scene = elastic_gas();
+  scene.run.equilibrate = 0;
+  scene.run.sample = 20;
+  const auto s = run(scene);
+  EXPECT_EQ(s.steady_state.verdict, stats::Verdict::not_reached) << s.steady_state.detail;
+}
+
 }  // namespace

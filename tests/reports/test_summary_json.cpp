@@ -282,6 +282,12 @@ TEST(SummaryJson, VerdictIsTheEnumAndItsTextOnFile) {
   EXPECT_EQ(s.steady_state.verdict, stats::Verdict::inconclusive);
   EXPECT_FALSE(s.steady_state.reached());
   EXPECT_EQ(to_json(s)["steady_state"], j["steady_state"]);
+  // An equilibrium is a steady state.
+  j["steady_state"]["verdict"] = "equilibrium: no drift";
+  j["steady_state"]["reached"] = true;
+  const auto e = summary_from_json(j);
+  EXPECT_EQ(e.steady_state.verdict, stats::Verdict::equilibrium);
+  EXPECT_EQ(to_json(e)["steady_state"], j["steady_state"]);
   // Before schema 2 a summary had `reached` only: two outcomes.
   j["steady_state"].erase("verdict");
   EXPECT_EQ(summary_from_json(j).steady_state.verdict, stats::Verdict::not_reached);
