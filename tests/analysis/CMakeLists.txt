@@ -4,7 +4,7 @@ roughgas_add_tests(roughgas_analysis_tests analysis
   LIBS roughgas_analysis
   SOURCES ${CMAKE_SOURCE_DIR}/tests/fitting/gsl_setup.cpp test_theory_for.cpp test_verdict.cpp
           test_shape_errors.cpp test_initial_state.cpp test_target.cpp test_power_law.cpp
-          test_estimates.cpp test_kurtosis_bias.cpp)
+          test_estimates.cpp test_kurtosis_bias.cpp test_free_cooling.cpp)
 # One ctest test (not discovered per case) so that it can have its own timeout: at K = 30 it
 # runs ~10-20 minutes on 2 cores.
 add_executable(roughgas_analysis_long_tests ${CMAKE_SOURCE_DIR}/tests/fitting/gsl_setup.cpp
