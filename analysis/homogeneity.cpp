@@ -1,6 +1,7 @@
 #include "analysis/homogeneity.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "analysis/estimates.hpp"
@@ -94,22 +95,28 @@ std::optional<Homogeneity> homogeneity_of(const Scene& scene, const Theory& theo
   // Paired change from the first quarter, relative to it, over replicas.
   std::string detail;
   int first_bad = -1;
-  const auto test = [&](const char* name, double QuarterValues::*field, int q) {
+  // Change of `field` from quarter `from` to quarter q, relative to quarter `from`.
+  const auto change = [&](double QuarterValues::*field, int from, int q, double* rel,
+                          double* rel_se) {
     stats::Moments d;
     double base = 0;
-    for (const auto& p : per) d.add(p[q].*field - p[0].*field), base += p[0].*field;
+    for (const auto& p : per) d.add(p[q].*field - p[from].*field), base += p[from].*field;
     base /= static_cast<double>(R);
     const double se = d.standard_error();
-    const bool beyond = !(std::abs(d.mean()) < thr * se);
-    if (beyond && first_bad < 0) first_bad = q;
+    if (rel) *rel = base != 0 ? d.mean() / std::abs(base) : d.mean();
+    if (rel_se) *rel_se = base != 0 ? se / std::abs(base) : se;
+    return !(std::abs(d.mean()) < thr * se);
+  };
+  const auto test = [&](const char* name, double QuarterValues::*field, int q) {
+    double rel = 0, rel_se = 0;
+    const bool beyond = change(field, 0, q, &rel, &rel_se);
+    if (beyond && (first_bad < 0 || q < first_bad)) first_bad = q;
+    char thr_text[16];
+    std::snprintf(thr_text, sizeof thr_text, "%.3g", thr);
     detail += (detail.empty() ? "" : "; ") + std::string(name) + " quarter " +
-              std::to_string(q + 1) + " - quarter 1: " +
-              (base != 0 ? format::pdg_text(100.0 * d.mean() / std::abs(base),
-                                            100.0 * se / std::abs(base)) +
-                               "%"
-                         : format::pdg_text(d.mean(), se)) +
-              (beyond ? " (beyond " : " (within ") + std::to_string(thr).substr(0, 4) + " SE)";
-    return beyond;
+              std::to_string(q + 1) +
+              " - quarter 1: " + format::pdg_text(100.0 * rel, 100.0 * rel_se) + "%" +
+              (beyond ? " (beyond " : " (within ") + thr_text + " SE)";
   };
   for (int q = 1; q < kQuarters; ++q) {
     if (rotation) test("R", &QuarterValues::R, q);
@@ -118,7 +125,21 @@ std::optional<Homogeneity> homogeneity_of(const Scene& scene, const Theory& theo
   detail += " (Student-t threshold at " + std::to_string(R - 1) + " dof, two-sided p of " +
             std::to_string(static_cast<int>(kSigma)) + " sigma; " + std::to_string(R) +
             " replicas)";
-  if (first_bad > 0) {
+  // Only the first quarter differs and the later ones agree with each other: the start had not
+  // yet relaxed to the HCS (a transient), which is not a departure from it.
+  bool later_agree = first_bad == 1;
+  for (int q = 2; q < kQuarters && later_agree; ++q) {
+    if (rotation && change(&QuarterValues::R, q - 1, q, nullptr, nullptr)) later_agree = false;
+    if (change(&QuarterValues::haff, q - 1, q, nullptr, nullptr)) later_agree = false;
+  }
+  if (later_agree) {
+    h.verdict = "inconclusive";
+    h.detail =
+        "the first quarter differs from the later ones, which agree with each other: a "
+        "transient from the start toward the homogeneous cooling state (discard more with "
+        "run.equilibrate), not a departure from it: " +
+        detail;
+  } else if (first_bad > 0) {
     h.verdict = "inhomogeneous";
     h.since_t = h.quarters[first_bad].t_begin;
     h.since_collisions_per_particle = h.quarters[first_bad].collisions_per_particle;

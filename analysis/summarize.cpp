@@ -165,7 +165,8 @@ SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
   if (theory.equilibrium) {
     // Nothing is dissipated: an equilibrium, if the data show no drift.
     worsen(stats::Verdict::equilibrium);
-    reasons.push_back("undriven elastic gas: energy is conserved, an equilibrium if nothing drifts");
+    reasons.push_back(
+        "undriven elastic gas: energy is conserved, an equilibrium if nothing drifts");
   } else if (!theory.driven) {
     worsen(stats::Verdict::not_reached);
     reasons.push_back("undriven scene: free cooling has no steady state");

@@ -175,8 +175,7 @@ void ReplicaRun::plan_sampling() {
   // from the Enskog rate at the present T_tr. (A probe run on a copy of the replica would
   // double the resident memory at large N for a number that only sets the interval.)
   double rate = 0.0;
-  const bool undriven = kick_frequency(scene_->model) <= 0;
-  if (undriven) {
+  if (cooling()) {
     // A cooling gas: the rate since t = 0 is that of a hotter past. The first interval uses
     // Enskog's at the present T_tr; each later one is planned from the rates measured
     // (plan_cooling_interval).
@@ -232,15 +231,20 @@ void ReplicaRun::plan_sampling() {
   result_.sample_interval = dt;
 }
 
+bool ReplicaRun::cooling() const {
+  const auto& m = scene_->model;
+  return kick_frequency(m) <= 0 && !(m.r == 1.0 && (m.r_t == 1.0 || m.r_t == -1.0));
+}
+
 double ReplicaRun::interval_begin(int k) const {
-  // Undriven intervals are planned one at a time: each begins where the last one ended.
-  if (period_ <= 0 && k > 0 && static_cast<std::size_t>(k) <= result_.series.size())
+  // Cooling intervals are planned one at a time: each begins where the last one ended.
+  if (cooling() && k > 0 && static_cast<std::size_t>(k) <= result_.series.size())
     return result_.series[static_cast<std::size_t>(k) - 1].t;
   return t0_ + k * dt_;
 }
 
 double ReplicaRun::interval_end(int k) const {
-  if (period_ <= 0) return interval_begin(k) + dt_;
+  if (cooling()) return interval_begin(k) + dt_;
   return t0_ + (k + 1) * dt_;
 }
 
@@ -260,7 +264,8 @@ void ReplicaRun::plan_cooling_interval() {
   const double nominal = owed_total / S;
   const double per = std::max(0.25 * nominal, (owed_total - done) / (S - k));
   const auto rate_of = [&](std::size_t i) {  // collision events per unit time in interval i
-    const double c0 = i == 0 ? static_cast<double>(start_.collisions) : result_.series[i - 1].collisions;
+    const double c0 =
+        i == 0 ? static_cast<double>(start_.collisions) : result_.series[i - 1].collisions;
     const double t0 = i == 0 ? t0_ : result_.series[i - 1].t;
     const double dt = result_.series[i].t - t0;
     return dt > 0 ? (result_.series[i].collisions - c0) / dt : 0.0;
@@ -496,7 +501,7 @@ bool ReplicaRun::run(const std::atomic<bool>* stop, std::atomic<std::uint64_t>* 
     } else {
       close_interval();
       ++samples_done_;
-      if (period_ <= 0) plan_cooling_interval();
+      if (cooling()) plan_cooling_interval();
       stage_ = 1;
     }
     report();

@@ -105,7 +105,9 @@ class ReplicaRun {
   double snapshot_time(int k) const;  // the snapshot instant in interval k
   double interval_begin(int k) const;
   double interval_end(int k) const;
-  void plan_cooling_interval();  // undriven: the next interval, from the rates measured
+  // Undriven and dissipative: the rate falls, so intervals are planned one by one.
+  bool cooling() const;
+  void plan_cooling_interval();  // the next interval, from the rates measured
   void take_snapshot();
   void close_interval();
   void finish();

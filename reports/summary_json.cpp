@@ -410,11 +410,14 @@ template <>
 struct Table<Equilibrium> {
   static auto fields() {
     using E = Equilibrium;
-    return std::tuple{
-        custom<E>("exists", [](const E&) -> std::optional<json> { return true; }),
-        field("distribution", &E::distribution), field("T_tr", &E::T_tr),
-        field("T_rot", &E::T_rot), field("R", &E::R), field("collision_rate", &E::collision_rate),
-        field("K", &E::K), field("a2", &E::a2)};
+    return std::tuple{custom<E>("exists", [](const E&) -> std::optional<json> { return true; }),
+                      field("distribution", &E::distribution),
+                      field("T_tr", &E::T_tr),
+                      field("T_rot", &E::T_rot),
+                      field("R", &E::R),
+                      field("collision_rate", &E::collision_rate),
+                      field("K", &E::K),
+                      field("a2", &E::a2)};
   }
 };
 

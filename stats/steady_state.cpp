@@ -233,8 +233,8 @@ const char* verdict_text(Verdict v) {
 }
 
 std::optional<Verdict> verdict_from_text(std::string_view text) {
-  for (const Verdict v : {Verdict::reached, Verdict::equilibrium, Verdict::inconclusive,
-                          Verdict::not_reached})
+  for (const Verdict v :
+       {Verdict::reached, Verdict::equilibrium, Verdict::inconclusive, Verdict::not_reached})
     if (text == verdict_text(v)) return v;
   return std::nullopt;
 }

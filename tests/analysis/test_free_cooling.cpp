@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "analysis/initial_state.hpp"
 #include "analysis/summarize.hpp"
 #include "ensemble/ensemble.hpp"
 #include "scene/parser.hpp"
@@ -12,7 +13,7 @@ namespace {
 
 using namespace roughgas;
 
-Scene cooling_gas(int N, double nu, int replicas, double sample) {
+Scene cooling_gas(int N, double nu, int replicas, double sample, bool hcs_start = true) {
   auto s = parse_scene_string(R"(
 [system]
 N = 256
@@ -35,6 +36,8 @@ snapshot = false
   s.model.area_fraction = nu;
   s.run.replicas = replicas;
   s.run.sample = sample;
+  // T_tr = 1, T_rot = R_HCS, as `roughgas run` starts it (else T_tr = T_rot = 1).
+  if (hcs_start) analysis::resolve_initial_state(s);
   return s;
 }
 
@@ -61,7 +64,8 @@ Run run(const Scene& scene) {
 // gave 12 of 30); R stays constant ("homogeneous"). R lies a few percent below the mean field's
 // R_HCS, a documented deviation of the Maxwellian theory (docs/physics.md, Free cooling:
 // -3.8(4) % measured at r_t = 0 over 128 replicas).
-TEST(FreeCooling, HomogeneousCoolingStateSamplesTheAskedCollisionsAndRLiesAFewPercentBelowMeanField) {
+TEST(FreeCooling,
+     HomogeneousCoolingStateSamplesTheAskedCollisionsAndRLiesAFewPercentBelowMeanField) {
   const auto scene = cooling_gas(256, 0.05, 16, 30);
   const auto r = run(scene);
   for (const auto& x : r.results) {
@@ -95,7 +99,17 @@ TEST(FreeCooling, GasThatLeavesTheHomogeneousCoolingStateIsFlaggedWithTheTimeItL
   EXPECT_LT(*s.homogeneity->since_collisions_per_particle, 100.0);
   ASSERT_EQ(s.homogeneity->quarters.size(), 4u);
   ASSERT_TRUE(s.homogeneity->quarters.front().R && s.homogeneity->quarters.back().R);
-  EXPECT_LT(s.homogeneity->quarters.back().R->value, 0.9 * s.homogeneity->quarters.front().R->value);
+  EXPECT_LT(s.homogeneity->quarters.back().R->value,
+            0.9 * s.homogeneity->quarters.front().R->value);
+}
+
+// The stable gas started at R = 1, 2.6 times R_HCS, with 5 collisions per particle discarded:
+// R relaxes during the first quarter and then stays. That is a transient toward the HCS, not
+// a departure from it, and must not be called "inhomogeneous".
+TEST(FreeCooling, TransientTowardTheHomogeneousCoolingStateIsNoDepartureFromIt) {
+  const auto r = run(cooling_gas(256, 0.05, 16, 30, false));
+  ASSERT_TRUE(r.summary.homogeneity.has_value());
+  EXPECT_NE(r.summary.homogeneity->verdict, "inhomogeneous") << r.summary.homogeneity->detail;
 }
 
 }  // namespace
