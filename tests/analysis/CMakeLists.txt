@@ -1,5 +1,5 @@
 # Module analysis tests: theory for a scene, checked against simulations; the steady-state
-# verdict on simulations; the initial state, target growth, power-law fit and digit rules. The calibration over independent ensembles is labelled "long".
+# verdict on simulations (sawtooth, elastic equilibrium, free cooling); the initial state, target growth, power-law fit and digit rules. The calibration over independent ensembles is labelled "long".
 roughgas_add_tests(roughgas_analysis_tests analysis
   LIBS roughgas_analysis
   SOURCES ${CMAKE_SOURCE_DIR}/tests/fitting/gsl_setup.cpp test_theory_for.cpp test_verdict.cpp
