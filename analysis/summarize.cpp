@@ -6,6 +6,7 @@
 
 #include "analysis/distribution_fits.hpp"
 #include "analysis/estimates.hpp"
+#include "analysis/homogeneity.hpp"
 #include "analysis/structure_summary.hpp"
 #include "analysis/version.hpp"
 #include "fitting/work_context.hpp"
@@ -15,6 +16,11 @@
 namespace roughgas::analysis {
 
 namespace {
+
+// r = 1 with r_t = +-1: no collision dissipates energy.
+bool is_elastic(const engine::Model& m) {
+  return m.r == 1.0 && (m.r_t == 1.0 || m.r_t == -1.0);
+}
 
 using PickFn = double (*)(const SeriesPoint&);
 
@@ -156,18 +162,46 @@ SteadyStateVerdict steady_state(const Scene& scene, const Theory& theory,
   std::vector<std::string> reasons;
   auto verdict = stats::Verdict::reached;
   const auto worsen = [&](stats::Verdict v) { verdict = std::max(verdict, v); };
-  if (!theory.driven) {
+  if (theory.equilibrium) {
+    // Nothing is dissipated: an equilibrium, if the data show no drift.
+    worsen(stats::Verdict::equilibrium);
+    reasons.push_back(
+        "undriven elastic gas: energy is conserved, an equilibrium if nothing drifts");
+  } else if (!theory.driven) {
     worsen(stats::Verdict::not_reached);
     reasons.push_back("undriven scene: free cooling has no steady state");
   } else if (!theory.prediction.steady.exists) {
     worsen(stats::Verdict::not_reached);
     reasons.push_back("mean-field theory: " + theory.prediction.steady.reason);
   }
+  // Driven with intervals shorter than the kick period (m per period, starting on a kick):
+  // the tests run on means over whole periods, immune to the sawtooth between kicks.
+  const auto& m = scene.model;
+  const double f = m.rotational      ? m.rotational->f_dr
+                   : m.translational ? m.translational->f_dr
+                                     : 0.0;
+  const auto per_period = [f](const ReplicaResult& r) -> std::size_t {
+    if (!(f > 0) || !(r.sample_interval > 0) || r.sample_interval * f >= 1.0) return 1;
+    return static_cast<std::size_t>(std::max(1.0, std::round(1.0 / (f * r.sample_interval))));
+  };
+  std::size_t m_lo = 0, m_hi = 0;
+  for (const auto* r : ok) {
+    const auto k = per_period(*r);
+    m_lo = m_lo == 0 ? k : std::min(m_lo, k);
+    m_hi = std::max(m_hi, k);
+  }
+  const std::string cycle_note =
+      m_hi <= 1 ? std::string()
+                : " (tested on means over whole kick periods, " +
+                      (m_lo == m_hi ? std::to_string(m_hi)
+                                    : std::to_string(m_lo) + "-" + std::to_string(m_hi)) +
+                      " samples each)";
   const auto check = [&](PickFn pick, const char* name) {
     std::vector<std::vector<double>> series;
-    for (const auto* r : ok) series.push_back(sampled(*r, pick));
+    for (const auto* r : ok)
+      series.push_back(stats::cycle_means(sampled(*r, pick), per_period(*r)));
     const auto c = stats::pooled_steady_state(std::span<const std::vector<double>>(series), name);
-    reasons.push_back(c.detail);
+    reasons.push_back(c.detail + cycle_note);
     worsen(stats::verdict_of(c));
   };
   check(pick_T_tr, "T_tr");
@@ -219,6 +253,21 @@ Theory theory_for(const Scene& scene) {
   in.T_tr0 = m.T_tr0;
   t.prediction = theory::predict(in);
   t.driven = m.rotational || m.translational;
+  if (m.translational)
+    t.note =
+        "mean field assumes molecular chaos and Maxwellian velocities; with translational "
+        "driving the measured T_tr lies above it, by 1.2(3) % at r = 0.97 growing to 9.9(2) % "
+        "at r = 0.3 (nu = 0.1, r_t = 1; docs/physics.md, Translational driving)";
+  if (!t.driven && is_elastic(m)) {
+    Equilibrium e;
+    // r_t = 1: the energy T_tr + T_rot/2 per particle shared equally by three degrees of
+    // freedom; r_t = -1: the spins never change, the translations keep their energy.
+    e.T_tr = m.r_t > 0 ? (2.0 * m.T_tr0 + m.T_rot0) / 3.0 : m.T_tr0;
+    e.T_rot = m.r_t > 0 ? e.T_tr : m.T_rot0;
+    e.R = e.T_tr > 0 ? e.T_rot / e.T_tr : 0.0;
+    e.collision_rate = 0.5 * t.prediction.c.G * std::sqrt(e.T_tr);
+    t.equilibrium = e;
+  }
   return t;
 }
 
@@ -253,6 +302,7 @@ Summary summarize(const Scene& scene, std::span<const ReplicaResult> results,
   add_means(scene, ok, s);
   add_kick_cycle(scene, ok, s);
   s.steady_state = steady_state(scene, s.theory, ok, s.replica_failures.size());
+  s.homogeneity = homogeneity_of(scene, s.theory, ok);
   // Bootstraps, toys and jackknives below use the thread pool and report progress.
   const fitting::WorkScope work(options.threads, options.progress);
   add_structure(scene, ok, s);  // [observe] structure and dynamics (structure_summary.hpp)

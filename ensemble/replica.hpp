@@ -106,6 +106,11 @@ class ReplicaRun {
   // The sampling intervals, from the collision rate so far (or Enskog's at the present T_tr).
   void plan_sampling();
   double snapshot_time(int k) const;  // the snapshot instant in interval k
+  double interval_begin(int k) const;
+  double interval_end(int k) const;
+  // Undriven and dissipative: the rate falls, so intervals are planned one by one.
+  bool cooling() const;
+  void plan_cooling_interval();  // the next interval, from the rates measured
   void take_snapshot();
   void add_components_3d(KickBin* kick, ShapeBlock& block);
   void close_interval();

@@ -123,6 +123,22 @@ SteadyStateCheck check_steady_state(std::span<const double> series, std::string_
   return c;
 }
 
+std::vector<double> cycle_means(std::span<const double> series, std::size_t per_cycle) {
+  if (per_cycle <= 1) return {series.begin(), series.end()};
+  std::vector<double> out;
+  out.reserve(series.size() / per_cycle);
+  for (std::size_t j = 0; (j + 1) * per_cycle <= series.size(); ++j) {
+    double sum = 0.0;
+    for (std::size_t i = j * per_cycle; i < (j + 1) * per_cycle; ++i) sum += series[i];
+    out.push_back(sum / static_cast<double>(per_cycle));
+  }
+  return out;
+}
+
+double student_threshold(double sigma, double dof) {
+  return threshold(sigma, dof);
+}
+
 HalvesSummary summarize_halves(std::span<const double> series) {
   HalvesSummary s;
   s.n = series.size();
@@ -206,6 +222,8 @@ const char* verdict_text(Verdict v) {
   switch (v) {
     case Verdict::reached:
       return "reached";
+    case Verdict::equilibrium:
+      return "equilibrium: no drift";
     case Verdict::not_reached:
       return "not reached";
     case Verdict::inconclusive:
@@ -215,7 +233,8 @@ const char* verdict_text(Verdict v) {
 }
 
 std::optional<Verdict> verdict_from_text(std::string_view text) {
-  for (const Verdict v : {Verdict::reached, Verdict::inconclusive, Verdict::not_reached})
+  for (const Verdict v :
+       {Verdict::reached, Verdict::equilibrium, Verdict::inconclusive, Verdict::not_reached})
     if (text == verdict_text(v)) return v;
   return std::nullopt;
 }
