@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/lattice.hpp"
 #include "engine/random.hpp"
 
 namespace roughgas::engine {
@@ -44,34 +45,22 @@ bool place_random(State& s, std::uint64_t budget, const std::atomic<bool>* stop)
   return true;
 }
 
-// The lattice start; false when no lattice keeps the disks apart.
+// The lattice start (engine/lattice.hpp); false when no lattice keeps the disks apart.
 bool place_lattice(State& s) {
   const int N = s.N;
   const double L = s.grid.L;
-  // Hexagonal-like lattice of nx x ny sites (ny even keeps the row shift periodic).
-  int best_nx = 0, best_ny = 0;
-  double best_d = 0;
-  for (int ny = 1; ny <= 2 * N + 2; ++ny) {
-    const int nx = (N + ny - 1) / ny;
-    const double dx = L / nx, dy = L / ny;
-    // Nearest sites: same row (dx), adjacent rows (diagonal when shifted), rows two apart
-    // (2 dy), periodic images (L).
-    double d = std::min(dx, L);
-    if (ny % 2 == 0) {
-      d = std::min(d, std::hypot(0.5 * dx, dy));
-      if (ny >= 4) d = std::min(d, 2.0 * dy);
-    } else if (ny >= 3) {
-      d = std::min(d, dy);  // odd: rows are not shifted
-    }
-    if (d > best_d) best_d = d, best_nx = nx, best_ny = ny;
-  }
-  if (best_d < 2.0 * (1.0 + 1e-9)) return false;
-  const double dx = L / best_nx, dy = L / best_ny;
-  const bool shift_rows = best_ny % 2 == 0;
+  const double need = 2.0 * (1.0 + kLatticeClearance);
+  const Lattice lat = best_lattice(N, need / L);
+  if (lat.spacing * L < need) return false;
+  const double dx = L / lat.nx, dy = L / lat.ny;
   for (int i = 0; i < N; ++i) {
-    const int row = i / best_nx, col = i % best_nx;
+    const int row = i / lat.nx, col = i % lat.nx;
+    // Row j is shifted by frac(j m / ny) of a spacing (exactly 0 or 0.5 when m = ny / 2).
+    const double shift =
+        static_cast<double>(static_cast<std::int64_t>(row) * lat.m % lat.ny) / lat.ny;
     Particle& q = s.p[static_cast<std::size_t>(i)];
-    q.x = (col + 0.25 + (shift_rows && row % 2 ? 0.5 : 0.0)) * dx;
+    q.x = (col + 0.25 + shift) * dx;
+    if (q.x >= L) q.x -= L;
     q.y = (row + 0.5) * dy;
     q.cell = s.grid.cell_of(q.x, q.y);
   }
@@ -149,7 +138,7 @@ State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream,
                     const std::atomic<bool>* stop) {
   State s(m, seed, stream);
   const auto n = static_cast<std::uint64_t>(s.N);
-  const bool placed = (m.area_fraction <= 0.5 && place_random(s, 1000 * n + 10000, stop)) ||
+  const bool placed = (m.area_fraction <= kRandomStartMaxAreaFraction && place_random(s, 1000 * n + 10000, stop)) ||
                       place_lattice(s) || place_random(s, 100000 * n + 100000, stop);
   if (!placed) throw std::invalid_argument("engine: cannot place the disks at this area fraction");
   init_velocities(s);

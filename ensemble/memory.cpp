@@ -70,6 +70,16 @@ std::uint64_t series_bytes(const Scene& s) {
   return 2ull * static_cast<std::uint64_t>(s.run.samples) * sizeof(SeriesPoint) + 1024;
 }
 
+// One replica's trajectory frames (structure/trajectory.hpp): per frame its id and x, y, vx,
+// vy, omega in single precision, and the frame's own bookkeeping.
+std::uint64_t trajectory_bytes(const Scene& s) {
+  if (!s.observe.trajectory) return 0;
+  const auto n = static_cast<std::uint64_t>(s.model.N);
+  const std::uint64_t per_frame =
+      n * (sizeof(std::int32_t) + (s.model.has_rotation() ? 5 : 4) * sizeof(float)) + 256;
+  return static_cast<std::uint64_t>(s.observe.trajectory->frames) * per_frame;
+}
+
 }  // namespace
 
 EnsembleMemory estimate_ensemble_memory(const Scene& scene, int concurrent, int replicas) {
@@ -86,6 +96,15 @@ EnsembleMemory estimate_ensemble_memory(const Scene& scene, int concurrent, int 
   m.results = static_cast<std::uint64_t>(std::max(replicas, 0)) * result +
               (scene.observe.snapshot ? 5 * n * sizeof(double) : 0);
   m.total = static_cast<std::uint64_t>(std::max(concurrent, 1)) * m.per_replica + m.results;
+  // Trajectories: the replicas that write one, each running (at most `concurrent` at once)
+  // and then kept with its result until the report.
+  if (const std::uint64_t t = trajectory_bytes(scene)) {
+    const auto writers = static_cast<std::uint64_t>(
+        std::min(std::max(replicas, 0), scene.observe.trajectory->replicas));
+    const auto running = std::min<std::uint64_t>(writers, std::max(concurrent, 1));
+    m.trajectory = (writers + running) * t;
+    m.total += m.trajectory;
+  }
   return m;
 }
 
@@ -114,6 +133,16 @@ void check_memory(const Scene& scene, int concurrent, int replicas,
   const EnsembleMemory need = estimate_ensemble_memory(scene, concurrent, replicas);
   if (need.total <= available.bytes) return;
   const int at_once = std::max(concurrent, 1);
+  if (need.trajectory * 2 > need.total) {
+    const auto& t = *scene.observe.trajectory;
+    throw InputError("observe.trajectory.frames = " + std::to_string(t.frames) + " at system.N = " +
+                     std::to_string(scene.model.N) + " needs about " + std::to_string(need.total) +
+                     " bytes (" + human(need.total) + ") of memory, " + human(need.trajectory) +
+                     " of it trajectory frames, but only " + std::to_string(available.bytes) +
+                     " bytes (" + human(available.bytes) + ") are available (" + available.source +
+                     "): lower observe.trajectory.frames, observe.trajectory.replicas or "
+                     "system.N");
+  }
   throw InputError("system.N = " + std::to_string(scene.model.N) + " needs about " +
                    std::to_string(need.total) + " bytes (" + human(need.total) + ") of memory, " +
                    std::to_string(at_once) + (at_once == 1 ? " replica" : " replicas") +

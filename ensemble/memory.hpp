@@ -19,6 +19,9 @@ struct EnsembleMemory {
   std::uint64_t per_replica = 0;  // one running replica
   std::uint64_t results = 0;      // all kept results
   std::uint64_t total = 0;        // concurrent * per_replica + results
+  // Of total: [observe.trajectory]'s frames (each replica that writes one keeps them in
+  // memory until the report writes its file), so a refusal can name the key that costs.
+  std::uint64_t trajectory = 0;
 };
 EnsembleMemory estimate_ensemble_memory(const Scene& scene, int concurrent, int replicas);
 

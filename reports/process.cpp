@@ -56,6 +56,10 @@ void set_tool_interrupt(const std::atomic<bool>* flag) {
   g_flag.store(flag);
 }
 
+bool tool_interrupt_requested() {
+  return stop_requested();
+}
+
 ToolOutcome run_tool(const ToolCall& call) {
   ToolOutcome r;
   if (call.argv.empty()) return r;

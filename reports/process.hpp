@@ -32,6 +32,8 @@ struct ToolOutcome {
 
 // The flag run_tool watches (app/ installs its signal handler's). Null: none.
 void set_tool_interrupt(const std::atomic<bool>* flag);
+// Whether that flag is set: the reports' own long loops (trajectory writing) poll it.
+bool tool_interrupt_requested();
 
 // Runs the tool to its end. Throws ToolInterrupted when the flag is set while it runs (the
 // child gets SIGTERM, then SIGKILL after 2 s).

@@ -1,10 +1,12 @@
 #include "reports/structure_figures.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "reports/gnuplot.hpp"
+#include "reports/process.hpp"
 #include "reports/report_parts.hpp"
 #include "serial/bytes.hpp"
 #include "structure/trajectory.hpp"
@@ -216,9 +218,30 @@ std::string structure_comparison(const std::string& dir, const std::string& pref
 void write_trajectories(const std::string& dir, std::span<const ReplicaResult> results) {
   for (const auto& r : results) {
     if (!r.structure.trajectory || r.structure.trajectory->frames().empty()) continue;
-    std::ostringstream o;
-    structure::write_extended_xyz(o, r.structure.trajectory->frames());
-    write_text_atomic(dir + "/trajectory-" + std::to_string(r.index) + ".xyz", o.str());
+    // Streamed frame by frame into a temporary (the text is ~60 bytes per disk and frame, far
+    // more than the frames themselves), polling the stop flag: a signal removes the
+    // temporary, so no half-written trajectory is ever left under the final name.
+    const std::string path = dir + "/trajectory-" + std::to_string(r.index) + ".xyz";
+    const std::string temp = make_temp_file(path);
+    const auto& frames = r.structure.trajectory->frames();
+    {
+      std::ofstream o(temp, std::ios::binary | std::ios::trunc);
+      for (std::size_t k = 0; o && k < frames.size(); ++k) {
+        if (tool_interrupt_requested()) {
+          o.close();
+          discard_temp_file(temp);
+          throw ToolInterrupted("interrupted while writing " + path);
+        }
+        structure::write_extended_xyz(o, std::span(frames).subspan(k, 1));
+      }
+      o.flush();
+      if (!o) {
+        o.close();
+        discard_temp_file(temp);
+        throw std::runtime_error("cannot write " + path);
+      }
+    }
+    commit_temp_file(temp, path);
   }
 }
 

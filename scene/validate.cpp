@@ -4,10 +4,12 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 #include <system_error>
 
+#include "engine/lattice.hpp"
 #include "scene/describe.hpp"
 #include "scene/input_error.hpp"
 #include "scene/parse.hpp"
@@ -304,6 +306,10 @@ const toml::node* lookup(const toml::table& root, std::string_view dotted) {
 }  // namespace
 
 constexpr double kMsdMinSample = 128;
+// The smallest N from which the lattice start prepares every area fraction up to
+// kMaxPreparableAreaFraction (engine::lattice_area_fraction_limit, computed for every N up to
+// 20000; above, the near-hexagonal lattices only get closer to close packing).
+constexpr int kLatticeAlwaysFitsN = 141;
 
 Scene build_scene(const Context& ctx, const toml::table& root) {
   check_known(ctx, root, "");
@@ -332,6 +338,23 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
                      " the cell grid supports: N / area_fraction must stay below " +
                      format_double(std::floor(max_ratio)) +
                      where(ctx, "system.N", lookup(root, "system.N")));
+  }
+  // Above the random start's range the disks go on a lattice, and few disks in a square box
+  // cannot be that dense (N = 2: at most π/4): refused here, not after seconds of random
+  // tries ("cannot place the disks"). Larger N always fit up to kMaxPreparableAreaFraction.
+  if (s.model.area_fraction > engine::kRandomStartMaxAreaFraction &&
+      s.model.N < kLatticeAlwaysFitsN) {
+    const double limit = engine::lattice_area_fraction_limit(s.model.N);
+    if (s.model.area_fraction > limit) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.4f", std::floor(limit * 1e4) / 1e4);
+      throw InputError("system.area_fraction = " + format_double(s.model.area_fraction) +
+                       " cannot be prepared at system.N = " + std::to_string(s.model.N) +
+                       ": the lattice start reaches at most " + buf + " there (every N >= " +
+                       std::to_string(kLatticeAlwaysFitsN) + " reaches " +
+                       format_double(kMaxPreparableAreaFraction) + ")" +
+                       where(ctx, "system.area_fraction", lookup(root, "system.area_fraction")));
+    }
   }
   // The MSD's windows last 64 mean free times (structure/msd.hpp): two of them must fit.
   if (s.observe.observables.has(structure::Observable::msd) && s.run.sample < kMsdMinSample)

@@ -20,7 +20,7 @@ void TrajectoryRecorder::record(const engine::Snapshot& s) {
   frames_.push_back(std::move(f));
 }
 
-void write_extended_xyz(std::ostream& out, const std::vector<TrajectoryFrame>& frames) {
+void write_extended_xyz(std::ostream& out, std::span<const TrajectoryFrame> frames) {
   char line[256];
   for (const auto& f : frames) {
     out << f.x.size() << '\n';

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <ostream>
+#include <span>
 #include <vector>
 
 #include "engine/simulation.hpp"
@@ -38,6 +39,6 @@ class TrajectoryRecorder {
 // Writes the frames as extended XYZ: per frame the count, a comment line with
 // Lattice="L 0 0 0 L 0 0 0 2" Properties=id:I:1:pos:R:3:velo:R:3:omega:R:1:radius:R:1 Time=t
 // pbc="T T F", then one line per disk (z = 0, radius a = 1).
-void write_extended_xyz(std::ostream& out, const std::vector<TrajectoryFrame>& frames);
+void write_extended_xyz(std::ostream& out, std::span<const TrajectoryFrame> frames);
 
 }  // namespace roughgas::structure
