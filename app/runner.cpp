@@ -21,6 +21,7 @@
 #include "analysis/initial_state.hpp"
 #include "analysis/target.hpp"
 #include "analysis/version.hpp"
+#include "app/run_time.hpp"
 #include "ensemble/ensemble.hpp"
 #include "ensemble/memory.hpp"
 #include "fitting/work_context.hpp"
@@ -450,6 +451,10 @@ RunOutcome run_into(const RunRequest& req) {
   // Refused as bad input before the ensemble allocates its result slots (the byte figure).
   check_memory(scene, std::min(thread_count(req), std::max(last - first, 1)),
                std::max(last - first, 0));
+  // Said even with --quiet, before anything runs: a run of days looks like a hang otherwise.
+  if (const auto w = long_run_warning(scene, std::max(last - first, 0), thread_count(req));
+      w && writer_rank())
+    std::fprintf(stderr, "roughgas: warning: %s\n", w->c_str());
   if (grow) {
     if (req.checkpoint.every_s > 0 && !req.quiet)
       std::fprintf(stderr,

@@ -138,8 +138,9 @@ State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream,
                     const std::atomic<bool>* stop) {
   State s(m, seed, stream);
   const auto n = static_cast<std::uint64_t>(s.N);
-  const bool placed = (m.area_fraction <= kRandomStartMaxAreaFraction && place_random(s, 1000 * n + 10000, stop)) ||
-                      place_lattice(s) || place_random(s, 100000 * n + 100000, stop);
+  const bool placed =
+      (m.area_fraction <= kRandomStartMaxAreaFraction && place_random(s, 1000 * n + 10000, stop)) ||
+      place_lattice(s) || place_random(s, 100000 * n + 100000, stop);
   if (!placed) throw std::invalid_argument("engine: cannot place the disks at this area fraction");
   init_velocities(s);
   return s;

@@ -350,8 +350,8 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
       std::snprintf(buf, sizeof buf, "%.4f", std::floor(limit * 1e4) / 1e4);
       throw InputError("system.area_fraction = " + format_double(s.model.area_fraction) +
                        " cannot be prepared at system.N = " + std::to_string(s.model.N) +
-                       ": the lattice start reaches at most " + buf + " there (every N >= " +
-                       std::to_string(kLatticeAlwaysFitsN) + " reaches " +
+                       ": the lattice start reaches at most " + buf +
+                       " there (every N >= " + std::to_string(kLatticeAlwaysFitsN) + " reaches " +
                        format_double(kMaxPreparableAreaFraction) + ")" +
                        where(ctx, "system.area_fraction", lookup(root, "system.area_fraction")));
     }
