@@ -55,11 +55,18 @@ Estimate estimate(const std::vector<const ReplicaResult*>& ok, const SeriesFn& s
   e.se_between = between.available ? between.se : NAN;
   e.error = between.available ? std::max(e.se_between, e.se_within) : e.se_within;
   char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "mean of %zu replica means; error = larger of replica-spread SE (%.3g) and "
-                "within-replica blocking SE (%.3g)%s",
-                ok.size(), e.se_between, e.se_within,
-                unreliable ? "; blocking plateau not reached in some replicas" : "");
+  if (between.available)
+    std::snprintf(buf, sizeof buf,
+                  "mean of %zu replica means; error = larger of replica-spread SE (%.3g) and "
+                  "within-replica blocking SE (%.3g)%s",
+                  ok.size(), e.se_between, e.se_within,
+                  unreliable ? "; blocking plateau not reached in some replicas" : "");
+  else  // one replica: no spread to quote (it was printed as "(nan)")
+    std::snprintf(buf, sizeof buf,
+                  "mean of %zu replica means; error = within-replica blocking SE (%.3g), no "
+                  "replica spread with one replica%s",
+                  ok.size(), e.se_within,
+                  unreliable ? "; blocking plateau not reached in some replicas" : "");
   e.method = buf;
   return e;
 }

@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
 
+#include "reports/report.hpp"
 #include "scene/input_error.hpp"
 #include "serial/bytes.hpp"
 
@@ -74,6 +76,30 @@ std::string entry_inside(const fs::path& dir, const std::string& input) {
   for (; di != d.end(); ++di, ++ii)
     if (ii == in.end() || *di != *ii) return {};
   return ii == in.end() ? std::string() : ii->string();
+}
+
+// Removes DIR's stale temporaries (".NAME.tmp-XXXXXX" of a NAME roughgas writes, regular
+// files only) and says so in one line on stderr.
+void remove_stale_temporaries(const std::string& dir) {
+  std::vector<std::string> removed;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto p = name.rfind(".tmp-");
+    if (!starts_with(name, ".") || p == std::string::npos || name.size() != p + 11) continue;
+    const std::string base = temporary_of(name);
+    std::error_code te;
+    if (base.empty() || !e.is_regular_file(te) || e.is_symlink(te)) continue;
+    if (!roughgas_entry(base, false) && !roughgas_entry(base, true)) continue;
+    if (fs::remove(e.path(), te)) removed.push_back(name);
+  }
+  if (removed.empty()) return;
+  std::string list;
+  for (std::size_t i = 0; i < removed.size() && i < 3; ++i) list += (i ? ", " : "") + removed[i];
+  if (removed.size() > 3) list += ", ...";
+  std::fprintf(stderr,
+               "roughgas: removed %zu temporary file%s a stopped roughgas left in %s (%s)\n",
+               removed.size(), removed.size() == 1 ? "" : "s", dir.c_str(), list.c_str());
 }
 
 }  // namespace
@@ -280,6 +306,9 @@ OutputFolder claim_output_folder(const std::string& dir, const ClaimOptions& opt
         ::pwrite(f.fd_, (holder + "\n").data(), holder.size() + 1, 0) < 0) {
       // The lock holds regardless; only the holder's name is missing.
     }
+    // 3b. Temporaries of a roughgas that was killed (SIGKILL, a crash): with the lock held no
+    // other roughgas writes here, so every ".NAME.tmp-XXXXXX" of a roughgas NAME is stale.
+    remove_stale_temporaries(dir);
     // 4. An earlier run in the folder: refused, or removed with --replace (only roughgas's own
     // entries; anything else in the folder stays).
     std::error_code rc;
@@ -323,6 +352,21 @@ OutputFolder claim_output_folder(const std::string& dir, const ClaimOptions& opt
           throw InputError("--replace: " + dir + "/" + name + " is in use by another roughgas (" +
                            (holder.empty() ? std::string("pid unknown") : holder) +
                            "): wait for it to finish");
+      }
+      // A run's manifest lists every file that run wrote: only those go (a file of the user's
+      // named like one of roughgas's stays). Without a list (an older manifest, a sweep's, a run
+      // stopped before its report) the entries roughgas names are removed, as before.
+      if (const auto listed = opt.replace ? reports::manifest_files(dir) : std::nullopt) {
+        std::vector<std::string> keep;
+        for (const auto& name : found) {
+          const bool temp =
+              !temporary_of(name).empty() || starts_with(name, ".roughgas-write-test");
+          const std::string base = temp ? temporary_of(name) : name;
+          if (temp || std::find(listed->begin(), listed->end(), base) != listed->end() ||
+              name == "manifest.json" || name == "summary.json")
+            keep.push_back(name);
+        }
+        found = std::move(keep);
       }
       for (const auto& name : found) {
         std::error_code re;

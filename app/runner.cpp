@@ -138,6 +138,24 @@ bool shard_of(const Scene& scene, std::span<const ReplicaResult> results) {
   return first != 0 || first + static_cast<int>(results.size()) != scene.run.replicas;
 }
 
+// The files this process wrote directly in DIR (serial/bytes.hpp keeps the list).
+std::vector<std::string> reports_files_written(const std::string& dir) {
+  return files_written_in(dir);
+}
+
+// `names` without repeats, in order, only those DIR now holds (a checkpoint is gone, say).
+std::vector<std::string> existing_unique(const std::string& dir,
+                                         const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const auto& n : names) {
+    std::error_code ec;
+    if (std::find(out.begin(), out.end(), n) == out.end() &&
+        fs::symlink_status(fs::path(dir) / n, ec).type() != fs::file_type::not_found && !ec)
+      out.push_back(n);
+  }
+  return out;
+}
+
 // summary.json alone (the completion marker), after replicas.bin and scene.toml.
 analysis::Summary write_shard_files(const std::string& dir, const analysis::Summary& summary) {
   try {
@@ -327,6 +345,8 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
       throw Interrupted("interrupted during the report; kept: " + dir + "/replicas.bin and " + dir +
                         "/scene.toml (`roughgas report " + dir + "` finishes the folder)");
   };
+  // The files of an earlier manifest of this folder (`report DIR` rewrites only some of them).
+  const auto earlier = reports::manifest_files(dir);
   try {
     const auto t0 = Clock::now();
     reports::write_run_outputs(dir, summary, results);
@@ -337,7 +357,13 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
     analysis::Summary s = summary;
     s.cost.report_s = seconds_since(t0);
     s.cost.wall_s += s.cost.report_s;
-    reports::update_manifest_cost(dir, s);
+    // Every file of the folder this run made, for `--replace` to remove and nothing else.
+    std::vector<std::string> files = earlier.value_or(std::vector<std::string>{});
+    for (auto name : reports_files_written(dir)) files.push_back(std::move(name));
+    files = existing_unique(dir, files);
+    if (std::find(files.begin(), files.end(), "summary.json") == files.end())
+      files.push_back("summary.json");  // written next
+    reports::update_manifest_cost(dir, s, files);
     // The completion marker, after every other file of the folder (docs/contracts.md).
     reports::write_summary_json(dir, s);
     return s;

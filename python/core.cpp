@@ -122,12 +122,9 @@ app::SceneSource scene_source(const std::string& path, const std::string& toml,
   return src;
 }
 
+// A regular file only (serial/bytes.hpp: a FIFO or device put there is refused, not read).
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw std::runtime_error("cannot read " + path);
-  return text.str();
+  return read_text_file(path, std::size_t{1} << 30);
 }
 
 py::dict run_scene(const std::string& path, const std::string& toml, const std::string& name,

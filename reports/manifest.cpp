@@ -223,7 +223,8 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
   return o.str();
 }
 
-void update_manifest_cost(const std::string& dir, const analysis::Summary& summary) {
+void update_manifest_cost(const std::string& dir, const analysis::Summary& summary,
+                          const std::vector<std::string>& files) {
   const std::string path = dir + "/manifest.json";
   json m = read_json(path);
   const auto& c = summary.cost;
@@ -231,7 +232,27 @@ void update_manifest_cost(const std::string& dir, const analysis::Summary& summa
   m["simulate_s"] = c.simulate_s;
   m["analyse_s"] = c.analyse_s;
   m["report_s"] = c.report_s;
+  if (!files.empty()) m["files"] = files;
   write_text_atomic(path, m.dump(2) + "\n");
+}
+
+std::optional<std::vector<std::string>> manifest_files(const std::string& dir) {
+  try {
+    const json m = read_json(dir + "/manifest.json");
+    if (!m.is_object() || !m.contains("files") || !m["files"].is_array()) return std::nullopt;
+    std::vector<std::string> out;
+    for (const auto& f : m["files"]) {
+      if (!f.is_string()) return std::nullopt;  // not what roughgas writes: not trusted
+      const std::string name = f.get<std::string>();
+      if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+          name.find('\0') != std::string::npos)
+        return std::nullopt;
+      out.push_back(name);
+    }
+    return out;
+  } catch (const std::exception&) {
+    return std::nullopt;  // missing, unreadable or malformed: no list
+  }
 }
 
 }  // namespace roughgas::reports

@@ -2,8 +2,10 @@
 // report.md (and report.html, results.tex, figures, manifest.json) of a run, a sweep, the
 // paper or a cost study.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "analysis/cost_study.hpp"
 #include "analysis/paper_record.hpp"
@@ -26,8 +28,13 @@ void write_run_report(const std::string& dir, const analysis::Summary& summary,
                       bool figures = true);
 
 // Rewrites DIR/manifest.json's wall_s, simulate_s, analyse_s and report_s with the summary's
-// final cost (known only once the report is written).
-void update_manifest_cost(const std::string& dir, const analysis::Summary& summary);
+// final cost (known only once the report is written), and its "files": every file of DIR the
+// run wrote (names, no folder), which `--replace` removes and nothing else.
+void update_manifest_cost(const std::string& dir, const analysis::Summary& summary,
+                          const std::vector<std::string>& files = {});
+// DIR/manifest.json's "files", when it is a readable run manifest that has one: plain names
+// only (no '/', not "." or ".."). Empty when there is none (an older manifest, a sweep's).
+std::optional<std::vector<std::string>> manifest_files(const std::string& dir);
 
 // Reads whichever result DIR holds (paper.json, else sweep.json, else cost.json, else
 // summary.json; the CSV files beside them) and writes its report files into DIR. Throws

@@ -149,6 +149,36 @@ std::string utf8_or_replacement(std::string_view s) {
   return out;
 }
 
+namespace {
+
+// toml++'s description, except that of a key defined twice, whose key it garbles (a quoted
+// "N" comes out as '"N"N" '): that one names the key as the source line spells it.
+std::string parse_error_text(std::string_view text, const toml::parse_error& e) {
+  std::string d(e.description());
+  const std::string_view marker = "cannot redefine existing ";
+  const auto at = d.find(marker);
+  if (at == std::string::npos) return d;
+  const auto quote = d.find('\'', at);
+  std::string type =
+      d.substr(at + marker.size(),
+               quote == std::string::npos ? std::string::npos : quote - at - marker.size());
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  std::string_view line = text;
+  for (std::size_t k = 1; k < e.source().begin.line && !line.empty(); ++k) {
+    const auto nl = line.find('\n');
+    line = nl == std::string_view::npos ? std::string_view{} : line.substr(nl + 1);
+  }
+  line = line.substr(0, line.find('\n'));
+  if (const auto eq = line.find('='); eq != std::string_view::npos) line = line.substr(0, eq);
+  while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+  while (!line.empty() && (line.back() == ' ' || line.back() == '\t' || line.back() == '\r'))
+    line.remove_suffix(1);
+  return d.substr(0, at) + std::string(line.substr(0, 200)) + " is defined twice (already " +
+         (type.empty() ? std::string("defined") : "a " + type) + ")";
+}
+
+}  // namespace
+
 toml::table parse_toml(std::string_view text, const std::string& source) {
   guard_toml(text, source);
   try {
@@ -156,7 +186,7 @@ toml::table parse_toml(std::string_view text, const std::string& source) {
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
     throw InputError(source + ":" + std::to_string(b.line) + ":" + std::to_string(b.column) +
-                     ": TOML syntax error: " + std::string(e.description()));
+                     ": TOML syntax error: " + parse_error_text(text, e));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <boost/crc.hpp>
 #include <cerrno>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <vector>
 
 namespace roughgas {
 
@@ -167,6 +169,28 @@ void clear_protected_inputs() {
   protected_inputs().clear();
 }
 
+namespace {
+std::mutex g_written_mutex;
+std::vector<std::string> g_written;
+void note_written(const std::string& path) {
+  std::lock_guard lock(g_written_mutex);
+  g_written.push_back(path);
+}
+}  // namespace
+
+std::vector<std::string> files_written_in(const std::string& dir) {
+  std::lock_guard lock(g_written_mutex);
+  std::vector<std::string> out;
+  const std::string prefix = dir + "/";
+  for (const auto& p : g_written)
+    if (p.size() > prefix.size() && p.compare(0, prefix.size(), prefix) == 0 &&
+        p.find('/', prefix.size()) == std::string::npos) {
+      std::string name = p.substr(prefix.size());
+      if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(std::move(name));
+    }
+  return out;
+}
+
 std::string make_temp_file(const std::string& path) {
   std::string name = parent_of(path) + "/." + leaf_of(path) + ".tmp-XXXXXX";
   const int fd = ::mkostemp(name.data(), O_CLOEXEC | O_NOFOLLOW);
@@ -193,6 +217,7 @@ void commit_temp_file(const std::string& temp, const std::string& path) {
     ::unlink(temp.c_str());
     fail("write", path, e);
   }
+  note_written(path);
 }
 
 void discard_temp_file(const std::string& temp) {
@@ -235,6 +260,7 @@ void write_file_atomic(const std::string& path, std::span<const std::byte> data)
     ::unlink(tmp.c_str());
     fail("write", path, e);
   }
+  note_written(path);
   // The rename itself reaches the disk with the folder.
   const int dfd = ::open(parent_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dfd >= 0) {

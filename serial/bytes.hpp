@@ -151,6 +151,10 @@ std::string make_temp_file(const std::string& path);
 void commit_temp_file(const std::string& temp, const std::string& path);
 void discard_temp_file(const std::string& temp);
 
+// The names (no folder) of the files this process wrote directly in DIR through the two
+// functions above (DIR spelled as in their paths), each once, in order: manifest.json's list.
+std::vector<std::string> files_written_in(const std::string& dir);
+
 // Inputs of the running command (scene file, shards, ...): no write above replaces them,
 // compared by filesystem identity (std::filesystem::equivalent).
 void protect_input(const std::string& path);

@@ -24,6 +24,7 @@ import json
 import math
 import os
 import re
+import stat
 
 from . import _core
 
@@ -419,17 +420,39 @@ def sweep(scene, vary, replicas=None, threads=None, seed=None, set=None, out=Non
             _core.write_sweep(out, path, [keys for keys, _ in axes],
                               [(list(p.items()), names[k], s)
                                for k, (p, _, s) in enumerate(results)])
-            with open(os.path.join(out, "sweep.json")) as f:
-                summary = json.load(f)
+            summary = json.loads(_read(os.path.join(out, "sweep.json")))
     finally:
         if folder is not None:
             folder.release()
     return SweepResult([(p, r) for p, r, _ in results], [keys for keys, _ in axes], summary, out)
 
 
-def _read(path):
-    with open(path, encoding="utf-8") as f:
-        return f.read()
+def _read(path, limit=1 << 30):
+    """A file of a results folder (untrusted: docs/untrusted-input.md): opened without blocking
+    and read only when it is a regular file (a FIFO or device would hang or never end), at
+    most `limit` bytes. Raises ValueError naming the path otherwise."""
+    path = os.fspath(path)
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except OSError as e:
+        raise ValueError(f"cannot read {path}: {e.strerror}") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise ValueError(f"cannot read {path}: not a regular file")
+        if st.st_size > limit:
+            raise ValueError(f"cannot read {path}: {st.st_size} bytes, above the {limit} read")
+        os.set_blocking(fd, True)
+        with os.fdopen(fd, "rb", closefd=True) as f:
+            fd = -1
+            data = f.read(st.st_size)
+    finally:
+        if fd >= 0:
+            os.close(fd)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(f"cannot read {path}: not UTF-8 ({e.reason})") from None
 
 
 def load(dir):
