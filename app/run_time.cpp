@@ -40,7 +40,9 @@ WorkEstimate estimate_work(const Scene& scene, int replicas) {
   // w ~ 2.4 (engine/cell_grid.hpp): about 0.59 / nu crossings per collision.
   const double lambda = std::numbers::pi / (4 * std::numbers::sqrt2 * m.area_fraction);
   w.crossings = w.collisions * 2 * 4 * lambda / (std::numbers::pi * 2.4);
-  w.crossing_work = 0.25 * w.crossings;  // a crossing is a cheap event (no pair search)
+  // Measured at N = 256 (one thread): 0.04 M collisions/s at nu = 1e-2, 4000/s at 1e-3, 320/s
+  // at 1e-4, i.e. a crossing costs about what a collision does.
+  w.crossing_work = w.crossings;
   // Kicks: f_dr per unit time over the span the collisions take at the steady collision rate.
   double f = 0;
   for (const auto* d : {&m.rotational, &m.translational})
@@ -92,7 +94,7 @@ std::optional<std::string> long_run_warning(const Scene& scene, int replicas, in
   std::string why;
   for (const auto& [work, text] : terms)
     if (work >= 0.1 * w.events()) why += (why.empty() ? "" : "; ") + text;
-  return "this run is estimated to take at least " + duration_text(seconds) + " on " +
+  return "this run is estimated to take about " + duration_text(seconds) + " on " +
          std::to_string(static_cast<int>(lanes)) + (lanes == 1 ? " thread" : " threads") + " at ~" +
          num(kEventsPerThreadSecond / 1e6) + " M events/s each: " + why +
          "; Ctrl-C or SIGTERM stops it";

@@ -19,7 +19,8 @@ struct WorkEstimate {
 WorkEstimate estimate_work(const Scene& scene, int replicas);
 
 // Collision-equivalent events per second of one thread on this kind of machine (docs/
-// performance.md measures 1.9-2.9 M collisions/s); a little above, so the estimate is a floor.
+// performance.md measures 1.9-2.9 M collisions/s, each with ~1.7 cell crossings at nu = 0.34,
+// so the estimate errs long by up to 2x in ordinary runs).
 inline constexpr double kEventsPerThreadSecond = 3e6;
 // Runs estimated longer than this are warned about.
 inline constexpr double kLongRunSeconds = 86400;
