@@ -32,7 +32,8 @@ const std::set<std::string>& known_names() {
       "timeseries.csv",   "snapshot.xyz",  "checkpoint.bin", "report.md",    "report.html",
       "results.tex",      "manifest.json", "sweep.json",     "sweep.csv",    "sweep.tex",
       "cost.json",        "cost.csv",      "cost.tex",       "knobs.tex",    "paper.json",
-      "paper_tables.tex", "pandoc.log",    "partial",        "theory.csv",   "theory.json"};
+      "paper_tables.tex", "pandoc.log",    "partial",        "theory.csv",   "theory.json",
+      "growth.json",      "growth.bin"};
   return s;
 }
 

@@ -33,8 +33,11 @@
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"
 #endif
+#include <nlohmann/json.hpp>
+
 #include "reports/process.hpp"
 #include "reports/report.hpp"
+#include "reports/report_parts.hpp"
 #include "reports/run_outputs.hpp"
 
 namespace roughgas::app {
@@ -379,6 +382,76 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
 
 namespace {
 
+// A run growing toward run.target checkpoints like any other: beside the ensemble's
+// checkpoint.bin of the batch in progress, growth.bin holds the finished batches' replicas and
+// growth.json the batches so far and the one in progress, so `--resume DIR` continues to the
+// same replicas and batches as an uninterrupted run.
+struct GrowthState {
+  std::vector<int> batches;  // replicas after each finished batch
+  int next = 0;              // the batch in progress ends there
+  int predicted_replicas = 0;
+  double predicted_cpu_s = 0;
+  analysis::Cost cost;
+};
+
+void save_growth(const std::string& dir, const std::string& fingerprint, const GrowthState& g,
+                 std::span<const ReplicaResult> finished) {
+  nlohmann::json j;
+  j["batches"] = g.batches;
+  j["next"] = g.next;
+  j["predicted_replicas"] = g.predicted_replicas;
+  j["predicted_cpu_s"] = g.predicted_cpu_s;
+  j["cost"] = {{"wall_s", g.cost.wall_s},
+               {"cpu_s", g.cost.cpu_s},
+               {"collisions", g.cost.collisions},
+               {"simulate_s", g.cost.simulate_s},
+               {"analyse_s", g.cost.analyse_s}};
+  if (!finished.empty())
+    save_results(dir + "/growth.bin", fingerprint, 0, static_cast<int>(finished.size()), finished);
+  write_text_atomic(dir + "/growth.json", j.dump(2) + "\n");
+}
+
+// The state save_growth wrote, checked against the scene (its fingerprint) and itself; throws
+// InputError naming the file otherwise.
+GrowthState load_growth(const std::string& dir, const std::string& fingerprint, int cap,
+                        std::vector<ReplicaResult>& finished) {
+  const std::string path = dir + "/growth.json";
+  GrowthState g;
+  try {
+    const auto j = reports::read_json(path);
+    g.batches = j.at("batches").get<std::vector<int>>();
+    g.next = j.at("next").get<int>();
+    g.predicted_replicas = j.value("predicted_replicas", 0);
+    g.predicted_cpu_s = j.value("predicted_cpu_s", 0.0);
+    const auto& c = j.at("cost");
+    g.cost.wall_s = c.value("wall_s", 0.0);
+    g.cost.cpu_s = c.value("cpu_s", 0.0);
+    g.cost.collisions = c.value("collisions", std::uint64_t{0});
+    g.cost.simulate_s = c.value("simulate_s", 0.0);
+    g.cost.analyse_s = c.value("analyse_s", 0.0);
+  } catch (const std::exception& e) {
+    throw InputError("--resume: " + path + " cannot be read: " + InputError::one_line(e.what()));
+  }
+  const int done = g.batches.empty() ? 0 : g.batches.back();
+  bool ok = g.next > done && g.next <= cap;
+  for (std::size_t i = 0; ok && i < g.batches.size(); ++i)
+    ok = g.batches[i] > (i ? g.batches[i - 1] : 0);
+  if (!ok) throw InputError("--resume: " + path + " holds an impossible batch plan");
+  if (done > 0) {
+    SavedResults saved;
+    try {
+      saved = load_results(dir + "/growth.bin");
+    } catch (const std::exception& e) {
+      throw InputError("--resume: " + dir + "/growth.bin cannot be read: " + e.what());
+    }
+    if (saved.fingerprint != fingerprint || saved.first != 0 || saved.last != done)
+      throw InputError("--resume: " + dir +
+                       "/growth.bin is not the finished batches of this scene");
+    finished = std::move(saved.results);
+  }
+  return g;
+}
+
 // run.target: replicas [0, n) in batches, each batch continuing where the last stopped (replica
 // k keeps its stream), summarised after each until every target is met or run.max_replicas.
 RunOutcome grow_into(const RunRequest& req) {
@@ -393,16 +466,44 @@ RunOutcome grow_into(const RunRequest& req) {
   analysis::Summary summary;
   RunRequest current = req;  // the ensemble so far (run.replicas = n)
   current.summarized = nullptr;
-  for (int n = std::min(scene.run.replicas, cap);;) {
+  const std::string fingerprint = scene_fingerprint(batch_scene);
+  const auto& cp = req.checkpoint;
+  const bool checkpointing = !req.dir.empty() && (cp.on_signal || cp.every_s > 0);
+  int n = std::min(scene.run.replicas, cap);
+  std::string resume_from = req.resume_from;
+  if (!resume_from.empty()) {
+    const GrowthState g =
+        load_growth(fs::path(resume_from).parent_path().string(), fingerprint, cap, all);
+    outcome.batches = g.batches;
+    outcome.predicted_replicas = g.predicted_replicas;
+    outcome.predicted_cpu_s = g.predicted_cpu_s;
+    cost = g.cost;
+    n = g.next;
+    current.scene.run.replicas = static_cast<int>(all.size());
+  }
+  for (;;) {
     EnsembleOptions o = ensemble_options(req);
     o.first = static_cast<int>(all.size());
     o.last = n;
-    o.fingerprint = scene_fingerprint(batch_scene);
+    o.fingerprint = fingerprint;
+    if (checkpointing) {
+      o.checkpoint_every_s = cp.every_s;
+      o.checkpoint_path = cp.path.empty() ? req.dir + "/checkpoint.bin" : cp.path;
+      save_growth(req.dir, fingerprint,
+                  {outcome.batches, n, outcome.predicted_replicas, outcome.predicted_cpu_s, cost},
+                  all);
+    }
     if (req.progress)
       o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, n - o.first));
     if (!req.quiet)
       std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
-    EnsembleRun run = run_ensemble(batch_scene, o);
+    EnsembleRun run = run_ensemble(batch_scene, o, resume_from);
+    resume_from.clear();
+    if (run.interrupted && checkpointing) {
+      RunOutcome out;  // checkpoint.bin, growth.bin and growth.json: `--resume DIR` continues
+      out.interrupted = true;
+      return out;
+    }
     if (run.interrupted || stop_flag(req).load()) {
       RunOutcome out;
       out.interrupted = true;
@@ -455,6 +556,11 @@ RunOutcome grow_into(const RunRequest& req) {
     }
     n = analysis::next_batch(check.need, n, threads, cap);
   }
+  if (!req.dir.empty()) {
+    std::error_code ec;
+    fs::remove(req.dir + "/growth.json", ec);
+    fs::remove(req.dir + "/growth.bin", ec);
+  }
   current.summarized = &summary;
   summary.target = outcome;
   RunOutcome out;
@@ -469,8 +575,14 @@ RunOutcome run_into(const RunRequest& req) {
   const Scene& scene = req.scene;
   const std::string& dir = req.dir;
   const int first = req.first, last = req.last_replica();
+  // Resuming a run that grows toward run.target: its folder holds growth.json beside the
+  // checkpoint.
+  std::error_code gec;
+  const bool growth_resume =
+      !req.resume_from.empty() &&
+      fs::exists(fs::path(req.resume_from).parent_path() / "growth.json", gec);
   bool grow = req.grow && !scene.run.target.empty() && first == 0 && last == scene.run.replicas &&
-              req.resume_from.empty();
+              (req.resume_from.empty() || growth_resume);
 #ifdef ROUGHGAS_MPI
   grow = grow && !distributed();
 #endif
@@ -481,13 +593,7 @@ RunOutcome run_into(const RunRequest& req) {
   if (const auto w = long_run_warning(scene, std::max(last - first, 0), thread_count(req));
       w && writer_rank())
     std::fprintf(stderr, "roughgas: warning: %s\n", w->c_str());
-  if (grow) {
-    if (req.checkpoint.every_s > 0 && !req.quiet)
-      std::fprintf(stderr,
-                   "roughgas: warning: --checkpoint-every: a run growing toward run.target writes "
-                   "no checkpoint; a signal keeps the finished batches' replicas instead\n");
-    return grow_into(req);
-  }
+  if (grow) return grow_into(req);
   EnsembleOptions o = ensemble_options(req);
   o.first = first;
   o.last = last;

@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tests/faults/fault_harness.hpp"
@@ -77,6 +79,50 @@ TEST(Replace, RemovesExactlyTheFilesTheManifestLists) {
   const auto r2 = run_here(d, {"run", scene, "--quiet", "--replace", "--out", "out"});
   ASSERT_EQ(r2.code, 0) << describe(r2);
   EXPECT_TRUE(fs::exists(d / "out/summary.json"));
+}
+
+// A run growing toward run.target checkpoints like any other: SIGTERM in its second batch,
+// then --resume, ends in the same replicas, batches and observables as an uninterrupted run
+// (it kept only the finished batch, and --resume found no checkpoint).
+TEST(Targets, AResumedTargetRunEndsInTheSameBits) {
+  ScratchDir d("target-resume");
+  const std::string scene = scene_file(d, kTiny);
+  const std::vector<std::string> base = {
+      "run",          scene,      "--threads",       "2",     "--set",
+      "system.N=256", "--set",    "run.sample=3000", "--set", "run.max_replicas=8",
+      "--target",     "T_tr=0.1%"};
+  auto with = [&](std::vector<std::string> extra) {
+    auto a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ASSERT_EQ(run_here(d, with({"--quiet", "--out", "whole"})).code, 0);
+  {
+    Child c(with({"--out", "cut"}), d.str());
+    bool second = false;
+    for (int i = 0; i < 600 && !second; ++i) {
+      second = c.err().find("replicas 2..") != std::string::npos;
+      if (!second) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(second) << c.err();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    c.signal_it(SIGTERM);
+    ASSERT_EQ(c.wait(20.0), 4) << c.err();
+  }
+  ASSERT_FALSE(fs::exists(d / "cut/summary.json"));
+  const auto r = run_here(d, with({"--quiet", "--resume", "cut"}));
+  ASSERT_EQ(r.code, 0) << describe(r);
+  const auto a = nlohmann::json::parse(read_text(d / "whole/summary.json"));
+  const auto b = nlohmann::json::parse(read_text(d / "cut/summary.json"));
+  EXPECT_EQ(a["target"]["batches"], b["target"]["batches"]);
+  EXPECT_EQ(a["replicas"], b["replicas"]);
+  for (const auto& [key, o] : a["observables"].items()) {
+    ASSERT_TRUE(b["observables"].contains(key)) << key;
+    EXPECT_EQ(o["value"], b["observables"][key]["value"]) << key;
+    EXPECT_EQ(o["text"], b["observables"][key]["text"]) << key;
+  }
+  for (const char* f : {"growth.json", "growth.bin", "checkpoint.bin"})
+    EXPECT_FALSE(fs::exists(d / ("cut/" + std::string(f)))) << f << " left";
 }
 
 // One replica has no replica spread: the method says so instead of "replica-spread SE (nan)".
