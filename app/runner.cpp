@@ -21,6 +21,7 @@
 #include "analysis/initial_state.hpp"
 #include "analysis/target.hpp"
 #include "analysis/version.hpp"
+#include "app/run_time.hpp"
 #include "ensemble/ensemble.hpp"
 #include "ensemble/memory.hpp"
 #include "fitting/work_context.hpp"
@@ -32,8 +33,11 @@
 #ifdef ROUGHGAS_MPI
 #include "ensemble/mpi/mpi_ensemble.hpp"
 #endif
+#include <nlohmann/json.hpp>
+
 #include "reports/process.hpp"
 #include "reports/report.hpp"
+#include "reports/report_parts.hpp"
 #include "reports/run_outputs.hpp"
 
 namespace roughgas::app {
@@ -139,6 +143,24 @@ analysis::Cost cost_of(const EnsembleRun& run) {
 bool shard_of(const Scene& scene, std::span<const ReplicaResult> results) {
   const int first = results.empty() ? 0 : results.front().index;
   return first != 0 || first + static_cast<int>(results.size()) != scene.run.replicas;
+}
+
+// The files this process wrote directly in DIR (serial/bytes.hpp keeps the list).
+std::vector<std::string> reports_files_written(const std::string& dir) {
+  return files_written_in(dir);
+}
+
+// `names` without repeats, in order, only those DIR now holds (a checkpoint is gone, say).
+std::vector<std::string> existing_unique(const std::string& dir,
+                                         const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const auto& n : names) {
+    std::error_code ec;
+    if (std::find(out.begin(), out.end(), n) == out.end() &&
+        fs::symlink_status(fs::path(dir) / n, ec).type() != fs::file_type::not_found && !ec)
+      out.push_back(n);
+  }
+  return out;
 }
 
 // summary.json alone (the completion marker), after replicas.bin and scene.toml.
@@ -330,6 +352,8 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
       throw Interrupted("interrupted during the report; kept: " + dir + "/replicas.bin and " + dir +
                         "/scene.toml (`roughgas report " + dir + "` finishes the folder)");
   };
+  // The files of an earlier manifest of this folder (`report DIR` rewrites only some of them).
+  const auto earlier = reports::manifest_files(dir);
   try {
     const auto t0 = Clock::now();
     reports::write_run_outputs(dir, summary, results);
@@ -340,7 +364,13 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
     analysis::Summary s = summary;
     s.cost.report_s = seconds_since(t0);
     s.cost.wall_s += s.cost.report_s;
-    reports::update_manifest_cost(dir, s);
+    // Every file of the folder this run made, for `--replace` to remove and nothing else.
+    std::vector<std::string> files = earlier.value_or(std::vector<std::string>{});
+    for (auto name : reports_files_written(dir)) files.push_back(std::move(name));
+    files = existing_unique(dir, files);
+    if (std::find(files.begin(), files.end(), "summary.json") == files.end())
+      files.push_back("summary.json");  // written next
+    reports::update_manifest_cost(dir, s, files);
     // The completion marker, after every other file of the folder (docs/contracts.md).
     reports::write_summary_json(dir, s);
     return s;
@@ -356,6 +386,76 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
 
 namespace {
 
+// A run growing toward run.target checkpoints like any other: beside the ensemble's
+// checkpoint.bin of the batch in progress, growth.bin holds the finished batches' replicas and
+// growth.json the batches so far and the one in progress, so `--resume DIR` continues to the
+// same replicas and batches as an uninterrupted run.
+struct GrowthState {
+  std::vector<int> batches;  // replicas after each finished batch
+  int next = 0;              // the batch in progress ends there
+  int predicted_replicas = 0;
+  double predicted_cpu_s = 0;
+  analysis::Cost cost;
+};
+
+void save_growth(const std::string& dir, const std::string& fingerprint, const GrowthState& g,
+                 std::span<const ReplicaResult> finished) {
+  nlohmann::json j;
+  j["batches"] = g.batches;
+  j["next"] = g.next;
+  j["predicted_replicas"] = g.predicted_replicas;
+  j["predicted_cpu_s"] = g.predicted_cpu_s;
+  j["cost"] = {{"wall_s", g.cost.wall_s},
+               {"cpu_s", g.cost.cpu_s},
+               {"collisions", g.cost.collisions},
+               {"simulate_s", g.cost.simulate_s},
+               {"analyse_s", g.cost.analyse_s}};
+  if (!finished.empty())
+    save_results(dir + "/growth.bin", fingerprint, 0, static_cast<int>(finished.size()), finished);
+  write_text_atomic(dir + "/growth.json", j.dump(2) + "\n");
+}
+
+// The state save_growth wrote, checked against the scene (its fingerprint) and itself; throws
+// InputError naming the file otherwise.
+GrowthState load_growth(const std::string& dir, const std::string& fingerprint, int cap,
+                        std::vector<ReplicaResult>& finished) {
+  const std::string path = dir + "/growth.json";
+  GrowthState g;
+  try {
+    const auto j = reports::read_json(path);
+    g.batches = j.at("batches").get<std::vector<int>>();
+    g.next = j.at("next").get<int>();
+    g.predicted_replicas = j.value("predicted_replicas", 0);
+    g.predicted_cpu_s = j.value("predicted_cpu_s", 0.0);
+    const auto& c = j.at("cost");
+    g.cost.wall_s = c.value("wall_s", 0.0);
+    g.cost.cpu_s = c.value("cpu_s", 0.0);
+    g.cost.collisions = c.value("collisions", std::uint64_t{0});
+    g.cost.simulate_s = c.value("simulate_s", 0.0);
+    g.cost.analyse_s = c.value("analyse_s", 0.0);
+  } catch (const std::exception& e) {
+    throw InputError("--resume: " + path + " cannot be read: " + InputError::one_line(e.what()));
+  }
+  const int done = g.batches.empty() ? 0 : g.batches.back();
+  bool ok = g.next > done && g.next <= cap;
+  for (std::size_t i = 0; ok && i < g.batches.size(); ++i)
+    ok = g.batches[i] > (i ? g.batches[i - 1] : 0);
+  if (!ok) throw InputError("--resume: " + path + " holds an impossible batch plan");
+  if (done > 0) {
+    SavedResults saved;
+    try {
+      saved = load_results(dir + "/growth.bin");
+    } catch (const std::exception& e) {
+      throw InputError("--resume: " + dir + "/growth.bin cannot be read: " + e.what());
+    }
+    if (saved.fingerprint != fingerprint || saved.first != 0 || saved.last != done)
+      throw InputError("--resume: " + dir +
+                       "/growth.bin is not the finished batches of this scene");
+    finished = std::move(saved.results);
+  }
+  return g;
+}
+
 // run.target: replicas [0, n) in batches, each batch continuing where the last stopped (replica
 // k keeps its stream), summarised after each until every target is met or run.max_replicas.
 RunOutcome grow_into(const RunRequest& req) {
@@ -370,16 +470,44 @@ RunOutcome grow_into(const RunRequest& req) {
   analysis::Summary summary;
   RunRequest current = req;  // the ensemble so far (run.replicas = n)
   current.summarized = nullptr;
-  for (int n = std::min(scene.run.replicas, cap);;) {
+  const std::string fingerprint = scene_fingerprint(batch_scene);
+  const auto& cp = req.checkpoint;
+  const bool checkpointing = !req.dir.empty() && (cp.on_signal || cp.every_s > 0);
+  int n = std::min(scene.run.replicas, cap);
+  std::string resume_from = req.resume_from;
+  if (!resume_from.empty()) {
+    const GrowthState g =
+        load_growth(fs::path(resume_from).parent_path().string(), fingerprint, cap, all);
+    outcome.batches = g.batches;
+    outcome.predicted_replicas = g.predicted_replicas;
+    outcome.predicted_cpu_s = g.predicted_cpu_s;
+    cost = g.cost;
+    n = g.next;
+    current.scene.run.replicas = static_cast<int>(all.size());
+  }
+  for (;;) {
     EnsembleOptions o = ensemble_options(req);
     o.first = static_cast<int>(all.size());
     o.last = n;
-    o.fingerprint = scene_fingerprint(batch_scene);
+    o.fingerprint = fingerprint;
+    if (checkpointing) {
+      o.checkpoint_every_s = cp.every_s;
+      o.checkpoint_path = cp.path.empty() ? req.dir + "/checkpoint.bin" : cp.path;
+      save_growth(req.dir, fingerprint,
+                  {outcome.batches, n, outcome.predicted_replicas, outcome.predicted_cpu_s, cost},
+                  all);
+    }
     if (req.progress)
       o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, n - o.first));
     if (!req.quiet)
       std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
-    EnsembleRun run = run_ensemble(batch_scene, o);
+    EnsembleRun run = run_ensemble(batch_scene, o, resume_from);
+    resume_from.clear();
+    if (run.interrupted && checkpointing) {
+      RunOutcome out;  // checkpoint.bin, growth.bin and growth.json: `--resume DIR` continues
+      out.interrupted = true;
+      return out;
+    }
     if (run.interrupted || stop_flag(req).load()) {
       RunOutcome out;
       out.interrupted = true;
@@ -433,6 +561,11 @@ RunOutcome grow_into(const RunRequest& req) {
     }
     n = analysis::next_batch(check.need, n, threads, cap);
   }
+  if (!req.dir.empty()) {
+    std::error_code ec;
+    fs::remove(req.dir + "/growth.json", ec);
+    fs::remove(req.dir + "/growth.bin", ec);
+  }
   current.summarized = &summary;
   summary.target = outcome;
   RunOutcome out;
@@ -447,21 +580,25 @@ RunOutcome run_into(const RunRequest& req) {
   const Scene& scene = req.scene;
   const std::string& dir = req.dir;
   const int first = req.first, last = req.last_replica();
+  // Resuming a run that grows toward run.target: its folder holds growth.json beside the
+  // checkpoint.
+  std::error_code gec;
+  const bool growth_resume =
+      !req.resume_from.empty() &&
+      fs::exists(fs::path(req.resume_from).parent_path() / "growth.json", gec);
   bool grow = req.grow && !scene.run.target.empty() && first == 0 && last == scene.run.replicas &&
-              req.resume_from.empty();
+              (req.resume_from.empty() || growth_resume);
 #ifdef ROUGHGAS_MPI
   grow = grow && !distributed();
 #endif
   // Refused as bad input before the ensemble allocates its result slots (the byte figure).
   check_memory(scene, std::min(thread_count(req), std::max(last - first, 1)),
                std::max(last - first, 0));
-  if (grow) {
-    if (req.checkpoint.every_s > 0 && !req.quiet)
-      std::fprintf(stderr,
-                   "roughgas: warning: --checkpoint-every: a run growing toward run.target writes "
-                   "no checkpoint; a signal keeps the finished batches' replicas instead\n");
-    return grow_into(req);
-  }
+  // Said even with --quiet, before anything runs: a run of days looks like a hang otherwise.
+  if (const auto w = long_run_warning(scene, std::max(last - first, 0), thread_count(req));
+      w && writer_rank())
+    std::fprintf(stderr, "roughgas: warning: %s\n", w->c_str());
+  if (grow) return grow_into(req);
   EnsembleOptions o = ensemble_options(req);
   o.first = first;
   o.last = last;
