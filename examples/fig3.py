@@ -56,8 +56,12 @@ def panel(ax, res, name, title, symbol):
     fit = res.fits.get(name, {}).get("default", {})  # summary.json's fits.<name>.default
     alpha = res.observables.get("alpha_" + name)
     if fit.get("converged"):
+        # Both errors, value(statistical)(fit-range systematic): the second is often the larger.
+        a_text = f"{alpha['text']}" if alpha else f"{fit['alpha']:.3f}"
+        if alpha and "systematic" in alpha:
+            a_text += " (stat.)(fit range)"
         ax.plot(xx, fit["A"] * np.exp(-fit["B"] * np.abs(xx) ** fit["alpha"]), "--", color="C3",
-                lw=1.5, label=f"fit, α = {alpha['text'] if alpha else fit['alpha']:s}")
+                lw=1.5, label=f"fit, α = {a_text}")
     pa, pe = PAPER_ALPHA[name]
     ax.plot(xx, unit_variance_gn(xx, pa), ":", color="C2", lw=1.5,
             label=f"paper, α = {pa:.2f}({round(pe * 100)})")

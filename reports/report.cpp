@@ -864,8 +864,17 @@ std::string sweep_csv(const analysis::Sweep& sweep) {
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
     for (const auto& [k, v] : p.summary.observables) obs.insert(k);
   }
+  // A fitted exponent has two errors: its statistical error in k_error and its fit-range
+  // systematic in k_systematic, the two brackets of its text.
+  std::set<std::string> systematic;
+  for (const auto& p : sweep.points)
+    for (const auto& [k, v] : p.summary.observables)
+      if (v.systematic_fit_range) systematic.insert(k);
   for (const auto& k : keys) o << k << ",";
-  for (const auto& k : obs) o << k << "," << k << "_error,";
+  for (const auto& k : obs) {
+    o << k << "," << k << "_error,";
+    if (systematic.count(k)) o << k << "_systematic,";
+  }
   o << "steady_state\n";
   for (const auto& p : sweep.points) {
     const auto values = point_values(p);
@@ -878,8 +887,12 @@ std::string sweep_csv(const analysis::Sweep& sweep) {
         o << g_text(v->value, 17) << ",";
         if (v->error) o << g_text(*v->error, 17);
         o << ",";
+        if (systematic.count(k)) {
+          if (v->systematic_fit_range) o << g_text(*v->systematic_fit_range, 17);
+          o << ",";
+        }
       } else {
-        o << ",,";
+        o << (systematic.count(k) ? ",,," : ",,");
       }
     }
     o << steady_cell(p.summary) << "\n";

@@ -39,9 +39,9 @@ std::string latex_cell(const std::string& text);
 
 // The observables shown first, in this order; others follow alphabetically.
 const std::vector<std::string>& headline_observables();
-// Text of observable `key` of a summary, or "—" when absent.
-// obs_text_both: fitted exponents as value(statistical)(fit-range systematic) where the
-// summary has both errors, else the same as obs_text.
+// Text of observable `key` of a summary, or "—" when absent: a fitted exponent as
+// value(statistical)(fit-range systematic) where the summary has both errors (summary.json's
+// text_with_systematic), so no table drops the systematic. obs_text_both is the same.
 std::string obs_text_both(const analysis::Summary& summary, const std::string& key);
 // One word for how an observable was obtained ("mean", "ratio", "bootstrap", ...), from its
 // method text.

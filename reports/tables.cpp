@@ -100,14 +100,13 @@ const std::vector<std::string>& headline_observables() {
 
 std::string obs_text(const analysis::Summary& s, const std::string& key) {
   const auto* o = s.find(key);
-  return o ? o->text : "—";
-}
-
-std::string obs_text_both(const analysis::Summary& s, const std::string& key) {
-  const auto* o = s.find(key);
   if (!o) return "—";
   if (o->text_with_systematic && !o->text_with_systematic->empty()) return *o->text_with_systematic;
   return o->text;
+}
+
+std::string obs_text_both(const analysis::Summary& s, const std::string& key) {
+  return obs_text(s, key);
 }
 
 std::string method_word(const std::string& m) {

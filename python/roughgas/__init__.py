@@ -190,7 +190,10 @@ class Result:
     summary      summary.json as a dict (docs/contracts.md)
     observables  {name: {"value", "error", "text", "method"}} (error None where none can be
                  given); the PDG text carries the uncertainty, method says how it was obtained;
-                 alpha_omega and alpha_v add "chi2_lambda", "ndf" and "p_value_toys" of their fit
+                 alpha_omega and alpha_v: "text" is value(statistical)(fit-range systematic),
+                 e.g. "1.863(9)(450)", "error" the statistical error, "systematic" the
+                 fit-range one, "text_statistical" the text with the first bracket only; and
+                 "chi2_lambda", "ndf" and "p_value_toys" of their fit
     replicas     one dict per replica (the columns of replicas.csv): pandas.DataFrame(r.replicas)
     histogram(n) the merged histogram "omega" or "v" (Histogram)
     timeseries   every replica's sampling instants (the rows of timeseries.csv)
@@ -210,8 +213,17 @@ class Result:
 
     @property
     def observables(self):
-        out = {k: {"value": o.get("value"), "error": o.get("error"), "text": o.get("text"),
-                   "method": o.get("method")} for k, o in self.summary["observables"].items()}
+        out = {}
+        for k, o in self.summary["observables"].items():
+            # A fitted exponent's text carries both errors, value(statistical)(fit-range
+            # systematic), as summary.json's text_with_systematic; the one-error text is
+            # text_statistical, and systematic the second bracket's number.
+            both = o.get("text_with_systematic")
+            out[k] = {"value": o.get("value"), "error": o.get("error"),
+                      "text": both or o.get("text"), "method": o.get("method")}
+            if both:
+                out[k].update(text_statistical=o.get("text"),
+                              systematic=o.get("systematic_fit_range"))
         # A fitted exponent carries the goodness of fit of the fit it comes from.
         for name, f in self.summary.get("fits", {}).items():
             key, fit = "alpha_" + name, f.get("default", {})
@@ -357,6 +369,8 @@ class SweepResult:
             for k, o in res.observables.items():
                 row[k] = o["value"]
                 row[k + "_error"] = o["error"]
+                if "systematic" in o:  # a fitted exponent: both errors, as sweep.csv has them
+                    row[k + "_systematic"] = o["systematic"]
             rows.append(row)
         return rows
 

@@ -55,8 +55,15 @@ def test_result_parts(small):
         o = obs[key]
         # A fitted exponent carries the goodness of fit of its fit.
         gof = {"chi2_lambda", "ndf", "p_value_toys"} if key.startswith("alpha_") else set()
-        assert set(o) == {"value", "error", "text", "method"} | gof
+        both = {"text_statistical", "systematic"} if key.startswith("alpha_") else set()
+        assert set(o) == {"value", "error", "text", "method"} | gof | both
         assert math.isfinite(o["value"]) and o["error"] > 0 and o["text"] and o["method"]
+    for key in ("alpha_omega", "alpha_v"):
+        # Copied into a paper, text keeps the fit-range systematic beside the statistical error.
+        o, s = obs[key], small.summary["observables"][key]
+        assert o["text"] == s["text_with_systematic"] == o["text_statistical"] + o["text"][
+            len(o["text_statistical"]):] and o["text"].count("(") == 2
+        assert o["text_statistical"] == s["text"] and o["systematic"] > 0
     for key in ("alpha_omega", "alpha_v"):
         fit = small.fits[key[len("alpha_"):]]["default"]
         assert obs[key]["chi2_lambda"] == fit["chi2_lambda"] and obs[key]["ndf"] == fit["ndf"] > 0
