@@ -121,13 +121,15 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       fit_method_text;
   std::vector<std::string> vary_text, target_text;
 
-  auto scene_arg = [&](CLI::App* sub) {
-    sub->add_option("SCENE", cl.scene, "scene file (TOML)")->required();
+  auto scene_arg = [&](CLI::App* sub, bool required = true) {
+    auto* o = sub->add_option("SCENE", cl.scene, "scene file (TOML)");
+    if (required) o->required();
   };
   auto set_option = [&](CLI::App* sub) {
     sub->add_option("--set", cl.sets, "override a scene key, e.g. --set collision.r=0.1")
         ->type_name("KEY=VALUE")
         ->expected(1)
+        ->allow_extra_args(false)
         ->take_all();
   };
   auto threads_option = [&](CLI::App* sub) {
@@ -139,8 +141,8 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
                   "the output folder may hold an earlier run: remove its files first");
   };
   // The options run, sweep and cost share.
-  auto run_options = [&](CLI::App* sub) {
-    scene_arg(sub);
+  auto run_options = [&](CLI::App* sub, bool scene_required = true) {
+    scene_arg(sub, scene_required);
     sub->add_option("--replicas", replicas_text,
                     "replicas N (overrides run.replicas), or A:B to run only replicas A..B-1 "
                     "as a shard for merge")
@@ -153,7 +155,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
     sub->add_option("--checkpoint-every", checkpoint_text,
                     "write a checkpoint every SECONDS of wall time (0: never)")
         ->type_name("SECONDS");
-    sub->add_option("--resume", cl.resume, "continue the run checkpointed in DIR")
+    sub->add_option("--resume", cl.resume,
+                    "continue the run checkpointed in DIR; a finished run in DIR with "
+                    "--replicas N grows to N replicas (SCENE may be left out)")
         ->type_name("DIR");
     replace_flag(sub);
   };
@@ -166,10 +170,11 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
                     "run.max_replicas (sets run.target)")
         ->type_name("KEY=ERROR")
         ->expected(1)
+        ->allow_extra_args(false)
         ->take_all();
   };
   CLI::App* run = app.add_subcommand("run", "simulate a scene and write DIR/summary.json");
-  run_options(run);
+  run_options(run, false);  // SCENE: required unless --resume names a finished run
   grow_option(run);
 
   CLI::App* sweep = app.add_subcommand("sweep", "run a scene over a grid of key values");
@@ -270,6 +275,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
         "roughgas --help)");
   }
   cl.command = subs.front()->get_name();
+  if (cl.command == "run" && cl.scene.empty() && cl.resume.empty())
+    throw InputError("roughgas run: SCENE is required (or --resume DIR of a finished run with "
+                     "--replicas N) (see roughgas run --help)");
 
   if (!replicas_text.empty()) parse_replicas(replicas_text, cl);
   if (!threads_text.empty()) cl.threads = positive_int("--threads", threads_text);

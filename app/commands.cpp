@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "analysis/initial_state.hpp"
 #include "app/cli_requests.hpp"
@@ -18,6 +20,7 @@
 #include "reports/summary_json.hpp"
 #include "reports/theory_table.hpp"
 #include "scene/input_error.hpp"
+#include "scene/keys.hpp"
 #include "scene/parser.hpp"
 #include "serial/bytes.hpp"
 #ifdef ROUGHGAS_MPI
@@ -29,7 +32,129 @@ namespace roughgas::app {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+
+// The first scene key whose value differs between a and b, as "KEY = A (label_a) against B
+// (label_b)"; empty when every key agrees. Says why two runs cannot be one ensemble.
+std::string scene_difference(const Scene& a, const std::string& label_a, const Scene& b,
+                             const std::string& label_b) {
+  const auto text = [](const KeyValue& v) {
+    return std::visit(
+        [](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, std::string>)
+            return x;
+          else
+            return json(x).dump();
+        },
+        v);
+  };
+  for (const auto& k : scene_keys()) {
+    if (k.is_table()) continue;
+    const bool pa = key_present(a, k), pb = key_present(b, k);
+    if (!pa && !pb) continue;
+    const std::string va = pa ? text(k.field.get(a)) : "absent",
+                      vb = pb ? text(k.field.get(b)) : "absent";
+    if (va != vb)
+      return std::string(k.key) + " = " + va + " (" + label_a + ") against " + vb + " (" +
+             label_b + ")";
+  }
+  return {};
+}
+
+// The name a resolved scene's text (scene.toml, a fingerprint) gives in its header line:
+// # roughgas scene "NAME", resolved ...
+std::string recorded_name(const std::string& fingerprint) {
+  if (const auto a = fingerprint.find('"'); a != std::string::npos && a < 40)
+    if (const auto b = fingerprint.find("\", resolved", a + 1); b != std::string::npos)
+      return fingerprint.substr(a + 1, b - a - 1);
+  return "scene";
+}
+
+// `run [SCENE] --resume DIR --replicas N` on a finished run of n < N replicas: runs only
+// replicas n..N-1 and analyses all N in DIR, the bits of an N-replica run made at once.
+int grow_finished_run(const CommandLine& cl) {
+  const std::string dir = cl.resume;
+  if (!cl.out.empty() && !(fs::exists(cl.out) && fs::equivalent(cl.out, dir)))
+    throw InputError("--resume " + dir + " --out " + cl.out +
+                     ": a finished run grows in its own folder (leave out --out)");
+  SavedResults saved;
+  try {
+    saved = load_results(dir + "/replicas.bin");
+  } catch (const std::exception& e) {
+    throw InputError("--resume " + dir + ": " + dir + "/replicas.bin cannot be read: " + e.what());
+  }
+  const int n = saved.last;
+  if (saved.first != 0)
+    throw InputError("--resume " + dir + ": it holds the shard " + std::to_string(saved.first) +
+                     ":" + std::to_string(saved.last) + " (combine shards with `roughgas merge`)");
+  if (!cl.replicas || cl.replica_range || *cl.replicas <= n)
+    throw InputError("--resume " + dir + ": the run there is finished (" + std::to_string(n) +
+                     " replicas, no checkpoint.bin); --replicas N with N > " + std::to_string(n) +
+                     " grows it to N replicas");
+  Scene scene = parse_scene_string(saved.fingerprint, {}, recorded_name(saved.fingerprint));
+  analysis::resolve_initial_state(scene);
+  if (!cl.scene.empty() || !cl.sets.empty() || cl.seed) {
+    // A scene (or override) given must be the folder's: only run.replicas may change.
+    SceneSource src = scene_source(cl);
+    if (src.path.empty()) src.toml = saved.fingerprint, src.name = scene.name;
+    Scene given = load_scene(src);
+    given.run.replicas = n;
+    if (const auto d = scene_difference(given, cl.scene.empty() ? "--set" : cl.scene, scene,
+                                        dir + "/scene.toml");
+        !d.empty())
+      throw InputError("--resume " + dir + ": " + d +
+                       "; only run.replicas may change when a run grows");
+  }
+  scene.run.replicas = *cl.replicas;
+  analysis::Cost done;
+  try {
+    const auto before = reports::summary_from_json(
+        json::parse(read_text_file(dir + "/summary.json", std::size_t{1} << 30)));
+    scene.name = before.scene.name;
+    scene.source_path = before.scene.source_path;
+    done = before.cost;
+  } catch (const std::exception&) {
+    for (const auto& r : saved.results) done.cpu_s += r.cpu_s;  // name and cost informational
+  }
+  done.collisions = 0;
+  for (const auto& r : saved.results) done.collisions += r.collisions_total;
+  ClaimOptions claim;
+  claim.resume = dir;
+  OutputFolder folder = claim_output_folder(dir, cl, claim);
+  reports::start_probing_tools();
+  RunRequest req = run_request(cl, scene);
+  req.dir = dir;
+  req.first = n;
+  req.last = scene.run.replicas;
+  req.finished = &saved.results;
+  req.finished_cost = done;
+  req.grow = false;
+  // No checkpoint: an interruption leaves the folder's finished run as it was.
+  req.checkpoint.on_signal = false;
+  req.checkpoint.every_s = 0;
+  if (!cl.quiet)
+    std::fprintf(stderr, "growing %s from %d to %d replicas (replicas %d..%d)\n", dir.c_str(), n,
+                 scene.run.replicas, n, scene.run.replicas - 1);
+  const RunOutcome out = run_into(req);
+  if (out.interrupted) {
+    std::fprintf(stderr, "roughgas: interrupted; %s still holds its finished %d-replica run\n",
+                 dir.c_str(), n);
+    return kExitInterrupted;
+  }
+  if (!cl.quiet) print_summary_line(out.summary, dir);
+  return out.summary.replica_failures.empty() ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
 int run_command(const CommandLine& cl) {
+  if (!cl.resume.empty() && !fs::exists(cl.resume + "/checkpoint.bin") &&
+      fs::exists(cl.resume + "/summary.json") && fs::exists(cl.resume + "/replicas.bin"))
+    return grow_finished_run(cl);
+  if (cl.scene.empty())
+    throw InputError("--resume " + cl.resume +
+                     ": continuing a checkpoint needs the SCENE it was run with");
   const Scene scene = load_scene(cl);
   int first = 0, last = scene.run.replicas;
   if (cl.replica_range) {
@@ -226,8 +351,21 @@ int merge_command(const CommandLine& cl) {
       throw InputError("shard " + d + ": " + e.what());
     }
     if (fingerprint.empty()) fingerprint = shards.back().first.fingerprint;
-    if (shards.back().first.fingerprint != fingerprint)
-      throw InputError("shard " + d + " was run with another scene or seed than " + cl.shards[0]);
+    if (shards.back().first.fingerprint != fingerprint) {
+      // Name the key: run.replicas differs for a shard of a larger ensemble than the first's.
+      std::string why;
+      try {
+        why = scene_difference(parse_scene_string(shards.back().first.fingerprint, {}, "shard"),
+                               d, parse_scene_string(fingerprint, {}, "shard"), cl.shards[0]);
+      } catch (const std::exception&) {
+      }
+      throw InputError("shard " + d + " was run with another scene than " + cl.shards[0] +
+                       (why.empty() ? std::string(" (another scene or seed)") : ": " + why) +
+                       (why.rfind("run.replicas", 0) == 0
+                            ? "; the shards of one ensemble share run.replicas (to grow a "
+                              "finished run: roughgas run --resume DIR --replicas N)"
+                            : ""));
+    }
     try {
       const auto s = reports::summary_from_json(
           json::parse(read_text_file(d + "/summary.json", std::size_t{1} << 30)));

@@ -443,7 +443,7 @@ RunOutcome run_into(const RunRequest& req) {
   const std::string& dir = req.dir;
   const int first = req.first, last = req.last_replica();
   bool grow = req.grow && !scene.run.target.empty() && first == 0 && last == scene.run.replicas &&
-              req.resume_from.empty();
+              req.resume_from.empty() && !req.finished;
 #ifdef ROUGHGAS_MPI
   grow = grow && !distributed();
 #endif
@@ -503,7 +503,19 @@ RunOutcome run_into(const RunRequest& req) {
     out.interrupted = true;
     return out;
   }
-  out.summary = write_outputs(req, run.results, cost_of(run));
+  if (req.finished) {
+    // The earlier replicas first: the ensemble in replica order, as if run at once.
+    std::vector<ReplicaResult> all = *req.finished;
+    for (auto& r : run.results) all.push_back(std::move(r));
+    auto cost = cost_of(run);
+    const auto& f = req.finished_cost;
+    cost.wall_s += f.simulate_s, cost.simulate_s += f.simulate_s;
+    cost.cpu_s += f.cpu_s, cost.collisions += f.collisions;
+    run.results = std::move(all);
+    out.summary = write_outputs(req, run.results, cost);
+  } else {
+    out.summary = write_outputs(req, run.results, cost_of(run));
+  }
   if (req.results_out) *req.results_out = std::move(run.results);
   return out;
 }

@@ -58,6 +58,12 @@ struct RunRequest {
   int threads = 0;  // <= 0: default_threads()
   Checkpointing checkpoint;
   std::string resume_from;  // a checkpoint to continue from
+  // Given: replicas [0, first) of this scene, already run (a finished folder grown with `run
+  // --resume DIR --replicas N`, their cost in finished_cost). run_into runs only [first, last)
+  // and analyses all of them as one ensemble: replica k keeps its stream, so the result is the
+  // bits of the whole ensemble run at once.
+  const std::vector<ReplicaResult>* finished = nullptr;
+  analysis::Cost finished_cost;
   // run.target grows a whole ensemble in batches (not when resuming, not under MPI); false:
   // exactly run.replicas.
   bool grow = true;

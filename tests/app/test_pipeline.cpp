@@ -127,6 +127,44 @@ TEST(Pipeline, AShardWritesItsReplicasAndAShortSummaryAndMergeTheReport) {
   EXPECT_EQ(s["observables"].dump(), summary_of(d / "all")["observables"].dump());
 }
 
+// Replica k's stream depends only on (seed, k): a finished run grown to more replicas is the
+// ensemble run at once, bit for bit, and only the new replicas are simulated.
+TEST(Pipeline, GrowingAFinishedRunEqualsRunningAllReplicasAtOnce) {
+  ScratchDir d("grow-finished");
+  const auto scene = scene_file(d, kScene);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "g").code, 0);
+  const auto g = run_cli("run --resume " + d / "g" + " --replicas 4");
+  ASSERT_EQ(g.code, 0) << g.output;
+  EXPECT_NE(g.output.find("replicas 2..3"), std::string::npos) << g.output;
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 4 --out " + d / "all").code, 0);
+  const json a = summary_of(d / "g"), b = summary_of(d / "all");
+  EXPECT_EQ(a["replicas"], 4);
+  EXPECT_EQ(a["observables"].dump(), b["observables"].dump());
+  EXPECT_EQ(a["fits"].dump(), b["fits"].dump());
+  EXPECT_EQ(a["scene"].dump(), b["scene"].dump());
+  EXPECT_EQ(read_text(d / "g/histograms.csv"), read_text(d / "all/histograms.csv"));
+  // Not fewer replicas, and not another scene: the message names the key.
+  const auto fewer = run_cli("run --resume " + d / "g" + " --replicas 3");
+  EXPECT_EQ(fewer.code, 2);
+  EXPECT_NE(fewer.output.find("N > 4"), std::string::npos) << fewer.output;
+  const auto other = run_cli("run " + scene + " --set collision.r=0.6 --resume " + d / "g" +
+                             " --replicas 6");
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.output.find("collision.r = 0.6"), std::string::npos) << other.output;
+}
+
+TEST(Pipeline, MergeNamesTheKeyTheShardsDifferIn) {
+  ScratchDir d("merge-differs");
+  const auto scene = scene_file(d, kScene);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "a").code, 0);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --set run.replicas=6 --replicas 2:6 --out " + d / "b").code,
+            0);
+  const auto m = run_cli("merge " + d / "m" + " " + d / "a" + " " + d / "b" + " --quiet");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.output.find("run.replicas = 6"), std::string::npos) << m.output;
+  EXPECT_NE(m.output.find("--resume"), std::string::npos) << m.output;
+}
+
 // report --fit-range/--fit-method re-fit from replicas.bin: the window [-3, 3]
 // gives the alpha the run's own fit-range scan found at |x| <= 3, and least squares the alpha of
 // the paper's fit, each now with the bootstrap error; the simulation is not rerun.
