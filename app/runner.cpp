@@ -21,6 +21,7 @@
 #include "analysis/initial_state.hpp"
 #include "analysis/target.hpp"
 #include "analysis/version.hpp"
+#include "app/progress.hpp"
 #include "ensemble/ensemble.hpp"
 #include "ensemble/memory.hpp"
 #include "fitting/work_context.hpp"
@@ -54,58 +55,6 @@ bool distributed() {
   return mpi::world_size() > 1;
 }
 #endif
-
-class ProgressPrinter {
- public:
-  ProgressPrinter(bool quiet, std::uint64_t expected_collisions)
-      : quiet_(quiet), tty_(isatty(2)), expected_(expected_collisions) {}
-  void operator()(const Progress& p) {
-    if (quiet_) return;
-    // On a terminal redraw one line; in a log, print a plain line every 10 s.
-    if (!tty_ && p.elapsed_s - last_ < 10.0 && p.done < p.total) return;
-    last_ = p.elapsed_s;
-    const double rate = p.elapsed_s > 0 ? p.collisions / p.elapsed_s : 0.0;
-    const double left = expected_ > p.collisions ? double(expected_ - p.collisions) : 0.0;
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "replicas %d/%d done, %.2f M collisions/s, ETA %.0f s", p.done,
-                  p.total, rate / 1e6, rate > 0 ? left / rate : 0.0);
-    if (tty_) {
-      std::fprintf(stderr, "\r%s\033[K", buf);
-      if (p.done == p.total) std::fprintf(stderr, "\n");
-    } else {
-      std::fprintf(stderr, "%s\n", buf);
-    }
-  }
-
-  // A step of the analysis: "analysing: bootstrap 312/1999".
-  static void analysis_step(bool quiet, std::string_view step, int done, int total) {
-    if (quiet) return;
-    const bool tty = isatty(2);
-    static auto last = Clock::now() - std::chrono::hours(1);
-    const auto now = Clock::now();
-    if (!tty && now - last < std::chrono::seconds(10) && done < total) return;
-    last = now;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "analysing: %.*s %d/%d", static_cast<int>(step.size()),
-                  step.data(), done, total);
-    if (tty) {
-      std::fprintf(stderr, "\r%s\033[K", buf);
-    } else {
-      std::fprintf(stderr, "%s\n", buf);
-    }
-  }
-
- private:
-  bool quiet_, tty_;
-  std::uint64_t expected_;
-  double last_ = -1e9;
-};
-
-std::uint64_t expected_collisions(const Scene& scene, int replicas) {
-  return static_cast<std::uint64_t>((scene.run.equilibrate + scene.run.sample) * scene.model.N /
-                                    2.0) *
-         replicas;
-}
 
 const std::atomic<bool>& stop_flag(const RunRequest& req) {
   return req.stop ? *req.stop : g_interrupt;
@@ -213,10 +162,10 @@ analysis::Summary summarize_run(const RunRequest& req, std::span<const ReplicaRe
   if (shard) ao.bootstrap_resamples = ao.toys = 0;  // merge does them over all replicas
   const bool quiet = req.quiet || !req.progress || !writer_rank();
   ao.progress = [quiet](std::string_view step, int done, int total) {
-    ProgressPrinter::analysis_step(quiet, step, done, total);
+    analysis_progress(quiet, step, done, total);
   };
   auto summary = analysis::summarize(scene, results, ao);
-  if (!quiet && isatty(2)) std::fprintf(stderr, "\r\033[K");  // end the progress line
+  end_progress_line(quiet);
   if (stop_flag(req).load())
     throw Interrupted(dir.empty() ? std::string("interrupted during the analysis")
                                   : "interrupted during the analysis; kept: " + dir +
@@ -313,12 +262,13 @@ analysis::Summary write_outputs(const RunRequest& req, std::span<const ReplicaRe
   if (dir.empty()) return summary;  // no folder: the caller keeps the numbers
   fs::remove(dir + "/checkpoint.bin", ec);
   if (shard_of(scene, results)) return write_shard_files(dir, summary);
-  return write_run_files(dir, summary, results, req.figures, &stop_flag(req));
+  return write_run_files(dir, summary, results, req.figures, &stop_flag(req),
+                         !req.quiet && req.progress && writer_rank());
 }
 
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
                                   std::span<const ReplicaResult> results, bool figures,
-                                  const std::atomic<bool>* interrupt) {
+                                  const std::atomic<bool>* interrupt, bool show_progress) {
   const std::atomic<bool>& stop = interrupt ? *interrupt : g_interrupt;
   // A signal during the report: no completion marker over figures it may have cut short.
   const auto check_stop = [&] {
@@ -330,7 +280,10 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
     const auto t0 = Clock::now();
     reports::write_run_outputs(dir, summary, results);
     check_stop();
+    if (show_progress)
+      progress_line(false, Phase::figures, figures ? "report.md, report.html" : "report.md", true);
     reports::write_run_report(dir, summary, figures);
+    end_progress_line(!show_progress);
     check_stop();
     // The report's time joins the total, and the manifest quotes that total.
     analysis::Summary s = summary;
@@ -371,8 +324,7 @@ RunOutcome grow_into(const RunRequest& req) {
     o.first = static_cast<int>(all.size());
     o.last = n;
     o.fingerprint = scene_fingerprint(batch_scene);
-    if (req.progress)
-      o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, n - o.first));
+    if (req.progress) o.on_progress = EnsembleProgress(req.quiet, scene, n - o.first, threads);
     if (!req.quiet)
       std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
     EnsembleRun run = run_ensemble(batch_scene, o);
@@ -450,6 +402,8 @@ RunOutcome run_into(const RunRequest& req) {
   // Refused as bad input before the ensemble allocates its result slots (the byte figure).
   check_memory(scene, std::min(thread_count(req), std::max(last - first, 1)),
                std::max(last - first, 0));
+  if (!req.quiet && req.progress && writer_rank())
+    std::fprintf(stderr, "%s\n", estimate_line(scene, last - first, thread_count(req)).c_str());
   if (grow) {
     if (req.checkpoint.every_s > 0 && !req.quiet)
       std::fprintf(stderr,
@@ -467,7 +421,7 @@ RunOutcome run_into(const RunRequest& req) {
   }
   o.fingerprint = scene_fingerprint(scene);
   if (req.progress)
-    o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, last - first));
+    o.on_progress = EnsembleProgress(req.quiet, scene, last - first, thread_count(req));
 
   EnsembleRun run;
 #ifdef ROUGHGAS_MPI
@@ -561,17 +515,15 @@ std::optional<analysis::Sweep> run_sweep_into(const SweepRequest& req) {
   if (distributed()) {
     EnsembleOptions o = ensemble_options(base);
     o.checkpoint_every_s = base.checkpoint.every_s;
-    std::uint64_t expected = 0;
     std::vector<mpi::Job> jobs;
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       const auto& sc = scenes[k];
-      expected += expected_collisions(sc, sc.run.replicas);
       const std::string pdir = dir + "/" + names[k];
       if (writer_rank()) prepare_output_dir(pdir);
       jobs.push_back({&sc, 0, sc.run.replicas, scene_fingerprint(sc), pdir,
                       req.rerun_command ? req.rerun_command(points[k]) : std::string()});
     }
-    o.on_progress = ProgressPrinter(base.quiet, expected);
+    o.on_progress = EnsembleProgress(base.quiet, scenes.front(), 0, o.threads);
     auto d = mpi::run_distributed(jobs, o);
     if (!d.writer) return analysis::Sweep{};
     if (!d.complete) throw std::runtime_error(d.failure);
@@ -651,9 +603,22 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
       o << "  " << k << ": " << g->rejected_sentence << "\n";
   for (const auto& f : s.replica_failures)
     o << "  replica " << f.replica << " failed: " << f.status << "\n";
-  std::cout << o.str() << "  steady state: " << s.steady_state.text() << " ("
-            << s.steady_state.detail << ")\n"
-            << "results in " << dir << "/ (summary.json, report.md, report.html)\n";
+  // The verdict, one short line per tested observable; the whole text is summary.json's
+  // steady_state.detail and the report's.
+  for (const auto& line : steady_state_lines(s.steady_state)) o << "  " << line << "\n";
+  std::cout << o.str() << closing_line(s, dir) << "\n";
+}
+
+std::string closing_line(const analysis::Summary& s, const std::string& dir) {
+  if (s.replica_range)  // a shard: no bootstrap, no report; merge makes them
+    return "shard of replicas " + std::to_string(s.replica_range->first) + ":" +
+           std::to_string(s.replica_range->second) + " in " + dir +
+           "/ (summary.json, replicas.bin, scene.toml; `roughgas merge OUT SHARD...` of all "
+           "shards makes the report)";
+  std::error_code ec;
+  const bool html = fs::exists(dir + "/report.html", ec);
+  return "results in " + dir + "/ (summary.json, report.md" +
+         (html ? ", report.html)" : "; figures and report.html: roughgas report " + dir + ")");
 }
 
 void install_signal_handlers() {

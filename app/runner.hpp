@@ -137,10 +137,11 @@ analysis::Summary summarize_run(const RunRequest& req, std::span<const ReplicaRe
 // quotes that total). A failure (a full disk) says what is kept: replicas.bin and scene.toml,
 // from which `roughgas report DIR` finishes.
 // A signal (or *interrupt, when given) during the report throws Interrupted before
-// summary.json is written.
+// summary.json is written. show_progress: the "figures" phase on the progress line.
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
                                   std::span<const ReplicaResult> results, bool figures = true,
-                                  const std::atomic<bool>* interrupt = nullptr);
+                                  const std::atomic<bool>* interrupt = nullptr,
+                                  bool show_progress = false);
 
 // One axis of a sweep: keys varied together, one tuple of values per point.
 struct SweepAxis {
@@ -182,8 +183,11 @@ struct SweepRequest {
 // sweep.csv and the report. Returns nothing when interrupted (finished points stay).
 std::optional<analysis::Sweep> run_sweep_into(const SweepRequest& req);
 
-// Prints the headline numbers and where the results are.
+// Prints the headline numbers, the steady-state verdict (a line per tested observable) and
+// where the results are (closing_line).
 void print_summary_line(const analysis::Summary& summary, const std::string& dir);
+// The last line of a run: the files it wrote in dir (a shard's are not a report's).
+std::string closing_line(const analysis::Summary& summary, const std::string& dir);
 
 // Set by SIGINT, SIGTERM and SIGHUP; a running ensemble checkpoints and stops.
 void install_signal_handlers();
