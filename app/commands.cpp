@@ -232,10 +232,29 @@ int run_command(const CommandLine& cl) {
 
 namespace {
 
+// The folder a re-fit writes into, beside the run's own results (never over them):
+// DIR/refit_-4_4, DIR/refit_all_least-squares, ... named by the window and the method.
+std::string refit_folder(const std::string& dir, const CommandLine& cl) {
+  std::string name = "refit";
+  if (cl.fit_window) {
+    for (const double x : {cl.fit_window->first, cl.fit_window->second}) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "_%g", x);
+      name += buf;
+    }
+  } else {
+    name += "_all";
+  }
+  if (cl.fit_method && *cl.fit_method != analysis::fit_method_name(analysis::FitMethod::likelihood))
+    name += "_" + *cl.fit_method;
+  return dir + "/" + name;
+}
+
 // Reads replicas.bin and scene.toml of a run folder and analyses them again: when its
-// summary.json is missing (a full disk stopped the run after its replicas were saved), or to
-// re-fit the exponents (report --fit-range/--fit-method). Writes the rest of the folder.
-void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
+// summary.json is missing (a full disk stopped the run after its replicas were saved), writing
+// the rest of the folder; or to re-fit the exponents (report --fit-range/--fit-method), writing
+// a folder of its own beside the run's results (refit_folder). Returns the folder written.
+std::string rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   SavedResults saved;
   try {
     saved = load_results(dir + "/replicas.bin");
@@ -260,6 +279,7 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   Scene scene = parse_scene_string(saved.fingerprint, {}, name);
   scene.source_path = dir + "/scene.toml";
   analysis::resolve_initial_state(scene);
+  const std::string out = cl.refit ? refit_folder(dir, cl) : dir;
   analysis::Cost cost;
   for (const auto& r : saved.results) cost.cpu_s += r.cpu_s, cost.collisions += r.collisions_total;
   analysis::AnalysisOptions ao;
@@ -270,6 +290,8 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
           json::parse(read_text_file(dir + "/summary.json", std::size_t{1} << 30)));
       cost = before->cost;
       if (before->analysis) ao.toys = before->analysis->toys;
+      // The scene's source stays the one the run recorded (a re-fit is of the same run).
+      if (!before->scene.source_path.empty()) scene.source_path = before->scene.source_path;
     } catch (const std::exception&) {
       before.reset();  // its cost is informational only
     }
@@ -295,7 +317,9 @@ void rebuild_run_folder(const std::string& dir, const CommandLine& cl) {
   summary.cost = cost;
   summary.cost.analyse_s = seconds_since(t0);
   summary.cost.wall_s = summary.cost.simulate_s + summary.cost.analyse_s;
-  write_run_files(dir, summary, saved.results);
+  if (out != dir) prepare_output_dir(out);
+  write_run_files(out, summary, saved.results);
+  return out;
 }
 
 }  // namespace
@@ -438,10 +462,9 @@ int report_command(const CommandLine& cl) {
   claim.check_previous = false;  // the folder's own run is what the report is made from
   OutputFolder folder = claim_output_folder(dir, cl, claim);
   if (cl.refit) {
-    rebuild_run_folder(dir, cl);
-    std::cout << "re-fitted from the saved histograms in " << dir
-              << "/ (summary.json, report.md); `roughgas report " << dir
-              << " --fit-range all --fit-method likelihood` restores the default fit\n";
+    const std::string out = rebuild_run_folder(dir, cl);
+    std::cout << "re-fitted from the saved histograms of " << dir << " into " << out
+              << "/ (summary.json, report.md); " << dir << "/ keeps the default fit\n";
     return kExitOk;
   }
   if (rebuild && !fs::exists(dir + "/sweep.json") && !fs::exists(dir + "/paper.json") &&

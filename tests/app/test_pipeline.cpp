@@ -180,7 +180,10 @@ TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {
 
   const auto r = run_cli("report " + d / "out" + " --fit-range -3:3");
   ASSERT_EQ(r.code, 0) << r.output;
-  const json w = summary_of(d / "out");
+  // Beside the default, never over it: the run's own summary.json is untouched.
+  EXPECT_EQ(summary_of(d / "out").dump(), before.dump());
+  const json w = summary_of(d / "out/refit_-3_3");
+  EXPECT_EQ(w["scene"]["source"], before["scene"]["source"]);
   EXPECT_NEAR(w["observables"]["alpha_omega"]["value"].get<double>(), at3, 1e-6);
   EXPECT_TRUE(w["observables"]["alpha_omega"].contains("error"));
   EXPECT_NE(w["observables"]["alpha_omega"]["method"].get<std::string>().find("fit window"),
@@ -189,17 +192,17 @@ TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {
   // Nothing was simulated again.
   EXPECT_EQ(w["cost"]["simulate_s"], before["cost"]["simulate_s"]);
   EXPECT_EQ(w["observables"]["T_tr"].dump(), before["observables"]["T_tr"].dump());
-  EXPECT_NE(read_text(d / "out/report.md").find("fit window"), std::string::npos);
+  EXPECT_NE(read_text(d / "out/refit_-3_3/report.md").find("fit window"), std::string::npos);
 
   ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method least-squares").code, 0);
-  const json ls = summary_of(d / "out");
+  const json ls = summary_of(d / "out/refit_all_least-squares");
   EXPECT_NEAR(ls["observables"]["alpha_omega"]["value"].get<double>(),
               before["observables"]["alpha_omega_paper_fit"]["value"].get<double>(), 1e-9);
   EXPECT_EQ(ls["analysis"]["fit_method"], "least-squares");
   EXPECT_FALSE(ls["analysis"].contains("fit_window"));
 
   ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method likelihood").code, 0);
-  EXPECT_EQ(summary_of(d / "out")["observables"]["alpha_omega"]["value"],
+  EXPECT_EQ(summary_of(d / "out/refit_all")["observables"]["alpha_omega"]["value"],
             before["observables"]["alpha_omega"]["value"]);
 
   // Bad windows and folders without replicas are refused with one line, exit 2.
