@@ -171,7 +171,8 @@ void EnsembleProgress::operator()(const Progress& p) {
   char buf[200];
   if (rate > 0) {
     std::snprintf(buf, sizeof buf, "replicas %d/%d done, %.2f M collisions/s, ETA %s", p.done,
-                  p.total, rate / 1e6, p.done == p.total ? "0 s" : seconds_text(left / rate).c_str());
+                  p.total, rate / 1e6,
+                  p.done == p.total ? "0 s" : seconds_text(left / rate).c_str());
   } else {
     std::snprintf(buf, sizeof buf, "replicas %d/%d done, no collision yet", p.done, p.total);
   }
@@ -241,7 +242,7 @@ std::vector<std::string> steady_state_lines(const analysis::SteadyStateVerdict& 
   // else (the theory, failed replicas) is a line of its own.
   static const std::regex opens(R"(^(replica ([0-9]+): )?([A-Za-z][A-Za-z0-9_]*)( drift|: )(.*)$)");
   struct Test {
-    std::string pooled;                         // the pooled test's clauses
+    std::string pooled;                                  // the pooled test's clauses
     std::map<int, std::vector<std::string>> by_replica;  // per-replica clauses
   };
   std::vector<std::pair<std::string, Test>> tests;
@@ -282,10 +283,12 @@ std::vector<std::string> steady_state_lines(const analysis::SteadyStateVerdict& 
       std::string all;
       for (const auto& c : clauses) all += c + " ";
       const bool beyond = all.find("beyond") != std::string::npos;
-      const bool short_ = all.find("too short") != std::string::npos ||
-                          all.find("too few") != std::string::npos;
+      const bool short_ =
+          all.find("too short") != std::string::npos || all.find("too few") != std::string::npos;
       line += " replica " + std::to_string(k) + " " +
-              (beyond ? "beyond 3σ" : short_ ? "too short to decide" : "within 3σ") +
+              (beyond   ? "beyond 3σ"
+               : short_ ? "too short to decide"
+                        : "within 3σ") +
               (beyond && short_ ? " (too short to decide)" : "") + ",";
     }
     line.pop_back();

@@ -227,9 +227,15 @@ std::optional<Figure> snapshot_figure(const std::string& dir, const std::string&
     const double cb = std::max(1e-12, 2.5 * std::sqrt(s2 / std::max<std::size_t>(rows, 1)));
     gp << "set cblabel 'ω_z'\nset palette defined (0 '#3b4cc0', 1 '#dddddd', 2 '#b40426')\n"
        << "set cbrange [" << num(-cb) << ":" << num(cb) << "]\nset title "
-       << gp_quote("N = " + std::to_string(n) + ", disks to scale, coloured by spin") << "\n"
-       << "plot '" << data
-       << "' skip 1 using 1:2:3:4 with circles lc palette fs solid 0.9 noborder notitle\n";
+       << gp_quote("N = " + std::to_string(n) +
+                   ", disks to scale, coloured by spin; periodic images at the edges")
+       << "\n"
+       // The box is periodic: a disk across an edge shows on both sides. Each of the nine
+       // images keeps only the disks that reach into the box (others are NaN, not drawn).
+       << "L = " << num(L) << "\nnear(u) = (u > -1.5 && u < L + 1.5) ? u : NaN\n"
+       << "plot for [i=-1:1] for [j=-1:1] '" << data
+       << "' skip 1 using (near($1 + i*L)):(near($2 + j*L)):3:4 with circles lc palette fs "
+          "solid 0.9 noborder notitle\n";
     // gnuplot's SVG spends about 1.8 kB per disk (1.8 MB at N = 1024) and a quarter second
     // to draw it: an SVG only up to 512 disks, the PNG always.
     return render_figure(dir, name, caption, data, gp.str(), 760, 700, n <= 512);
@@ -417,9 +423,11 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
   std::vector<double> xs;
   for (const auto& [x, p] : pts) xs.push_back(x);
   const bool log_x = wants_log(xs);
-  // One table: each row is a simulation point (columns 3-8) or a theory point (9-11), with
-  // its family index in column 2; one block per family (gnuplot's `index`), sorted by x.
+  // One table: each row is a simulation point (columns 3-8, the exponents 12-17) or a theory
+  // point (9-11), with its family index in column 2; one block per family (gnuplot's
+  // `index`), sorted by x.
   std::ostringstream blocks;
+  bool has_alpha = false;
   for (std::size_t m = 0; m < members.size(); ++m) {
     std::vector<std::pair<double, std::string>> rows;
     std::string toml;
@@ -431,6 +439,12 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
       for (const char* k : {"T_tr", "T_rot", "R"})
         r << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k));
       r << ",,,";
+      for (const char* k : {"alpha_omega", "alpha_v"}) {
+        const auto* o = p->summary.find(k);
+        r << "," << cell(obs_value(p->summary, k)) << "," << cell(obs_error(p->summary, k)) << ","
+          << cell(o ? o->systematic_fit_range : std::nullopt);
+        has_alpha = has_alpha || obs_value(p->summary, k);
+      }
       rows.push_back({x, r.str()});
       if (toml.empty()) toml = scene_to_toml(p->summary.scene);
     }
@@ -439,7 +453,7 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
       const auto mf = steady_at(toml, key, x);
       if (!mf) continue;
       rows.push_back({x, num(x) + "," + std::to_string(m) + ",,,,,,," + num(mf->T_tr) + "," +
-                             num(mf->T_rot) + "," + num(mf->R)});
+                             num(mf->T_rot) + "," + num(mf->R) + ",,,,,,"});
     }
     std::stable_sort(rows.begin(), rows.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -455,14 +469,23 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
   if (!family.empty()) header += "; family: index of the value of " + family;
   write_text_atomic(dir + "/" + data, header + "\n" + key +
                                           ",family,T_tr,T_tr_error,T_rot,T_rot_error,R,R_error,"
-                                          "T_tr_mf,T_rot_mf,R_mf\n" +
+                                          "T_tr_mf,T_rot_mf,R_mf,alpha_omega,alpha_omega_error,"
+                                          "alpha_omega_systematic,alpha_v,alpha_v_error,"
+                                          "alpha_v_systematic\n" +
                                           blocks.str());
   const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                             "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
   std::ostringstream gp;
-  gp << kStyle << "set key outside right top vertical\n"
+  // The keys inside the panels, small, in head room above the data: the panels keep the
+  // figure's width and no key hides a point.
+  gp << kStyle
+     << "set key inside top left Left reverse samplen 2 font ',9' noopaque nobox\n"
+        "set offsets graph 0.04, graph 0.04, graph 0.3, graph 0.06\n"
      << (log_x ? "set logscale x\n" : "") << "set xlabel " << gp_quote(esym) << "\n"
-     << "set multiplot layout 1,2\n";
+     << "set multiplot layout 1," << (has_alpha ? 3 : 2) << "\n";
+  // The exponents' bars: statistical and fit-range systematic in quadrature.
+  const std::string total_13 = "(sqrt($13**2 + ($14 == $14 ? $14**2 : 0)))",
+                    total_16 = "(sqrt($16**2 + ($17 == $17 ? $17**2 : 0)))";
   if (family.empty()) {
     gp << "set title '(a) temperatures'\nset ylabel 'T / T_0'\nplot '" << data
        << "' skip 2 using 1:5:6 with yerrorbars ls 1 title 'T_{rot}', '' skip 2 using 1:10 "
@@ -472,6 +495,11 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
        << "set title '(b) R = T_{rot}/T_{tr}'\nset ylabel 'R'\nplot '" << data
        << "' skip 2 using 1:7:8 with yerrorbars ls 1 title 'simulation', '' skip 2 using 1:11 "
           "with lines ls 4 title 'mean field'\n";
+    if (has_alpha)
+      gp << "set title '(c) exponents α'\nset ylabel 'α'\nplot '" << data
+         << "' skip 2 using 1:12:" << total_13
+         << " with yerrorbars ls 1 title 'α_{ω}', '' skip 2 using 1:15:" << total_16
+         << " with yerrorbars ls 2 title 'α_{v}'\n";
   } else {
     const std::string fsym = axis_symbol(family, true);
     for (int panel = 0; panel < 2; ++panel) {
@@ -480,22 +508,38 @@ std::optional<Figure> sweep_figure(const std::string& dir, const analysis::Sweep
          << "\nset ylabel " << gp_quote(panel == 0 ? "T_{rot} / T_0" : "R") << "\nplot ";
       for (std::size_t m = 0; m < members.size(); ++m) {
         const std::string lc = " lc rgb '" + colours[m % colours.size()] + "'";
+        // The family's key once, in the first panel; the colours say the rest.
         gp << (m ? ", " : "") << "'" << data << "' skip 2 index " << m << " using 1:" << y << ":"
-           << y + 1 << " with yerrorbars pt 7 ps 0.8" << lc << " title "
-           << gp_quote(fsym + " = " + members[m]) << ", '' skip 2 index " << m << " using 1:" << mf
-           << " with lines lw 1.5 dt 2" << lc << " notitle";
+           << y + 1 << " with yerrorbars pt 7 ps 0.8" << lc << " "
+           << (panel == 0 ? "title " + gp_quote(fsym + " = " + members[m]) : "notitle")
+           << ", '' skip 2 index " << m << " using 1:" << mf << " with lines lw 1.5 dt 2" << lc
+           << " notitle";
+      }
+      gp << "\n";
+    }
+    if (has_alpha) {
+      gp << "set title '(c) α_{ω} (filled), α_{v} (open)'\nset ylabel 'α'\nplot ";
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        const std::string lc = " lc rgb '" + colours[m % colours.size()] + "'";
+        gp << (m ? ", " : "") << "'" << data << "' skip 2 index " << m << " using 1:12:" << total_13
+           << " with yerrorbars pt 7 ps 0.8" << lc << " notitle, '' skip 2 index " << m
+           << " using 1:15:" << total_16 << " with yerrorbars pt 6 ps 0.8" << lc << " notitle";
       }
       gp << "\n";
     }
   }
+  const std::string alpha_words =
+      has_alpha ? "; α_ω and α_v with statistical and fit-range errors in quadrature" : "";
   const std::string caption =
       family.empty()
           ? "R and temperatures against " + sym +
                 " (points: simulation, ±1 standard error; dashed: mean field, computed densely "
-                "from the theory)"
+                "from the theory" +
+                alpha_words + ")"
           : "T_rot and R against " + sym + ", one curve per " + axis_symbol(family, false) +
-                " (points: simulation, ±1 standard error; dashed: mean field, computed densely)";
-  return render_figure(dir, name, caption, data, gp.str(), 1200, 520);
+                " (points: simulation, ±1 standard error; dashed: mean field, computed densely" +
+                alpha_words + ")";
+  return render_figure(dir, name, caption, data, gp.str(), has_alpha ? 1500 : 1100, 520);
 }
 
 FdrCheck fdr_check(const analysis::Sweep& sweep) {
@@ -709,10 +753,35 @@ std::optional<Figure> cost_figure(const std::string& dir, const analysis::CostSt
   }
   const std::string data = name + ".csv";
   write_text_atomic(dir + "/" + data, csv.str());
+  // The axes span the data (0.15 decade beyond it), not whole decades around it.
+  double x_lo = INFINITY, x_hi = 0, y_lo = INFINITY, y_hi = 0;
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const double x = cost.levels[i].cpu_s;
+    if (!(x > 0) || !std::isfinite(x)) continue;
+    x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+    for (const auto& k : keys)
+      if (const auto e = obs_error(levels[i], k); e && *e > 0)
+        y_lo = std::min(y_lo, *e), y_hi = std::max(y_hi, *e);
+  }
   std::ostringstream gp;
   gp << kStyle << "set logscale xy\nset xlabel 'CPU seconds (simulation)'\n"
      << "set ylabel 'standard error'\nset key outside right\nset title 'Statistical error "
-        "against cost (lines: fitted error ∝ cost^b)'\nplot ";
+        "against cost (lines: fitted error ∝ cost^b)'\n";
+  if (x_hi > 0 && y_hi > 0) {
+    const double pad = std::pow(10.0, 0.15);
+    gp << "set xrange [" << num(x_lo / pad) << ":" << num(x_hi * pad) << "]\nset yrange ["
+       << num(y_lo / pad) << ":" << num(y_hi * pad) << "]\n";
+    // Tics at 1, 2, 5 per decade: a range narrower than a decade still gets labels.
+    std::string tics;
+    for (int d = static_cast<int>(std::floor(std::log10(x_lo / pad)));
+         d <= static_cast<int>(std::ceil(std::log10(x_hi * pad))); ++d)
+      for (const double m : {1.0, 2.0, 5.0}) {
+        const double t = m * std::pow(10.0, d);
+        if (t >= x_lo / pad && t <= x_hi * pad) tics += (tics.empty() ? "" : ", ") + g_text(t, 3);
+      }
+    if (!tics.empty()) gp << "set xtics (" << tics << ")\n";
+  }
+  gp << "plot ";
   // Each series its own colour; labels in gnuplot's enhanced text (subscripts in braces).
   const std::vector<std::string> colours = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
   const std::map<std::string, std::string> labels = {

@@ -122,15 +122,49 @@ std::string rejected_fits_markdown(const analysis::Summary& s) {
 // exponent (an exponent means nothing without it).
 Table observables_table(const analysis::Summary& s) {
   const bool gof = has_goodness_of_fit(s);
-  Table t{{"observable", "value (error)", "mean field", "method"}, {}, {3}};
+  // The quantity as a reader knows it (symbol and words), the key summary.json spells, the
+  // unit in reduced units (docs/physics.md).
+  Table t{{"quantity", "value (error)", "unit", "mean field", "method"}, {}, {0, 4}};
   if (gof) t.header.push_back("goodness of fit");
   for (const auto& k : observable_order(s)) {
+    const auto l = observable_label(k);
+    const std::string quantity = md_table_cell(l.symbol) +
+                                 (l.meaning.empty() ? "" : ", " + md_table_cell(l.meaning)) +
+                                 (l.symbol == k ? "" : " " + md_code(k));
     t.rows.push_back(
-        {k, obs_text_both(s, k), theory_text(s, k),
+        {quantity, obs_text_both(s, k), l.unit, theory_text(s, k),
          "[" + md_text(method_word(s.observables.at(k).method)) + "](#" + method_anchor(k) + ")"});
     if (gof) t.rows.back().push_back(goodness_cell(s, k));
   }
   return t;
+}
+
+// One sentence where the simulation and the mean field differ by more than three standard
+// errors (each such observable with its relative difference), and what mean field leaves out.
+// Empty where they agree or there is no theory to compare.
+std::string theory_difference_markdown(const analysis::Summary& s) {
+  std::vector<std::string> parts;
+  for (const auto& k : headline_observables()) {
+    const auto v = obs_value(s, k), e = obs_error(s, k);
+    const auto t = theory_number(s.theory, k);
+    if (!v || !e || !t || *t == 0 || std::abs(*v - *t) <= 3 * *e) continue;
+    const double rel = 100 * (*v - *t) / *t;
+    parts.push_back(observable_label(k).symbol + " = " + obs_text(s, k) + " is " +
+                    fmt(std::abs(rel), 2) + " % " + (rel > 0 ? "above" : "below") +
+                    " the mean field's " + fmt(*t) + " (" + fmt(std::abs(*v - *t) / *e, 2) + " σ)");
+  }
+  if (parts.empty()) return {};
+  std::string list;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == parts.size() ? " and " : ", ") + parts[i];
+  return md_inline("Simulation and mean field differ by more than three standard errors: " + list +
+                   ". The mean field assumes a homogeneous gas with Maxwellian velocities and "
+                   "spins, molecular chaos (colliding pairs uncorrelated) and Henderson's "
+                   "equilibrium contact value g(2a) (docs/physics.md); the differences measure "
+                   "what those assumptions leave out at this inelasticity and density. With "
+                   "observe.structure = true, collision_excess_g and collision_excess_velocity "
+                   "split the collision-rate excess into the contact value and the velocities.") +
+         "\n\n";
 }
 
 // A method text with its numbers in parentheses dropped: observables measured the same way
@@ -144,7 +178,7 @@ std::string method_template(const std::string& m) {
 // under the table, so it fits a page.
 std::string results_tex(const analysis::Summary& s, const std::string& name) {
   const bool gof = has_goodness_of_fit(s);
-  Table t{{"observable", "value", "mean field"}, {}};
+  Table t{{"observable", "value", "unit", "mean field"}, {}};
   if (gof) t.header.push_back("goodness of fit");
   std::vector<std::string> templates, notes;
   for (const auto& k : observable_order(s)) {
@@ -152,7 +186,8 @@ std::string results_tex(const analysis::Summary& s, const std::string& name) {
     auto it = std::find(templates.begin(), templates.end(), m);
     if (it == templates.end()) it = templates.insert(templates.end(), m);
     const char letter = static_cast<char>('a' + (it - templates.begin()) % 26);
-    t.rows.push_back({k + " (" + letter + ")", obs_text_both(s, k), theory_text(s, k)});
+    t.rows.push_back({k + " (" + letter + ")", obs_text_both(s, k), observable_label(k).unit,
+                      theory_text(s, k)});
     if (gof) t.rows.back().push_back(goodness_cell(s, k));
   }
   for (std::size_t i = 0; i < templates.size(); ++i)
@@ -310,9 +345,11 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
   if (has_goodness_of_fit(s))
     md << " Goodness of fit: χ²_λ (the Poisson likelihood-ratio χ²) over ndf of the "
           "generalized-normal fit each exponent comes from, and its p-value from toy Monte Carlo.";
+  md << " Units: reduced, a = M = 1, energies in T0, times in 1/ω0 (docs/physics.md).";
   md << "\n\n"
-     << rejected_fits_markdown(s) << "Scene " << md_code(source_label(s.scene, name)) << ": "
-     << scene_line(s.scene) << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
+     << theory_difference_markdown(s) << rejected_fits_markdown(s) << "Scene "
+     << md_code(source_label(s.scene, name)) << ": " << scene_line(s.scene)
+     << ". Replicas: " << s.replicas << ", seed " << s.seed << ".\n\n"
      << steady_sentence(s) << "\n\n"
      << target_section(s);
   md << failures_markdown(s);
@@ -369,17 +406,35 @@ void write_run_report(const std::string& dir, const analysis::Summary& s, bool f
 namespace {
 
 // ---- a sweep --------------------------------------------------------------------------------
-Table sweep_table(const analysis::Sweep& sw) {
+// A link to a sweep point's report ("[r=0.1](r=0.1/report.html)"); a name that is not a plain
+// folder name (a sweep.json from elsewhere may say anything) is shown as text, not linked.
+std::string point_link(const std::string& dir, const std::string& sub) {
+  const bool plain =
+      !sub.empty() && sub != "." && sub != ".." && std::all_of(sub.begin(), sub.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) ||
+               std::string_view("-_.+=,").find(c) != std::string_view::npos;
+      });
+  if (!plain) return md_table_cell(sub);
+  std::error_code ec;
+  const char* file =
+      fs::exists(dir + "/" + sub + "/report.html", ec) ? "/report.html" : "/report.md";
+  return "[" + sub + "](" + sub + file + ")";
+}
+
+// links_in: the sweep's folder, whose point folders the directory column links to (Markdown);
+// empty: plain names (LaTeX).
+Table sweep_table(const analysis::Sweep& sw, const std::string& links_in = {}) {
   // Beside each fitted exponent its goodness of fit, where any point has one.
   const auto fitted = [](const std::string& k) { return k == "alpha_omega" || k == "alpha_v"; };
   bool gof = false;
   for (const auto& p : sw.points) gof = gof || has_goodness_of_fit(p.summary);
   Table t{{"point"}, {}};
   for (const auto& k : headline_observables()) {
-    t.header.push_back(k);
-    if (gof && fitted(k)) t.header.push_back(k + ": χ²_λ/ndf, p");
+    t.header.push_back(column_label(k));
+    if (gof && fitted(k)) t.header.push_back(observable_label(k).symbol + ": χ²_λ/ndf, p");
   }
   t.header.insert(t.header.end(), {"R (mean field)", "steady state", "directory"});
+  if (!links_in.empty()) t.markdown_columns = {t.header.size() - 1};
   for (const auto& p : sw.points) {
     std::string label;
     for (const auto& [k, v] : point_values(p)) label += (label.empty() ? "" : ", ") + k + " = " + v;
@@ -393,7 +448,7 @@ Table sweep_table(const analysis::Sweep& sw) {
     }
     row.push_back(theory_text(p.summary, "R"));
     row.push_back(steady_cell(p.summary));
-    row.push_back(p.directory);
+    row.push_back(links_in.empty() ? p.directory : point_link(links_in, p.directory));
     t.rows.push_back(row);
   }
   return t;
@@ -413,7 +468,12 @@ void sweep_report(const std::string& dir, const analysis::Sweep& sw) {
   md << "(" << sw.points.size() << " points; each point's own report is in its directory)."
      << "\n\n## Results\n\n";
   const Table t = sweep_table(sw);
-  md << markdown_table(t) << "\n";
+  md << markdown_table(sweep_table(sw, dir)) << "\n"
+     << md_inline(
+            "Units: T0 for temperatures, ω0 for ω_c (reduced units, docs/physics.md); α "
+            "as value(statistical)(fit-range systematic). Each directory links to its "
+            "point's report.")
+     << "\n\n";
   std::ostringstream failed;
   for (const auto& p : sw.points)
     if (!p.summary.replica_failures.empty())
@@ -475,7 +535,7 @@ std::string cost_section(const std::string& dir, const analysis::CostStudy& c,
   }
   md << ".\n\n";
   Table t{{"level", "replicas", "sample", "CPU s", "wall s"}, {}};
-  for (const auto& k : keys) t.header.push_back(k);
+  for (const auto& k : keys) t.header.push_back(column_label(k));
   for (std::size_t i = 0; i < levels.size(); ++i) {
     const auto& l = c.levels[i];
     std::vector<std::string> row{std::to_string(l.level), std::to_string(l.replicas),
@@ -658,8 +718,8 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
   }
 
   // Fig. 2: against r.
-  Table t2{{"r", "T_rot", "T_rot/T_rot^MF(0)", "MF", "T_rot − MF", "R", "R (MF)", "R − MF",
-            "tc_fraction", "verdict"},
+  Table t2{{"r", "T_rot (T0)", "T_rot/T_rot^MF(0)", "MF", "T_rot − MF", "R", "R (MF)", "R − MF",
+            "f_TC", "verdict"},
            {}};
   if (const auto d = part("fig2"); !d.empty() && fs::exists(d + "/sweep.json")) {
     const auto sw2 = read_sweep(d);
@@ -730,7 +790,7 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
                   << md_inline(o->text_with_systematic.value_or(o->text)) << " against the paper's "
                   << paper << " (" << diff << " σ combined).\n";
       }
-      t3.rows.push_back({k, o->text, paper, diff, v});
+      t3.rows.push_back({k, obs_text(*s13, k), paper, diff, v});
     }
     for (const char* k : {"kurtosis_omega", "kurtosis_v"})
       if (s13->find(k))
@@ -747,7 +807,7 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
   }
 
   // Fig. 4: against r_t.
-  Table t4{{"r_t", "R", "R (MF)", "R − MF", "tc_fraction", "verdict"}, {}};
+  Table t4{{"r_t", "R", "R (MF)", "R − MF", "f_TC", "verdict"}, {}};
   if (const auto d = part("fig4"); !d.empty() && fs::exists(d + "/sweep.json")) {
     const auto sw4 = read_sweep(d);
     add_summaries(sw4, summaries);
@@ -782,7 +842,9 @@ void paper_report(const std::string& dir, const analysis::PaperRecord& pj) {
     add_summaries(sw, summaries);
     md << "## Driving-frequency check (H_dr = f_dr T_dr fixed)\n\n";
     if (const auto f = fdr_figure(dir, sw, "fig5_fdr")) md << figure_markdown(*f);
-    Table tf{{"f_dr", "T_dr", "collision_rate", "T_tr", "T_rot", "R", "steady state"}, {}};
+    Table tf{{"f_dr (ω0)", "T_dr (T0)", column_label("collision_rate"), column_label("T_tr"),
+              column_label("T_rot"), "R", "steady state"},
+             {}};
     for (const auto& point : sw.points) {
       std::string fk, tk;
       for (const auto& [k, v] : point_values(point)) {

@@ -20,7 +20,6 @@ namespace roughgas::reports {
 // Throws MalformedResult when the file cannot be read or is not JSON.
 nlohmann::json read_json(const std::string& path);
 
-
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
@@ -36,6 +35,16 @@ std::string latex_table(const Table& t, const std::string& caption,
 // One cell: "1.92(6)" -> "\num{1.92(6)}", "3.2 (error unavailable)" -> "\num{3.2} (error
 // unavailable)", anything else escaped as text.
 std::string latex_cell(const std::string& text);
+
+// What a table shows for observable `key`: its symbol, a few words, and its unit in the reduced
+// units of docs/physics.md (a = M = 1, energies in T0, times in 1/ω0; "1": dimensionless).
+// Keys without a row get the key itself and no unit.
+struct ObservableLabel {
+  std::string symbol, meaning, unit;
+};
+ObservableLabel observable_label(const std::string& key);
+// "symbol (unit)" for a column header, "symbol" when dimensionless.
+std::string column_label(const std::string& key);
 
 // The observables shown first, in this order; others follow alphabetically.
 const std::vector<std::string>& headline_observables();

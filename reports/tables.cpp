@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -90,6 +91,42 @@ std::string latex_table(const Table& t, const std::string& caption,
     o << "}\n";
   }
   return o.str();
+}
+
+ObservableLabel observable_label(const std::string& key) {
+  // One row per observable summarize() can make; the units follow from T0 = M a² ω0² = 1.
+  static const std::map<std::string, ObservableLabel> labels = {
+      {"T_tr", {"T_tr", "translational temperature", "T0"}},
+      {"T_rot", {"T_rot", "rotational temperature", "T0"}},
+      {"R", {"R", "temperature ratio T_rot/T_tr", "1"}},
+      {"collision_rate", {"ω_c", "collisions per particle per unit time", "ω0"}},
+      {"alpha_omega", {"α_ω", "exponent of the spin distribution", "1"}},
+      {"alpha_v", {"α_v", "exponent of the velocity distribution", "1"}},
+      {"alpha_omega_paper_fit", {"α_ω (least squares)", "the paper's fit of α_ω (biased)", "1"}},
+      {"alpha_v_paper_fit", {"α_v (least squares)", "the paper's fit of α_v (biased)", "1"}},
+      {"kurtosis_omega", {"K_ω", "kurtosis ⟨ω⁴⟩/⟨ω²⟩² of the spin", "1"}},
+      {"kurtosis_v", {"K_v", "kurtosis of a velocity component", "1"}},
+      {"a2_omega", {"a₂(ω)", "second Sonine coefficient of the spin", "1"}},
+      {"a2_v", {"a₂(v)", "second Sonine coefficient of the velocity", "1"}},
+      {"dT_tr_dt", {"dT_tr/dt", "slope of T_tr over the sampled span", "T0 ω0"}},
+      {"dT_rot_dt", {"dT_rot/dt", "slope of T_rot over the sampled span", "T0 ω0"}},
+      {"dissipation_rate", {"Γ", "energy dissipated per particle per unit time", "T0 ω0"}},
+      {"injection_rate", {"H", "energy injected per particle per unit time", "T0 ω0"}},
+      {"tc_fraction", {"f_TC", "share of collisions made elastic by the TC model", "1"}},
+      {"g_contact", {"g(2a)", "pair correlation at contact", "1"}},
+      {"D_self", {"D", "self-diffusion coefficient", "a² ω0"}},
+      {"D_self_ratio", {"D/D_E", "self-diffusion over Enskog's", "1"}},
+      {"vacf_0", {"VACF(0)", "velocity autocorrelation at lag 0", "T0"}},
+      {"vacf_decay_rate", {"1/τ_v", "decay rate of the velocity autocorrelation", "ω0"}},
+      {"spin_decorrelation_time", {"τ_ω", "decorrelation time of the spin", "1/ω0"}},
+  };
+  if (const auto it = labels.find(key); it != labels.end()) return it->second;
+  return {key, "", ""};
+}
+
+std::string column_label(const std::string& key) {
+  const auto l = observable_label(key);
+  return l.unit.empty() || l.unit == "1" ? l.symbol : l.symbol + " (" + l.unit + ")";
 }
 
 const std::vector<std::string>& headline_observables() {

@@ -33,8 +33,7 @@ TEST(Progress, TheEstimateGrowsWithTheWorkAndNamesTimeAndMemory) {
   EXPECT_TRUE(has(line, "peak memory about")) << line;
   // 16 replicas on 2 threads: 8 waves of 614 400 collisions at the assumed rate.
   const double seconds = 8 * 614400 / assumed_rate_per_thread(1024);
-  EXPECT_TRUE(has(line, "about " + std::to_string(static_cast<int>(seconds + 0.5)) + " s"))
-      << line;
+  EXPECT_TRUE(has(line, "about " + std::to_string(static_cast<int>(seconds + 0.5)) + " s")) << line;
   // Larger systems are slower per collision (memory latency), never faster.
   double last = assumed_rate_per_thread(100);
   for (int N : {1000, 10000, 100000, 1000000, 20000000}) {
@@ -68,15 +67,16 @@ TEST(Progress, FewReplicasGiveOneWordPerReplicaNotAParagraph) {
   const std::string blocking =
       " (errors from blocking the second half, 50 samples; that blocking is unreliable "
       "(plateau not reached with >= 8 blocks))";
-  v.detail = "replica 0: T_tr drift between halves 1.0(1.4)% of mean: within 3σ (Student-t "
-             "threshold 3.8 at 11 dof); linear trend over span -0.3(2.4)% of mean: within 3σ" +
-             blocking +
-             ": too short to decide (12 blocks, second half 16 correlation times); replica 1: "
-             "T_tr drift between halves 2.8(8)% of mean: within 3σ; linear trend over span "
-             "5.8(1.5)% of mean: beyond 3σ" +
-             blocking +
-             " (fewer than 4 replicas: each tested on its own blocked series); mean-field "
-             "theory: no steady state";
+  v.detail =
+      "replica 0: T_tr drift between halves 1.0(1.4)% of mean: within 3σ (Student-t "
+      "threshold 3.8 at 11 dof); linear trend over span -0.3(2.4)% of mean: within 3σ" +
+      blocking +
+      ": too short to decide (12 blocks, second half 16 correlation times); replica 1: "
+      "T_tr drift between halves 2.8(8)% of mean: within 3σ; linear trend over span "
+      "5.8(1.5)% of mean: beyond 3σ" +
+      blocking +
+      " (fewer than 4 replicas: each tested on its own blocked series); mean-field "
+      "theory: no steady state";
   const auto lines = steady_state_lines(v);
   ASSERT_EQ(lines.size(), 3u) << lines.back();
   EXPECT_EQ(lines[1],

@@ -135,20 +135,29 @@ void expect_nonempty(const fs::path& p) {
   EXPECT_TRUE(fs::exists(p) && fs::file_size(p) > 0) << p;
 }
 
+// The summary.json key of a quantity cell: "α_ω, exponent of ... `alpha_omega`", or
+// "T_tr, translational temperature" where the symbol is the key.
+std::string key_of_quantity(const std::string& cell) {
+  if (const auto a = cell.find('`'); a != std::string::npos)
+    return cell.substr(a + 1, cell.find('`', a + 1) - a - 1);
+  return cell.substr(0, cell.find(','));
+}
+
 // A single-run report: the observables table shows exactly the summary's texts.
 void expect_run_report_matches(const fs::path& dir) {
   const json s = read_json(dir / "summary.json");
   const auto ts = tables(slurp(dir / "report.md"));
-  const MdTable* t = find_table(ts, "observable", "value (error)");
+  const MdTable* t = find_table(ts, "quantity", "value (error)");
   ASSERT_NE(t, nullptr) << dir;
   std::size_t seen = 0;
   for (const auto& row : t->rows) {
     ASSERT_GE(row.size(), 2u);
-    EXPECT_EQ(row[1], text_both_of(s, row[0])) << dir << " " << row[0];
+    const std::string key = key_of_quantity(row[0]);
+    EXPECT_EQ(row[1], text_both_of(s, key)) << dir << " " << row[0];
     // The method is one word linking to its entry in the Methods section.
-    ASSERT_GE(row.size(), 4u);
-    EXPECT_EQ(row[3].rfind("[", 0), 0u) << row[3];
-    EXPECT_NE(row[3].find("](#method-"), std::string::npos) << row[3];
+    ASSERT_GE(row.size(), 5u);
+    EXPECT_EQ(row[4].rfind("[", 0), 0u) << row[4];
+    EXPECT_NE(row[4].find("](#method-"), std::string::npos) << row[4];
     ++seen;
   }
   EXPECT_EQ(seen, s["observables"].size());
@@ -162,8 +171,14 @@ void expect_sweep_report_matches(const fs::path& dir) {
   ASSERT_NE(t, nullptr) << dir;
   ASSERT_EQ(t->rows.size(), sw["points"].size());
   for (std::size_t i = 0; i < t->rows.size(); ++i)
-    for (const char* k : {"T_tr", "T_rot", "R", "collision_rate", "alpha_omega", "alpha_v"})
-      EXPECT_EQ(t->rows[i][column(*t, k)], text_of(sw["points"][i], k)) << dir << " " << k;
+    for (const auto& [k, h] :
+         std::vector<std::pair<const char*, const char*>>{{"T_tr", "T_tr (T0)"},
+                                                          {"T_rot", "T_rot (T0)"},
+                                                          {"R", "R"},
+                                                          {"collision_rate", "ω_c (ω0)"},
+                                                          {"alpha_omega", "α_ω"},
+                                                          {"alpha_v", "α_v"}})
+      EXPECT_EQ(t->rows[i][column(*t, h)], text_both_of(sw["points"][i], k)) << dir << " " << k;
 }
 
 }  // namespace
@@ -205,14 +220,14 @@ TEST(EndToEnd, PaperTinyWritesEveryFileAndItsNumbersAreTheSummaries) {
   const json s13 = read_json(d / "fig1-fig3/summary.json");
   const MdTable* ta = find_table(ts, "quantity", "simulation");
   ASSERT_NE(ta, nullptr);
-  for (const auto& row : ta->rows) EXPECT_EQ(row[1], text_of(s13, row[0])) << row[0];
+  for (const auto& row : ta->rows) EXPECT_EQ(row[1], text_both_of(s13, row[0])) << row[0];
   const json sw2 = read_json(d / "fig2/sweep.json");
   const MdTable* t2 = find_table(ts, "r", "R (MF)");
   ASSERT_NE(t2, nullptr);
   ASSERT_EQ(t2->rows.size(), sw2["points"].size());
   for (std::size_t i = 0; i < t2->rows.size(); ++i) {
     EXPECT_EQ(t2->rows[i][column(*t2, "R")], text_of(sw2["points"][i], "R"));
-    EXPECT_EQ(t2->rows[i][column(*t2, "T_rot")], text_of(sw2["points"][i], "T_rot"));
+    EXPECT_EQ(t2->rows[i][column(*t2, "T_rot (T0)")], text_of(sw2["points"][i], "T_rot"));
   }
   const json sw4 = read_json(d / "fig4/sweep.json");
   const MdTable* t4 = find_table(ts, "r_t", "R (MF)");
@@ -222,12 +237,16 @@ TEST(EndToEnd, PaperTinyWritesEveryFileAndItsNumbersAreTheSummaries) {
   for (std::size_t i = 0; i < sw4["points"].size(); ++i)
     EXPECT_EQ(t4->rows[i + 1][1], text_of(sw4["points"][i], "R"));
   const json swf = read_json(d / "fdr/sweep.json");
-  const MdTable* tf = find_table(ts, "f_dr", "collision_rate");
+  const MdTable* tf = find_table(ts, "f_dr (ω0)", "ω_c (ω0)");
   ASSERT_NE(tf, nullptr);
   ASSERT_EQ(tf->rows.size(), swf["points"].size());
   for (std::size_t i = 0; i < tf->rows.size(); ++i)
-    for (const char* k : {"collision_rate", "T_tr", "T_rot", "R"})
-      EXPECT_EQ(tf->rows[i][column(*tf, k)], text_of(swf["points"][i], k)) << k;
+    for (const auto& [k, h] :
+         std::vector<std::pair<const char*, const char*>>{{"collision_rate", "ω_c (ω0)"},
+                                                          {"T_tr", "T_tr (T0)"},
+                                                          {"T_rot", "T_rot (T0)"},
+                                                          {"R", "R"}})
+      EXPECT_EQ(tf->rows[i][column(*tf, h)], text_of(swf["points"][i], k)) << k;
   EXPECT_NE(slurp(d / "report.md").find("agree"), std::string::npos);
 }
 
@@ -301,12 +320,13 @@ TEST(EndToEnd, CostErrorsFallWithBudget) {
   expect_nonempty(d / "report.html");
   // The budget table quotes the levels' texts.
   const auto ts = tables(slurp(d / "report.md"));
-  const MdTable* t = find_table(ts, "level", "alpha_v");
+  const MdTable* t = find_table(ts, "level", "α_v");
   ASSERT_NE(t, nullptr);
   ASSERT_EQ(t->rows.size(), 5u);
   for (std::size_t i = 0; i < 5; ++i)
-    for (const char* k : {"T_rot", "R", "alpha_omega", "alpha_v"})
-      EXPECT_EQ(t->rows[i][column(*t, k)], text_of(c["levels"][i], k)) << k;
+    for (const auto& [k, h] : std::vector<std::pair<const char*, const char*>>{
+             {"T_rot", "T_rot (T0)"}, {"R", "R"}, {"alpha_omega", "α_ω"}, {"alpha_v", "α_v"}})
+      EXPECT_EQ(t->rows[i][column(*t, h)], text_both_of(c["levels"][i], k)) << k;
 }
 
 namespace {

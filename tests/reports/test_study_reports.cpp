@@ -55,9 +55,12 @@ TEST(StudyReports, CostReportHoldsEachLevelScalingAndKnobOfTheStudy) {
   write_cost_report(d.string(), cost);
   const std::string md = read_file(d / "report.md");
   EXPECT_TRUE(has(md, "# roughgas cost report: " + cost.scene.substr(0, 8))) << md.substr(0, 200);
-  // Level 0: replicas, sample, CPU and wall seconds as written, then T_rot, R, α_ω, α_v.
-  EXPECT_TRUE(has(md, "| 0 | 2 | 30.0 | 0.00532 | 0.668 | 66(5) | 3.8(1) | 1.79(9) | 1.53(5) |"))
+  // Level 0: replicas, sample, CPU and wall seconds as written, then T_rot, R, α_ω, α_v (the
+  // exponents with both errors, statistical and fit-range).
+  EXPECT_TRUE(
+      has(md, "| 0 | 2 | 30.0 | 0.00532 | 0.668 | 66(5) | 3.8(1) | 1.79(9)(2) | 1.53(5)(8) |"))
       << md;
+  EXPECT_TRUE(has(md, "| T_rot (T0) | R | α_ω | α_v |")) << md;
   EXPECT_TRUE(has(md,
                   "| alpha_v | 0.0482 | 0.0168 | -0.53(11) | error 0.01: 0.127 CPU s (2.8 × "
                   "the largest budget) |"))

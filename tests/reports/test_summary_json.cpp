@@ -16,6 +16,7 @@
 #include "reports/report_parts.hpp"
 #include "reports/summary_json.hpp"
 #include "scene/parse.hpp"
+#include "serial/bytes.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -410,4 +411,42 @@ TEST(SummaryJson, EveryCorruptedValueReadsOrNamesItsKey) {
   EXPECT_GT(corrupt_each_value(
                 file("paper.json"), [](const json& j) { paper_record_from_json(j); }, "paper"),
             50);
+}
+
+// A referee reads symbols and units, and is told where simulation and mean field disagree:
+// the demo's collision rate is far above Enskog's (more than three standard errors), so the
+// report says so with the relative difference; where they agree it says nothing.
+TEST(Reports, TheRunReportGivesUnitsAndSaysWhereTheoryDisagrees) {
+  const fs::path dir = scratch("referee");
+  auto s = summary_from_json(read_json_file(kData / "run/summary.json"));
+  write_run_report(dir.string(), s, false);
+  std::string md = read_file(dir / "report.md");
+  EXPECT_NE(md.find("| quantity | value (error) | unit | mean field |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| T_tr, translational temperature |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| T0 |"), std::string::npos) << md;
+  const auto at = md.find("Simulation and mean field differ by more than three standard errors");
+  ASSERT_NE(at, std::string::npos) << md;
+  EXPECT_NE(md.find("% above the mean field", at), std::string::npos) << md;
+  // The measured values set to the mean field's: agreement, no sentence.
+  for (const char* k : {"T_tr", "T_rot", "R", "collision_rate"})
+    if (const auto t = theory_number(s.theory, k)) s.observables.at(k).value = *t;
+  write_run_report(dir.string(), s, false);
+  md = read_file(dir / "report.md");
+  EXPECT_EQ(md.find("Simulation and mean field differ"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
+// The periodic box has no edge: fig1's script draws the nine images of the box, each clipped to
+// the disks that reach into it, so a disk across an edge shows on both sides.
+TEST(Reports, TheSnapshotFigureWrapsDisksAcrossThePeriodicEdges) {
+  const fs::path dir = scratch("snapshot");
+  const std::vector<double> x = {0.5, 50, 99.6}, y = {50, 0.3, 99.9}, w = {1, -1, 0.5};
+  write_text_atomic((dir / "snapshot_figure.csv").string(),
+                    snapshot_figure_data("# test\n", 100.0, x, y, w));
+  snapshot_figure(dir.string(), dir.string(), "fig1", "Fig. 1");
+  const std::string gp = read_file(dir / "fig1.gp");
+  EXPECT_NE(gp.find("L = 100"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("for [i=-1:1] for [j=-1:1]"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("(near($1 + i*L)):(near($2 + j*L))"), std::string::npos) << gp;
+  fs::remove_all(dir);
 }
