@@ -75,7 +75,7 @@ def panel(ax, res, name, title, symbol):
     ax.set_ylabel("probability density")
     ax.set_title(title)
     # Below the axes: the legend never covers the distribution or its tails.
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, fontsize=7.5,
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=1, fontsize=7.5,
               frameon=False)
 
 
@@ -107,7 +107,7 @@ def main(argv=None):
                  f"$r_t$ = {sc['collision']['r_t']}, {res.summary['replicas']} replicas "
                  f"(roughgas {roughgas.__version__})", fontsize=9)
     fig.tight_layout()
-    fig.savefig(a.png, dpi=150)
+    fig.savefig(a.png, dpi=150, bbox_inches="tight")  # the legends below the axes included
     for n in names:
         print(f"alpha_{n} = {res.observables['alpha_' + n]['text']}  "
               f"({res.observables['alpha_' + n]['method']})")

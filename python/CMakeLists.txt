@@ -43,7 +43,9 @@ set_target_properties(roughgas_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${ROUGHGAS_PYTHON_DIR}/roughgas)
 
 # The pure-Python part, copied next to the compiled core (re-copied when a file changes).
-file(GLOB _py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/roughgas/*.py)
+# py.typed: the package's annotations are its types (PEP 561).
+file(GLOB _py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/roughgas/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/roughgas/py.typed)
 foreach(_f ${_py_sources})
   get_filename_component(_n ${_f} NAME)
   configure_file(${_f} ${ROUGHGAS_PYTHON_DIR}/roughgas/${_n} COPYONLY)

@@ -18,14 +18,24 @@ Every result here is what the command line writes: .summary is summary.json, .re
 rows of replicas.csv, .histogram() the rows of histograms.csv (docs/contracts.md).
 """
 
+from __future__ import annotations
+
 import csv
+import errno
 import io
 import json
 import math
 import os
 import re
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _core
+
+#: A scene: a path to a TOML file or a dict in the scene file's own structure.
+Scene = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+#: Overrides: {key: value} or "KEY=VALUE" strings, as --set takes them.
+Sets = Union[None, Mapping[str, Any], str, Iterable[str]]
+PathLike = Union[str, "os.PathLike[str]"]
 
 __all__ = ["run", "theory", "sweep", "load", "resolve", "Result", "Histogram", "SweepResult",
            "__version__"]
@@ -78,10 +88,17 @@ def _to_toml(d, prefix=()):
     return "\n".join(out)
 
 
-def _scene_args(scene):
+def _missing(path: str, what: str) -> FileNotFoundError:
+    return FileNotFoundError(errno.ENOENT, f"{what} {path}: no such file or directory", path)
+
+
+def _scene_args(scene: Scene) -> Tuple[str, str, str]:
     """(path, toml, name) for _core: a file path, or a dict as TOML text."""
     if isinstance(scene, (str, os.PathLike)):
-        return os.fspath(scene), "", ""
+        path = os.fspath(scene)
+        if not os.path.exists(path):
+            raise _missing(path, "scene")
+        return path, "", ""
     if isinstance(scene, dict):
         d = json.loads(json.dumps(scene, default=_plain))  # a copy, numpy scalars made plain
         # summary["scene"] can be passed back: its name and source are not scene keys, and
@@ -116,7 +133,7 @@ def _sets(set):
 
 # ---- results ------------------------------------------------------------------------------
 
-def _csv_rows(text):
+def _csv_rows(text: str) -> List[Dict[str, Any]]:
     """Rows of a roughgas CSV as dicts ('#' lines are its header comments), numbers parsed."""
     body = "\n".join(l for l in text.splitlines() if l and not l.startswith("#"))
     rows = []
@@ -125,7 +142,7 @@ def _csv_rows(text):
     return rows
 
 
-def _number(s):
+def _number(s: str) -> Any:
     try:
         return int(s)
     except ValueError:
@@ -153,7 +170,14 @@ class Histogram:
     everything. density() is counts / (total * width), the density column of histograms.csv.
     """
 
-    def __init__(self, name, rows):
+    name: str
+    edges: Any  # numpy.ndarray of float, bins + 1
+    counts: Any  # numpy.ndarray of int64, bins
+    underflow: int
+    overflow: int
+    total: int
+
+    def __init__(self, name: str, rows: List[Dict[str, Any]]) -> None:
         np = _numpy()
         inner = [r for r in rows if not math.isinf(r["bin_lo"]) and not math.isinf(r["bin_hi"])]
         self.name = name
@@ -164,22 +188,23 @@ class Histogram:
         self.total = int(self.counts.sum()) + self.underflow + self.overflow
 
     @property
-    def centers(self):
+    def centers(self) -> Any:
+        """Bin centres (numpy)."""
         return 0.5 * (self.edges[:-1] + self.edges[1:])
 
-    def density(self):
+    def density(self) -> Any:
         """Probability density per bin, counts / (total * bin width)."""
         np = _numpy()
         widths = np.diff(self.edges)
         return self.counts / (self.total * widths) if self.total else np.zeros_like(widths)
 
-    def density_error(self):
+    def density_error(self) -> Any:
         """Poisson error of density(): density / sqrt(count) (0 for an empty bin)."""
         np = _numpy()
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(self.counts > 0, self.density() / np.sqrt(self.counts), 0.0)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"Histogram({self.name!r}, bins={len(self.counts)}, "
                 f"range=[{self.edges[0]:g}, {self.edges[-1]:g}], total={self.total})")
 
@@ -196,14 +221,20 @@ class Result:
                  "chi2_lambda", "ndf" and "p_value_toys" of their fit
     replicas     one dict per replica (the columns of replicas.csv): pandas.DataFrame(r.replicas)
     histogram(n) the merged histogram "omega" or "v" (Histogram)
-    timeseries   every replica's sampling instants (the rows of timeseries.csv)
+    timeseries   every replica's sampling instants: {column: numpy array} over the rows of
+                 timeseries.csv (pandas.DataFrame(r.timeseries) makes the table)
     fits         the distribution fits {"omega": {...}, "v": {...}}
     theory       the mean-field reference of summary.json
     scene        the resolved scene (every default filled in): can be passed back to run()
     dir          the folder it was written to or read from (None for a run without out=)
     """
 
-    def __init__(self, summary, replicas_csv, histograms_csv, timeseries_csv=None, dir=None):
+    summary: Dict[str, Any]
+    dir: Optional[str]
+
+    def __init__(self, summary: Dict[str, Any], replicas_csv: Optional[str],
+                 histograms_csv: Optional[str], timeseries_csv: Optional[str] = None,
+                 dir: Optional[str] = None) -> None:
         self.summary = summary
         self.dir = dir
         self._replicas_csv = replicas_csv
@@ -212,7 +243,7 @@ class Result:
         self._histograms = None
 
     @property
-    def observables(self):
+    def observables(self) -> Dict[str, Dict[str, Any]]:
         out = {}
         for k, o in self.summary["observables"].items():
             # A fitted exponent's text carries both errors, value(statistical)(fit-range
@@ -233,35 +264,49 @@ class Result:
         return out
 
     @property
-    def scene(self):
+    def scene(self) -> Dict[str, Any]:
         return self.summary["scene"]
 
     @property
-    def fits(self):
+    def fits(self) -> Dict[str, Any]:
         return self.summary.get("fits", {})
 
     @property
-    def theory(self):
+    def theory(self) -> Optional[Dict[str, Any]]:
         return self.summary.get("theory")
 
     @property
-    def steady_state(self):
+    def steady_state(self) -> Optional[Dict[str, Any]]:
         return self.summary.get("steady_state")
 
     @property
-    def replicas(self):
+    def replicas(self) -> List[Dict[str, Any]]:
         if self._replicas_csv is None:
             raise ValueError(f"{self.dir}: no replicas.csv")
         return _csv_rows(self._replicas_csv)
 
     @property
-    def timeseries(self):
+    def timeseries(self) -> Dict[str, Any]:
+        """{column: numpy array} of timeseries.csv: one entry per (replica, sampling instant)."""
         if self._timeseries_csv is None:
-            raise ValueError(f"{self.dir}: no timeseries.csv")
-        return _csv_rows(self._timeseries_csv)
+            raise FileNotFoundError(errno.ENOENT, f"{self.dir}: no timeseries.csv",
+                                    os.path.join(self.dir or "", "timeseries.csv"))
+        np = _numpy()
+        rows = _csv_rows(self._timeseries_csv)
+        columns = list(rows[0]) if rows else []
+        out = {}
+        for c in columns:
+            values = [r[c] for r in rows]
+            if all(isinstance(v, int) for v in values):
+                out[c] = np.array(values, dtype=np.int64)
+            elif all(isinstance(v, (int, float)) for v in values):
+                out[c] = np.array(values, dtype=float)
+            else:
+                out[c] = np.array(values, dtype=object)
+        return out
 
     @property
-    def histograms(self):
+    def histograms(self) -> List[str]:
         """The names of the histograms this run has ("omega", "v")."""
         return list(self._histogram_rows())
 
@@ -274,7 +319,7 @@ class Result:
             self._histograms = rows
         return self._histograms
 
-    def histogram(self, name):
+    def histogram(self, name: str) -> Histogram:
         rows = self._histogram_rows()
         if name not in rows:
             asked = self.scene.get("observe", {}).get("histograms", [])
@@ -282,7 +327,7 @@ class Result:
                              f"(observe.histograms = {asked})")
         return Histogram(name, rows[name])
 
-    def structure(self, name=None):
+    def structure(self, name: Optional[str] = None) -> Dict[str, Any]:
         """Structure observables as numpy arrays (observe.structure = true).
 
         Reads summary.json's "structure" block: {name: {column: [numbers]}}; with a name, that
@@ -305,11 +350,11 @@ class Result:
             raise ValueError(f"structure {name!r}: this run has {sorted(block)}")
         return arrays(block[name])
 
-    def __getitem__(self, key):
+    def __getitem__(self, key: str) -> Dict[str, Any]:
         """res["T_tr"] is res.observables["T_tr"]."""
         return self.observables[key]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         heads = [f"{k} = {o['text']}" for k, o in self.observables.items()
                  if k in ("T_tr", "T_rot", "R", "alpha_omega", "alpha_v")]
         return (f"<roughgas.Result {self.scene.get('name', '?')}: {self.summary.get('replicas')} "
@@ -323,7 +368,9 @@ def _result_from_core(d, out):
 
 # ---- the commands -------------------------------------------------------------------------
 
-def run(scene, replicas=None, threads=None, seed=None, set=None, out=None, replace=False):
+def run(scene: Scene, replicas: Optional[int] = None, threads: Optional[int] = None,
+        seed: Optional[int] = None, set: Sets = None, out: Optional[PathLike] = None,
+        replace: bool = False) -> Result:
     """Runs a scene (a path or a dict) like `roughgas run`; returns a Result.
 
     replicas, seed: override run.replicas and run.seed (as --replicas/--seed); threads: worker
@@ -337,14 +384,15 @@ def run(scene, replicas=None, threads=None, seed=None, set=None, out=None, repla
     return _result_from_core(d, os.fspath(out) if out is not None else None)
 
 
-def resolve(scene, set=None, replicas=None, seed=None):
+def resolve(scene: Scene, set: Sets = None, replicas: Optional[int] = None,
+            seed: Optional[int] = None) -> Dict[str, Any]:
     """The resolved scene (every default filled in, as summary.json's "scene"), without running.
     Raises ValueError for bad input."""
     path, toml, name = _scene_args(scene)
     return json.loads(_core.resolve(path, toml, name, _sets(set), replicas, seed))
 
 
-def theory(scene, set=None):
+def theory(scene: Scene, set: Sets = None) -> Dict[str, Any]:
     """The mean-field theory of a scene, as `roughgas theory SCENE --set ...` prints it:
     {"coefficients", "steady_state", "cooling", ...}."""
     path, toml, name = _scene_args(scene)
@@ -352,20 +400,30 @@ def theory(scene, set=None):
 
 
 class SweepResult:
-    """A sweep: .points is a list of (values, Result), values {key: value text} in run order;
-    .summary is sweep.json's dict when written to a folder; .table() is one record per point
-    (the varied keys, then value and error of every observable) for pandas.DataFrame."""
+    """A sweep: .points is a list of (values, Result), values {key: value} in run order, each
+    value a number (int or float), a bool or a string as the scene key reads it, like table();
+    .texts the values as given (sweep.json's "point"); .summary is sweep.json's dict when
+    written to a folder; .table() is one record per point (the varied keys, then value and
+    error of every observable, a fitted exponent's systematic too) for pandas.DataFrame."""
 
-    def __init__(self, points, vary, summary=None, dir=None):
-        self.points = points
+    points: List[Tuple[Dict[str, Any], Result]]
+    texts: List[Dict[str, str]]
+    vary: Any
+    summary: Optional[Dict[str, Any]]
+    dir: Optional[str]
+
+    def __init__(self, points: List[Tuple[Dict[str, str], Result]], vary: Any,
+                 summary: Optional[Dict[str, Any]] = None, dir: Optional[str] = None) -> None:
+        self.texts = [dict(p) for p, _ in points]
+        self.points = [({k: _typed(v) for k, v in p.items()}, r) for p, r in points]
         self.vary = vary
         self.summary = summary
         self.dir = dir
 
-    def table(self):
+    def table(self) -> List[Dict[str, Any]]:
         rows = []
         for values, res in self.points:
-            row = {k: _number(v) for k, v in values.items()}
+            row = dict(values)
             for k, o in res.observables.items():
                 row[k] = o["value"]
                 row[k + "_error"] = o["error"]
@@ -374,18 +432,33 @@ class SweepResult:
             rows.append(row)
         return rows
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.points)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"<roughgas.SweepResult {len(self.points)} points over {self.vary}>"
 
 
-def _value_text(v):
+def _typed(v: Any) -> Any:
+    """A sweep value as the scene reads it: "0.5" -> 0.5, "4" -> 4, "true" -> True."""
+    if not isinstance(v, str):
+        return v
+    if v in ("true", "false"):
+        return v == "true"
+    n = _number(v)
+    if isinstance(n, str) and len(v) >= 2 and v[0] == v[-1] == '"':
+        return v[1:-1]
+    return n
+
+
+def _value_text(v: Any) -> str:
     return v if isinstance(v, str) else _toml_value(v)
 
 
-def sweep(scene, vary, replicas=None, threads=None, seed=None, set=None, out=None, replace=False):
+def sweep(scene: Scene, vary: Union[Mapping[Any, Sequence[Any]], Sequence[Tuple[Any, Sequence[Any]]]],
+          replicas: Optional[int] = None, threads: Optional[int] = None,
+          seed: Optional[int] = None, set: Sets = None, out: Optional[PathLike] = None,
+          replace: bool = False) -> SweepResult:
     """Runs a scene at every point of a grid, like `roughgas sweep`.
 
     vary: {key: [values]} (several keys: a grid, the first slowest), or a list of
@@ -441,16 +514,18 @@ def sweep(scene, vary, replicas=None, threads=None, seed=None, set=None, out=Non
     return SweepResult([(p, r) for p, r, _ in results], [keys for keys, _ in axes], summary, out)
 
 
-def _read(path):
+def _read(path: str) -> str:
     with open(path, encoding="utf-8") as f:
         return f.read()
 
 
-def load(dir):
+def load(dir: PathLike) -> Union[Result, SweepResult]:
     """Reads a results folder the command line (or run(out=...)) wrote: a run folder (its
     summary.json, replicas.csv, histograms.csv, timeseries.csv) gives a Result, a sweep folder
     (sweep.json) a SweepResult."""
     dir = os.fspath(dir)
+    if not os.path.isdir(dir):
+        raise _missing(dir, "load")
     if os.path.exists(os.path.join(dir, "sweep.json")):
         sw = json.loads(_read(os.path.join(dir, "sweep.json")))
         points = []
@@ -468,7 +543,9 @@ def load(dir):
         hint = ""
         if os.path.exists(os.path.join(dir, "replicas.bin")):
             hint = f" (`roughgas report {dir}` completes it from replicas.bin)"
-        raise ValueError(f"load {dir}: no summary.json or sweep.json there{hint}")
+        raise FileNotFoundError(errno.ENOENT,
+                                f"load {dir}: no summary.json or sweep.json there{hint}",
+                                summary_path)
     text = _read(summary_path)
     _core.check_summary(text, summary_path)
 

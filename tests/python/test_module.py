@@ -129,8 +129,13 @@ def test_load_reads_a_cli_folder(small):
     assert again.replicas == small.replicas
     h1, h2 = again.histogram("omega"), small.histogram("omega")
     assert np.array_equal(h1.counts, h2.counts) and np.array_equal(h1.edges, h2.edges)
-    with pytest.raises(ValueError, match="no summary.json"):
+    with pytest.raises(FileNotFoundError, match="no summary.json"):
         roughgas.load(os.path.dirname(small.dir))
+    # Series are numpy arrays, one entry per (replica, sampling instant).
+    ts = again.timeseries
+    assert isinstance(ts["T_tr"], np.ndarray) and ts["T_tr"].dtype == float
+    assert len(ts["T_tr"]) == len(ts["replica"]) == 4 * 50
+    assert set(np.unique(ts["replica"])) == {0, 1, 2, 3}
 
 
 def test_dict_scene_is_the_file_scene():
@@ -167,8 +172,12 @@ def test_bad_input_raises_value_error_with_the_cli_message():
         with pytest.raises(ValueError) as e:
             roughgas.theory(scene, set=sets)
         assert str(e.value) == message
-    with pytest.raises(ValueError, match="no such file"):
+    # A missing file is Python's own error, naming the path.
+    with pytest.raises(FileNotFoundError, match="no such file") as e:
         roughgas.run("no/such/scene.toml")
+    assert e.value.filename == "no/such/scene.toml"
+    with pytest.raises(FileNotFoundError):
+        roughgas.load("no/such/folder")
     with pytest.raises(ValueError, match="system.bogus"):
         roughgas.run({"system": {"bogus": 1}})
     with pytest.raises(ValueError, match="threads"):
@@ -259,7 +268,9 @@ def test_sweep_writes_the_cli_sweep_folder(tmp_path):
     out = tmp_path / "sweep"
     sw = roughgas.sweep(DEMO, vary={"collision.r": [0.1, 0.5]}, set=SMALL, threads=2, out=out)
     assert len(sw) == 2
-    assert [p["collision.r"] for p, _ in sw.points] == ["0.1", "0.5"]
+    # Values typed as the scene reads them (as table() has them); the texts as given.
+    assert [p["collision.r"] for p, _ in sw.points] == [0.1, 0.5]
+    assert [t["collision.r"] for t in sw.texts] == ["0.1", "0.5"]
     assert sw.points[1][1].scene["collision"]["r"] == 0.5
     for name in ("sweep.json", "sweep.csv", "r=0.1/summary.json", "r=0.5/summary.json"):
         assert (out / name).exists(), name
