@@ -98,7 +98,7 @@ def main(argv=None):
     names = [n for n in ("omega", "v") if n in res.histograms]
     if not names:
         sys.exit("fig3: this run has no histograms (observe.histograms = ['omega', 'v'])")
-    fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 5.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 5.4), squeeze=False)
     titles = {"omega": ("(a) spin $\\omega_z$", "\\omega"), "v": ("(b) velocity components", "v")}
     for ax, n in zip(axes[0], names):
         panel(ax, res, n, *titles[n])
@@ -106,8 +106,8 @@ def main(argv=None):
     fig.suptitle(f"{sc.get('name', '')}: N = {sc['system']['N']}, r = {sc['collision']['r']}, "
                  f"$r_t$ = {sc['collision']['r_t']}, {res.summary['replicas']} replicas "
                  f"(roughgas {roughgas.__version__})", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(a.png, dpi=150, bbox_inches="tight")  # the legends below the axes included
+    fig.tight_layout(rect=(0, 0.1, 1, 1))  # room below the axes for the legends
+    fig.savefig(a.png, dpi=150)
     for n in names:
         print(f"alpha_{n} = {res.observables['alpha_' + n]['text']}  "
               f"({res.observables['alpha_' + n]['method']})")

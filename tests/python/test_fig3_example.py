@@ -25,8 +25,8 @@ def test_fig3_example_writes_its_figure(tmp_path):
                        capture_output=True, text=True, env=env, timeout=600)
     assert p.returncode == 0, p.stderr
     assert "alpha_omega = " in p.stdout and "alpha_v = " in p.stdout
-    # figsize 10.4 x 5.0 in at 150 dpi.
-    assert png_size(png) == (1560, 750)
+    # figsize 10.4 x 5.4 in at 150 dpi.
+    assert png_size(png) == (1560, 810)
     import matplotlib.image
     img = matplotlib.image.imread(str(png))[..., :3]
     dark = (img.mean(axis=2) < 0.8).mean()
