@@ -92,8 +92,14 @@ json libraries() {
   l["tomlplusplus"] = std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
                       std::to_string(TOML_LIB_PATCH);
 #endif
-  l["gnuplot"] = gnuplot_version().empty() ? "not found" : gnuplot_version();
-  l["pandoc"] = pandoc_version().empty() ? "not found" : pandoc_version();
+  // "gnuplot 5.4 patchlevel 4" -> "5.4 patchlevel 4": the key names the tool already.
+  const auto version_only = [](std::string v, const std::string& tool) {
+    if (v.empty()) return std::string("not found");
+    if (v.rfind(tool + " ", 0) == 0) v.erase(0, tool.size() + 1);
+    return v;
+  };
+  l["gnuplot"] = version_only(gnuplot_version(), "gnuplot");
+  l["pandoc"] = version_only(pandoc_version(), "pandoc");
   return l;
 }
 
@@ -182,10 +188,17 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
     << "- replicas per run: " << list(m["replicas"]) << "; runs: " << m["runs"].dump() << "\n"
     << "- bootstrap resamples: " << list(m["bootstrap_resamples"]) << "\n"
     << "- wall time: " << number_text(m["wall_s"]) << " s";
-  if (m.value("simulate_s", 0.0) > 0)
+  if (m.value("simulate_s", 0.0) > 0) {
+    // This text is written while the report is being made: its time is known only after
+    // (manifest.json's report_s and summary.json's cost.report_s then have it).
     o << " (simulation " << fmt(m["simulate_s"].get<double>(), 3) << " s, analysis "
-      << fmt(m.value("analyse_s", 0.0), 3) << " s, report " << fmt(m.value("report_s", 0.0), 3)
-      << " s so far)";
+      << fmt(m.value("analyse_s", 0.0), 3) << " s";
+    if (m.value("report_s", 0.0) > 0)
+      o << ", report " << fmt(m["report_s"].get<double>(), 3) << " s";
+    else
+      o << "; the report's own time: report_s in manifest.json";
+    o << ")";
+  }
   o << "; CPU time: " << number_text(m["cpu_s"])
     << " s (simulation, summed over replicas); collisions: " << m["collisions"].dump() << "\n";
   for (const auto& [k, v] : m.items()) {

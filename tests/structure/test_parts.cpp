@@ -162,10 +162,23 @@ TEST(Parts, StructureDataRoundTripsAndWritesExtendedXyz) {
   EXPECT_EQ(line, "4");
   std::getline(in, line);
   EXPECT_NE(line.find("Lattice=\"20 0 0 0 20 0 0 0 2\""), std::string::npos) << line;
-  EXPECT_NE(line.find("Properties=id:I:1:pos:R:3:velo:R:3:omega:R:1:radius:R:1"),
-            std::string::npos);
+  // The columns of snapshot.xyz (species first, omega_z), with the stable id; OVITO's Origin.
+  EXPECT_NE(line.find("Origin=\"0 0 -1\""), std::string::npos) << line;
+  EXPECT_NE(line.find("Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:radius:R:1:omega_z:R:1"),
+            std::string::npos)
+      << line;
   int rows = 0;
-  while (std::getline(in, line)) ++rows;
+  while (std::getline(in, line)) {
+    ++rows;
+    std::istringstream fields(line);
+    std::string species;
+    int id = -1;
+    double x, y, z, vx, vy, vz, radius, omega;
+    ASSERT_TRUE(fields >> species >> id >> x >> y >> z >> vx >> vy >> vz >> radius >> omega)
+        << line;
+    EXPECT_EQ(species, "D");
+    EXPECT_EQ(radius, 1.0);
+  }
   EXPECT_EQ(rows, 4);
   // Nothing asked: nothing kept.
   StructureData none;
