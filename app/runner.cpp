@@ -21,6 +21,7 @@
 #include "analysis/initial_state.hpp"
 #include "analysis/target.hpp"
 #include "analysis/version.hpp"
+#include "app/progress.hpp"
 #include "app/run_time.hpp"
 #include "ensemble/ensemble.hpp"
 #include "ensemble/memory.hpp"
@@ -58,61 +59,6 @@ bool distributed() {
   return mpi::world_size() > 1;
 }
 #endif
-
-class ProgressPrinter {
- public:
-  ProgressPrinter(bool quiet, std::uint64_t expected_collisions)
-      : quiet_(quiet), tty_(isatty(2)), expected_(expected_collisions) {}
-  void operator()(const Progress& p) {
-    if (quiet_) return;
-    // On a terminal redraw one line; in a log, print a plain line every 10 s.
-    if (!tty_ && p.elapsed_s - last_ < 10.0 && p.done < p.total) return;
-    last_ = p.elapsed_s;
-    const double rate = p.elapsed_s > 0 ? p.collisions / p.elapsed_s : 0.0;
-    const double left = expected_ > p.collisions ? double(expected_ - p.collisions) : 0.0;
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "replicas %d/%d done, %.2f M collisions/s, ETA %.0f s", p.done,
-                  p.total, rate / 1e6, rate > 0 ? left / rate : 0.0);
-    if (p.preparing_disks > 0 && p.collisions == 0)
-      std::snprintf(buf, sizeof buf, "preparing %llu disks ...",
-                    static_cast<unsigned long long>(p.preparing_disks));
-    if (tty_) {
-      std::fprintf(stderr, "\r%s\033[K", buf);
-      if (p.done == p.total) std::fprintf(stderr, "\n");
-    } else {
-      std::fprintf(stderr, "%s\n", buf);
-    }
-  }
-
-  // A step of the analysis: "analysing: bootstrap 312/1999".
-  static void analysis_step(bool quiet, std::string_view step, int done, int total) {
-    if (quiet) return;
-    const bool tty = isatty(2);
-    static auto last = Clock::now() - std::chrono::hours(1);
-    const auto now = Clock::now();
-    if (!tty && now - last < std::chrono::seconds(10) && done < total) return;
-    last = now;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "analysing: %.*s %d/%d", static_cast<int>(step.size()),
-                  step.data(), done, total);
-    if (tty) {
-      std::fprintf(stderr, "\r%s\033[K", buf);
-    } else {
-      std::fprintf(stderr, "%s\n", buf);
-    }
-  }
-
- private:
-  bool quiet_, tty_;
-  std::uint64_t expected_;
-  double last_ = -1e9;
-};
-
-std::uint64_t expected_collisions(const Scene& scene, int replicas) {
-  return static_cast<std::uint64_t>((scene.run.equilibrate + scene.run.sample) * scene.model.N /
-                                    2.0) *
-         replicas;
-}
 
 const std::atomic<bool>& stop_flag(const RunRequest& req) {
   return req.stop ? *req.stop : g_interrupt;
@@ -239,10 +185,10 @@ analysis::Summary summarize_run(const RunRequest& req, std::span<const ReplicaRe
   if (shard) ao.bootstrap_resamples = ao.toys = 0;  // merge does them over all replicas
   const bool quiet = req.quiet || !req.progress || !writer_rank();
   ao.progress = [quiet](std::string_view step, int done, int total) {
-    ProgressPrinter::analysis_step(quiet, step, done, total);
+    analysis_progress(quiet, step, done, total);
   };
   auto summary = analysis::summarize(scene, results, ao);
-  if (!quiet && isatty(2)) std::fprintf(stderr, "\r\033[K");  // end the progress line
+  end_progress_line(quiet);
   if (stop_flag(req).load())
     throw Interrupted(dir.empty() ? std::string("interrupted during the analysis")
                                   : "interrupted during the analysis; kept: " + dir +
@@ -339,12 +285,13 @@ analysis::Summary write_outputs(const RunRequest& req, std::span<const ReplicaRe
   if (dir.empty()) return summary;  // no folder: the caller keeps the numbers
   fs::remove(dir + "/checkpoint.bin", ec);
   if (shard_of(scene, results)) return write_shard_files(dir, summary);
-  return write_run_files(dir, summary, results, req.figures, &stop_flag(req));
+  return write_run_files(dir, summary, results, req.figures, &stop_flag(req),
+                         !req.quiet && req.progress && writer_rank());
 }
 
 analysis::Summary write_run_files(const std::string& dir, const analysis::Summary& summary,
                                   std::span<const ReplicaResult> results, bool figures,
-                                  const std::atomic<bool>* interrupt) {
+                                  const std::atomic<bool>* interrupt, bool show_progress) {
   const std::atomic<bool>& stop = interrupt ? *interrupt : g_interrupt;
   // A signal during the report: no completion marker over figures it may have cut short.
   const auto check_stop = [&] {
@@ -358,7 +305,10 @@ analysis::Summary write_run_files(const std::string& dir, const analysis::Summar
     const auto t0 = Clock::now();
     reports::write_run_outputs(dir, summary, results);
     check_stop();
+    if (show_progress)
+      progress_line(false, Phase::figures, figures ? "report.md, report.html" : "report.md", true);
     reports::write_run_report(dir, summary, figures);
+    end_progress_line(!show_progress);
     check_stop();
     // The report's time joins the total, and the manifest quotes that total.
     analysis::Summary s = summary;
@@ -497,8 +447,7 @@ RunOutcome grow_into(const RunRequest& req) {
                   {outcome.batches, n, outcome.predicted_replicas, outcome.predicted_cpu_s, cost},
                   all);
     }
-    if (req.progress)
-      o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, n - o.first));
+    if (req.progress) o.on_progress = EnsembleProgress(req.quiet, scene, n - o.first, threads);
     if (!req.quiet)
       std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
     EnsembleRun run = run_ensemble(batch_scene, o, resume_from);
@@ -587,7 +536,7 @@ RunOutcome run_into(const RunRequest& req) {
       !req.resume_from.empty() &&
       fs::exists(fs::path(req.resume_from).parent_path() / "growth.json", gec);
   bool grow = req.grow && !scene.run.target.empty() && first == 0 && last == scene.run.replicas &&
-              (req.resume_from.empty() || growth_resume);
+              (req.resume_from.empty() || growth_resume) && !req.finished;
 #ifdef ROUGHGAS_MPI
   grow = grow && !distributed();
 #endif
@@ -598,6 +547,8 @@ RunOutcome run_into(const RunRequest& req) {
   if (const auto w = long_run_warning(scene, std::max(last - first, 0), thread_count(req));
       w && writer_rank())
     std::fprintf(stderr, "roughgas: warning: %s\n", w->c_str());
+  if (!req.quiet && req.progress && writer_rank())
+    std::fprintf(stderr, "%s\n", estimate_line(scene, last - first, thread_count(req)).c_str());
   if (grow) return grow_into(req);
   EnsembleOptions o = ensemble_options(req);
   o.first = first;
@@ -609,7 +560,7 @@ RunOutcome run_into(const RunRequest& req) {
   }
   o.fingerprint = scene_fingerprint(scene);
   if (req.progress)
-    o.on_progress = ProgressPrinter(req.quiet, expected_collisions(scene, last - first));
+    o.on_progress = EnsembleProgress(req.quiet, scene, last - first, thread_count(req));
 
   EnsembleRun run;
 #ifdef ROUGHGAS_MPI
@@ -645,7 +596,19 @@ RunOutcome run_into(const RunRequest& req) {
     out.interrupted = true;
     return out;
   }
-  out.summary = write_outputs(req, run.results, cost_of(run));
+  if (req.finished) {
+    // The earlier replicas first: the ensemble in replica order, as if run at once.
+    std::vector<ReplicaResult> all = *req.finished;
+    for (auto& r : run.results) all.push_back(std::move(r));
+    auto cost = cost_of(run);
+    const auto& f = req.finished_cost;
+    cost.wall_s += f.simulate_s, cost.simulate_s += f.simulate_s;
+    cost.cpu_s += f.cpu_s, cost.collisions += f.collisions;
+    run.results = std::move(all);
+    out.summary = write_outputs(req, run.results, cost);
+  } else {
+    out.summary = write_outputs(req, run.results, cost_of(run));
+  }
   if (req.results_out) *req.results_out = std::move(run.results);
   return out;
 }
@@ -691,17 +654,15 @@ std::optional<analysis::Sweep> run_sweep_into(const SweepRequest& req) {
   if (distributed()) {
     EnsembleOptions o = ensemble_options(base);
     o.checkpoint_every_s = base.checkpoint.every_s;
-    std::uint64_t expected = 0;
     std::vector<mpi::Job> jobs;
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       const auto& sc = scenes[k];
-      expected += expected_collisions(sc, sc.run.replicas);
       const std::string pdir = dir + "/" + names[k];
       if (writer_rank()) prepare_output_dir(pdir);
       jobs.push_back({&sc, 0, sc.run.replicas, scene_fingerprint(sc), pdir,
                       req.rerun_command ? req.rerun_command(points[k]) : std::string()});
     }
-    o.on_progress = ProgressPrinter(base.quiet, expected);
+    o.on_progress = EnsembleProgress(base.quiet, scenes.front(), 0, o.threads);
     auto d = mpi::run_distributed(jobs, o);
     if (!d.writer) return analysis::Sweep{};
     if (!d.complete) throw std::runtime_error(d.failure);
@@ -782,12 +743,25 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
       o << "  " << k << ": " << g->rejected_sentence << "\n";
   for (const auto& f : s.replica_failures)
     o << "  replica " << f.replica << " failed: " << f.status << "\n";
-  std::cout << o.str() << "  steady state: " << s.steady_state.text() << " ("
-            << s.steady_state.detail << ")\n"
-            << (s.homogeneity ? "  homogeneous cooling state: " + s.homogeneity->verdict + " (" +
-                                    s.homogeneity->detail + ")\n"
-                              : std::string())
-            << "results in " << dir << "/ (summary.json, report.md, report.html)\n";
+  // The verdict, one short line per tested observable; the whole text is summary.json's
+  // steady_state.detail and the report's.
+  for (const auto& line : steady_state_lines(s.steady_state)) o << "  " << line << "\n";
+  if (s.homogeneity)
+    o << "  homogeneous cooling state: " << s.homogeneity->verdict << " ("
+      << s.homogeneity->detail << ")\n";
+  std::cout << o.str() << closing_line(s, dir) << "\n";
+}
+
+std::string closing_line(const analysis::Summary& s, const std::string& dir) {
+  if (s.replica_range)  // a shard: no bootstrap, no report; merge makes them
+    return "shard of replicas " + std::to_string(s.replica_range->first) + ":" +
+           std::to_string(s.replica_range->second) + " in " + dir +
+           "/ (summary.json, replicas.bin, scene.toml; `roughgas merge OUT SHARD...` of all "
+           "shards makes the report)";
+  std::error_code ec;
+  const bool html = fs::exists(dir + "/report.html", ec);
+  return "results in " + dir + "/ (summary.json, report.md" +
+         (html ? ", report.html)" : "; figures and report.html: roughgas report " + dir + ")");
 }
 
 void install_signal_handlers() {

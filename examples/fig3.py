@@ -57,12 +57,16 @@ def panel(ax, rax, res, name, title, symbol):
     fit = res.fits.get(name, {}).get("default", {})  # summary.json's fits.<name>.default
     alpha = res.observables.get("alpha_" + name)
     if fit.get("converged"):
+        # Both errors, value(statistical)(fit-range systematic): the second is often the larger.
+        a_text = f"{alpha['text']}" if alpha else f"{fit['alpha']:.3f}"
+        if alpha and "systematic" in alpha:
+            a_text += " (stat.)(fit range)"
+
         def model(t):
             return fit["A"] * np.exp(-fit["B"] * np.abs(t) ** fit["alpha"])
         window = max(abs(fit["range"][0]), abs(fit["range"][1]))
         ax.plot(xx, model(xx), "--", color="C3", lw=1.5,
-                label=f"fit over |x| ≤ {window:g}σ, α = "
-                      f"{alpha['text'] if alpha else fit['alpha']:s}")
+                label=f"fit over |x| ≤ {window:g}σ, α = {a_text}")
         # The fit's mean density over each bin (Simpson's rule on the bin), so the residuals
         # compare counts with expected counts rather than with the density at the centre.
         e = np.asarray(h.edges, dtype=float)
@@ -121,7 +125,7 @@ def main(argv=None):
     fig.suptitle(f"{sc.get('name', '')}: N = {sc['system']['N']}, r = {sc['collision']['r']}, "
                  f"$r_t$ = {sc['collision']['r_t']}, {res.summary['replicas']} replicas "
                  f"(roughgas {roughgas.__version__})", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.1, 1, 1))  # room below the axes for the legends
     fig.savefig(a.png, dpi=150)
     for n in names:
         print(f"alpha_{n} = {res.observables['alpha_' + n]['text']}  "

@@ -131,6 +131,44 @@ TEST(Pipeline, AShardWritesItsReplicasAndAShortSummaryAndMergeTheReport) {
   EXPECT_EQ(s["observables"].dump(), summary_of(d / "all")["observables"].dump());
 }
 
+// Replica k's stream depends only on (seed, k): a finished run grown to more replicas is the
+// ensemble run at once, bit for bit, and only the new replicas are simulated.
+TEST(Pipeline, GrowingAFinishedRunEqualsRunningAllReplicasAtOnce) {
+  ScratchDir d("grow-finished");
+  const auto scene = scene_file(d, kScene);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "g").code, 0);
+  const auto g = run_cli("run --resume " + d / "g" + " --replicas 4");
+  ASSERT_EQ(g.code, 0) << g.output;
+  EXPECT_NE(g.output.find("replicas 2..3"), std::string::npos) << g.output;
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 4 --out " + d / "all").code, 0);
+  const json a = summary_of(d / "g"), b = summary_of(d / "all");
+  EXPECT_EQ(a["replicas"], 4);
+  EXPECT_EQ(a["observables"].dump(), b["observables"].dump());
+  EXPECT_EQ(a["fits"].dump(), b["fits"].dump());
+  EXPECT_EQ(a["scene"].dump(), b["scene"].dump());
+  EXPECT_EQ(read_text(d / "g/histograms.csv"), read_text(d / "all/histograms.csv"));
+  // Not fewer replicas, and not another scene: the message names the key.
+  const auto fewer = run_cli("run --resume " + d / "g" + " --replicas 3");
+  EXPECT_EQ(fewer.code, 2);
+  EXPECT_NE(fewer.output.find("N > 4"), std::string::npos) << fewer.output;
+  const auto other = run_cli("run " + scene + " --set collision.r=0.6 --resume " + d / "g" +
+                             " --replicas 6");
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.output.find("collision.r = 0.6"), std::string::npos) << other.output;
+}
+
+TEST(Pipeline, MergeNamesTheKeyTheShardsDifferIn) {
+  ScratchDir d("merge-differs");
+  const auto scene = scene_file(d, kScene);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "a").code, 0);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --set run.replicas=6 --replicas 2:6 --out " + d / "b").code,
+            0);
+  const auto m = run_cli("merge " + d / "m" + " " + d / "a" + " " + d / "b" + " --quiet");
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.output.find("run.replicas = 6"), std::string::npos) << m.output;
+  EXPECT_NE(m.output.find("--resume"), std::string::npos) << m.output;
+}
+
 // report --fit-range/--fit-method re-fit from replicas.bin: the window [-3, 3]
 // gives the alpha the run's own fit-range scan found at |x| <= 3, and least squares the alpha of
 // the paper's fit, each now with the bootstrap error; the simulation is not rerun.
@@ -146,7 +184,10 @@ TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {
 
   const auto r = run_cli("report " + d / "out" + " --fit-range -3:3");
   ASSERT_EQ(r.code, 0) << r.output;
-  const json w = summary_of(d / "out");
+  // Beside the default, never over it: the run's own summary.json is untouched.
+  EXPECT_EQ(summary_of(d / "out").dump(), before.dump());
+  const json w = summary_of(d / "out/refit_-3_3");
+  EXPECT_EQ(w["scene"]["source"], before["scene"]["source"]);
   EXPECT_NEAR(w["observables"]["alpha_omega"]["value"].get<double>(), at3, 1e-6);
   EXPECT_TRUE(w["observables"]["alpha_omega"].contains("error"));
   EXPECT_NE(w["observables"]["alpha_omega"]["method"].get<std::string>().find("fit window"),
@@ -155,17 +196,17 @@ TEST(Pipeline, ReportRefitsFromTheSavedHistograms) {
   // Nothing was simulated again.
   EXPECT_EQ(w["cost"]["simulate_s"], before["cost"]["simulate_s"]);
   EXPECT_EQ(w["observables"]["T_tr"].dump(), before["observables"]["T_tr"].dump());
-  EXPECT_NE(read_text(d / "out/report.md").find("fit window"), std::string::npos);
+  EXPECT_NE(read_text(d / "out/refit_-3_3/report.md").find("fit window"), std::string::npos);
 
   ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method least-squares").code, 0);
-  const json ls = summary_of(d / "out");
+  const json ls = summary_of(d / "out/refit_all_least-squares");
   EXPECT_NEAR(ls["observables"]["alpha_omega"]["value"].get<double>(),
               before["observables"]["alpha_omega_paper_fit"]["value"].get<double>(), 1e-9);
   EXPECT_EQ(ls["analysis"]["fit_method"], "least-squares");
   EXPECT_FALSE(ls["analysis"].contains("fit_window"));
 
   ASSERT_EQ(run_cli("report " + d / "out" + " --fit-range all --fit-method likelihood").code, 0);
-  EXPECT_EQ(summary_of(d / "out")["observables"]["alpha_omega"]["value"],
+  EXPECT_EQ(summary_of(d / "out/refit_all")["observables"]["alpha_omega"]["value"],
             before["observables"]["alpha_omega"]["value"]);
 
   // Bad windows and folders without replicas are refused with one line, exit 2.

@@ -55,8 +55,15 @@ def test_result_parts(small):
         o = obs[key]
         # A fitted exponent carries the goodness of fit of its fit.
         gof = {"chi2_lambda", "ndf", "p_value_toys"} if key.startswith("alpha_") else set()
-        assert set(o) == {"value", "error", "text", "method"} | gof
+        both = {"text_statistical", "systematic"} if key.startswith("alpha_") else set()
+        assert set(o) == {"value", "error", "text", "method"} | gof | both
         assert math.isfinite(o["value"]) and o["error"] > 0 and o["text"] and o["method"]
+    for key in ("alpha_omega", "alpha_v"):
+        # Copied into a paper, text keeps the fit-range systematic beside the statistical error.
+        o, s = obs[key], small.summary["observables"][key]
+        assert o["text"] == s["text_with_systematic"] == o["text_statistical"] + o["text"][
+            len(o["text_statistical"]):] and o["text"].count("(") == 2
+        assert o["text_statistical"] == s["text"] and o["systematic"] > 0
     for key in ("alpha_omega", "alpha_v"):
         fit = small.fits[key[len("alpha_"):]]["default"]
         assert obs[key]["chi2_lambda"] == fit["chi2_lambda"] and obs[key]["ndf"] == fit["ndf"] > 0
@@ -122,8 +129,13 @@ def test_load_reads_a_cli_folder(small):
     assert again.replicas == small.replicas
     h1, h2 = again.histogram("omega"), small.histogram("omega")
     assert np.array_equal(h1.counts, h2.counts) and np.array_equal(h1.edges, h2.edges)
-    with pytest.raises(ValueError, match="no summary.json"):
+    with pytest.raises(FileNotFoundError, match="no summary.json"):
         roughgas.load(os.path.dirname(small.dir))
+    # Series are numpy arrays, one entry per (replica, sampling instant).
+    ts = again.timeseries
+    assert isinstance(ts["T_tr"], np.ndarray) and ts["T_tr"].dtype == float
+    assert len(ts["T_tr"]) == len(ts["replica"]) == 4 * 50
+    assert set(np.unique(ts["replica"])) == {0, 1, 2, 3}
 
 
 def test_dict_scene_is_the_file_scene():
@@ -160,8 +172,12 @@ def test_bad_input_raises_value_error_with_the_cli_message():
         with pytest.raises(ValueError) as e:
             roughgas.theory(scene, set=sets)
         assert str(e.value) == message
-    with pytest.raises(ValueError, match="no such file"):
+    # A missing file is Python's own error, naming the path.
+    with pytest.raises(FileNotFoundError, match="no such file") as e:
         roughgas.run("no/such/scene.toml")
+    assert e.value.filename == "no/such/scene.toml"
+    with pytest.raises(FileNotFoundError):
+        roughgas.load("no/such/folder")
     with pytest.raises(ValueError, match="system.bogus"):
         roughgas.run({"system": {"bogus": 1}})
     with pytest.raises(ValueError, match="threads"):
@@ -252,7 +268,9 @@ def test_sweep_writes_the_cli_sweep_folder(tmp_path):
     out = tmp_path / "sweep"
     sw = roughgas.sweep(DEMO, vary={"collision.r": [0.1, 0.5]}, set=SMALL, threads=2, out=out)
     assert len(sw) == 2
-    assert [p["collision.r"] for p, _ in sw.points] == ["0.1", "0.5"]
+    # Values typed as the scene reads them (as table() has them); the texts as given.
+    assert [p["collision.r"] for p, _ in sw.points] == [0.1, 0.5]
+    assert [t["collision.r"] for t in sw.texts] == ["0.1", "0.5"]
     assert sw.points[1][1].scene["collision"]["r"] == 0.5
     for name in ("sweep.json", "sweep.csv", "r=0.1/summary.json", "r=0.5/summary.json"):
         assert (out / name).exists(), name
