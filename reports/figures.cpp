@@ -331,6 +331,10 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
       << "x,omega_density,omega_low,omega_high,omega_fit,omega_paper,v_density,v_low,v_high,"
          "v_fit,v_paper,gaussian,omega_ratio,omega_ratio_low,omega_ratio_high,omega_pull,"
          "v_ratio,v_ratio_low,v_ratio_high,v_pull\n";
+  // The residual panels' y range: that of the well-filled bins (expected count >= 10), within
+  // [0.3, 3]; a fixed range, so that points beyond it are left out rather than drawn outside
+  // the panel.
+  std::map<std::string, std::pair<double, double>> ratio_range;
   const auto& ref = h.count("omega") ? h["omega"] : h["v"];
   double x_lo = ref.empty() ? -1 : ref.front().lo, x_hi = ref.empty() ? 1 : ref.back().hi;
   for (std::size_t i = 0; i < nb && i < ref.size(); ++i) {
@@ -358,6 +362,11 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
       if (h.count(q) && i < h[q].size() && total_width.count(q))
         mean = fit_bin_mean(q, h[q][i].lo, h[q][i].hi);
       if (mean) expected = *mean * total_width[q];
+      if (expected && *expected >= 10 && h[q][i].count > 0) {
+        auto [it, fresh] = ratio_range.try_emplace(q, 1.0, 1.0);
+        it->second.first = std::min(it->second.first, lo_d ? *lo_d / *mean : 1.0);
+        it->second.second = std::max(it->second.second, hi_d ? *hi_d / *mean : 1.0);
+      }
       if (expected && *expected >= 0.5) {
         const auto& b = h[q][i];
         residuals << "," << (b.count > 0 ? num(b.density / *mean) : "0") << ","
@@ -388,6 +397,9 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
       const double x0 = double(panel) / panels, w = 1.0 / panels;
       const auto win = window(q);
       std::string win_text;
+      const auto rr = ratio_range.count(q) ? ratio_range[q] : std::pair{0.5, 2.0};
+      const double pad = 0.05 * (rr.second - rr.first);
+      const double rlo = std::max(0.3, rr.first - pad), rhi = std::min(3.0, rr.second + pad);
       gp << "unset arrow\n";
       if (win) {
         const double xm = std::max(std::abs(win->lo), std::abs(win->hi));
@@ -412,7 +424,8 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
             "(Maxwellian)'\n"
          << "set origin " << num(x0) << ", 0\nset size " << num(w) << ", 0.3\n"
          << "set tmargin 0.5\nset bmargin 3.5\nset format x '%g'\nunset logscale y\n"
-         << "set format y '%g'\nset yrange [0.5<*:*<3]\nunset key\nunset title\n"
+         << "set format y '%g'\nset yrange [" << num(rlo) << ":" << num(rhi)
+         << "]\nunset key\nunset title\n"
          << "set xlabel " << gp_quote("(" + sym + " − ⟨" + sym + "⟩)/σ") << "\n"
          << "set ylabel 'data / fit'\n"
          << "plot 1 with lines ls 4 lc rgb '#000000', '" << data << "' skip 1 using 1:" << rcol

@@ -39,7 +39,7 @@ set bmargin 3.5
 set format x '%g'
 unset logscale y
 set format y '%g'
-set yrange [0.5<*:*<3]
+set yrange [0.79303815420266099:3]
 unset key
 unset title
 set xlabel '(ω − ⟨ω⟩)/σ'
@@ -68,7 +68,7 @@ set bmargin 3.5
 set format x '%g'
 unset logscale y
 set format y '%g'
-set yrange [0.5<*:*<3]
+set yrange [0.72852679908898677:3]
 unset key
 unset title
 set xlabel '(v − ⟨v⟩)/σ'
@@ -115,7 +115,7 @@ set bmargin 3.5
 set format x '%g'
 unset logscale y
 set format y '%g'
-set yrange [0.5<*:*<3]
+set yrange [0.79303815420266099:3]
 unset key
 unset title
 set xlabel '(ω − ⟨ω⟩)/σ'
@@ -144,7 +144,7 @@ set bmargin 3.5
 set format x '%g'
 unset logscale y
 set format y '%g'
-set yrange [0.5<*:*<3]
+set yrange [0.72852679908898677:3]
 unset key
 unset title
 set xlabel '(v − ⟨v⟩)/σ'
