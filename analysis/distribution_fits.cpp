@@ -144,7 +144,7 @@ Observable shape_observable(double value, const std::string& what, const ShapeUn
   o.value = value;
   if (std::isfinite(error)) o.error = error;
   o.text = format::pdg_text(value, error, error_digits(static_cast<std::size_t>(u.replicas)));
-  char buf[512];
+  char buf[1400];  // `what` may be several hundred characters (a3's method)
   if (u.blocked) {
     const int G = std::min(u.replicas, kMaxReplicaJackknifeGroups);
     std::snprintf(buf, sizeof buf,
@@ -366,7 +366,7 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
     return unbiased_snapshot_kurtosis(m.kurtosis(), m.standardized_sixth(), N, components);
   };
   const double K = unbiased(merged_m);
-  char corr[400];
+  char corr[600];
   std::snprintf(corr, sizeof corr,
                 "kurtosis of (x - <x>)/sigma per snapshot, moments merged over replicas, minus "
                 "its O(1/N) bias from the per-snapshot scaling, (6 - 2K)/N + (3K^2 - K - "
