@@ -499,14 +499,11 @@ RunOutcome grow_into(const RunRequest& req) {
       std::fprintf(stderr, "replicas %d..%d of at most %d (run.target)\n", o.first, n - 1, cap);
     EnsembleRun run = run_ensemble(batch_scene, o, resume_from);
     resume_from.clear();
-    if (run.interrupted && checkpointing) {
-      RunOutcome out;  // checkpoint.bin, growth.bin and growth.json: `--resume DIR` continues
-      out.interrupted = true;
-      return out;
-    }
     if (run.interrupted || stop_flag(req).load()) {
       RunOutcome out;
       out.interrupted = true;
+      // checkpoint.bin, growth.bin and growth.json: `--resume DIR` continues the growth.
+      if (run.interrupted && checkpointing && all.empty()) return out;
       if (all.empty() || req.dir.empty()) {
         out.checkpoint_error = "the first batch of a run growing toward run.target was not done";
         return out;
@@ -519,7 +516,10 @@ RunOutcome grow_into(const RunRequest& req) {
                      static_cast<int>(all.size()), all);
         out.kept = std::to_string(all.size()) + " finished replicas in " + req.dir +
                    "/replicas.bin and " + req.dir + "/scene.toml (`roughgas report " + req.dir +
-                   "` finishes the folder)";
+                   "` finishes the folder with them)";
+        if (run.interrupted && checkpointing)
+          out.kept += ", and " + req.dir + "/checkpoint.bin (the same command with --resume " +
+                      req.dir + " continues growing toward run.target)";
       } catch (const std::exception& e) {
         out.checkpoint_error = e.what();
       }

@@ -163,7 +163,8 @@ constexpr std::array kKeys = {
             .packing_limits = true,
             .field = member<&Scene::model, &Model::area_fraction>(),
             .meaning = "ν = N π a² / L² (a = 1); ν ≥ π/(2√3) ≈ 0.9069 cannot exist, ν > 0.85 "
-                       "cannot be prepared by the lattice start",
+                       "cannot be prepared by the lattice start (nor, for N < 141, ν above "
+                       "what it reaches at that N: the error says)",
             .aliases = "nu phi density packing_fraction fraction"},
     KeySpec{
         .key = "system.q",
