@@ -208,7 +208,8 @@ std::string manifest_markdown(const json& m, const std::string& methods_anchor) 
                                                 "collisions",
                                                 "methods",
                                                 "report_written_by",
-                                                "hardware_threads"};
+                                                "hardware_threads",
+                                                "files"};  // the folder's list, for --replace
     if (shown.count(k)) continue;
     o << "- " << md_inline(k) << ": "
       << md_text(v.is_string() ? v.get<std::string>() : number_text(v)) << "\n";
