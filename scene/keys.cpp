@@ -175,7 +175,8 @@ constexpr std::array kKeys = {
             .field = member<&Scene::model, &Model::area_fraction>(),
             .presence = {[](const Scene& s) { return s.model.dimension == 2; }},
             .meaning = "ν = N π a² / L² (a = 1); ν ≥ π/(2√3) ≈ 0.9069 cannot exist, ν > 0.85 "
-                       "cannot be prepared by the lattice start",
+                       "cannot be prepared by the lattice start (nor, for N < 141, ν above "
+                       "what it reaches at that N: the error says)",
             .aliases = "nu phi density packing_fraction fraction"},
     KeySpec{.key = "system.volume_fraction",
             .type = real,
