@@ -4,6 +4,7 @@
 //   roughgas run SCENE [--replicas N | --replicas A:B] [--threads T] [--seed S] [--out DIR]
 //                      [--set K=V]... [--quiet] [--checkpoint-every SECONDS] [--resume DIR]
 //                      [--replace] [--target KEY=ERROR[%]]...
+//   roughgas run [SCENE] --resume DIR --replicas N   (grows a finished run to N replicas)
 //   roughgas sweep SCENE --vary KEY=V1,V2,...  (repeatable: grid)  [same options as run]
 //   roughgas theory SCENE [--set K=V]... [--vary KEY=V1,V2,...]... [--out DIR] [--replace]
 //   roughgas report DIR [--fit-range A:B] [--fit-method likelihood|least-squares] [--threads T]
