@@ -276,8 +276,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
   }
   cl.command = subs.front()->get_name();
   if (cl.command == "run" && cl.scene.empty() && cl.resume.empty())
-    throw InputError("roughgas run: SCENE is required (or --resume DIR of a finished run with "
-                     "--replicas N) (see roughgas run --help)");
+    throw InputError(
+        "roughgas run: SCENE is required (or --resume DIR of a finished run with "
+        "--replicas N) (see roughgas run --help)");
 
   if (!replicas_text.empty()) parse_replicas(replicas_text, cl);
   if (!threads_text.empty()) cl.threads = positive_int("--threads", threads_text);

@@ -56,8 +56,8 @@ std::string scene_difference(const Scene& a, const std::string& label_a, const S
     const std::string va = pa ? text(k.field.get(a)) : "absent",
                       vb = pb ? text(k.field.get(b)) : "absent";
     if (va != vb)
-      return std::string(k.key) + " = " + va + " (" + label_a + ") against " + vb + " (" +
-             label_b + ")";
+      return std::string(k.key) + " = " + va + " (" + label_a + ") against " + vb + " (" + label_b +
+             ")";
   }
   return {};
 }
@@ -379,8 +379,8 @@ int merge_command(const CommandLine& cl) {
       // Name the key: run.replicas differs for a shard of a larger ensemble than the first's.
       std::string why;
       try {
-        why = scene_difference(parse_scene_string(shards.back().first.fingerprint, {}, "shard"),
-                               d, parse_scene_string(fingerprint, {}, "shard"), cl.shards[0]);
+        why = scene_difference(parse_scene_string(shards.back().first.fingerprint, {}, "shard"), d,
+                               parse_scene_string(fingerprint, {}, "shard"), cl.shards[0]);
       } catch (const std::exception&) {
       }
       throw InputError("shard " + d + " was run with another scene than " + cl.shards[0] +

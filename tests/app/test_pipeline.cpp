@@ -147,8 +147,8 @@ TEST(Pipeline, GrowingAFinishedRunEqualsRunningAllReplicasAtOnce) {
   const auto fewer = run_cli("run --resume " + d / "g" + " --replicas 3");
   EXPECT_EQ(fewer.code, 2);
   EXPECT_NE(fewer.output.find("N > 4"), std::string::npos) << fewer.output;
-  const auto other = run_cli("run " + scene + " --set collision.r=0.6 --resume " + d / "g" +
-                             " --replicas 6");
+  const auto other =
+      run_cli("run " + scene + " --set collision.r=0.6 --resume " + d / "g" + " --replicas 6");
   EXPECT_EQ(other.code, 2);
   EXPECT_NE(other.output.find("collision.r = 0.6"), std::string::npos) << other.output;
 }
@@ -157,8 +157,10 @@ TEST(Pipeline, MergeNamesTheKeyTheShardsDifferIn) {
   ScratchDir d("merge-differs");
   const auto scene = scene_file(d, kScene);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --out " + d / "a").code, 0);
-  ASSERT_EQ(run_cli("run " + scene + " --quiet --set run.replicas=6 --replicas 2:6 --out " + d / "b").code,
-            0);
+  ASSERT_EQ(
+      run_cli("run " + scene + " --quiet --set run.replicas=6 --replicas 2:6 --out " + d / "b")
+          .code,
+      0);
   const auto m = run_cli("merge " + d / "m" + " " + d / "a" + " " + d / "b" + " --quiet");
   EXPECT_EQ(m.code, 2);
   EXPECT_NE(m.output.find("run.replicas = 6"), std::string::npos) << m.output;
