@@ -289,6 +289,7 @@ TEST(SummaryJson, VerdictIsTheEnumAndItsTextOnFile) {
   EXPECT_EQ(e.steady_state.verdict, stats::Verdict::equilibrium);
   EXPECT_EQ(to_json(e)["steady_state"], j["steady_state"]);
   // Before schema 2 a summary had `reached` only: two outcomes.
+  j["steady_state"]["reached"] = false;
   j["steady_state"].erase("verdict");
   EXPECT_EQ(summary_from_json(j).steady_state.verdict, stats::Verdict::not_reached);
   j["steady_state"]["reached"] = true;
@@ -337,8 +338,8 @@ TEST(SummaryJson, MalformedValuesGiveOneLineNamingTheKey) {
             "summary: key observables.alpha_omega.resamples: expected an integer, got number");
   EXPECT_EQ(message("/seed", -1), "summary: key seed: expected a non-negative integer, got number");
   EXPECT_EQ(message("/steady_state/verdict", "maybe"),
-            "summary: key steady_state.verdict: expected one of \"reached\", \"inconclusive\", "
-            "\"not reached\"");
+            "summary: key steady_state.verdict: expected one of \"reached\", \"equilibrium: no "
+            "drift\", \"inconclusive\", \"not reached\"");
   EXPECT_EQ(message("/kick_cycle/bins/0/phase", json::array({0.0})),
             "summary: key kick_cycle.bins[0].phase: expected [lo, hi]");
   EXPECT_EQ(message("/observables", json::array()),
