@@ -58,11 +58,11 @@ Run run(const Scene& scene) {
   return {std::move(r.results), std::move(s)};
 }
 
-// N = 256, nu = 0.05, r = 0.9, r_t = 0: the HCS is stable in this box (it is smaller than the
-// shear instability's wavelength). Laws: the rate falls as Haff says, yet run.sample
-// collisions per particle are sampled (within 5 %; equal time intervals from the first rate
-// gave 12 of 30); R stays constant ("homogeneous"). R lies a few percent below the mean field's
-// R_HCS, a documented deviation of the Maxwellian theory (docs/physics.md, Free cooling:
+// N = 256, nu = 0.05, r = 0.9, r_t = 0: the gas stays in the HCS over this span (measured:
+// R and the Haff slope flat by quarter over 64 replicas). Laws: the rate falls as Haff says, yet
+// run.sample collisions per particle are sampled (within 5 %; equal time intervals from the first
+// rate gave 12 of 30); R stays constant ("homogeneous"). R lies a few percent below the mean
+// field's R_HCS, a documented deviation of the Maxwellian theory (docs/physics.md, Free cooling:
 // -3.8(4) % measured at r_t = 0 over 128 replicas).
 TEST(FreeCooling,
      HomogeneousCoolingStateSamplesTheAskedCollisionsAndRLiesAFewPercentBelowMeanField) {
@@ -84,8 +84,8 @@ TEST(FreeCooling,
   EXPECT_LT(dev, 0.0) << "R = " << R->text << ", R_HCS " << R_mf;
 }
 
-// N = 1024, nu = 0.1, same disks: the box is now larger than the instability's wavelength and
-// the gas leaves the HCS (R falls from 0.34 in the first quarter to a tenth of that, the
+// N = 1024, nu = 0.1, same disks: in this larger, denser box the gas leaves the HCS within the
+// span (R falls from 0.34 in the first quarter to a tenth of that, the
 // cooling slows). The verdict must flag it, with when it happened.
 TEST(FreeCooling, GasThatLeavesTheHomogeneousCoolingStateIsFlaggedWithTheTimeItLeft) {
   const auto scene = cooling_gas(1024, 0.1, 8, 100);
