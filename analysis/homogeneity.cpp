@@ -17,7 +17,7 @@ constexpr int kQuarters = 4;
 constexpr double kSigma = 3.0;
 
 struct QuarterValues {
-  double t_begin = 0, collisions = 0, R = 0, haff = 0;
+  double t_begin = 0, collisions = 0, R = 0, haff = 0, Sk = 0;
 };
 
 // One replica's quarters: samples [q S/4, (q+1) S/4). R from the quarter's summed T_rot and
@@ -44,6 +44,13 @@ std::vector<QuarterValues> quarters_of(const ReplicaResult& r, int N) {
     v.t_begin = a == 0 ? r.t_begin : r.series[a - 1].t;
     v.collisions = 2.0 * ((a == 0 ? c_start : r.series[a - 1].collisions) - c_start) / N;
     v.R = tr > 0 ? rot / tr : 0.0;
+    if (r.structure.S) {  // one S(k_min) per snapshot, one snapshot per interval
+      const auto& k = r.structure.S->kmin_series();
+      double sum = 0;
+      std::size_t cnt = 0;
+      for (std::size_t i = a; i < b && i < k.size(); ++i) sum += k[i], ++cnt;
+      v.Sk = cnt ? sum / static_cast<double>(cnt) : 0.0;
+    }
     const double den = n * stt - st * st;
     v.haff = n >= 2 && den > 0 ? (n * sty - st * sy) / den : 0.0;
     out.push_back(v);
@@ -58,6 +65,7 @@ std::optional<Homogeneity> homogeneity_of(const Scene& scene, const Theory& theo
   if (theory.driven || theory.equilibrium || ok.empty()) return std::nullopt;
   const auto& m = scene.model;
   const bool rotation = m.has_rotation();
+  const bool structure = ok.front()->structure.S.has_value();
   Homogeneity h;
   if (theory.prediction.cooling.exists && theory.prediction.cooling.tau > 0)
     h.haff_slope_theory =
@@ -71,18 +79,21 @@ std::optional<Homogeneity> homogeneity_of(const Scene& scene, const Theory& theo
       "spread";
   for (int q = 0; q < kQuarters && R > 0; ++q) {
     HomogeneityQuarter out;
-    stats::Moments t, c, rr, hs;
+    stats::Moments t, c, rr, hs, sk;
     for (const auto& p : per) {
       t.add(p[q].t_begin);
       c.add(p[q].collisions);
       rr.add(p[q].R);
       hs.add(p[q].haff);
+      sk.add(p[q].Sk);
     }
     out.t_begin = t.mean();
     out.collisions_per_particle = c.mean();
     const double se_r = R > 1 ? rr.standard_error() : NAN, se_h = R > 1 ? hs.standard_error() : NAN;
     if (rotation) out.R = make_observable(rr.mean(), se_r, R, method);
     out.haff_slope = make_observable(hs.mean(), se_h, R, method);
+    if (structure)
+      out.S_k_min = make_observable(sk.mean(), R > 1 ? sk.standard_error() : NAN, R, method);
     h.quarters.push_back(std::move(out));
   }
   if (R < 2) {
@@ -121,6 +132,7 @@ std::optional<Homogeneity> homogeneity_of(const Scene& scene, const Theory& theo
   for (int q = 1; q < kQuarters; ++q) {
     if (rotation) test("R", &QuarterValues::R, q);
     test("Haff slope", &QuarterValues::haff, q);
+    if (structure) test("S(k_min)", &QuarterValues::Sk, q);
   }
   detail += " (Student-t threshold at " + std::to_string(R - 1) + " dof, two-sided p of " +
             std::to_string(static_cast<int>(kSigma)) + " sigma; " + std::to_string(R) +
@@ -131,6 +143,7 @@ std::optional<Homogeneity> homogeneity_of(const Scene& scene, const Theory& theo
   for (int q = 2; q < kQuarters && later_agree; ++q) {
     if (rotation && change(&QuarterValues::R, q - 1, q, nullptr, nullptr)) later_agree = false;
     if (change(&QuarterValues::haff, q - 1, q, nullptr, nullptr)) later_agree = false;
+    if (structure && change(&QuarterValues::Sk, q - 1, q, nullptr, nullptr)) later_agree = false;
   }
   if (later_agree) {
     h.verdict = "inconclusive";
@@ -151,7 +164,8 @@ std::optional<Homogeneity> homogeneity_of(const Scene& scene, const Theory& theo
     h.detail = buf + detail;
   } else {
     h.verdict = "homogeneous";
-    h.detail = "R and the Haff slope stay constant over the quarters: " + detail;
+    h.detail = std::string(structure ? "R, the Haff slope and S(k_min)" : "R and the Haff slope") +
+               " stay constant over the quarters: " + detail;
   }
   return h;
 }

@@ -143,8 +143,8 @@ void add_pair_structure(Context& c) {
   obs["collision_excess_velocity"] =
       ratio(*rate, enskog_g, std::hypot(g_rel, 0.5 * T_rel), R,
             "collision_rate over the Enskog rate with the measured g_contact and T_tr: the "
-            "part of the excess that velocity correlations at contact carry (1 under "
-            "molecular chaos); errors in quadrature");
+            "part set by the approach speeds at contact (1 in equilibrium; 2r/(1 + r) under "
+            "molecular chaos with the restitution rule, docs/physics.md); errors in quadrature");
 
   c.put("S_k_min",
       estimate(ok, series([](const structure::StructureData& d) { return d.S->kmin_series(); })),

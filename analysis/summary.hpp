@@ -104,6 +104,7 @@ struct HomogeneityQuarter {
   double t_begin = 0, collisions_per_particle = 0;
   std::optional<Observable> R;  // absent for smooth disks (no rotation)
   Observable haff_slope;
+  std::optional<Observable> S_k_min;  // observe.structure: S(2 pi/L), grows as the gas clusters
 };
 struct Homogeneity {
   std::string verdict;  // "homogeneous", "inhomogeneous" or "inconclusive"

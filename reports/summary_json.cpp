@@ -389,7 +389,8 @@ struct Table<HomogeneityQuarter> {
     using Q = HomogeneityQuarter;
     return std::tuple{field("t_begin", &Q::t_begin),
                       field("collisions_per_particle", &Q::collisions_per_particle),
-                      field("R", &Q::R), field("haff_slope", &Q::haff_slope)};
+                      field("R", &Q::R), field("haff_slope", &Q::haff_slope),
+                      field("S_k_min", &Q::S_k_min)};
   }
 };
 template <>

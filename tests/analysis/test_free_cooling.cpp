@@ -13,7 +13,8 @@ namespace {
 
 using namespace roughgas;
 
-Scene cooling_gas(int N, double nu, int replicas, double sample, bool hcs_start = true) {
+Scene cooling_gas(int N, double nu, int replicas, double sample, bool hcs_start = true,
+                  const std::string& extra = "") {
   auto s = parse_scene_string(R"(
 [system]
 N = 256
@@ -31,7 +32,7 @@ samples = 60
 [observe]
 histograms = []
 snapshot = false
-)");
+)" + extra);
   s.model.N = N;
   s.model.area_fraction = nu;
   s.run.replicas = replicas;
@@ -88,7 +89,7 @@ TEST(FreeCooling,
 // span (R falls from 0.34 in the first quarter to a tenth of that, the
 // cooling slows). The verdict must flag it, with when it happened.
 TEST(FreeCooling, GasThatLeavesTheHomogeneousCoolingStateIsFlaggedWithTheTimeItLeft) {
-  const auto scene = cooling_gas(1024, 0.1, 8, 100);
+  const auto scene = cooling_gas(1024, 0.1, 8, 100, true, "structure = true\n");
   const auto r = run(scene);
   const auto& s = r.summary;
   ASSERT_TRUE(s.homogeneity.has_value());
@@ -101,6 +102,11 @@ TEST(FreeCooling, GasThatLeavesTheHomogeneousCoolingStateIsFlaggedWithTheTimeItL
   ASSERT_TRUE(s.homogeneity->quarters.front().R && s.homogeneity->quarters.back().R);
   EXPECT_LT(s.homogeneity->quarters.back().R->value,
             0.9 * s.homogeneity->quarters.front().R->value);
+  // The density fluctuations on the box scale grow as it clusters.
+  ASSERT_TRUE(s.homogeneity->quarters.front().S_k_min && s.homogeneity->quarters.back().S_k_min);
+  EXPECT_GT(s.homogeneity->quarters.back().S_k_min->value,
+            s.homogeneity->quarters.front().S_k_min->value)
+      << s.homogeneity->detail;
 }
 
 // The stable gas started at R = 1, 2.6 times R_HCS, with 5 collisions per particle discarded:
