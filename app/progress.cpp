@@ -19,7 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr std::array<std::string_view, 6> kPhaseLabels = {"prepare", "equilibrate", "sample",
-                                                          "analyse", "bootstrap", "figures"};
+                                                          "analyse", "bootstrap",   "figures"};
 
 // The one progress line of this process.
 struct LineState {
@@ -195,6 +195,8 @@ void analysis_progress(bool quiet, std::string_view step, int done, int total) {
     // Adaptive: it stops once the error is stable, so `total` is only the most it may make.
     if (done >= total) {
       std::snprintf(buf, sizeof buf, "%d resamples", done);
+    } else if (done == 0) {
+      std::snprintf(buf, sizeof buf, "started (adaptive, at most %d resamples)", total);
     } else {
       std::snprintf(buf, sizeof buf, "%d resamples (adaptive, at most %d)", done, total);
     }

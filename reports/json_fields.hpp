@@ -109,9 +109,6 @@ struct ArrayTable;
 
 // ---- rows of a table ----------------------------------------------------------------------
 
-// Groups of rows, to read part of a struct (summary_numbers_from_json).
-inline constexpr unsigned kAllGroups = ~0u;
-
 template <class S, class M>
 struct Member {
   const char* key;
@@ -122,7 +119,6 @@ struct Member {
   bool may_be_absent = false;    // always written; absent (older files) keeps the default
   bool flatten = false;          // the member's own keys, in this object
   bool null_when_empty = false;  // an empty optional is written as null; null reads as empty
-  unsigned group = 0;
 
   Member only_when(bool (*p)(const S&)) const {
     return with([&](Member& m) { m.when = p; });
@@ -142,9 +138,6 @@ struct Member {
   }
   Member null_if_empty() const {
     return with([](Member& m) { m.null_when_empty = true; });
-  }
-  Member in_group(unsigned g) const {
-    return with([&](Member& m) { m.group = g; });
   }
 
  private:
@@ -168,7 +161,6 @@ struct Custom {
   const char* key;
   std::optional<json> (*write)(const S&);
   void (*read)(const In& object, const char* key, S&) = nullptr;
-  unsigned group = 0;
 };
 
 template <class S>
@@ -226,7 +218,7 @@ concept has_after_read = requires(const In& in, S& s) {
 template <class S>
 void write_fields(const S& s, json& j);
 template <class S>
-void read_fields(const In& in, S& s, unsigned groups = kAllGroups);
+void read_fields(const In& in, S& s);
 
 template <class S>
 json write_object(const S& s) {
@@ -235,14 +227,13 @@ json write_object(const S& s) {
   return j;
 }
 
-// `in` must be an object; after_read runs when every group was read.
+// `in` must be an object; after_read runs once every row was read.
 template <class S>
-S read_object(const In& in, unsigned groups = kAllGroups) {
+S read_object(const In& in) {
   in.require_object();
   S s{};
-  read_fields(in, s, groups);
-  if constexpr (detail::has_after_read<S>)
-    if (groups == kAllGroups) Table<S>::after_read(in, s);
+  read_fields(in, s);
+  if constexpr (detail::has_after_read<S>) Table<S>::after_read(in, s);
   return s;
 }
 
@@ -327,12 +318,8 @@ void write_fields(const S& s, json& j) {
 }
 
 template <class S>
-void read_fields(const In& in, S& s, unsigned groups) {
-  std::apply(
-      [&](const auto&... f) {
-        ((groups == kAllGroups || (f.group & groups) ? detail::read_row(f, in, s) : void()), ...);
-      },
-      Table<S>::fields());
+void read_fields(const In& in, S& s) {
+  std::apply([&](const auto&... f) { (detail::read_row(f, in, s), ...); }, Table<S>::fields());
 }
 
 // ---- codecs -------------------------------------------------------------------------------

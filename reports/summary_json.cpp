@@ -71,9 +71,6 @@ struct ArrayTable<CurvePoint> {
 
 // ---- summary.json -------------------------------------------------------------------------
 
-// The rows cost.json's levels hold (summary_numbers_from_json).
-constexpr unsigned kNumbers = 1;
-
 // Written into the observable's own object; present when interval_68 is.
 template <>
 struct Table<BootstrapRecord> {
@@ -449,7 +446,7 @@ struct Table<Summary> {
                        " is newer than this roughgas reads (" + std::to_string(kSchemaVersion) +
                        ")");
             }),
-        field("version", &S::version).in_group(kNumbers), field("scene", &S::scene),
+        field("version", &S::version), field("scene", &S::scene),
         // 3 for spheres; absent for disks (2), so 2D files keep their bytes. Derived from the
         // scene (system.dimension) on reading.
         custom<S>("dimension",
@@ -457,15 +454,15 @@ struct Table<Summary> {
                     if (s.scene.model.dimension == 2) return std::nullopt;
                     return s.scene.model.dimension;
                   }),
-        field("replicas", &S::replicas).in_group(kNumbers),
+        field("replicas", &S::replicas),
         field("replica_range", &S::replica_range),  // a shard: [first, last)
-        field("seed", &S::seed).in_group(kNumbers), field("cost", &S::cost).in_group(kNumbers),
+        field("seed", &S::seed), field("cost", &S::cost),
         field("replica_failures", &S::replica_failures).optional_on_read(),
         // Derived from the scene (after_read).
         custom<S>("theory",
                   [](const S& s) -> std::optional<json> { return theory_of_summary(s.theory); }),
-        field("observables", &S::observables).in_group(kNumbers),
-        field("steady_state", &S::steady_state), field("fits", &S::fits).omitted_when_empty(),
+        field("observables", &S::observables), field("steady_state", &S::steady_state),
+        field("fits", &S::fits).omitted_when_empty(),
         field("initial", &S::initial),  // null in a merge of old shards
         field("analysis", &S::analysis), field("structure", &S::structure),
         field("kick_cycle", &S::kick_cycle), field("target", &S::target),
@@ -612,10 +609,6 @@ json to_json(const analysis::Summary& s) {
 
 analysis::Summary summary_from_json(const json& j) {
   return read_object<analysis::Summary>(In(j, "summary"));
-}
-
-analysis::Summary summary_numbers_from_json(const json& j) {
-  return read_object<analysis::Summary>(In(j, "summary numbers"), json_fields::kNumbers);
 }
 
 json replica_failures_json(const std::vector<analysis::ReplicaFailure>& failures) {

@@ -13,9 +13,6 @@ namespace roughgas::reports {
 
 nlohmann::json to_json(const analysis::Summary& summary);
 analysis::Summary summary_from_json(const nlohmann::json& j);
-// Only version, replicas, seed, cost and observables (the rest default): the levels of
-// cost.json, which carry a summary's numbers but not its scene.
-analysis::Summary summary_numbers_from_json(const nlohmann::json& j);
 // summary.json's replica_failures: [{"replica": K, "status": "..."}].
 nlohmann::json replica_failures_json(const std::vector<analysis::ReplicaFailure>& failures);
 
