@@ -288,7 +288,10 @@ bool overlaps_any(const State& s, double px, double py) {
 
 bool place_random(State& s, std::uint64_t budget, const std::atomic<bool>* stop) {
   s.grid.clear();
-  if (s.grid.K == 4 && s.grid.nc >= 3) return Placer(s).place(budget, stop);
+  // The batched placer keeps a 16-byte copy per cell: in a dilute gas (many cells per disk)
+  // the plain loop, which decides the same placement, needs none.
+  if (s.grid.K == 4 && s.grid.nc >= 3 && s.grid.ncells() <= 16 * static_cast<std::size_t>(s.N))
+    return Placer(s).place(budget, stop);
   const double L = s.grid.L;
   Uniforms u{stream_key(s.seed, s.stream), kPosition, 0};
   std::uint64_t tries = 0;

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "engine/cell_grid.hpp"
 #include "engine/lattice.hpp"
 #include "scene/describe.hpp"
 #include "scene/input_error.hpp"
@@ -330,6 +331,7 @@ static void refuse_not_in_3d(const Context& ctx, const toml::table& root, Scene&
 // kMaxPreparableAreaFraction (engine::lattice_area_fraction_limit, computed for every N up to
 // 20000; above, the near-hexagonal lattices only get closer to close packing).
 constexpr int kLatticeAlwaysFitsN = 141;
+constexpr double kMaxCells = 1e8, kMaxCellsPerDisk = 64;
 
 Scene build_scene(const Context& ctx, const toml::table& root) {
   check_known(ctx, root, "");
@@ -381,6 +383,28 @@ Scene build_scene(const Context& ctx, const toml::table& root) {
                      " the cell grid supports: N / area_fraction must stay below " +
                      format_double(std::floor(max_ratio)) +
                      where(ctx, "system.N", lookup(root, "system.N")));
+  }
+  // A dilute gas in a big box gets a big cell grid (cells of ~2.4 radii, a few bytes each):
+  // beyond kMaxCells and kMaxCellsPerDisk it would take gigabytes and minutes to allocate and
+  // touch before the first event, so it is refused here (exit 2) instead.
+  if (s.model.dimension == 2) {
+    engine::CellGrid g;
+    g.setup(s.model.box_length(), s.model.N);
+    const double cells = static_cast<double>(g.ncells());
+    const double most = std::max(kMaxCells, kMaxCellsPerDisk * s.model.N);
+    if (cells > most) {
+      // nu at which the grid holds `most` cells: cells ~ (L / 2.4)^2 = N pi / (nu 2.4^2).
+      const double nu_min = s.model.area_fraction * cells / most;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2g", nu_min * 1.01);
+      throw InputError(
+          "system.area_fraction = " + format_double(s.model.area_fraction) +
+          " at system.N = " + std::to_string(s.model.N) + " needs " +
+          format_double(std::round(cells)) + " cells of the cell grid (about " +
+          format_double(std::round(cells * 17 / 1e9)) + " GB): at most " + format_double(most) +
+          " are allowed (1e8, or 64 per disk), i.e. area_fraction >= " + buf + " at this N" +
+          where(ctx, "system.area_fraction", lookup(root, "system.area_fraction")));
+    }
   }
   // Above the random start's range the disks go on a lattice, and few disks in a square box
   // cannot be that dense (N = 2: at most π/4): refused here, not after seconds of random

@@ -101,6 +101,31 @@ TEST(Lattice, TheDocumentedMaximumAreaFractionIsPreparedOrRefusedAtOnce) {
   }
 }
 
+// A dilute gas in a big box: at area_fraction 1e-6, N = 1000 the cell grid would have 5.5e8
+// cells (gigabytes, minutes of page faults before the first event, deaf to signals meanwhile);
+// refused at once naming the key and the area fraction this N allows. N = 1000 at 1e-4 runs.
+TEST(Hangs, ACellGridOfGigabytesIsRefusedBeforeAnythingRuns) {
+  ScratchDir d("dilute-grid");
+  const std::string scene = scene_file(d, kTiny);
+  const auto r = run_in(d,
+                        {"run", scene, "--quiet", "--out", "bad", "--set",
+                         "system.area_fraction=1e-6", "--set", "system.N=1000"},
+                        20);
+  EXPECT_EQ(r.code, 2) << describe(r);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("system.area_fraction = 1e-06"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("area_fraction >= "), std::string::npos) << r.err;
+  EXPECT_LT(r.seconds, 5.0);
+  EXPECT_FALSE(fs::exists(d / "bad"));
+  const auto ok = run_in(d,
+                         {"run", scene, "--quiet", "--out", "ok", "--set",
+                          "system.area_fraction=1e-4", "--set", "system.N=1000", "--set",
+                          "run.equilibrate=0.01", "--set", "run.sample=0.02", "--set",
+                          "run.replicas=1"},
+                         60);
+  EXPECT_EQ(ok.code, 0) << describe(ok);
+}
+
 // run.sample = 1e9 at N = 1000 (~10^12 collisions): one warning line before anything runs,
 // naming the key and the estimated time; SIGTERM still stops it (exit 4).
 TEST(Hangs, ARunOfDaysIsAnnouncedWithItsKeyAndStillStops) {
