@@ -5,7 +5,9 @@
 #include <emmintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -624,23 +626,49 @@ void EventLoopT<D>::renumber_by_cell(std::vector<Event>& ev) {
   for (std::size_t c = 0; c < ncell; ++c) start[c + 1] += start[c];
   std::vector<std::int32_t> new_of(nn);
   for (std::size_t k = 0; k < nn; ++k) new_of[k] = start[s_.grid.lin(s_.p[k].cell)]++;
-  auto permute = [&](auto& v) {
-    if (v.empty()) return;
-    auto tmp = v;
-    for (std::size_t k = 0; k < nn; ++k) v[static_cast<std::size_t>(new_of[k])] = tmp[k];
-  };
   for (P& q : s_.p)
     if (q.col_partner >= 0) q.col_partner = new_of[static_cast<std::size_t>(q.col_partner)];
-  permute(s_.p);
-  permute(s_.omega);
-  permute(s_.tlast);
-  permute(s_.image);
+  for (Event& e : ev) e.id = new_of[static_cast<std::size_t>(e.id)];
   if (s_.id.empty()) {
     s_.id.resize(nn);
     for (std::size_t k = 0; k < nn; ++k) s_.id[k] = static_cast<std::int32_t>(k);
   }
-  permute(s_.id);
-  for (Event& e : ev) e.id = new_of[static_cast<std::size_t>(e.id)];
+  // In place, one cycle of new_of at a time, all arrays together: a copy of the records
+  // alone would be 64 bytes per particle at the peak (start and re-basings). A done entry
+  // is marked by the sign bit of new_of (ids are below 2^31).
+  constexpr std::int32_t kDone = std::numeric_limits<std::int32_t>::min();
+  const bool has_omega = !s_.omega.empty(), has_tlast = !s_.tlast.empty(),
+             has_image = !s_.image.empty();
+  for (std::size_t k = 0; k < nn; ++k) {
+    if (new_of[k] < 0 || static_cast<std::size_t>(new_of[k]) == k) {
+      new_of[k] |= kDone;
+      continue;
+    }
+    // Carry entry k along its cycle: put it at new_of[k], pick up what was there, and so on
+    // until the cycle comes back to k.
+    P p = s_.p[k];
+    std::int32_t id = s_.id[k];
+    std::array<double, S::kSpin> w{};
+    if (has_omega)
+      for (std::size_t c = 0; c < S::kSpin; ++c) w[c] = s_.omega[k * S::kSpin + c];
+    double tl = has_tlast ? s_.tlast[k] : 0.0;
+    typename S::Img im{};
+    if (has_image) im = s_.image[k];
+    std::size_t j = static_cast<std::size_t>(new_of[k]);
+    new_of[k] |= kDone;
+    for (;;) {
+      std::swap(p, s_.p[j]);
+      std::swap(id, s_.id[j]);
+      if (has_omega)
+        for (std::size_t c = 0; c < S::kSpin; ++c) std::swap(w[c], s_.omega[j * S::kSpin + c]);
+      if (has_tlast) std::swap(tl, s_.tlast[j]);
+      if (has_image) std::swap(im, s_.image[j]);
+      const std::int32_t nxt = new_of[j];
+      new_of[j] |= kDone;
+      if (j == k) break;
+      j = static_cast<std::size_t>(nxt);
+    }
+  }
   s_.grid.rebuild(s_.p);
   ++s_.renumbers;
 }
