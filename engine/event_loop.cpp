@@ -1035,6 +1035,19 @@ AdvanceStatus EventLoopT<D>::advance(double t_end, std::uint64_t collision_limit
 }
 
 template <int D>
+typename EventLoopT<D>::S& EventLoopT<D>::retire() {
+  s_.cal.clear();
+  s_.grid.slots = decltype(s_.grid.slots)();  // (`= {}` would keep the capacity)
+  s_.grid.occ = decltype(s_.grid.occ)();
+  cand_ = decltype(cand_)();
+  cand_x_ = decltype(cand_x_)();
+  cand_y_ = decltype(cand_y_)();
+  kick_x_ = decltype(kick_x_)();
+  kick_y_ = decltype(kick_y_)();
+  return s_;
+}
+
+template <int D>
 std::size_t EventLoopT<D>::bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return s_.bytes() + b(cand_) + b(cand_x_) + b(cand_y_) + b(kick_x_) + b(kick_y_) + sizeof(*this);

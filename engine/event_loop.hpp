@@ -76,6 +76,10 @@ class EventLoopT {
   AdvanceStatus advance(double t_end, std::uint64_t collision_limit, std::uint64_t work_limit);
 
   const S& state() const { return s_; }
+  // Ends the run: frees the calendar, the cell lists and the scratch arrays, and hands out the
+  // state for a last look (Simulation::final_snapshot). The loop must not be advanced or
+  // saved afterwards.
+  S& retire();
   Effects effects() const { return fx_; }
   std::size_t bytes() const;  // memory of the state, the scratch arrays and this object
   void log_collisions(CollisionLog* log) { log_ = log; }

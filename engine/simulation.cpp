@@ -282,6 +282,17 @@ void Simulation::snapshot(Snapshot& out) const {
   }
 }
 
+void Simulation::final_snapshot(Snapshot& out) {
+  for (auto* v : {&impl_->vx_out, &impl_->vy_out, &impl_->vz_out}) *v = std::vector<double>();
+  impl_->with_loop([&](auto& l) {
+    auto& s = l.retire();
+    std::vector<double> omega = std::move(s.omega);
+    s.omega = std::vector<double>();  // snapshot() copies nothing
+    snapshot(out);
+    out.omega = std::move(omega);
+  });
+}
+
 void Simulation::track_images() {
   impl_->with_loop([](auto& l) { l.track_images(); });
 }

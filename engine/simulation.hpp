@@ -135,6 +135,10 @@ class Simulation {
 
   // Copy of the full state extrapolated to time(); does not change the simulation.
   void snapshot(Snapshot& out) const;
+  // The same snapshot as the last act of the run: frees the calendar, the cell lists and the
+  // scratch arrays first and moves the spins into out, so the peak memory is not the state
+  // plus its copy. Afterwards only time(), counters(), model() and stats() may be called.
+  void final_snapshot(Snapshot& out);
   // Attaches a log of pre-collision normal velocities (not owned; nullptr detaches). Not part
   // of the state: a checkpoint neither saves nor restores it, and the trajectory is unchanged.
   void log_collisions(CollisionLog* log);

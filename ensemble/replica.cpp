@@ -481,8 +481,9 @@ void ReplicaRun::finish() {
     result_.injected = c.injected - start_.injected;
     result_.dissipated = c.dissipated - start_.dissipated;
   }
+  // The engine is not advanced after this: its calendar and cells are freed first.
   if (result_.index == 0 && scene_->observe.snapshot && result_.ok())
-    sim_.snapshot(result_.final_state);
+    sim_.final_snapshot(result_.final_state);
   phase_ = Phase::done;
 }
 
