@@ -349,9 +349,23 @@ void add_one(const Scene& scene, const std::string& name, bool omega,
     fits.paper = PaperFitRecord{paper.A,   paper.B,         paper.alpha, paper.chi2,
                                 paper.ndf, paper.converged, paper.method};
     if (options.toys > 0) {
-      const auto g = fitting::toy_goodness_of_fit(view, fit, base, options.toys, summary.seed + 7);
+      // The counts of snapshots a few collisions apart are correlated, hence over-dispersed:
+      // toys of independent samples would scatter less than the data (an exact Maxwellian
+      // rejected at chi2/ndf < 1). The toys take the dispersion measured over the units.
+      std::vector<std::vector<double>> unit_counts;
+      for (const auto& u : units.units) {
+        if (!u.histogram) {
+          unit_counts.clear();
+          break;
+        }
+        unit_counts.push_back(as_doubles(*u.histogram));
+      }
+      const double phi = fitting::count_dispersion(view, unit_counts, fit, base);
+      const auto g =
+          fitting::toy_goodness_of_fit(view, fit, base, options.toys, summary.seed + 7, 0, phi);
       fits.fit.p_value_toys = g.p_value;
       fits.fit.toys = g.n_valid;
+      fits.fit.toys_dispersion = g.dispersion;
     }
   }  // degenerate.empty()
 

@@ -65,6 +65,7 @@ struct FitRecord {
   Interval range;
   std::optional<double> p_value_toys;  // toy Monte Carlo goodness of fit
   std::optional<int> toys;
+  std::optional<double> toys_dispersion;  // count dispersion the toys were drawn with (>= 1)
 };
 
 struct RangePoint {

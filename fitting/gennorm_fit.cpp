@@ -784,11 +784,47 @@ PaperFitResult fit_paper_least_squares(const HistogramView& h, const PaperFitOpt
 
 // ---- goodness of fit and fit-range systematics ----------------------------------------------
 
+double count_dispersion(const HistogramView& h, std::span<const std::vector<double>> units,
+                        const GennormFitResult& fit, const GennormFitOptions& options) {
+  validate(h);
+  if (units.size() < 2 || !fit.converged) return 1.0;
+  const Selection sel = select_bins(h, options.x_max, options.x_min);
+  const BinnedModel model(h, sel);
+  std::vector<double> prob;
+  if (!model.probabilities(fit.alpha, fit.sigma, fit.location, prob)) return 1.0;
+  const double n = model.total();
+  std::vector<double> share;  // each unit's fraction of the counts in range
+  for (const auto& u : units) {
+    if (u.size() != h.counts.size()) return 1.0;
+    double t = 0.0;
+    for (std::size_t i = sel.i0; i < sel.i1; ++i) t += u[i];
+    share.push_back(n > 0.0 ? t / n : 0.0);
+  }
+  const double U = static_cast<double>(units.size());
+  double sum = 0.0;
+  int bins = 0;
+  for (std::size_t j = 0; j < prob.size(); ++j) {
+    const double mu = n * prob[j];
+    if (mu < 10.0) continue;
+    const std::size_t i = sel.i0 + j;
+    double ss = 0.0;  // residuals from each unit's share of the bin: the total's fluctuation out
+    for (std::size_t k = 0; k < units.size(); ++k) {
+      const double d = units[k][i] - share[k] * h.counts[i];
+      ss += d * d;
+    }
+    sum += U / (U - 1.0) * ss / (mu * (1.0 - prob[j]));
+    ++bins;
+  }
+  return bins > 0 ? sum / bins : 1.0;
+}
+
 GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult& fit,
                                   const GennormFitOptions& options, int n_toys, std::uint64_t seed,
-                                  int threads) {
+                                  int threads, double dispersion) {
   validate(h);
   GoodnessOfFit g;
+  const double phi = std::isfinite(dispersion) ? std::max(dispersion, 1.0) : 1.0;
+  g.dispersion = phi;
   g.n_toys = std::max(n_toys, 0);
   g.chi2_observed = fit.chi2_lambda;
   if (!fit.converged) {
@@ -803,7 +839,7 @@ GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult
     g.message = "model probabilities not finite";
     return g;
   }
-  const double n_in = std::round(model.total());
+  const double n_in = std::round(model.total() / phi);
   if (!(n_in >= 1.0) || n_in > 4.0e9) {
     g.message = "total counts in range must lie in [1, 4e9]";
     return g;
@@ -842,10 +878,10 @@ GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult
         std::copy(n.begin(), n.end(), counts.begin());
         const GennormFitResult tf =
             fit_gennorm(HistogramView{counts, fit.range_lo, fit.range_hi}, toy_opt);
-        outcome[t] = tf.interrupted                      ? kStopped
-                     : !tf.converged                     ? kFailed
-                     : tf.chi2_lambda >= fit.chi2_lambda ? kAtLeast
-                                                         : kBelow;
+        outcome[t] = tf.interrupted                            ? kStopped
+                     : !tf.converged                           ? kFailed
+                     : phi * tf.chi2_lambda >= fit.chi2_lambda ? kAtLeast
+                                                               : kBelow;
       },
       [&](std::size_t done) { report_progress("toys", static_cast<int>(done), g.n_toys); });
   report_progress("toys", g.n_toys, g.n_toys, true);

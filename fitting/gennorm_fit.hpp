@@ -189,16 +189,28 @@ struct GoodnessOfFit {
   int n_valid = 0;  // toys whose refit converged
   int n_at_least = 0;
   bool interrupted = false;  // options.stop ended the toys (ok = false)
+  double dispersion = 1.0;   // the count dispersion the toys were drawn with (>= 1)
 };
+
+// The dispersion phi of a histogram's counts: Var(n_i) / mu_i averaged over the bins of the
+// fit's range with mu_i >= 10, the variance from the spread of `units` (histograms of the same
+// binning that sum to h, e.g. time blocks of replicas; each unit's expected share is its
+// total's). Counts of correlated samples (snapshots a collision apart) are over-dispersed,
+// phi > 1; independent samples give phi ~ 1. 1 when fewer than 2 units or no such bin.
+double count_dispersion(const HistogramView& h, std::span<const std::vector<double>> units,
+                        const GennormFitResult& fit, const GennormFitOptions& options = {});
 
 // Toy Monte Carlo: multinomial histograms with the observed total in range drawn from the
 // fitted model (toy t from gsl_rng mt19937 seeded with stream_seed(seed, t)), each refitted
 // with the same options (starting at the fitted values), on `threads` threads (<= 0: the
 // calling thread's WorkScope, fitting/work_context.hpp); the same bits for any thread count.
 // options.stop ends the toys early. Progress ("toys", done, n_toys) goes to the WorkScope.
+// With dispersion phi > 1 (count_dispersion) the toys are quasi-Poisson: a toy has n/phi
+// counts and its chi2_lambda (homogeneous of degree 1 in counts and mu) is multiplied by phi,
+// so that the toys scatter as much as correlated data do; phi < 1 is taken as 1.
 GoodnessOfFit toy_goodness_of_fit(const HistogramView& h, const GennormFitResult& fit,
                                   const GennormFitOptions& options = {}, int n_toys = 200,
-                                  std::uint64_t seed = 1, int threads = 0);
+                                  std::uint64_t seed = 1, int threads = 0, double dispersion = 1.0);
 
 struct RangePoint {
   double x_max = 0.0;

@@ -129,7 +129,8 @@ struct Table<FitRecord> {
                       field("converged", &F::converged),
                       field("range", &F::range),
                       field("p_value_toys", &F::p_value_toys),
-                      field("toys", &F::toys)};
+                      field("toys", &F::toys),
+                      field("toys_dispersion", &F::toys_dispersion)};
   }
 };
 

@@ -10,6 +10,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
 #include "fitting/bootstrap.hpp"
 #include "synth.hpp"
 
@@ -234,6 +237,73 @@ TEST(Gennorm, ToyPValueOfAnExactGeneralizedNormalIsUniform) {
               p[M / 2]);
   EXPECT_LT(D, 1.63 / std::sqrt(double(M)) + 1.0 / toys);
   EXPECT_LE(low, 14);  // binomial(60, 0.1): mean 6, P(>= 15) < 0.1 %
+}
+
+// Snapshots of a gas a collision apart repeat most velocities, so the merged histogram's
+// counts scatter more than Poisson (what an elastic run gives). Law: for an exact Gaussian
+// stream the toy p-value with the dispersion measured over time blocks is not small; toys of
+// independent samples (dispersion 1) reject the same exact model in most seeds.
+TEST(Gennorm, ToyPValueOfCorrelatedSnapshotsOfAnExactGaussianIsNotSmall) {
+  const int M = 16, toys = 40, units = 16, snapshots = 50, n = 256;
+  const double keep = 0.6;  // fraction of values a snapshot repeats from the one before
+  int low_dispersed = 0, low_independent = 0;
+  std::vector<double> p, phis;
+  for (int m = 0; m < M; ++m) {
+    auto rng = rt::make_rng(777, static_cast<std::uint64_t>(m));
+    std::vector<std::vector<double>> unit_counts;
+    std::vector<double> h(200, 0.0), x = rt::draw(rng.get(), 2.0, n);
+    for (int u = 0; u < units; ++u) {
+      std::vector<double> all;
+      for (int s = 0; s < snapshots; ++s) {
+        for (auto& v : x)
+          if (gsl_rng_uniform(rng.get()) >= keep) v = gsl_ran_gaussian(rng.get(), 1.0);
+        all.insert(all.end(), x.begin(), x.end());
+      }
+      unit_counts.push_back(rt::histogram(all, -8.0, 8.0, 200));
+      for (std::size_t i = 0; i < h.size(); ++i) h[i] += unit_counts.back()[i];
+    }
+    const rf::HistogramView view{h, -8.0, 8.0};
+    const auto f = rf::fit_gennorm(view);
+    ASSERT_TRUE(f.converged) << f.message;
+    const double phi = rf::count_dispersion(view, unit_counts, f);
+    phis.push_back(phi);
+    const auto g = rf::toy_goodness_of_fit(view, f, {}, toys, 300 + m, 1, phi);
+    const auto g1 = rf::toy_goodness_of_fit(view, f, {}, toys, 300 + m, 1);
+    ASSERT_TRUE(g.ok && g1.ok) << g.message << g1.message;
+    EXPECT_EQ(g.dispersion, std::max(phi, 1.0));
+    p.push_back(g.p_value);
+    low_dispersed += g.p_value < 0.01 + 1e-12;
+    low_independent += g1.p_value < 0.01 + 1e-12;
+  }
+  std::sort(p.begin(), p.end());
+  std::sort(phis.begin(), phis.end());
+  std::printf(
+      "%d correlated exact Gaussians: dispersion median %.2f, p < 0.01 in %d with it, "
+      "in %d without; median p %.2f\n",
+      M, phis[M / 2], low_dispersed, low_independent, p[M / 2]);
+  // Repeating a fraction k of values: Var = mu (1 + k) / (1 - k) = 4 mu at k = 0.6.
+  EXPECT_NEAR(phis[M / 2], (1 + keep) / (1 - keep), 0.6);
+  EXPECT_LE(low_dispersed, 2);  // binomial(16, 0.01 + 1/toys): P(>= 3) ~ 6 %, in practice less
+  EXPECT_GE(low_independent, M / 2);
+  EXPECT_GT(p[M / 2], 0.2);
+}
+
+// Independent samples: the dispersion over units is 1 within its scatter, so the toys are
+// those of the multinomial law (the uniform p-value of the test above stays as it was).
+TEST(Gennorm, CountDispersionOfIndependentSamplesIsOne) {
+  auto rng = rt::make_rng(99, 0);
+  std::vector<std::vector<double>> unit_counts;
+  std::vector<double> h(200, 0.0);
+  for (int u = 0; u < 32; ++u) {
+    unit_counts.push_back(rt::histogram(rt::draw(rng.get(), 1.5, 20000), -8.0, 8.0, 200));
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] += unit_counts.back()[i];
+  }
+  const rf::HistogramView view{h, -8.0, 8.0};
+  const auto f = rf::fit_gennorm(view);
+  ASSERT_TRUE(f.converged);
+  // Mean of ~100 bins of a chi2_31/31 ratio: SD ~ 0.25/sqrt(100).
+  EXPECT_NEAR(rf::count_dispersion(view, unit_counts, f), 1.0, 0.08);
+  EXPECT_EQ(rf::count_dispersion(view, {unit_counts.begin(), 1}, f), 1.0);  // one unit
 }
 
 #include "studies.hpp"
