@@ -325,3 +325,37 @@ TEST(Spheres, MemoryEstimateCoversTheEngine) {
     EXPECT_LT(est, 1.4 * held);
   }
 }
+
+namespace {
+
+// Renumbering by cell (from N = kRenumberMinN on, at the start and at every re-basing) moves
+// each sphere's record and all three of its spin components together: smooth spheres
+// (r_t = -1) whose spins are never kicked keep, by stable id, exactly the spin they started
+// with. (A renumbering that moved one spin value per sphere mixed components across spheres.)
+TEST(SpheresLaws, RenumberingKeepsEverySpheresSpinWithIt) {
+  Model m;
+  m.dimension = 3;
+  m.N = roughgas::engine::kRenumberMinN;
+  m.volume_fraction = 0.1;
+  m.r = 1.0;
+  m.r_t = -1.0;
+  m.rotational = Driving{1e-9, 1.0};  // spins exist; the first kick would come at t = 1e9
+  Simulation s(m, 5, 0);
+  Snapshot a, b;
+  s.snapshot(a);
+  const auto before = s.stats().renumbers;
+  s.advance(1e9, 40ull * m.N);  // beyond one re-basing (every 32 N + 4096 events)
+  ASSERT_GT(s.stats().renumbers, before);
+  s.snapshot(b);
+  ASSERT_EQ(a.omega.size(), 3u * m.N);
+  std::vector<std::size_t> where(static_cast<std::size_t>(m.N));
+  for (std::size_t k = 0; k < b.id.size(); ++k) where[static_cast<std::size_t>(b.id[k])] = k;
+  int moved = 0;
+  for (std::size_t k = 0; k < a.id.size(); ++k) {
+    const std::size_t j = where[static_cast<std::size_t>(a.id[k])];
+    for (std::size_t c = 0; c < 3; ++c) moved += a.omega[3 * k + c] != b.omega[3 * j + c];
+  }
+  EXPECT_EQ(moved, 0);
+}
+
+}  // namespace
