@@ -415,4 +415,33 @@ State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream,
   return s;
 }
 
+State initial_state_from(const Model& m, const Configuration& c, std::uint64_t seed,
+                         std::uint64_t stream) {
+  State s(m, seed, stream);
+  const auto n = static_cast<std::size_t>(s.N);
+  const double L = s.grid.L;
+  if (c.x.size() != n || c.y.size() != n || (!c.vx.empty() && c.vx.size() != n) ||
+      c.vy.size() != c.vx.size() || (!c.omega.empty() && c.omega.size() != n))
+    throw std::invalid_argument("engine: the initial configuration does not hold N disks");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(c.x[i] >= 0.0 && c.x[i] < L && c.y[i] >= 0.0 && c.y[i] < L))
+      throw std::invalid_argument("engine: an initial position lies outside the box");
+    Particle& q = s.p[i];
+    q.x = c.x[i];
+    q.y = c.y[i];
+    q.cell = s.grid.cell_of(q.x, q.y);
+  }
+  s.grid.rebuild(s.p);
+  // Drawn as always (the streams stay those of initial_state), then replaced where given.
+  init_velocities(s);
+  if (!c.vx.empty())
+    for (std::size_t i = 0; i < n; ++i) {
+      s.p[i].vx = c.vx[i];
+      s.p[i].vy = c.vy[i];
+    }
+  if (!c.omega.empty() && s.rot)
+    for (std::size_t i = 0; i < n; ++i) s.omega[i] = c.omega[i];
+  return s;
+}
+
 }  // namespace roughgas::engine

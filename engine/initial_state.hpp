@@ -5,6 +5,7 @@
 // rescaled to T_tr0 and T_rot0 exactly. The calendar stays empty: the event loop predicts.
 #include <atomic>
 #include <cstdint>
+#include <vector>
 
 #include "engine/model.hpp"
 #include "engine/state.hpp"
@@ -21,6 +22,18 @@ void validate_3d(const Model& m);
 // Stopped (engine/simulation.hpp) when *stop becomes true during the placement.
 State initial_state(const Model& m, std::uint64_t seed, std::uint64_t stream,
                     const std::atomic<bool>* stop = nullptr);
+
+// A given start (initial.configuration, read and checked by scene/configuration.hpp): N
+// positions in [0, L) without overlap; velocities and spins when the file has them (empty:
+// drawn from the replica's stream as in initial_state, rescaled to T_tr0 and T_rot0).
+struct Configuration {
+  std::vector<double> x, y;
+  std::vector<double> vx, vy;  // both empty or both N
+  std::vector<double> omega;   // empty or N
+};
+// Throws std::invalid_argument when the configuration does not fit the model (N, box).
+State initial_state_from(const Model& m, const Configuration& c, std::uint64_t seed,
+                         std::uint64_t stream);
 
 // The same for spheres (dimension 3, engine/initial_state3.cpp): random placement at low phi,
 // else the densest-spaced of simple cubic, bcc and fcc lattices that holds N sites (every

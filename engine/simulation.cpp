@@ -40,8 +40,9 @@ struct Simulation::Impl {
 
 namespace {
 State checked_initial_state(const Model& model, std::uint64_t seed, std::uint64_t stream,
-                            const std::atomic<bool>* stop) {
+                            const std::atomic<bool>* stop, const Configuration* start) {
   validate(model);
+  if (start) return initial_state_from(model, *start, seed, stream);
   return initial_state(model, seed, stream, stop);
 }
 State3 checked_initial_state_3d(const Model& model, std::uint64_t seed, std::uint64_t stream,
@@ -57,10 +58,10 @@ std::unique_ptr<Simulation::Impl> start_3d(const Model& model, std::uint64_t see
 }  // namespace
 
 Simulation::Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream,
-                       const std::atomic<bool>* stop)
+                       const std::atomic<bool>* stop, const Configuration* start)
     : impl_(model.dimension == 3 ? start_3d(model, seed, stream, stop)
                                  : std::make_unique<Impl>(EventLoop::start(
-                                       checked_initial_state(model, seed, stream, stop)))) {}
+                                       checked_initial_state(model, seed, stream, stop, start)))) {}
 
 namespace {
 // Spheres: the 80-byte records, 3 spin components, 16-slot cells, three velocity copies and

@@ -14,6 +14,8 @@
 
 namespace roughgas::engine {
 
+struct Configuration;  // engine/initial_state.hpp
+
 struct Counters {
   std::uint64_t collisions = 0;     // collision events (each involves two particles)
   std::uint64_t tc_collisions = 0;  // of which made elastic in the normal direction by TC
@@ -99,8 +101,9 @@ struct Stopped : std::runtime_error {
 class Simulation {
  public:
   // stop: checked every few thousand placement tries (see Stopped); nullptr: never.
+  // start: a given initial configuration (engine/initial_state.hpp), 2D only; nullptr: placed.
   Simulation(const Model& model, std::uint64_t seed, std::uint64_t stream,
-             const std::atomic<bool>* stop = nullptr);
+             const std::atomic<bool>* stop = nullptr, const Configuration* start = nullptr);
   ~Simulation();
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "engine/random.hpp"
 #include "serial/bytes.hpp"
@@ -148,7 +149,11 @@ namespace {
 thread_local std::chrono::steady_clock::time_point t_prepare;
 engine::Simulation prepare(const Scene& scene, int index, const std::atomic<bool>* stop) {
   t_prepare = std::chrono::steady_clock::now();
-  return engine::Simulation(scene.model, scene.run.seed, static_cast<std::uint64_t>(index), stop);
+  if (!scene.initial_configuration.empty() && !scene.configuration)
+    throw std::invalid_argument("initial.configuration " + scene.initial_configuration +
+                                " was not read (a scene from JSON)");
+  return engine::Simulation(scene.model, scene.run.seed, static_cast<std::uint64_t>(index), stop,
+                            scene.configuration.get());
 }
 }  // namespace
 

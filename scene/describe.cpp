@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -77,6 +78,8 @@ std::string type_text(const KeySpec& k) {
       return "a string";
     case targets:
       return "an array of strings KEY=ERROR";
+    case path:
+      return "a string (a file name)";
     case table:
       return "a table";
   }
@@ -100,6 +103,8 @@ std::string expectation(const KeySpec& k) {
     }
     case targets:
       return "an array of strings KEY=ERROR or KEY=ERROR%";
+    case path:
+      return "a string, a file name relative to the scene file";
     case boolean:
       return "true or false";
     case table:
@@ -118,9 +123,25 @@ std::string toml_value(const KeyValue& v) {
           return toml_double(x);
         else if constexpr (std::is_same_v<T, bool>)
           return x ? "true" : "false";
-        else if constexpr (std::is_same_v<T, std::string>)
-          return "\"" + x + "\"";
-        else if constexpr (std::is_same_v<T, std::uint64_t>) {
+        else if constexpr (std::is_same_v<T, std::string>) {
+          // A TOML basic string: quotes, backslashes and control characters escaped (a path
+          // may hold any of them).
+          std::string out = "\"";
+          for (const char c : x) {
+            const auto u = static_cast<unsigned char>(c);
+            if (c == '"' || c == '\\') {
+              out += '\\';
+              out += c;
+            } else if (u < 0x20 || u == 0x7f) {
+              char buf[8];
+              std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(u));
+              out += buf;
+            } else {
+              out += c;
+            }
+          }
+          return out + "\"";
+        } else if constexpr (std::is_same_v<T, std::uint64_t>) {
           // TOML integers are int64: larger seeds are written as a decimal string.
           if (x > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
             return "\"" + std::to_string(x) + "\"";

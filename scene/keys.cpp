@@ -290,6 +290,16 @@ constexpr std::array kKeys = {
             .field = member<&Scene::model, &Model::T_rot0>(),
             .meaning = "initial rotational temperature (Gaussian spins)",
             .aliases = "trot t_spin"},
+    KeySpec{.key = "initial.configuration",
+            .type = path,
+            .field = {[](const Scene& s) { return KeyValue{s.initial_configuration}; },
+                      [](Scene& s, const KeyValue& v) {
+                        s.initial_configuration = std::get<std::string>(v);
+                      }},
+            .presence = {[](const Scene& s) { return !s.initial_configuration.empty(); }},
+            .meaning = "extended-XYZ file (as snapshot.xyz) every replica starts from: positions, "
+                       "and velocities and spins when it has them (2D; docs/untrusted-input.md)",
+            .aliases = "xyz snapshot file start positions"},
     KeySpec{.key = "run", .type = table, .meaning = "how to run"},
     KeySpec{.key = "run.replicas",
             .type = integer,

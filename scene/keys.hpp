@@ -45,8 +45,9 @@ inline constexpr std::array<std::string_view, 12> kTargetNames = {
     "alpha_omega",    "alpha_v",        "kurtosis_omega",
     "kurtosis_v",     "g_contact",      "S_k_min"};
 
-// choice: one string out of KeySpec::choices; targets: run.target's "KEY=ERROR" strings.
-enum class KeyType { table, integer, real, boolean, seed, histograms, choice, targets };
+// choice: one string out of KeySpec::choices; targets: run.target's "KEY=ERROR" strings;
+// path: a file name, relative to the scene file ("" = none).
+enum class KeyType { table, integer, real, boolean, seed, histograms, choice, targets, path };
 
 // A key's value in the form the key table moves it around: integer keys as int64, real keys
 // as double, run.seed as uint64, observe.histograms and run.target as lists of strings, a

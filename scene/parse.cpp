@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "scene/configuration.hpp"
 #include "scene/describe.hpp"
 #include "scene/input_error.hpp"
 #include "scene/keys.hpp"
@@ -108,7 +109,19 @@ Scene parse_impl(std::string_view text, const std::vector<std::string>& override
   toml::table root = parse_toml(text, source);
   Context ctx{source, is_file, {}, {}};
   for (const auto& o : overrides) apply_override(root, o, ctx);
-  return scene_detail::build_scene(ctx, root);
+  Scene s = scene_detail::build_scene(ctx, root);
+  if (!s.initial_configuration.empty()) {
+    // Relative to the scene file (to the working directory for a scene string); kept
+    // absolute so the scene.toml a run writes still names the same file.
+    namespace fs = std::filesystem;
+    fs::path p(s.initial_configuration);
+    if (p.is_relative() && is_file) p = fs::path(source).parent_path() / p;
+    std::error_code ec;
+    const fs::path abs = fs::absolute(p, ec);
+    s.initial_configuration = (ec ? p : abs).lexically_normal().string();
+    s.configuration = read_configuration(s.initial_configuration, s.model);
+  }
+  return s;
 }
 
 }  // namespace

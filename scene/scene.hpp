@@ -4,12 +4,17 @@
 // (scene/json.hpp); consumed by the ensemble runner. Its keys: scene/keys.hpp.
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/model.hpp"
 #include "structure/registry.hpp"
+
+namespace roughgas::engine {
+struct Configuration;  // engine/initial_state.hpp
+}
 
 namespace roughgas {
 
@@ -71,6 +76,10 @@ struct Scene {
   // Whether [initial] temperatures were given; otherwise the runner starts at the
   // mean-field steady state (or T = 1 where none exists).
   bool initial_given = false;
+  // initial.configuration as an absolute path ("" = none) and its content, read and checked
+  // when the scene is parsed from a file or a string (not from JSON: a report needs no start).
+  std::string initial_configuration;
+  std::shared_ptr<const engine::Configuration> configuration;
 };
 
 // Same model, run and observe settings (name and source_path are not compared): every key of

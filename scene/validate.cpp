@@ -262,6 +262,16 @@ KeyValue convert(const Context& ctx, const KeySpec& k, const toml::node& n) {
       return convert_choice(ctx, k, n);
     case targets:
       return convert_targets(ctx, k, n);
+    case path:
+      if (auto t = n.as_string()) {
+        const std::string& v = t->get();
+        if (v.size() > 4096 || v.find('\0') != std::string::npos)
+          throw InputError(std::string(k.key) +
+                           ": the path is longer than 4096 bytes or holds NUL" +
+                           where(ctx, k.key, &n));
+        return v;
+      }
+      fail_type(ctx, k, n);
     case table:
       break;
   }
@@ -322,6 +332,7 @@ static void refuse_not_in_3d(const Context& ctx, const toml::table& root, Scene&
   if (s.observe.snapshot && lookup(root, "observe.snapshot")) refuse("observe.snapshot");
   s.observe.snapshot = false;
   if (s.observe.particle_files) refuse("observe.particle_files");
+  if (!s.initial_configuration.empty()) refuse("initial.configuration");
   for (const Target& t : s.run.target)
     if (t.key == "g_contact" || t.key == "S_k_min") refuse("run.target");
 }

@@ -75,13 +75,16 @@ std::string scene_reference_markdown() {
       case targets:
         allowed = "`KEY=ERROR` or `KEY=ERROR%`, KEY an observable";
         break;
+      case path:
+        allowed = "a file, relative to the scene file";
+        break;
       case table:
         break;
     }
     const char* type = k.type == real                              ? "float"
                        : k.type == boolean                         ? "bool"
                        : k.type == histograms || k.type == targets ? "array of strings"
-                       : k.type == choice                          ? "string"
+                       : k.type == choice || k.type == path        ? "string"
                        : k.type == seed                            ? "integer or string"
                                                                    : "integer";
     md += "| `" + std::string(k.key) + "` | " + type + " | `" + def_text + "` | " + allowed +

@@ -1,7 +1,7 @@
 # Module scene tests: parse, override, validation, writers.
 roughgas_add_tests(roughgas_scene_tests scene
   LIBS roughgas_scene
-  SOURCES test_parser.cpp test_json.cpp test_keys.cpp)
+  SOURCES test_parser.cpp test_json.cpp test_keys.cpp test_configuration.cpp)
 target_compile_definitions(roughgas_scene_tests PRIVATE
   ROUGHGAS_SCENES_DIR="${CMAKE_SOURCE_DIR}/scenes")
 

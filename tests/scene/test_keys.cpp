@@ -35,6 +35,8 @@ KeyValue other_value(const KeySpec& k, const Scene& s) {
                  : std::vector<std::string>{"v"};
     case KeyType::choice:
       return std::string(std::get<std::string>(now) == k.choices[0] ? k.choices[1] : k.choices[0]);
+    case KeyType::path:
+      return std::string(std::get<std::string>(now).empty() ? "/nonexistent/start.xyz" : "");
     case KeyType::targets:
       return std::get<std::vector<std::string>>(now).empty()
                  ? std::vector<std::string>{"alpha_omega=0.06", "R=1%"}

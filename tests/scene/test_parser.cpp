@@ -545,6 +545,8 @@ TEST(SceneWriters, JsonHasEveryKey) {
   for (const auto& k : scene_keys()) {
     // Written only in 3D (tests/scene/test_keys.cpp covers them there).
     if (k.dimension == 3 || k.key == "system.dimension") continue;
+    // A leaf with a presence of its own is written only when set (initial.configuration).
+    if (!k.is_table() && k.presence.present && !k.presence.present(s)) continue;
     const std::string ptr = "/" + [&] {
       std::string p(k.key);
       for (auto& c : p)
