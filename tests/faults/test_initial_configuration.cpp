@@ -31,19 +31,19 @@ std::string from(const std::string& file) {
 // scene.toml names the file by its absolute path.
 TEST(InitialConfigurationFile, SnapshotOfARunStartsTheNextRun) {
   ScratchDir d("init_roundtrip");
-  write_text(d / "scene.toml", kTiny + "observe.particle_files = true\n");
+  write_text(d / "scene.toml", kTiny + "particle_files = true\n");
   auto r = run_here(d, {"run", "scene.toml", "--quiet", "--out", "a"});
   ASSERT_EQ(r.code, 0) << describe(r);
   fs::create_directories(d / "next");
   write_text(d / "next/scene.toml", from("../a/snapshot.xyz"));
   r = run_here(d, {"run", "next/scene.toml", "--quiet", "--out", "b"});
   ASSERT_EQ(r.code, 0) << describe(r);
-  EXPECT_NE(read_text(d / "b/scene.toml").find((d / "a/snapshot.xyz").string()), std::string::npos);
+  EXPECT_NE(read_text(d / "b/scene.toml").find(d / "a/snapshot.xyz"), std::string::npos);
 }
 
 TEST(InitialConfigurationFile, HostileFilesAreRefusedBeforeAnythingRuns) {
   ScratchDir d("init_hostile");
-  write_text(d / "scene.toml", kTiny + "observe.particle_files = true\n");
+  write_text(d / "scene.toml", kTiny + "particle_files = true\n");
   auto r = run_here(d, {"run", "scene.toml", "--quiet", "--out", "a"});
   ASSERT_EQ(r.code, 0) << describe(r);
   const std::string good = read_text(d / "a/snapshot.xyz");
@@ -103,7 +103,8 @@ TEST(InitialConfigurationFile, HostileFilesAreRefusedBeforeAnythingRuns) {
   }
   // 3D: refused with the error of every 2D-only key.
   write_text(d / "sph.toml",
-             "[system]\ndimension = 3\nN = 64\nvolume_fraction = 0.2\n[initial]\n"
+             "[system]\ndimension = 3\nN = 64\nvolume_fraction = 0.2\n[collision]\nr = 0.5\nr_t = "
+             "1.0\n[initial]\n"
              "configuration = \"a/snapshot.xyz\"\n");
   r = run_here(d, {"run", "sph.toml", "--quiet", "--out", "out_3d"});
   EXPECT_EQ(r.code, 2) << describe(r);
