@@ -153,21 +153,19 @@ std::shared_ptr<const engine::Configuration> read_configuration(const std::strin
   }
   if (parts.size() % 3 != 0 || parts.size() > 300)
     fail("Properties= is not name:type:count triples");
-  int pos = -1, velo = -1, omega = -1, columns = 0, pos_n = 0, velo_n = 0;
+  int pos = -1, velo = -1, omega = -1, columns = 0;
   for (std::size_t k = 0; k < parts.size(); k += 3) {
     double c = 0;
     if (!to_double(parts[k + 2], c) || !(c >= 1 && c <= 9) || c != std::floor(c))
       fail("Properties= has a column count that is not 1 to 9");
     const int n = static_cast<int>(c);
     const bool real = parts[k + 1] == "R";
-    if (parts[k] == "pos" && real && n >= 2) pos = columns, pos_n = n;
-    if (parts[k] == "velo" && real && n >= 2) velo = columns, velo_n = n;
+    if (parts[k] == "pos" && real && n >= 2) pos = columns;
+    if (parts[k] == "velo" && real && n >= 2) velo = columns;
     if (parts[k] == "omega_z" && real && n == 1) omega = columns;
     columns += n;
   }
   if (pos < 0) fail("Properties= has no pos:R:2 or pos:R:3 column");
-  (void)pos_n;
-  (void)velo_n;
 
   auto c = std::make_shared<engine::Configuration>();
   c->x.resize(N);

@@ -105,5 +105,26 @@ TEST(InitialConfiguration, PositionsOnlyReplicasDrawTheirOwnVelocities) {
   fs::remove_all(d);
 }
 
+// Positions given outside the box (one box length off) are wrapped onto the same disks.
+TEST(InitialConfiguration, PositionsOutsideTheBoxAreWrappedIntoIt) {
+  const fs::path d = scratch("wrap");
+  const Scene base = parse_scene_string(kScene);
+  engine::Snapshot before;
+  engine::Simulation(base.model, 7, 0).snapshot(before);
+  engine::Snapshot shifted = before;
+  for (auto& x : shifted.x) x += shifted.box;
+  for (auto& y : shifted.y) y -= shifted.box;
+  write_xyz(d / "start.xyz", shifted, true);
+  std::ofstream(d / "scene.toml") << kScene << "[initial]\nconfiguration = \"start.xyz\"\n";
+  const Scene s = parse_scene_file((d / "scene.toml").string());
+  ASSERT_TRUE(s.configuration);
+  for (std::size_t i = 0; i < before.x.size(); ++i) {
+    EXPECT_NEAR(s.configuration->x[i], before.x[i], 1e-12 * before.box);
+    EXPECT_NEAR(s.configuration->y[i], before.y[i], 1e-12 * before.box);
+    EXPECT_TRUE(s.configuration->x[i] >= 0 && s.configuration->x[i] < before.box);
+  }
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace roughgas
