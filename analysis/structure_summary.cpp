@@ -162,11 +162,19 @@ void add_pair_structure(Context& c) {
       ok, [](const ReplicaResult& r) { return &r.structure.g->curve(); },
       iota_x(structure::PairCorrelation::bins(), 2.0, structure::PairCorrelation::kDr),
       "r / a (bin centre; contact at 2)", "g(r)");
-  obs["collision_excess_g"] =
-      ratio(g, *ref.g_contact_henderson, 0, R,
-            "g_contact over Henderson's (1 - 7 nu/16)/(1 - nu)^2: the part of the collision "
-            "excess that the pair correlation at contact explains");
-  const double enskog_g = structure::enskog_rate(nu, g.value, T_tr);
+  const bool three = c.scene.model.dimension == 3;
+  if (three)
+    obs["collision_excess_g"] =
+        ratio(g, *ref.g_contact_carnahan_starling, 0, R,
+              "g_contact over Carnahan-Starling's (1 - phi/2)/(1 - phi)^3: the part of the "
+              "collision excess that the pair correlation at contact explains");
+  else
+    obs["collision_excess_g"] =
+        ratio(g, *ref.g_contact_henderson, 0, R,
+              "g_contact over Henderson's (1 - 7 nu/16)/(1 - nu)^2: the part of the collision "
+              "excess that the pair correlation at contact explains");
+  const double enskog_g =
+      three ? engine::enskog_rate_3d(nu, g.value, T_tr) : structure::enskog_rate(nu, g.value, T_tr);
   const double g_rel = g.error ? *g.error / g.value : NAN;
   ref.collision_rate_enskog_measured_g = enskog_g;
   obs["collision_excess_velocity"] =
@@ -174,6 +182,8 @@ void add_pair_structure(Context& c) {
             "collision_rate over the Enskog rate with the measured g_contact and T_tr: the "
             "part set by the approach speeds at contact (1 in equilibrium; 2r/(1 + r) under "
             "molecular chaos with the restitution rule, docs/physics.md); errors in quadrature");
+  // S(k), number fluctuations and clusters are measured for disks only (structure/observables).
+  if (!d0.S) return;
 
   c.put("S_k_min",
         estimate(ok, series([](const structure::StructureData& d) { return d.S->kmin_series(); })),
@@ -429,22 +439,32 @@ void add_structure(const Scene& scene, const std::vector<const ReplicaResult*>& 
   const auto& d0 = ok.front()->structure;
   const structure::ObservableSet on = d0.on();
   if (!on.any()) return;  // nothing (or a trajectory only)
-  const double nu = scene.model.area_fraction;
+  const bool three = scene.model.dimension == 3;
+  const double nu = three ? scene.model.volume_fraction : scene.model.area_fraction;
   const Observable* T = s.find("T_tr");
   const Observable* rate = s.find("collision_rate");
   if (!T || !rate) return;
   const double T_tr = T->value, T_rel = T->error ? *T->error / T_tr : NAN;
   StructureSummary st;
   auto& ref = st.reference;
-  ref.g_contact_henderson = engine::henderson_g(nu);
-  ref.S0_henderson = structure::henderson_S0(nu);
-  ref.collision_rate_enskog = structure::enskog_rate(nu, engine::henderson_g(nu), T_tr);
-  // Rate over the Enskog rate at the measured T_tr with Henderson's g: the excess to explain.
+  if (three) {
+    // Spheres: Carnahan-Starling's contact value and the Enskog rate with it.
+    ref.g_contact_carnahan_starling = engine::carnahan_starling_g(nu);
+    ref.collision_rate_enskog =
+        engine::enskog_rate_3d(nu, engine::carnahan_starling_g(nu), T_tr);
+  } else {
+    ref.g_contact_henderson = engine::henderson_g(nu);
+    ref.S0_henderson = structure::henderson_S0(nu);
+    ref.collision_rate_enskog = structure::enskog_rate(nu, engine::henderson_g(nu), T_tr);
+  }
+  // Rate over the Enskog rate at the measured T_tr with the equilibrium g: the excess to explain.
   s.observables["collision_excess"] =
       ratio(*rate, *ref.collision_rate_enskog, 0.5 * T_rel, ok.size(),
-            "collision_rate over the Enskog rate 4/sqrt(pi) nu g_H "
-            "sqrt(T_tr) (Henderson's g, measured T_tr); errors of "
-            "both in quadrature");
+            three ? "collision_rate over the Enskog rate 12/sqrt(pi) phi g_CS sqrt(T_tr) "
+                    "(Carnahan-Starling's g, measured T_tr); errors of both in quadrature"
+                  : "collision_rate over the Enskog rate 4/sqrt(pi) nu g_H "
+                    "sqrt(T_tr) (Henderson's g, measured T_tr); errors of "
+                    "both in quadrature");
   Context c{scene,         ok, d0, nu, scene.model.box_length(), T_tr, T_rel, ok.size(), rate,
             s.observables, st};
   for (const auto& o : structure::kObservables)

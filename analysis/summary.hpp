@@ -205,9 +205,10 @@ struct Curve {
 struct StructureReference {
   std::optional<double> D_enskog;                          // first-order self-diffusion
   std::optional<double> S0_henderson;                      // S(k -> 0) of equilibrium disks
-  std::optional<double> collision_rate_enskog;             // with Henderson's g
+  std::optional<double> collision_rate_enskog;  // with Henderson's g (3D: Carnahan-Starling)
   std::optional<double> collision_rate_enskog_measured_g;  // with the measured g_contact
-  std::optional<double> g_contact_henderson;
+  std::optional<double> g_contact_carnahan_starling;  // 3D: equilibrium hard spheres
+  std::optional<double> g_contact_henderson;          // 2D: equilibrium hard disks
   std::optional<double> un_mean_chaos;  // sqrt(pi T_tr)
 
   // The names (summary.json's keys), in name order: the one list for_each and set walk.
@@ -217,6 +218,7 @@ struct StructureReference {
       {"S0_henderson", &StructureReference::S0_henderson},
       {"collision_rate_enskog", &StructureReference::collision_rate_enskog},
       {"collision_rate_enskog_measured_g", &StructureReference::collision_rate_enskog_measured_g},
+      {"g_contact_carnahan_starling", &StructureReference::g_contact_carnahan_starling},
       {"g_contact_henderson", &StructureReference::g_contact_henderson},
       {"un_mean_chaos", &StructureReference::un_mean_chaos},
   };

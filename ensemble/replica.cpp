@@ -449,6 +449,7 @@ void ReplicaRun::start_structure() {
   const auto& ob = scene_->observe;
   structure::Requests q;
   q.on = ob.observables;
+  q.dimension = scene_->model.dimension;
   if (ob.trajectory && result_.index < ob.trajectory->replicas) {
     q.trajectory_frames = ob.trajectory->frames;
     q.trajectory_every = ob.trajectory->every;

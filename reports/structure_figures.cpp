@@ -138,7 +138,11 @@ std::string structure_section(const std::string& dir, const analysis::Summary& s
   const auto refv = [](const std::optional<double>& v) {
     return v ? fmt(*v, 5) : std::string("—");
   };
-  row("g_contact", "g at contact", "Henderson " + refv(ref.g_contact_henderson));
+  const bool cs = ref.g_contact_carnahan_starling.has_value();  // 3D: spheres
+  const std::string g_eq = cs ? "g_CS" : "g_H";
+  row("g_contact", "g at contact",
+      cs ? "Carnahan–Starling " + refv(ref.g_contact_carnahan_starling)
+         : "Henderson " + refv(ref.g_contact_henderson));
   row("S_k_min", "S(k = 2π/L)", "equilibrium disks S(0) = " + refv(ref.S0_henderson));
   row("number_fluctuations_largest", "var(n)/⟨n⟩, l = L/2",
       "S(0)(1 − 1/4) = " +
@@ -147,8 +151,8 @@ std::string structure_section(const std::string& dir, const analysis::Summary& s
   row("cluster_largest_fraction", "largest cluster / N", "—");
   row("un_mean_ratio", "⟨u_n⟩ / √(π T_tr)", "molecular chaos: 1");
   row("un2_ratio", "⟨u_n²⟩ / 4T_tr (dissipation per collision vs mean field)", "1");
-  row("collision_excess", "collision rate / Enskog(g_H, T_tr)", "1");
-  row("collision_excess_g", "g_contact / g_H", "1");
+  row("collision_excess", "collision rate / Enskog(" + g_eq + ", T_tr)", "1");
+  row("collision_excess_g", "g_contact / " + g_eq, "1");
   row("collision_excess_velocity", "collision rate / Enskog(measured g, T_tr)", "1");
   row("C_L_contact", "longitudinal velocity correlation at contact", "−1/(N−1)");
   row("C_T_contact", "transverse velocity correlation at contact", "−1/(N−1)");

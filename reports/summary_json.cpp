@@ -378,7 +378,12 @@ struct Table<theory::TheoryPrediction> {
 template <>
 struct Table<Theory> {
   static auto fields() {
-    return std::tuple{field("prediction", &Theory::prediction).flattened(),
+    // The dimension first: the coefficients and rates are those of disks (2) or spheres (3).
+    return std::tuple{custom<Theory>("dimension",
+                                     [](const Theory& t) -> std::optional<json> {
+                                       return t.prediction.c.dimension;
+                                     }),
+                      field("prediction", &Theory::prediction).flattened(),
                       field("note", &Theory::note).omitted_when_empty()};
   }
 };
@@ -426,9 +431,13 @@ struct Table<Equilibrium> {
 // summary.json's `theory`: the steady state of a driven scene, the equilibrium of an undriven
 // elastic one, the cooling state otherwise.
 json theory_of_summary(const Theory& t) {
-  if (t.equilibrium) return write_object(*t.equilibrium);
-  json j = t.driven ? write_object(t.prediction.steady) : write_object(t.prediction.cooling);
-  if (!t.note.empty()) j["note"] = t.note;  // what the theory leaves out for this scene
+  json j = t.equilibrium ? write_object(*t.equilibrium)
+           : t.driven     ? write_object(t.prediction.steady)
+                          : write_object(t.prediction.cooling);
+  // What the theory leaves out for this scene (not said of an equilibrium).
+  if (!t.equilibrium && !t.note.empty()) j["note"] = t.note;
+  // Spheres say so (2D summaries keep their bytes: no key means disks).
+  if (t.prediction.c.dimension == 3) j["dimension"] = 3;
   return j;
 }
 

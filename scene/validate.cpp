@@ -309,15 +309,16 @@ constexpr double kMsdMinSample = 128;
 constexpr int kMinSpheres = 64;
 
 // What does not work in 3D yet is refused, never silently computed with 2D formulas: the
-// structure observables, trajectories and the particle files. observe.snapshot (the 2D
+// structure observables but g(r), trajectories and the particle files. observe.snapshot (the 2D
 // snapshot figure) defaults to off in 3D and is refused when asked for.
 static void refuse_not_in_3d(const Context& ctx, const toml::table& root, Scene& s) {
   auto refuse = [&](std::string_view key) {
     throw InputError(std::string(key) + " is not available in 3D yet (system.dimension = 3)" +
                      where(ctx, key, lookup(root, key)));
   };
+  // observe.structure gives g(r) in 3D (S(k), number fluctuations, clusters stay 2D only).
   for (const auto& o : structure::kObservables)
-    if (s.observe.observables.has(o.id)) refuse(o.key);
+    if (o.id != structure::Observable::structure && s.observe.observables.has(o.id)) refuse(o.key);
   if (s.observe.trajectory) refuse("observe.trajectory");
   if (s.observe.snapshot && lookup(root, "observe.snapshot")) refuse("observe.snapshot");
   s.observe.snapshot = false;

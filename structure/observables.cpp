@@ -9,9 +9,12 @@ namespace roughgas::structure {
 void StructureData::start(const Requests& q, double L, double rate, double T_tr, double t0) {
   if (q.on.has(Observable::structure)) {
     g.emplace();
-    S.emplace();
-    nf.emplace(L);
-    clusters.emplace();
+    // S(k), number fluctuations and clusters are 2D (disks, squares); spheres get g(r) alone.
+    if (q.dimension == 2) {
+      S.emplace();
+      nf.emplace(L);
+      clusters.emplace();
+    }
   }
   if (q.on.has(Observable::velocity_correlations)) vcorr.emplace();
   if (q.on.has(Observable::autocorrelation) && rate > 0) acf.emplace(1.0 / rate);

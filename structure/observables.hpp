@@ -31,6 +31,7 @@ struct Requests {
   ObservableSet on;               // the registry's switches (structure/registry.hpp)
   int trajectory_frames = 0;      // 0: no trajectory for this replica
   double trajectory_every = 1.0;  // collisions per particle between frames
+  int dimension = 2;              // 3: observe.structure holds g(r) only
   bool any() const { return on.any() || trajectory_frames > 0; }
 };
 

@@ -10,16 +10,29 @@ namespace roughgas::structure {
 void PairCorrelation::add(const engine::Snapshot& s) {
   const std::size_t B = bins();
   std::vector<double> h(B, 0.0);
-  for_pairs(s.x, s.y, s.box, kRMax, [&](std::size_t, std::size_t, double, double, double r2) {
+  const auto count = [&](double r2) {
     const double k = (std::sqrt(r2) - 2.0) / kDr;
     h[k <= 0 ? 0 : static_cast<std::size_t>(k)] += 1.0;
-  });
-  // Pairs in a shell over the ideal-gas expectation N (N - 1) / 2 * area / L^2.
+  };
   const double N = static_cast<double>(s.x.size());
-  const double pairs = 0.5 * N * (N - 1.0) / (s.box * s.box);
-  for (std::size_t k = 0; k < B; ++k) {
-    const double r0 = 2.0 + static_cast<double>(k) * kDr, r1 = r0 + kDr;
-    h[k] /= pairs * std::numbers::pi * (r1 * r1 - r0 * r0);
+  if (s.dimension == 3) {
+    for_pairs3(s.x, s.y, s.z, s.box, kRMax,
+               [&](std::size_t, std::size_t, double, double, double, double r2) { count(r2); });
+    // Pairs in a shell over the ideal-gas expectation N (N - 1) / 2 * volume / L^3.
+    const double pairs = 0.5 * N * (N - 1.0) / (s.box * s.box * s.box);
+    for (std::size_t k = 0; k < B; ++k) {
+      const double r0 = 2.0 + static_cast<double>(k) * kDr, r1 = r0 + kDr;
+      h[k] /= pairs * (4.0 / 3.0) * std::numbers::pi * (r1 * r1 * r1 - r0 * r0 * r0);
+    }
+  } else {
+    for_pairs(s.x, s.y, s.box, kRMax,
+              [&](std::size_t, std::size_t, double, double, double r2) { count(r2); });
+    // Pairs in a shell over the ideal-gas expectation N (N - 1) / 2 * area / L^2.
+    const double pairs = 0.5 * N * (N - 1.0) / (s.box * s.box);
+    for (std::size_t k = 0; k < B; ++k) {
+      const double r0 = 2.0 + static_cast<double>(k) * kDr, r1 = r0 + kDr;
+      h[k] /= pairs * std::numbers::pi * (r1 * r1 - r0 * r0);
+    }
   }
   g_.add(h);
   contact_.push_back(contact_value(h));

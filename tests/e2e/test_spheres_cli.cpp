@@ -57,6 +57,32 @@ TEST(SpheresCli, RunRecordsDimensionBalancesEnergyAndIsThreadInvariant) {
   EXPECT_EQ(again.code, 0) << again.output;
 }
 
+// Shards of a 3D ensemble, g(r) included, merge to the bits of the unsharded run; the summary's
+// theory block and structure reference are those of spheres (Carnahan-Starling).
+TEST(SpheresCli, ShardsMergeToTheUnshardedResult) {
+  ScratchDir d("spheres-shards");
+  const std::string scene =
+      scene_file(d, std::string(kSpheres) + "structure = true\n");
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --threads 2 --out " + d / "all").code, 0);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 0:1 --out " + d / "s0").code, 0);
+  ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 1:4 --out " + d / "s1").code, 0);
+  const auto m = run_cli("merge " + d / "merged" + " " + d / "s1" + " " + d / "s0");
+  ASSERT_EQ(m.code, 0) << m.output;
+  const auto j = summary_without_timing(d / "all");
+  EXPECT_EQ(j, summary_without_timing(d / "merged"));
+  EXPECT_EQ(read_text(d / "all/histograms.csv"), read_text(d / "merged/histograms.csv"));
+  EXPECT_EQ(j["theory"]["dimension"], 3);
+  const auto& ref = j["structure"]["reference"];
+  // phi = 0.2: (1 - phi/2)/(1 - phi)^3 = 0.9/0.512.
+  EXPECT_NEAR(ref["g_contact_carnahan_starling"].get<double>(), 0.9 / 0.512, 1e-12);
+  EXPECT_FALSE(ref.contains("g_contact_henderson"));
+  EXPECT_TRUE(j["observables"].contains("g_contact"));
+  EXPECT_FALSE(j["observables"].contains("S_k_min"));  // S(k) is 2D only
+  const auto t = run_cli("theory " + scene);
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_NE(t.output.find("\"dimension\": 3"), std::string::npos) << t.output;
+}
+
 struct Refusal {
   const char* set;
   const char* names;  // the key the message must name
@@ -66,7 +92,9 @@ TEST(SpheresCli, WhatThreeDimensionsLackIsRefusedInOneLine) {
   ScratchDir d("spheres-bad");
   const std::string scene = scene_file(d, kSpheres);
   for (const Refusal& r : {Refusal{"system.area_fraction=0.3", "system.volume_fraction"},
-                           Refusal{"observe.structure=true", "observe.structure"},
+                           Refusal{"observe.velocity_correlations=true",
+                                   "observe.velocity_correlations"},
+                           Refusal{"run.target=S_k_min=0.1", "run.target"},
                            Refusal{"observe.msd=true", "observe.msd"},
                            Refusal{"observe.snapshot=true", "observe.snapshot"},
                            Refusal{"observe.trajectory=true", "observe.trajectory"},
