@@ -373,6 +373,17 @@ void ReplicaRun::add_components_3d(KickBin* kick, ShapeBlock& block) {
   pool(v, vx.size(), false, 1);
 }
 
+// The structure observables at a sampling instant (either dimension).
+void ReplicaRun::feed_structure() {
+  if (result_.structure.empty()) return;
+  if (result_.structure.wants_snapshot()) {
+    sim_.snapshot(snap_);
+  } else {
+    snap_.time = sim_.time();
+  }
+  result_.structure.add_snapshot(snap_);
+}
+
 void ReplicaRun::take_snapshot() {
   KickBin* kick = nullptr;
   if (!result_.kick_cycle.empty()) {
@@ -391,6 +402,7 @@ void ReplicaRun::take_snapshot() {
                                      static_cast<std::size_t>(scene_->run.samples)];
   if (scene_->model.dimension == 3) {
     add_components_3d(kick, block);
+    feed_structure();
     return;
   }
   const auto omega = sim_.omega();
@@ -433,14 +445,7 @@ void ReplicaRun::take_snapshot() {
       }
     }
   }
-  if (!result_.structure.empty()) {
-    if (result_.structure.wants_snapshot()) {
-      sim_.snapshot(snap_);
-    } else {
-      snap_.time = sim_.time();
-    }
-    result_.structure.add_snapshot(snap_);
-  }
+  feed_structure();
 }
 
 // The structure observables the scene asks for, from the first sampling instant on; the

@@ -112,6 +112,7 @@ class ReplicaRun {
   bool cooling() const;
   void plan_cooling_interval();  // the next interval, from the rates measured
   void take_snapshot();
+  void feed_structure();  // the structure observables at a sampling instant
   void add_components_3d(KickBin* kick, ShapeBlock& block);
   void close_interval();
   void finish();

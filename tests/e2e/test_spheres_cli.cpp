@@ -76,7 +76,10 @@ TEST(SpheresCli, ShardsMergeToTheUnshardedResult) {
   // phi = 0.2: (1 - phi/2)/(1 - phi)^3 = 0.9/0.512.
   EXPECT_NEAR(ref["g_contact_carnahan_starling"].get<double>(), 0.9 / 0.512, 1e-12);
   EXPECT_FALSE(ref.contains("g_contact_henderson"));
-  EXPECT_TRUE(j["observables"].contains("g_contact"));
+  // g(2a) measured (every replica fed it): at r = 0.5 above the elastic g_CS (2.62 against
+  // 1.76 here; the law against g_CS is tests/structure/test_spheres.cpp, elastic spheres).
+  const double g = j["observables"]["g_contact"]["value"];
+  EXPECT_GT(g, 0.9 / 0.512);
   EXPECT_FALSE(j["observables"].contains("S_k_min"));  // S(k) is 2D only
   const auto t = run_cli("theory " + scene);
   ASSERT_EQ(t.code, 0) << t.output;
