@@ -450,8 +450,7 @@ void add_structure(const Scene& scene, const std::vector<const ReplicaResult*>& 
   if (three) {
     // Spheres: Carnahan-Starling's contact value and the Enskog rate with it.
     ref.g_contact_carnahan_starling = engine::carnahan_starling_g(nu);
-    ref.collision_rate_enskog =
-        engine::enskog_rate_3d(nu, engine::carnahan_starling_g(nu), T_tr);
+    ref.collision_rate_enskog = engine::enskog_rate_3d(nu, engine::carnahan_starling_g(nu), T_tr);
   } else {
     ref.g_contact_henderson = engine::henderson_g(nu);
     ref.S0_henderson = structure::henderson_S0(nu);

@@ -203,13 +203,13 @@ struct Curve {
 // The theory values the structure observables are compared with, at the scene's nu and the
 // measured T_tr; each present only when its observable ran (analysis/structure_summary.cpp).
 struct StructureReference {
-  std::optional<double> D_enskog;                          // first-order self-diffusion
-  std::optional<double> S0_henderson;                      // S(k -> 0) of equilibrium disks
+  std::optional<double> D_enskog;               // first-order self-diffusion
+  std::optional<double> S0_henderson;           // S(k -> 0) of equilibrium disks
   std::optional<double> collision_rate_enskog;  // with Henderson's g (3D: Carnahan-Starling)
   std::optional<double> collision_rate_enskog_measured_g;  // with the measured g_contact
-  std::optional<double> g_contact_carnahan_starling;  // 3D: equilibrium hard spheres
-  std::optional<double> g_contact_henderson;          // 2D: equilibrium hard disks
-  std::optional<double> un_mean_chaos;  // sqrt(pi T_tr)
+  std::optional<double> g_contact_carnahan_starling;       // 3D: equilibrium hard spheres
+  std::optional<double> g_contact_henderson;               // 2D: equilibrium hard disks
+  std::optional<double> un_mean_chaos;                     // sqrt(pi T_tr)
 
   // The names (summary.json's keys), in name order: the one list for_each and set walk.
   using Field = std::optional<double> StructureReference::*;

@@ -432,8 +432,8 @@ struct Table<Equilibrium> {
 // elastic one, the cooling state otherwise.
 json theory_of_summary(const Theory& t) {
   json j = t.equilibrium ? write_object(*t.equilibrium)
-           : t.driven     ? write_object(t.prediction.steady)
-                          : write_object(t.prediction.cooling);
+           : t.driven    ? write_object(t.prediction.steady)
+                         : write_object(t.prediction.cooling);
   // What the theory leaves out for this scene (not said of an equilibrium).
   if (!t.equilibrium && !t.note.empty()) j["note"] = t.note;
   // Spheres say so (2D summaries keep their bytes: no key means disks).

@@ -61,8 +61,7 @@ TEST(SpheresCli, RunRecordsDimensionBalancesEnergyAndIsThreadInvariant) {
 // theory block and structure reference are those of spheres (Carnahan-Starling).
 TEST(SpheresCli, ShardsMergeToTheUnshardedResult) {
   ScratchDir d("spheres-shards");
-  const std::string scene =
-      scene_file(d, std::string(kSpheres) + "structure = true\n");
+  const std::string scene = scene_file(d, std::string(kSpheres) + "structure = true\n");
   ASSERT_EQ(run_cli("run " + scene + " --quiet --threads 2 --out " + d / "all").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 0:1 --out " + d / "s0").code, 0);
   ASSERT_EQ(run_cli("run " + scene + " --quiet --replicas 1:4 --out " + d / "s1").code, 0);
@@ -94,15 +93,14 @@ struct Refusal {
 TEST(SpheresCli, WhatThreeDimensionsLackIsRefusedInOneLine) {
   ScratchDir d("spheres-bad");
   const std::string scene = scene_file(d, kSpheres);
-  for (const Refusal& r : {Refusal{"system.area_fraction=0.3", "system.volume_fraction"},
-                           Refusal{"observe.velocity_correlations=true",
-                                   "observe.velocity_correlations"},
-                           Refusal{"run.target=S_k_min=0.1", "run.target"},
-                           Refusal{"observe.msd=true", "observe.msd"},
-                           Refusal{"observe.snapshot=true", "observe.snapshot"},
-                           Refusal{"observe.trajectory=true", "observe.trajectory"},
-                           Refusal{"system.volume_fraction=0.5", "system.volume_fraction"},
-                           Refusal{"system.N=20", "system.N"}}) {
+  for (const Refusal& r :
+       {Refusal{"system.area_fraction=0.3", "system.volume_fraction"},
+        Refusal{"observe.velocity_correlations=true", "observe.velocity_correlations"},
+        Refusal{"run.target=S_k_min=0.1", "run.target"}, Refusal{"observe.msd=true", "observe.msd"},
+        Refusal{"observe.snapshot=true", "observe.snapshot"},
+        Refusal{"observe.trajectory=true", "observe.trajectory"},
+        Refusal{"system.volume_fraction=0.5", "system.volume_fraction"},
+        Refusal{"system.N=20", "system.N"}}) {
     SCOPED_TRACE(r.set);
     const auto out = run_cli("run " + scene + " --quiet --out " + d / "o --set " + r.set);
     EXPECT_EQ(out.code, 2) << out.output;

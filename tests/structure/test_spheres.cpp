@@ -15,7 +15,9 @@
 namespace roughgas::structure {
 namespace {
 
-double carnahan_starling(double phi) { return (1 - phi / 2) / std::pow(1 - phi, 3); }
+double carnahan_starling(double phi) {
+  return (1 - phi / 2) / std::pow(1 - phi, 3);
+}
 
 double mean(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
@@ -74,8 +76,12 @@ void expect_carnahan_starling(double phi, std::uint64_t seed) {
   EXPECT_NEAR(far, 1.0, 0.01);
 }
 
-TEST(HardSpheres, ContactValueOfGIsCarnahanStarlingsAtPhi02) { expect_carnahan_starling(0.2, 5); }
-TEST(HardSpheres, ContactValueOfGIsCarnahanStarlingsAtPhi03) { expect_carnahan_starling(0.3, 6); }
+TEST(HardSpheres, ContactValueOfGIsCarnahanStarlingsAtPhi02) {
+  expect_carnahan_starling(0.2, 5);
+}
+TEST(HardSpheres, ContactValueOfGIsCarnahanStarlingsAtPhi03) {
+  expect_carnahan_starling(0.3, 6);
+}
 
 }  // namespace
 }  // namespace roughgas::structure
