@@ -378,7 +378,7 @@ struct Table<theory::TheoryPrediction> {
 template <>
 struct Table<Theory> {
   static auto fields() {
-    // The dimension first: the coefficients and rates are those of disks (2) or spheres (3).
+    // The dimension: the coefficients and rates are those of disks (2) or spheres (3).
     return std::tuple{custom<Theory>("dimension",
                                      [](const Theory& t) -> std::optional<json> {
                                        return t.prediction.c.dimension;
