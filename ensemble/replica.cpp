@@ -378,6 +378,17 @@ void ReplicaRun::add_components_3d(KickBin* kick, ShapeBlock& block) {
   pool(v, vx.size(), false, 1);
 }
 
+// The structure observables at a sampling instant (either dimension).
+void ReplicaRun::feed_structure() {
+  if (result_.structure.empty()) return;
+  if (result_.structure.wants_snapshot()) {
+    sim_.snapshot(snap_);
+  } else {
+    snap_.time = sim_.time();
+  }
+  result_.structure.add_snapshot(snap_);
+}
+
 void ReplicaRun::take_snapshot() {
   KickBin* kick = nullptr;
   if (!result_.kick_cycle.empty()) {
@@ -396,6 +407,7 @@ void ReplicaRun::take_snapshot() {
                                      static_cast<std::size_t>(scene_->run.samples)];
   if (scene_->model.dimension == 3) {
     add_components_3d(kick, block);
+    feed_structure();
     return;
   }
   const auto omega = sim_.omega();
@@ -438,14 +450,7 @@ void ReplicaRun::take_snapshot() {
       }
     }
   }
-  if (!result_.structure.empty()) {
-    if (result_.structure.wants_snapshot()) {
-      sim_.snapshot(snap_);
-    } else {
-      snap_.time = sim_.time();
-    }
-    result_.structure.add_snapshot(snap_);
-  }
+  feed_structure();
 }
 
 // The structure observables the scene asks for, from the first sampling instant on; the
@@ -454,6 +459,7 @@ void ReplicaRun::start_structure() {
   const auto& ob = scene_->observe;
   structure::Requests q;
   q.on = ob.observables;
+  q.dimension = scene_->model.dimension;
   if (ob.trajectory && result_.index < ob.trajectory->replicas) {
     q.trajectory_frames = ob.trajectory->frames;
     q.trajectory_every = ob.trajectory->every;
