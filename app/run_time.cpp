@@ -38,8 +38,15 @@ WorkEstimate estimate_work(const Scene& scene, int replicas) {
   // Each collision ends two free flights of mean length lambda = 1 / (2 sqrt2 n_d sigma)
   // (2D, sigma = 2a = 2, n_d = nu / pi), and a flight crosses 4 lambda / (pi w) cells of side
   // w ~ 2.4 (engine/cell_grid.hpp): about 0.59 / nu crossings per collision.
-  const double lambda = std::numbers::pi / (4 * std::numbers::sqrt2 * m.area_fraction);
-  w.crossings = w.collisions * 2 * 4 * lambda / (std::numbers::pi * 2.4);
+  // 3D: lambda = 1 / (sqrt2 n_d pi sigma^2) = 1 / (3 sqrt2 phi) with n_d = 3 phi / (4 pi), and a
+  // flight crosses 3 lambda / (2 w) cells of side w ~ 2 (engine/cell_grid3.hpp).
+  if (m.dimension == 3) {
+    const double lambda = 1.0 / (3 * std::numbers::sqrt2 * m.volume_fraction);
+    w.crossings = w.collisions * 2 * 3 * lambda / (2 * 2.0);
+  } else {
+    const double lambda = std::numbers::pi / (4 * std::numbers::sqrt2 * m.area_fraction);
+    w.crossings = w.collisions * 2 * 4 * lambda / (std::numbers::pi * 2.4);
+  }
   // Measured at N = 256 (one thread): 0.04 M collisions/s at nu = 1e-2, 4000/s at 1e-3, 320/s
   // at 1e-4, i.e. a crossing costs about what a collision does.
   w.crossing_work = w.crossings;
@@ -78,9 +85,12 @@ std::optional<std::string> long_run_warning(const Scene& scene, int replicas, in
           " collisions per disk x system.N = " + std::to_string(scene.model.N) +
           " x run.replicas = " + std::to_string(replicas) + " is ~" + num(w.collisions) +
           " collisions");
-  terms.emplace_back(w.crossing_work, "system.area_fraction = " + num(scene.model.area_fraction) +
-                                          " makes ~" + num(w.crossings / w.collisions) +
-                                          " cell crossings per collision");
+  const bool spheres = scene.model.dimension == 3;
+  terms.emplace_back(
+      w.crossing_work,
+      std::string(spheres ? "system.volume_fraction = " : "system.area_fraction = ") +
+          num(spheres ? scene.model.volume_fraction : scene.model.area_fraction) + " makes ~" +
+          num(w.crossings / w.collisions) + " cell crossings per collision");
   if (w.kicks > 0) {
     const bool rot = scene.model.rotational.has_value();
     const auto& d = rot ? scene.model.rotational : scene.model.translational;

@@ -37,6 +37,9 @@ TEST(SpheresCli, RunRecordsDimensionBalancesEnergyAndIsThreadInvariant) {
   const std::string scene = scene_file(d, kSpheres);
   const auto a = run_cli("run " + scene + " --quiet --threads 1 --out " + d / "t1");
   ASSERT_EQ(a.code, 0) << a.output;
+  // A run of seconds gets no long-run warning (the estimate counts 3D cell crossings from
+  // system.volume_fraction, not the absent area fraction).
+  EXPECT_EQ(a.output.find("warning"), std::string::npos) << a.output;
   const auto b = run_cli("run " + scene + " --quiet --threads 2 --out " + d / "t2");
   ASSERT_EQ(b.code, 0) << b.output;
   const auto j = summary_without_timing(d / "t1");
