@@ -421,7 +421,7 @@ std::optional<Figure> distributions_figure(const std::string& dir, const analysi
          << "set key bottom center box opaque samplen 2.5 spacing 1.1 font ',10'\n"
          << "set title "
          << gp_quote((q == "omega" ? (spheres ? "(a) spin components" : "(a) spin ω_z")
-                             : "(b) velocity components") +
+                                   : "(b) velocity components") +
                      win_text)
          << "\nset ylabel 'probability density'\n"
          << "plot '" << data << "' skip 1 using 1:" << col << ":" << col + 1 << ":" << col + 2
@@ -494,10 +494,14 @@ std::optional<Figure> alpha_range_figure(const std::string& dir, const analysis:
     const auto [pv, pe] = paper.at(q);
     const auto* a = summary.find("alpha_" + q);
     const auto* k = summary.find("kurtosis_" + q);
-    gp << "set title " << gp_quote(q == "omega" ? "(a) spin ω_z" : "(b) velocity components")
+    const bool spheres = summary.scene.model.dimension == 3;  // components pooled
+    gp << "set title "
+       << gp_quote(q == "omega" ? (spheres ? "(a) spin components" : "(a) spin ω_z")
+                                : "(b) velocity components")
        << "\nplot '+' using 1:(" << num(pv - pe) << "):(" << num(pv + pe)
        << ") with filledcurves lc rgb '#2ca02c' title "
-       << gp_quote("paper, α = " + std::string(q == "omega" ? "1.92(6)" : "1.41(6)"));
+       << gp_quote(std::string(spheres ? "paper (2D), α = " : "paper, α = ") +
+                   (q == "omega" ? "1.92(6)" : "1.41(6)"));
     if (k && k->alpha_from_kurtosis)
       gp << ", " << num(*k->alpha_from_kurtosis) << " with lines ls 4 title "
          << gp_quote("α of the kurtosis, " + g_text(*k->alpha_from_kurtosis, 4));
