@@ -12,7 +12,9 @@ if(ROUGHGAS_FUZZ)
   # The scene sources themselves (not libroughgas_scene), so they are instrumented too.
   file(GLOB _scene_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp)
   list(FILTER _scene_sources EXCLUDE REGEX ".*/fuzz_[^/]*\\.cpp$")
-  add_executable(roughgas_fuzz_scene ${CMAKE_CURRENT_LIST_DIR}/fuzz_scene.cpp ${_scene_sources})
+  # The lattice limits validation asks (engine/lattice.cpp: pure geometry, no other engine code).
+  add_executable(roughgas_fuzz_scene ${CMAKE_CURRENT_LIST_DIR}/fuzz_scene.cpp ${_scene_sources}
+                                     ${CMAKE_CURRENT_LIST_DIR}/../engine/lattice.cpp)
   target_include_directories(roughgas_fuzz_scene PRIVATE ${CMAKE_CURRENT_LIST_DIR}/..)
   # toml++ is compiled in (header-only mode) instead of the system .so, so the sanitizers
   # and the coverage instrumentation see the TOML parser too.
