@@ -544,10 +544,11 @@ RunOutcome run_into(const RunRequest& req) {
   check_memory(scene, std::min(thread_count(req), std::max(last - first, 1)),
                std::max(last - first, 0));
   // Said even with --quiet, before anything runs: a run of days looks like a hang otherwise.
-  if (const auto w = long_run_warning(scene, std::max(last - first, 0), thread_count(req));
-      w && writer_rank())
-    std::fprintf(stderr, "roughgas: warning: %s\n", w->c_str());
-  if (!req.quiet && req.progress && writer_rank())
+  const auto long_run = long_run_warning(scene, std::max(last - first, 0), thread_count(req));
+  if (long_run && writer_rank()) std::fprintf(stderr, "roughgas: warning: %s\n", long_run->c_str());
+  // The estimate line counts collisions only: after the warning (kicks, crossings) it would
+  // contradict it.
+  if (!long_run && !req.quiet && req.progress && writer_rank())
     std::fprintf(stderr, "%s\n", estimate_line(scene, last - first, thread_count(req)).c_str());
   if (grow) return grow_into(req);
   EnsembleOptions o = ensemble_options(req);
@@ -747,8 +748,8 @@ void print_summary_line(const analysis::Summary& s, const std::string& dir) {
   // steady_state.detail and the report's.
   for (const auto& line : steady_state_lines(s.steady_state)) o << "  " << line << "\n";
   if (s.homogeneity)
-    o << "  homogeneous cooling state: " << s.homogeneity->verdict << " ("
-      << s.homogeneity->detail << ")\n";
+    o << "  homogeneous cooling state: " << s.homogeneity->verdict << " (" << s.homogeneity->detail
+      << ")\n";
   std::cout << o.str() << closing_line(s, dir) << "\n";
 }
 

@@ -1056,11 +1056,11 @@ std::size_t EventLoopT<D>::bytes() const {
 // The members used outside this file, per dimension; the rest follow from them. Not `template
 // class EventLoopT<D>`: clang 14 (the fuzz build) instantiates every member then, even those
 // whose requires(D == n) is not satisfied.
-#define ROUGHGAS_EVENT_LOOP(D)                                                              \
-  template EventLoopT<D> EventLoopT<D>::start(StateT<D>);                                   \
-  template EventLoopT<D> EventLoopT<D>::resume(StateT<D>);                                  \
-  template AdvanceStatus EventLoopT<D>::advance(double, std::uint64_t, std::uint64_t);      \
-  template StateT<D>& EventLoopT<D>::retire();                                              \
+#define ROUGHGAS_EVENT_LOOP(D)                                                         \
+  template EventLoopT<D> EventLoopT<D>::start(StateT<D>);                              \
+  template EventLoopT<D> EventLoopT<D>::resume(StateT<D>);                             \
+  template AdvanceStatus EventLoopT<D>::advance(double, std::uint64_t, std::uint64_t); \
+  template StateT<D>& EventLoopT<D>::retire();                                         \
   template std::size_t EventLoopT<D>::bytes() const;
 ROUGHGAS_EVENT_LOOP(2)
 ROUGHGAS_EVENT_LOOP(3)
